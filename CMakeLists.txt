@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.20)
+project(thor VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(THOR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(THOR_BUILD_BENCH "Build the Google Benchmark benchmarks" OFF)
+option(THOR_WERROR "Treat warnings as errors" OFF)
+option(THOR_NATIVE "Compile for this machine's vector units (-march=native)" ON)
+set(THOR_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(mujoco QUIET)
+if(mujoco_FOUND)
+  option(THOR_WITH_MUJOCO "Build the MuJoCo tasks" ON)
+else()
+  option(THOR_WITH_MUJOCO "Build the MuJoCo tasks" OFF)
+endif()
+find_package(HDF5 COMPONENTS C)
+find_package(Threads REQUIRED)
+
+# Warnings and code generation shared by every target of the project.
+add_library(thor_options INTERFACE)
+target_compile_options(thor_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(THOR_WERROR)
+  target_compile_options(thor_options INTERFACE -Werror)
+endif()
+if(THOR_NATIVE)
+  # -ffp-contract=off: FMA contraction would change results and break bit-exact dynamics.
+  target_compile_options(thor_options INTERFACE -march=native -ffp-contract=off)
+endif()
+if(THOR_SANITIZE)
+  target_compile_options(thor_options INTERFACE -fsanitize=${THOR_SANITIZE} -fno-omit-frame-pointer)
+  target_link_options(thor_options INTERFACE -fsanitize=${THOR_SANITIZE})
+endif()
+target_compile_definitions(thor_options INTERFACE THOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The commit the binary is built from, refreshed at every build.
+set(THOR_BUILD_INFO_CC ${PROJECT_BINARY_DIR}/generated/build_info.cc)
+add_custom_target(thor_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${THOR_BUILD_INFO_CC}
+          -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
+  BYPRODUCTS ${THOR_BUILD_INFO_CC}
+  COMMENT "Recording the git commit")
+
+add_library(thor STATIC ${THOR_BUILD_INFO_CC})
+add_library(thor::thor ALIAS thor)
+add_dependencies(thor thor_build_info)
+target_include_directories(thor PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(thor PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+                           PRIVATE thor_options)
+
+add_subdirectory(src)
+
+add_executable(thor_cli)
+set_target_properties(thor_cli PROPERTIES OUTPUT_NAME thor RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(thor_cli PRIVATE thor CLI11::CLI11 thor_options)
+add_subdirectory(tools)
+
+if(THOR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(THOR_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

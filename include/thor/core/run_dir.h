@@ -1,0 +1,37 @@
+// A run directory: `config.json` (full config, seed, commit, command line) written when the run starts,
+// `progress.csv` filled during it, and `summary.json` written atomically at the end with the status
+// ("complete" or "diverged"). A directory without summary.json is an incomplete run.
+#ifndef THOR_CORE_RUN_DIR_H_
+#define THOR_CORE_RUN_DIR_H_
+
+#include <cstdint>
+#include <string>
+
+#include "thor/core/json_config.h"
+
+namespace thor {
+
+class RunDir {
+ public:
+  // Creates `path` (and parents), clears a previous summary.json, writes config.json.
+  RunDir(const std::string& path, const Json& config, uint64_t seed, const std::string& command_line);
+
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+
+  // Writes summary.json with `summary` plus {"status": status}. Marks the run finished.
+  void Finish(Json summary, const std::string& status) const;
+
+  // True when `path` holds a finished run (summary.json with status "complete" or "diverged").
+  static bool IsFinished(const std::string& path);
+
+ private:
+  std::string path_;
+};
+
+// Current UTC time as ISO 8601.
+std::string UtcNow();
+
+}  // namespace thor
+
+#endif  // THOR_CORE_RUN_DIR_H_

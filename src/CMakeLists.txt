@@ -1,0 +1,3 @@
+# Each module adds its sources to the `thor` library.
+add_subdirectory(core)
+add_subdirectory(envs)

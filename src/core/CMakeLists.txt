@@ -1,0 +1,9 @@
+target_sources(thor PRIVATE
+  check.cc
+  file_io.cc
+  json_config.cc
+  logger.cc
+  progress.cc
+  rng.cc
+  run_dir.cc
+)

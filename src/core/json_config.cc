@@ -1,0 +1,67 @@
+#include "thor/core/json_config.h"
+
+#include <algorithm>
+
+#include "thor/core/file_io.h"
+
+namespace thor {
+namespace {
+
+template <typename Names>
+void RejectUnknown(const Json& obj, const Names& allowed, const std::string& where) {
+  if (!obj.is_object()) throw Error(Str(where, ": expected a JSON object, got ", obj.type_name()));
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    const bool known = std::any_of(allowed.begin(), allowed.end(),
+                                   [&](const auto& name) { return it.key() == name; });
+    if (!known) {
+      std::string list;
+      for (const auto& name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
+      throw Error(Str(where, ": unknown key '", it.key(), "' (known keys: ", list, ")"));
+    }
+  }
+}
+
+}  // namespace
+
+void RejectUnknownKeys(const Json& obj, std::initializer_list<const char*> allowed,
+                       const std::string& where) {
+  RejectUnknown(obj, allowed, where);
+}
+
+void RejectUnknownKeys(const Json& obj, const std::vector<std::string>& allowed,
+                       const std::string& where) {
+  RejectUnknown(obj, allowed, where);
+}
+
+void ApplyOverride(Json* obj, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error(Str("--set expects key=value, got '", assignment, "'"));
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  Json value = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = text;
+  Json* node = obj;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = path.find('.', start);
+    const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (dot == std::string::npos) {
+      (*node)[part] = value;
+      return;
+    }
+    node = &(*node)[part];
+    start = dot + 1;
+  }
+}
+
+Json ReadJsonFile(const std::string& path) {
+  const std::string text = ReadFile(path);
+  try {
+    return Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(Str(path, ": invalid JSON: ", e.what()));
+  }
+}
+
+}  // namespace thor

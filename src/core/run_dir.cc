@@ -1,0 +1,51 @@
+#include "thor/core/run_dir.h"
+
+#include <ctime>
+#include <filesystem>
+
+#include "thor/core/build_info.h"
+#include "thor/core/file_io.h"
+
+namespace thor {
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm_utc{};
+  gmtime_r(&now, &tm_utc);
+  char buffer[32];
+  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &tm_utc);
+  return buffer;
+}
+
+RunDir::RunDir(const std::string& path, const Json& config, uint64_t seed,
+               const std::string& command_line)
+    : path_(path) {
+  MakeDirs(path_);
+  std::error_code ec;
+  std::filesystem::remove(File("summary.json"), ec);
+  Json record = {{"config", config},         {"seed", seed},
+                 {"commit", GitCommit()},    {"command_line", command_line},
+                 {"started_at", UtcNow()}};
+  WriteFileAtomic(File("config.json"), record.dump(2) + "\n");
+}
+
+void RunDir::Finish(Json summary, const std::string& status) const {
+  summary["status"] = status;
+  summary["finished_at"] = UtcNow();
+  summary["commit"] = GitCommit();
+  WriteFileAtomic(File("summary.json"), summary.dump(2) + "\n");
+}
+
+bool RunDir::IsFinished(const std::string& path) {
+  const std::string file = path + "/summary.json";
+  if (!FileExists(file)) return false;
+  try {
+    const Json summary = ReadJsonFile(file);
+    const std::string status = summary.value("status", "");
+    return status == "complete" || status == "diverged";
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+}  // namespace thor

@@ -1,0 +1,5 @@
+target_sources(thor PRIVATE
+  builtin.cc
+  env.cc
+  registry.cc
+)

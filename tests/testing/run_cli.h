@@ -1,0 +1,23 @@
+// Runs the built `thor` tool in a subprocess, for end-to-end tests of the command line.
+#ifndef THOR_TESTS_TESTING_RUN_CLI_H_
+#define THOR_TESTS_TESTING_RUN_CLI_H_
+
+#include <string>
+
+namespace thor::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;  // standard output
+  std::string err;  // standard error
+};
+
+// Runs `thor <args>` through /bin/sh (so `args` is shell syntax) and captures both streams.
+CliResult RunCli(const std::string& args);
+
+// A fresh empty directory under the system's temp dir, removed by the caller if it likes.
+std::string MakeTempDir(const std::string& prefix);
+
+}  // namespace thor::testing
+
+#endif  // THOR_TESTS_TESTING_RUN_CLI_H_

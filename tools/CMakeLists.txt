@@ -1,0 +1,3 @@
+target_sources(thor_cli PRIVATE
+  main.cc
+)

@@ -1,0 +1,15 @@
+// Each command group of the `thor` tool registers its subcommands here; main.cc lists them.
+#ifndef THOR_TOOLS_COMMANDS_H_
+#define THOR_TOOLS_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace thor::cli {
+
+// The command line as typed, for run records.
+const std::string& CommandLine();
+
+}  // namespace thor::cli
+
+#endif  // THOR_TOOLS_COMMANDS_H_

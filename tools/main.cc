@@ -1,0 +1,38 @@
+// The `thor` command-line tool. Errors in the input exit with status 2 and a message naming the
+// problem; a bug aborts (THOR_CHECK).
+#include <cstdio>
+#include <string>
+
+#include "commands.h"
+#include "thor/core/build_info.h"
+#include "thor/core/error.h"
+
+namespace thor::cli {
+namespace {
+std::string command_line;
+}  // namespace
+
+const std::string& CommandLine() { return command_line; }
+
+}  // namespace thor::cli
+
+int main(int argc, char** argv) {
+  for (int i = 0; i < argc; ++i) thor::cli::command_line += (i ? " " : "") + std::string(argv[i]);
+
+  CLI::App app{"THOR-cpp: Truncated Horizon Policy Search (Sun, Bagnell and Boots, ICLR 2018)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("thor ") + thor::GitCommit());
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const thor::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
