@@ -108,6 +108,8 @@ class Env {
   Rng& rng() { return rng_; }
 
  private:
+  friend class SparseRewardEnv;  // drives its base task's DoReset/DoStep directly
+
   EnvSpec spec_;
   Space observation_space_;
   Space action_space_;
