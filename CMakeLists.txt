@@ -29,7 +29,9 @@ find_package(Threads REQUIRED)
 
 # Warnings and code generation shared by every target of the project.
 add_library(thor_options INTERFACE)
-target_compile_options(thor_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# -Wno-maybe-uninitialized: GCC 12 reports false positives inside its own AVX-512 intrinsics when
+# inlining Eigen's kernels, which would break -Werror builds on AVX-512 machines.
+target_compile_options(thor_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-maybe-uninitialized)
 if(THOR_WERROR)
   target_compile_options(thor_options INTERFACE -Werror)
 endif()

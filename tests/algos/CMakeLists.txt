@@ -1,0 +1,1 @@
+thor_add_test(algos_test SOURCES advantage_test.cc LABELS unit)
