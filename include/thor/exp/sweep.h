@@ -1,0 +1,52 @@
+// A sweep: every (configuration, seed) pair of an experiment as one `thor train` process, J at a time.
+// Resumable: a run whose directory holds a finished summary.json is kept and skipped; any other run
+// directory (interrupted, crashed) is cleared and started again. The plan is written to
+// <sweep_dir>/sweep.json so that plot and report know the configurations.
+#ifndef THOR_EXP_SWEEP_H_
+#define THOR_EXP_SWEEP_H_
+
+#include <string>
+#include <vector>
+
+#include "thor/core/json_config.h"
+#include "thor/exp/experiment_config.h"
+
+namespace thor::exp {
+
+struct RunSpec {
+  std::string label;              // configuration, e.g. "thor_k10", "trpo"
+  std::string legend;             // e.g. "THOR k=10", "TRPO-GAE"
+  int seed = 0;
+  std::string dir;                // run directory
+  std::vector<std::string> args;  // arguments of `thor` after the program name
+};
+
+// The runs of `config` for seeds 0..seeds-1 under <sweep_dir>/runs/. `oracle_path` is given to every
+// THOR run ("" is allowed only when the config has no k values).
+std::vector<RunSpec> PlanSweep(const ExperimentConfig& config, const std::string& sweep_dir,
+                               const std::string& oracle_path, int seeds);
+
+// Writes <sweep_dir>/sweep.json: the config and the planned runs.
+void WritePlan(const ExperimentConfig& config, const std::vector<RunSpec>& runs,
+               const std::string& sweep_dir);
+// Reads it back; throws thor::Error naming the file if it is missing or broken.
+std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config = nullptr);
+
+struct SweepOptions {
+  int jobs = 1;              // processes at once
+  std::string thor_binary;   // path of the `thor` executable ("" = this process's own)
+  bool show_progress = true; // progress line on a terminal
+};
+
+struct SweepOutcome {
+  int skipped = 0;    // already finished
+  int completed = 0;  // finished now
+  int failed = 0;     // exited non-zero or was killed
+  std::vector<std::string> failed_dirs;
+};
+
+SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& options);
+
+}  // namespace thor::exp
+
+#endif  // THOR_EXP_SWEEP_H_

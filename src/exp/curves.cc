@@ -1,0 +1,129 @@
+#include "thor/exp/curves.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/run_dir.h"
+#include "thor/exp/sweep.h"
+
+namespace thor::exp {
+namespace {
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+int FindColumn(const std::vector<std::string>& header, const std::vector<std::string>& names) {
+  for (const std::string& name : names)
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+void MeanStd(const std::vector<double>& x, double* mean, double* std) {
+  if (x.empty()) {
+    *mean = *std = std::nan("");
+    return;
+  }
+  double sum = 0;
+  for (double v : x) sum += v;
+  *mean = sum / static_cast<double>(x.size());
+  double sq = 0;
+  for (double v : x) sq += (v - *mean) * (v - *mean);
+  *std = std::sqrt(sq / static_cast<double>(x.size()));
+}
+
+Curve LoadCurve(const std::string& progress_csv) {
+  std::stringstream in(ReadFile(progress_csv));
+  std::string line;
+  if (!std::getline(in, line)) throw Error(Str(progress_csv, ": empty file"));
+  const std::vector<std::string> header = SplitCsvLine(line);
+  const int it_col = FindColumn(header, {"iteration"});
+  const int reward_col = FindColumn(header, {"ep_reward_mean", "rollout/ep_reward_mean"});
+  if (it_col < 0) throw Error(Str(progress_csv, ": no 'iteration' column"));
+  if (reward_col < 0) throw Error(Str(progress_csv, ": no 'ep_reward_mean' column"));
+  Curve curve;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    if (cells.size() != header.size())
+      throw Error(Str(progress_csv, ": row ", row, " has ", cells.size(), " cells, header has ", header.size()));
+    curve.iteration.push_back(std::strtod(cells[it_col].c_str(), nullptr));
+    curve.reward.push_back(std::strtod(cells[reward_col].c_str(), nullptr));
+  }
+  return curve;
+}
+
+double FinalReward(const Curve& curve, int last) {
+  const size_t n = curve.reward.size();
+  const size_t start = n > static_cast<size_t>(last) ? n - last : 0;
+  double sum = 0;
+  for (size_t i = start; i < n; ++i) sum += curve.reward[i];
+  return n > start ? sum / static_cast<double>(n - start) : std::nan("");
+}
+
+double AreaUnderCurve(const Curve& curve) {
+  double sum = 0;
+  for (double r : curve.reward) sum += r;
+  return curve.reward.empty() ? std::nan("") : sum / static_cast<double>(curve.reward.size());
+}
+
+std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* missing) {
+  const std::vector<RunSpec> runs = ReadPlan(sweep_dir);
+  std::vector<GroupSummary> groups;
+  std::vector<std::vector<Curve>> curves;
+  if (missing) *missing = 0;
+  for (const RunSpec& run : runs) {
+    size_t g = 0;
+    while (g < groups.size() && groups[g].label != run.label) ++g;
+    if (g == groups.size()) {
+      GroupSummary fresh;
+      fresh.label = run.label;
+      fresh.legend = run.legend;
+      groups.push_back(std::move(fresh));
+      curves.emplace_back();
+    }
+    if (!RunDir::IsFinished(run.dir)) {
+      if (missing) ++*missing;
+      continue;
+    }
+    curves[g].push_back(LoadCurve(run.dir + "/progress.csv"));
+  }
+  for (size_t g = 0; g < groups.size(); ++g) {
+    GroupSummary& s = groups[g];
+    s.runs = static_cast<int>(curves[g].size());
+    if (s.runs == 0) continue;
+    size_t length = curves[g][0].reward.size();
+    for (const Curve& c : curves[g]) length = std::min(length, c.reward.size());
+    for (size_t i = 0; i < length; ++i) {
+      std::vector<double> at;
+      for (const Curve& c : curves[g]) at.push_back(c.reward[i]);
+      double m, sd;
+      MeanStd(at, &m, &sd);
+      s.mean.push_back(m);
+      s.std.push_back(sd);
+    }
+    std::vector<double> finals, aucs;
+    for (const Curve& c : curves[g]) {
+      finals.push_back(FinalReward(c));
+      aucs.push_back(AreaUnderCurve(c));
+    }
+    MeanStd(finals, &s.final_mean, &s.final_std);
+    MeanStd(aucs, &s.auc_mean, &s.auc_std);
+  }
+  return groups;
+}
+
+}  // namespace thor::exp

@@ -1,0 +1,131 @@
+#include "thor/exp/plot.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/json_config.h"
+#include "thor/core/logger.h"
+#include "thor/exp/curves.h"
+#include "thor/exp/sweep.h"
+
+namespace thor::exp {
+namespace {
+
+// The colour cycle of the figures (colour-blind friendly, Okabe-Ito).
+constexpr const char* kColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                    "#E69F00", "#56B4E9", "#000000", "#F0E442"};
+
+std::string QuoteGnuplot(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string Fixed(double v, int digits = 2) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
+  return buffer;
+}
+
+}  // namespace
+
+FigurePaths PlotSweep(const std::string& sweep_dir) {
+  Json config;
+  ReadPlan(sweep_dir, &config);
+  const std::vector<GroupSummary> groups = SummarizeSweep(sweep_dir);
+  const std::string plot_dir = sweep_dir + "/plot";
+  MakeDirs(plot_dir);
+
+  std::ostringstream script;
+  const std::string title = config.value("title", config.value("env", std::string("sweep")));
+  script << "set title " << QuoteGnuplot(title) << "\n"
+         << "set xlabel \"iteration\"\nset ylabel \"undiscounted episode reward\"\n"
+         << "set key outside right top vertical\nset grid\n";
+  std::ostringstream plots;
+  int shown = 0;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const GroupSummary& s = groups[g];
+    if (s.runs == 0) continue;
+    const std::string data = plot_dir + "/" + s.label + ".dat";
+    std::ostringstream rows;
+    rows << "# iteration mean mean+std (" << s.runs << " seeds)\n";
+    for (size_t i = 0; i < s.mean.size(); ++i)
+      rows << i << " " << FormatDouble(s.mean[i]) << " " << FormatDouble(s.mean[i] + s.std[i]) << "\n";
+    WriteFileAtomic(data, rows.str());
+    const char* colour = kColours[shown % (sizeof(kColours) / sizeof(kColours[0]))];
+    plots << (shown ? ", \\\n  " : "plot ") << QuoteGnuplot(data) << " using 1:2 with lines lw 2 lc rgb \""
+          << colour << "\" title " << QuoteGnuplot(Str(s.legend, " (", s.runs, " seeds)")) << ", \\\n  "
+          << QuoteGnuplot(data) << " using 1:3 with lines lw 1.5 dt 3 lc rgb \"" << colour
+          << "\" notitle";
+    ++shown;
+  }
+  if (shown == 0) throw Error(Str(sweep_dir, ": no finished run to plot"));
+  FigurePaths paths{sweep_dir + "/figure.png", sweep_dir + "/figure.svg"};
+  const std::string body = plots.str() + "\n";
+  // both images are drawn to temporary names and renamed, so a failed plot leaves no half image
+  const std::string full = script.str() + "set terminal pngcairo size 1100,600 enhanced font \"Sans,11\"\n" +
+                           "set output " + QuoteGnuplot(paths.png + ".tmp") + "\n" + body +
+                           "set terminal svg size 1100,600 dynamic enhanced font \"Sans,11\"\n" +
+                           "set output " + QuoteGnuplot(paths.svg + ".tmp") + "\n" + body + "unset output\n";
+  const std::string script_path = plot_dir + "/figure.gp";
+  WriteFileAtomic(script_path, full);
+  const std::string command = "gnuplot " + script_path + " 2>" + plot_dir + "/gnuplot.log";
+  if (std::system(command.c_str()) != 0)
+    throw Error(Str("gnuplot failed on ", script_path, " (see ", plot_dir, "/gnuplot.log; is gnuplot-nox installed?)"));
+  if (std::rename((paths.png + ".tmp").c_str(), paths.png.c_str()) != 0 ||
+      std::rename((paths.svg + ".tmp").c_str(), paths.svg.c_str()) != 0)
+    throw Error(Str("gnuplot did not write ", paths.png, " and ", paths.svg));
+  return paths;
+}
+
+std::string WriteReport(const std::string& sweep_dir) {
+  Json config;
+  ReadPlan(sweep_dir, &config);
+  int missing = 0;
+  const std::vector<GroupSummary> groups = SummarizeSweep(sweep_dir, &missing);
+  std::ostringstream md;
+  md << "# " << config.value("title", config.value("figure", std::string("Sweep"))) << "\n\n";
+  md << "Task `" << config.value("env", std::string("?")) << "`, horizon H = "
+     << config.value("horizon", 0) << " (0 = the task's default), " << config.value("batch", 0)
+     << " steps per iteration, " << config.value("iterations", 0) << " iterations, "
+     << config.value("seeds", 0) << " seeds planned";
+  if (missing > 0) md << " (" << missing << " runs not finished: left out below)";
+  md << ".\n\n";
+  if (FileExists(sweep_dir + "/figure.png"))
+    md << "![learning curves](figure.png)\n\nSolid: mean over seeds; dotted: mean + std.\n\n";
+  md << "| configuration | seeds | final reward (mean ± std) | area under curve (mean ± std) |\n"
+     << "|---|---|---|---|\n";
+  for (const GroupSummary& s : groups) {
+    if (s.runs == 0) {
+      md << "| " << s.legend << " | 0 | – | – |\n";
+      continue;
+    }
+    md << "| " << s.legend << " | " << s.runs << " | " << Fixed(s.final_mean) << " ± " << Fixed(s.final_std)
+       << " | " << Fixed(s.auc_mean) << " ± " << Fixed(s.auc_std) << " |\n";
+  }
+  md << "\nFinal reward: mean of the last 10 iterations' mean episode reward. Area under curve: the mean "
+        "over all iterations of the mean episode reward (the area divided by the number of iterations). "
+        "Rewards are the task's own, undiscounted.\n";
+  const std::string oracle_file = sweep_dir + "/oracle_accuracy.json";
+  if (FileExists(oracle_file)) {
+    const Json accuracy = ReadJsonFile(oracle_file);
+    md << "\n## Oracle\n\n| quantity | value |\n|---|---|\n";
+    for (auto it = accuracy.begin(); it != accuracy.end(); ++it)
+      md << "| " << it.key() << " | " << it.value().dump() << " |\n";
+  }
+  const std::string env = config.value("env", std::string());
+  if (env.rfind("SR-", 0) == 0)
+    md << "\nSparse-reward task: this project's definition (spec thor.md §7): reward 0 on every step and +1 "
+          "on the step that reaches H without failure, so an episode's return is its success.\n";
+  const std::string path = sweep_dir + "/report.md";
+  WriteFileAtomic(path, md.str());
+  return path;
+}
+
+}  // namespace thor::exp

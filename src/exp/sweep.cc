@@ -1,0 +1,185 @@
+#include "thor/exp/sweep.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "thor/core/file_io.h"
+#include "thor/core/progress.h"
+#include "thor/core/run_dir.h"
+
+namespace thor::exp {
+namespace {
+
+std::string RunName(const std::string& env, const std::string& algo, int k, int seed) {
+  return Str(env, "__", algo, "__k", k, "__s", seed);
+}
+
+// Starts `binary args...` with stdout and stderr sent to <dir>/log.txt; the child dies with us.
+pid_t Launch(const std::string& binary, const RunSpec& run) {
+  MakeDirs(run.dir);
+  const std::string log = run.dir + "/log.txt";
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error("fork failed while starting a sweep run");
+  if (pid == 0) {
+    // an orphaned run would keep writing into a directory the next sweep clears
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      ::close(fd);
+    }
+    const int null_fd = ::open("/dev/null", O_RDONLY);
+    if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(binary.c_str()));
+    for (const std::string& a : run.args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(binary.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::string SelfExecutable() {
+  std::error_code ec;
+  const auto path = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("cannot locate the thor executable (/proc/self/exe)");
+  return path.string();
+}
+
+}  // namespace
+
+std::vector<RunSpec> PlanSweep(const ExperimentConfig& config, const std::string& sweep_dir,
+                               const std::string& oracle_path, int seeds) {
+  if (!config.k_values.empty() && oracle_path.empty())
+    throw Error("the sweep has THOR runs (k_values) but no oracle file");
+  const int horizon = config.EffectiveHorizon();
+  std::vector<std::string> common = {"--env", config.env, "--iters", std::to_string(config.iterations),
+                                     "--batch", std::to_string(config.batch)};
+  if (config.horizon > 0) common.insert(common.end(), {"--horizon", std::to_string(config.horizon)});
+  for (auto it = config.train.begin(); it != config.train.end(); ++it)
+    common.insert(common.end(), {"--set", it.key() + "=" + it.value().dump()});
+
+  std::vector<RunSpec> runs;
+  auto add = [&](const std::string& label, const std::string& legend, const std::string& algo, int k,
+                 std::vector<std::string> extra) {
+    for (int seed = 0; seed < seeds; ++seed) {
+      RunSpec run;
+      run.label = label;
+      run.legend = legend;
+      run.seed = seed;
+      run.dir = sweep_dir + "/runs/" + RunName(config.env, algo, k, seed);
+      run.args = {"train", "--algo", algo};
+      run.args.insert(run.args.end(), common.begin(), common.end());
+      run.args.insert(run.args.end(), extra.begin(), extra.end());
+      run.args.insert(run.args.end(), {"--seed", std::to_string(seed), "--out", run.dir});
+      runs.push_back(std::move(run));
+    }
+  };
+  for (int k : config.k_values) {
+    std::string legend = k >= horizon ? Str("THOR k=H=", horizon, " (shaping only)") : Str("THOR k=", k);
+    if (k == 1) legend = "AggreVaTeD (THOR k=1)";
+    add(Str("thor_k", k), legend, "thor", k,
+        {"--k", std::to_string(k), "--oracle", oracle_path});
+  }
+  for (const std::string& baseline : config.baselines)
+    if (baseline == "trpo") add("trpo", "TRPO-GAE", "trpo", horizon, {});
+  return runs;
+}
+
+void WritePlan(const ExperimentConfig& config, const std::vector<RunSpec>& runs,
+               const std::string& sweep_dir) {
+  Json plan = {{"config", config.ToJson()}, {"runs", Json::array()}};
+  for (const RunSpec& run : runs)
+    plan["runs"].push_back(
+        {{"label", run.label}, {"legend", run.legend}, {"seed", run.seed}, {"dir", run.dir}, {"args", run.args}});
+  MakeDirs(sweep_dir);
+  WriteFileAtomic(sweep_dir + "/sweep.json", plan.dump(2) + "\n");
+}
+
+std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config) {
+  const std::string path = sweep_dir + "/sweep.json";
+  if (!FileExists(path)) throw Error(Str("'", sweep_dir, "' is not a sweep directory (no sweep.json)"));
+  const Json plan = ReadJsonFile(path);
+  std::vector<RunSpec> runs;
+  try {
+    for (const Json& r : plan.at("runs")) {
+      RunSpec run;
+      run.label = r.at("label").get<std::string>();
+      run.legend = r.at("legend").get<std::string>();
+      run.seed = r.at("seed").get<int>();
+      run.dir = r.at("dir").get<std::string>();
+      run.args = r.at("args").get<std::vector<std::string>>();
+      runs.push_back(std::move(run));
+    }
+    if (config) *config = plan.at("config");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(Str(path, ": malformed sweep plan: ", e.what()));
+  }
+  return runs;
+}
+
+SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& options) {
+  if (options.jobs < 1) throw Error(Str("--jobs must be >= 1, got ", options.jobs));
+  const std::string binary = options.thor_binary.empty() ? SelfExecutable() : options.thor_binary;
+  SweepOutcome outcome;
+  std::vector<const RunSpec*> todo;
+  for (const RunSpec& run : runs) {
+    if (RunDir::IsFinished(run.dir)) {
+      ++outcome.skipped;
+      continue;
+    }
+    // whatever an interrupted run left behind is not a result: start it again from scratch
+    std::error_code ec;
+    std::filesystem::remove_all(run.dir, ec);
+    todo.push_back(&run);
+  }
+
+  ProgressLine progress(static_cast<long>(todo.size()), options.show_progress && ::isatty(STDERR_FILENO));
+  std::map<pid_t, const RunSpec*> running;
+  size_t next = 0;
+  long done = 0;
+  auto draw = [&] {
+    progress.Update(done, Str("runs: ", outcome.skipped, " kept, ", done, " done, ", running.size(),
+                              " running, ", todo.size() - next, " waiting"));
+  };
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < options.jobs) {
+      running[Launch(binary, *todo[next])] = todo[next];
+      ++next;
+    }
+    draw();
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const RunSpec* run = it->second;
+    running.erase(it);
+    ++done;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && RunDir::IsFinished(run->dir)) {
+      ++outcome.completed;
+    } else {
+      ++outcome.failed;
+      outcome.failed_dirs.push_back(run->dir);
+    }
+  }
+  progress.Finish();
+  return outcome;
+}
+
+}  // namespace thor::exp
