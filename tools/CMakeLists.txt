@@ -1,3 +1,4 @@
 target_sources(thor_cli PRIVATE
+  exp_command.cc
   main.cc
 )

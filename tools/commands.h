@@ -10,6 +10,11 @@ namespace thor::cli {
 // The command line as typed, for run records.
 const std::string& CommandLine();
 
+// `thor sweep`, `thor plot`, `thor report`.
+void AddExperimentCommands(CLI::App& app);
+// Prints the final-reward / AUC table of a sweep directory.
+void PrintSummaryTable(const std::string& sweep_dir);
+
 }  // namespace thor::cli
 
 #endif  // THOR_TOOLS_COMMANDS_H_

@@ -1,0 +1,90 @@
+// `thor sweep`, `thor plot`, `thor report`: running an experiment's runs and turning them into figures.
+#include <cstdio>
+
+#include "commands.h"
+#include "thor/exp/curves.h"
+#include "thor/exp/experiment_config.h"
+#include "thor/exp/plot.h"
+#include "thor/exp/sweep.h"
+
+namespace thor::cli {
+namespace {
+
+struct SweepArgs {
+  std::string config;
+  int seeds = 0;
+  int jobs = 2;
+  std::string out;
+  std::string oracle;
+  bool quick = false;
+};
+
+void RunSweepCommand(const SweepArgs& args) {
+  exp::ExperimentConfig config = exp::ExperimentConfig::Load(args.config);
+  if (args.quick) config = config.Quick();
+  if (args.seeds < 0) throw Error(Str("--seeds must be >= 1, got ", args.seeds));
+  const int seeds = args.seeds > 0 ? args.seeds : config.seeds;
+  const std::string out = !args.out.empty() ? args.out
+                                            : Str("sweeps/", config.figure.empty() ? "sweep" : config.figure,
+                                                  args.quick ? "-quick" : "");
+  const std::vector<exp::RunSpec> runs = exp::PlanSweep(config, out, args.oracle, seeds);
+  exp::WritePlan(config, runs, out);
+  std::printf("sweep %s: %zu runs (%d seeds) in %s, %d at a time\n", config.figure.c_str(), runs.size(),
+              seeds, out.c_str(), args.jobs);
+  exp::SweepOptions options;
+  options.jobs = args.jobs;
+  const exp::SweepOutcome outcome = exp::RunSweep(runs, options);
+  std::printf("sweep %s: %d kept, %d finished now, %d failed\n", config.figure.c_str(), outcome.skipped,
+              outcome.completed, outcome.failed);
+  for (const std::string& dir : outcome.failed_dirs) std::printf("  failed: %s (see %s/log.txt)\n", dir.c_str(), dir.c_str());
+  if (outcome.failed > 0) throw Error(Str(outcome.failed, " runs failed; run the sweep again to retry them"));
+}
+
+}  // namespace
+
+void PrintSummaryTable(const std::string& sweep_dir) {
+  int missing = 0;
+  const std::vector<exp::GroupSummary> groups = exp::SummarizeSweep(sweep_dir, &missing);
+  std::printf("%-34s %5s %24s %24s\n", "configuration", "seeds", "final reward (mean±std)", "AUC (mean±std)");
+  for (const exp::GroupSummary& s : groups) {
+    if (s.runs == 0) {
+      std::printf("%-34s %5d %24s %24s\n", s.legend.c_str(), 0, "-", "-");
+      continue;
+    }
+    std::printf("%-34s %5d %14.2f ± %-7.2f %14.2f ± %-7.2f\n", s.legend.c_str(), s.runs, s.final_mean,
+                s.final_std, s.auc_mean, s.auc_std);
+  }
+  if (missing > 0) std::printf("(%d planned runs not finished)\n", missing);
+}
+
+void AddExperimentCommands(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* sweep = app.add_subcommand("sweep", "Run every (configuration, seed) of an experiment config, resumably");
+  sweep->add_option("config", args->config, "experiment config (configs/fig*.json)")->required()->check(CLI::ExistingFile);
+  sweep->add_option("--seeds", args->seeds, "number of seeds (default: the config's)");
+  sweep->add_option("--jobs", args->jobs, "runs at once")->check(CLI::Range(1, 256));
+  sweep->add_option("--out", args->out, "sweep directory (default sweeps/<figure>)");
+  sweep->add_option("--oracle", args->oracle, "oracle file for the THOR runs");
+  sweep->add_flag("--quick", args->quick, "apply the config's `quick` overrides");
+  sweep->callback([args] { RunSweepCommand(*args); });
+
+  auto dir = std::make_shared<std::string>();
+  CLI::App* plot = app.add_subcommand("plot", "Plot a sweep's learning curves (PNG and SVG)");
+  plot->add_option("sweep_dir", *dir, "sweep directory")->required();
+  plot->callback([dir] {
+    const exp::FigurePaths paths = exp::PlotSweep(*dir);
+    std::printf("wrote %s and %s\n", paths.png.c_str(), paths.svg.c_str());
+  });
+
+  auto report_dir = std::make_shared<std::string>();
+  CLI::App* report = app.add_subcommand("report", "Write a sweep's Markdown report (figure and table)");
+  report->add_option("sweep_dir", *report_dir, "sweep directory")->required();
+  report->callback([report_dir] {
+    exp::PlotSweep(*report_dir);
+    const std::string path = exp::WriteReport(*report_dir);
+    PrintSummaryTable(*report_dir);
+    std::printf("wrote %s\n", path.c_str());
+  });
+}
+
+}  // namespace thor::cli
