@@ -1,3 +1,4 @@
 # Each module adds its sources to the `thor` library.
 add_subdirectory(core)
 add_subdirectory(envs)
+add_subdirectory(tabular)

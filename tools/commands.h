@@ -10,6 +10,9 @@ namespace thor::cli {
 // The command line as typed, for run records.
 const std::string& CommandLine();
 
+// `thor theory ...` (tools/theory_command.cc).
+void AddTheoryCommands(CLI::App& app);
+
 }  // namespace thor::cli
 
 #endif  // THOR_TOOLS_COMMANDS_H_

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   CLI::App app{"THOR-cpp: Truncated Horizon Policy Search (Sun, Bagnell and Boots, ICLR 2018)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("thor ") + thor::GitCommit());
+  thor::cli::AddTheoryCommands(app);
 
   try {
     app.parse(argc, argv);
