@@ -4,6 +4,7 @@
 //                     --noise uniform|sign|adversarial --gamma G [--seed X] [--out FILE.csv]
 //   thor theory solve --mdp FILE.json [--k K] [--json]
 //   thor theory report
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -232,38 +233,65 @@ void RunSolve(const SolveArgs& args) {
 
 void RunReport() {
   const auto start = std::chrono::steady_clock::now();
-  std::printf("THOR theory report (finite MDPs, costs; section 3 and appendix of the paper)\n\n");
-  std::printf("1. Theorem 1 lower bound: one-step greedy on an eps-accurate oracle pays "
-              "gamma/(1-gamma).\n");
-  for (const int k : {1, 2, 4}) {
-    LowerBoundArgs args;
-    args.k = k;
-    std::fputs(LowerBoundText(args).c_str(), stdout);
-  }
-  LowerBoundArgs finite;
-  finite.horizon = 5;
-  finite.k = 2;
-  std::fputs(LowerBoundText(finite).c_str(), stdout);
+  std::printf("THOR theory report: finite MDPs in costs (section 3 and appendix of the paper)\n\n");
 
-  std::printf("\n2. Theorem 2 on random MDPs: gaps of both k-step policies beside both bounds.\n");
+  // Theorem 1: the chain, for a few k and both chain kinds
+  std::printf("1. Theorem 1 chain, gamma = 0.9, delta = 0.01 (Ve = 0.5 +- delta on top/bottom, "
+              "eps = 0.51).\n   The one-step greedy policy pays gamma/(1-gamma) = 9 on the "
+              "infinite chain (98%% of its bound\n   2 gamma eps/(1-gamma) = 9.18); both k-step "
+              "policies recover the optimum for k >= 2.\n");
+  std::printf("   %-10s %3s %9s %9s %11s %12s %13s %11s\n", "chain", "k", "epsilon", "J(pi*)",
+              "J(greedy)", "J(lookahead)", "J(stationary)", "greedy_fml");
+  struct Case {
+    int horizon, k;
+  };
+  for (const Case c : {Case{0, 1}, Case{0, 2}, Case{0, 4}, Case{5, 1}, Case{5, 2}, Case{5, 8}}) {
+    tabular::ChainConfig config;
+    config.horizon = c.horizon;
+    const tabular::LowerBoundReport r = tabular::AnalyseLowerBoundChain(config, c.k);
+    const std::string chain = c.horizon == 0 ? "infinite" : Str("H=", c.horizon);
+    std::printf("   %-10s %3d %9.4f %9.4f %11.6f %12.6f %13.6f %11.6f\n", chain.c_str(), c.k,
+                r.epsilon, r.j_optimal, r.j_greedy, r.j_lookahead, r.j_stationary,
+                r.greedy_gap_formula);
+  }
+
+  // Theorem 2: the k-sweep for each noise model
+  std::printf("\n2. Theorem 2 on random Garnet MDPs: both k-step policies beside both bounds.\n");
+  std::fputs(tabular::SweepLegend().c_str(), stdout);
+  int violations_k_look = 0, violations_1 = 0, violations_t2 = 0, violations_k_stat = 0;
+  double ratio_look = 0.0, ratio_stat = 0.0;
   for (const char* noise : {"uniform", "sign", "adversarial"}) {
     SweepArgs args;
     args.states = 8;
     args.actions = 2;
     args.branching = 3;
-    args.seeds = 50;
+    args.seeds = 100;
     args.eps = 0.5;
     args.noise = noise;
     const tabular::SweepResult result = tabular::RunSweep(ToSweepConfig(args));
-    std::fputs(tabular::FormatSweepTable(result).c_str(), stdout);
     std::printf("\n");
+    std::fputs(tabular::FormatSweepTable(result, /*legend=*/false).c_str(), stdout);
+    for (const tabular::SweepRow& row : result.rows) {
+      violations_k_look += row.lookahead_over_stationary_bound;
+      violations_k_stat += row.stationary_over_stationary_bound;
+      violations_1 += row.lookahead_over_lookahead_bound + row.stationary_over_lookahead_bound;
+      violations_t2 += row.theorem2_violations;
+      ratio_look = std::max(ratio_look, row.ratio_lookahead_max);
+      ratio_stat = std::max(ratio_stat, row.ratio_stationary_max);
+    }
   }
+
+  // verdict
+  std::printf("\n3. Verdict over the 3 x 100 seeds x 4 k above:\n");
+  std::printf("   seeds over 2g^k e/(1-g): %d (lookahead and stationary)\n", violations_1);
+  std::printf("   seeds over 2g^k e/(1-g^k): lookahead %d, stationary %d, of which with "
+              "Theorem 2's premise %d\n",
+              violations_k_look, violations_k_stat, violations_t2);
+  std::printf("   largest sup-gap / (2g^k e/(1-g^k)): lookahead %.3f, stationary %.3f\n", ratio_look,
+              ratio_stat);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("Reading: the greedy policy's gap is the Theorem-1 gamma/(1-gamma) on the chain; on "
-              "random MDPs the\ngaps shrink with k, and the over-bound columns count seeds where a "
-              "measured sup-norm gap beats a bound.\n(report took %.2f s)\n",
-              seconds);
+  std::printf("(report took %.2f s; thor theory sweep --help for other settings)\n", seconds);
 }
 
 }  // namespace

@@ -116,7 +116,14 @@ SweepResult RunSweep(const SweepConfig& config) {
   return result;
 }
 
-std::string FormatSweepTable(const SweepResult& result) {
+std::string SweepLegend() {
+  return "gap = J(pi_k) - J(pi*) (uniform start); bound_k = 2g^k e/(1-g^k), bound_1 = 2g^k e/(1-g) "
+         "with e = ||Ve - V*||_inf measured per seed;\nL>bk etc. = seeds whose sup-norm gap of the "
+         "Lookahead / Stationary policy exceeds bound_k / bound_1;\nthm2 = seeds whose stationary "
+         "policy beats pi* in W_k at every state (Theorem 2's premise), T2viol = those over bound_k\n";
+}
+
+std::string FormatSweepTable(const SweepResult& result, bool legend) {
   const SweepConfig& c = result.config;
   std::string out = Str("k-sweep on Garnet MDPs: S=", c.garnet.num_states,
                         " A=", c.garnet.num_actions, " B=", c.garnet.branching,
@@ -127,9 +134,7 @@ std::string FormatSweepTable(const SweepResult& result) {
              result.stationary_exact ? "exhaustive search (exact over deterministic policies)"
                                      : "local search (NOT exact)",
              "; one-step greedy gap (mean) = ", Format("%.6f", result.gap_greedy_mean), "\n");
-  out += "gap = J(pi_k) - J(pi*); bound_k = 2g^k e/(1-g^k), bound_1 = 2g^k e/(1-g) with the measured "
-         "e = ||Ve - V*||_inf;\nover = seeds whose sup-norm gap exceeds the bound; thm2 = seeds whose "
-         "stationary policy beats pi* in W_k at every state\n";
+  if (legend) out += SweepLegend();
   char line[512];
   std::snprintf(line, sizeof(line), "%4s %10s | %10s %10s %10s %10s | %10s %10s | %5s %5s %5s %5s | %5s %5s\n",
                 "k", "eps", "look_mean", "look_max", "stat_mean", "stat_max", "bound_k", "bound_1",

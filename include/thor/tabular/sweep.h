@@ -63,8 +63,10 @@ struct SweepResult {
 // Runs the sweep; throws thor::Error if the config is invalid.
 SweepResult RunSweep(const SweepConfig& config);
 
-// A fixed-width table for the terminal, and the same numbers as CSV (header + one line per k).
-std::string FormatSweepTable(const SweepResult& result);
+// A fixed-width table for the terminal (with a legend of the columns unless `legend` is false), and
+// the same numbers as CSV (header + one line per k).
+std::string FormatSweepTable(const SweepResult& result, bool legend = true);
+std::string SweepLegend();
 std::string SweepToCsv(const SweepResult& result);
 
 }  // namespace thor::tabular
