@@ -16,6 +16,7 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/json_config.h"
+#include "thor/tabular/delayed_cost_mdp.h"
 #include "thor/tabular/k_step.h"
 #include "thor/tabular/lower_bound_chain.h"
 #include "thor/tabular/mdp_json.h"
@@ -281,8 +282,35 @@ void RunReport() {
     }
   }
 
+  // the delayed-cost register MDP: the lookahead policy attains its own bound
+  std::printf("\n3. Delayed-cost register MDP (delayed_cost_mdp.h), gamma = 0.9, eps = 0.5, "
+              "delta = 1e-3:\n   the lookahead policy pays 2g^k e/(1-g) - O(delta), above Theorem "
+              "2's bound;\n   the stationary minimiser meets Theorem 2's premise and stays "
+              "below it.\n");
+  std::printf("   %3s %7s %13s %11s %11s %17s %8s\n", "k", "states", "gap(lookah.)", "bound_k",
+              "bound_1", "sup-gap(station.)", "premise");
+  for (const int k : {2, 3, 4}) {
+    tabular::DelayedCostConfig config;
+    config.horizon_k = k;
+    const tabular::DelayedCostMdp d = tabular::MakeDelayedCostMdp(config);
+    const tabular::OptimalSolution opt = tabular::SolveOptimal(d.mdp);
+    const int n = d.mdp.num_states();
+    const Vec v_look =
+        tabular::EvaluatePolicy(d.mdp, tabular::LookaheadPolicy(d.mdp, d.oracle, k));
+    const tabular::StationaryResult stat =
+        tabular::StationaryKStepPolicy(d.mdp, d.oracle, k, Vec::Constant(n, 1.0 / n));
+    const Vec v_stat = tabular::EvaluatePolicy(d.mdp, stat.policy);
+    const bool premise =
+        tabular::BeatsInKStepObjective(d.mdp, stat.policy, opt.policy, d.oracle, k);
+    std::printf("   %3d %7d %13.6f %11.6f %11.6f %17.6f %8s\n", k, n,
+                tabular::Performance(d.mdp, v_look) - tabular::Performance(d.mdp, opt.values),
+                tabular::StationaryBound(0.9, k, config.eps),
+                tabular::LookaheadBound(0.9, k, config.eps), (v_stat - opt.values).maxCoeff(),
+                premise ? "yes" : "no");
+  }
+
   // verdict
-  std::printf("\n3. Verdict over the 3 x 100 seeds x 4 k above:\n");
+  std::printf("\n4. Verdict on the random MDPs of section 2 (3 noise models x 100 seeds x 4 k):\n");
   std::printf("   seeds over 2g^k e/(1-g): %d (lookahead and stationary)\n", violations_1);
   std::printf("   seeds over 2g^k e/(1-g^k): lookahead %d, stationary %d, of which with "
               "Theorem 2's premise %d\n",

@@ -2,6 +2,7 @@ set(THOR_TABULAR_SOURCES
   finite_mdp.cc
   garnet.cc
   k_step.cc
+  delayed_cost_mdp.cc
   lower_bound_chain.cc
   mdp_json.cc
   sweep.cc
