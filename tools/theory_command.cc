@@ -1,7 +1,8 @@
 // `thor theory ...`: the finite-MDP theory of section 3 and the appendix (include/thor/tabular/).
 //   thor theory lower-bound --gamma G --delta D --k K [--horizon H] [--json]
 //   thor theory sweep --states S --actions A --branching B --seeds N --k 1,2,4,8 --eps E
-//                     --noise uniform|sign|adversarial --gamma G [--seed X] [--out FILE.csv]
+//                     --noise uniform|sign|adversarial --gamma G [--seed X] [--max-policies M]
+//                     [--out FILE.csv]
 //   thor theory solve --mdp FILE.json [--k K] [--json]
 //   thor theory report
 #include <algorithm>
@@ -134,6 +135,7 @@ struct SweepArgs {
   double eps = 0.1;
   std::string noise = "uniform";
   double gamma = 0.9;
+  uint64_t max_policies = uint64_t{1} << 16;
   std::string out;
 };
 
@@ -158,6 +160,7 @@ tabular::SweepConfig ToSweepConfig(const SweepArgs& args) {
   config.horizons = args.ks;
   config.eps = args.eps;
   config.noise = tabular::ParseOracleNoise(args.noise);
+  config.max_policies = args.max_policies;
   return config;
 }
 
@@ -351,6 +354,9 @@ void AddTheoryCommands(CLI::App& app) {
   sweep->add_option("--eps", sw->eps, "oracle error eps >= 0")->capture_default_str();
   sweep->add_option("--noise", sw->noise, "uniform|sign|adversarial")->capture_default_str();
   sweep->add_option("--gamma", sw->gamma, "discount in [0, 1)")->capture_default_str();
+  sweep->add_option("--max-policies", sw->max_policies,
+                    "exhaustive stationary search up to this many A^S policies, else local search")
+      ->capture_default_str();
   sweep->add_option("--out", sw->out, "CSV file to write (atomically)");
   sweep->callback([sw] { RunSweepCommand(*sw); });
 

@@ -53,6 +53,13 @@ TEST(TheoryCliTest, SweepWritesCsv) {
   EXPECT_THAT(text, HasSubstr("5,2,2,0.8,0.2,adversarial,4,1,3,"));
 }
 
+TEST(TheoryCliTest, SweepFallsBackToLocalSearch) {
+  const testing::CliResult r =
+      RunCli("theory sweep --states 5 --seeds 2 --k 2 --max-policies 10");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("local search (NOT exact)"));
+}
+
 TEST(TheoryCliTest, SolveReadsAnMdpFile) {
   const std::string dir = testing::MakeTempDir("thor_theory_");
   const std::string path = dir + "/mdp.json";
