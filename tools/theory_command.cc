@@ -101,8 +101,9 @@ std::string LowerBoundText(const LowerBoundArgs& args) {
 void RunLowerBound(const LowerBoundArgs& args) {
   RequireDiscount(args.gamma);
   RequireHorizonK(args.k);
-  Require(args.delta > 0.0 && std::isfinite(args.delta),
-          Str("--delta must be finite and > 0, got ", Short(args.delta)));
+  Require(args.delta >= tabular::kMinDelta && std::isfinite(args.delta),
+          Str("--delta must be finite and >= ", Short(tabular::kMinDelta),
+              " (smaller offsets round to a tie in double precision), got ", Short(args.delta)));
   Require(args.horizon >= 0,
           Str("--horizon must be >= 0 (0 = infinite chain), got ", args.horizon));
   if (!args.json) {
@@ -335,7 +336,7 @@ void AddTheoryCommands(CLI::App& app) {
   CLI::App* lower = theory->add_subcommand(
       "lower-bound", "Theorem 1's chain: J of the optimal, greedy and both k-step policies");
   lower->add_option("--gamma", lb->gamma, "discount in [0, 1)")->capture_default_str();
-  lower->add_option("--delta", lb->delta, "oracle offset > 0 (Ve = 0.5 +- delta)")
+  lower->add_option("--delta", lb->delta, "oracle offset >= 1e-12 (Ve = 0.5 +- delta)")
       ->capture_default_str();
   lower->add_option("--k", lb->k, "k-step horizon >= 1")->capture_default_str();
   lower->add_option("--horizon", lb->horizon, "chain length H (0 = infinite)")

@@ -21,8 +21,9 @@ bool ChainConfig::Validate(std::string* error) const {
   };
   if (!(discount >= 0.0 && discount < 1.0))
     return fail(Str("chain: gamma must be in [0, 1), got ", discount));
-  if (!(delta > 0.0 && std::isfinite(delta)))
-    return fail(Str("chain: delta must be finite and > 0, got ", delta));
+  if (!(delta >= kMinDelta && std::isfinite(delta)))
+    return fail(Str("chain: delta must be finite and >= ", kMinDelta,
+                    " (smaller offsets round Q^e to a tie in double precision), got ", delta));
   if (horizon < 0) return fail(Str("chain: horizon H must be >= 0 (0 = infinite), got ", horizon));
   return true;
 }

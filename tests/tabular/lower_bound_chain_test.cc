@@ -56,7 +56,7 @@ TEST(LowerBoundChainTest, QValuesMatchTheAppendix) {
 
 TEST(LowerBoundChainTest, InfiniteChainForSeveralGammas) {
   for (const double gamma : {0.3, 0.5, 0.9, 0.95, 0.99}) {
-    for (const double delta : {1e-6, 0.01, 0.2}) {
+    for (const double delta : {1e-12, 1e-6, 0.01, 0.2}) {
       const LowerBoundReport k1 = AnalyseLowerBoundChain(Chain(gamma, delta, 0), 1);
       const double expected = gamma / (1.0 - gamma);
       EXPECT_NEAR(k1.j_greedy, expected, 1e-9 * (1.0 + expected)) << gamma;
@@ -109,6 +109,7 @@ TEST(LowerBoundChainTest, RejectsBadConfigs) {
   EXPECT_THROW(MakeLowerBoundChain(Chain(1.0, 0.01, 0)), Error);
   EXPECT_THROW(MakeLowerBoundChain(Chain(-0.1, 0.01, 0)), Error);
   EXPECT_THROW(MakeLowerBoundChain(Chain(0.9, 0.0, 0)), Error);
+  EXPECT_THROW(MakeLowerBoundChain(Chain(0.9, 1e-20, 0)), Error);
   EXPECT_THROW(MakeLowerBoundChain(Chain(0.9, 0.01, -2)), Error);
   EXPECT_THROW(AnalyseLowerBoundChain(Chain(0.9, 0.01, 0), 0), Error);
 }

@@ -85,7 +85,7 @@ TEST(TheoryCliTest, BadInputExitsWithTwo) {
   ExpectExit2("theory lower-bound --gamma 1.0", "--gamma must be in [0, 1), got 1");
   ExpectExit2("theory lower-bound --gamma -0.5", "--gamma must be in [0, 1)");
   ExpectExit2("theory lower-bound --k 0", "--k must be >= 1, got 0");
-  ExpectExit2("theory lower-bound --delta 0", "--delta must be finite and > 0");
+  ExpectExit2("theory lower-bound --delta 0", "--delta must be finite and >= 1e-12");
   ExpectExit2("theory lower-bound --horizon -1", "--horizon must be >= 0");
   ExpectExit2("theory lower-bound --no-such-flag", "no-such-flag");
   ExpectExit2("theory sweep --states -3", "--states must be >= 1, got -3");

@@ -26,9 +26,13 @@
 
 namespace thor::tabular {
 
+// Smallest accepted delta: below ~1e-16, 0.5 + delta and 0.5 - delta round to the same double and
+// the greedy choice becomes a tie (broken towards a1, the optimal action).
+inline constexpr double kMinDelta = 1e-12;
+
 struct ChainConfig {
   double discount = 0.9;  // gamma in [0, 1)
-  double delta = 0.01;    // oracle offset, > 0 (delta = 0 makes the greedy choice a tie)
+  double delta = 0.01;    // oracle offset, >= kMinDelta (delta = 0 makes the greedy choice a tie)
   int horizon = 0;        // chain length H; 0 = infinite chain (2 lumped states)
 
   bool Validate(std::string* error) const;
