@@ -17,3 +17,4 @@ target_compile_definitions(thor_testing PUBLIC
 add_subdirectory(core)
 add_subdirectory(algos)
 add_subdirectory(exp)
+add_subdirectory(tabular)

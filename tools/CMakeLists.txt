@@ -1,4 +1,5 @@
 target_sources(thor_cli PRIVATE
   exp_command.cc
   main.cc
+  theory_command.cc
 )

@@ -14,6 +14,8 @@ const std::string& CommandLine();
 void AddExperimentCommands(CLI::App& app);
 // Prints the final-reward / AUC table of a sweep directory.
 void PrintSummaryTable(const std::string& sweep_dir);
+// `thor theory ...` (tools/theory_command.cc).
+void AddTheoryCommands(CLI::App& app);
 
 }  // namespace thor::cli
 

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("thor ") + thor::GitCommit());
   thor::cli::AddExperimentCommands(app);
+  thor::cli::AddTheoryCommands(app);
 
   try {
     app.parse(argc, argv);

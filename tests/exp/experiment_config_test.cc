@@ -1,0 +1,99 @@
+#include "thor/exp/experiment_config.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "testing/run_cli.h"
+
+namespace thor::exp {
+namespace {
+
+using ::testing::HasSubstr;
+
+Json Valid() {
+  return {{"figure", "figx"}, {"env", "Acrobot-v1"}, {"horizon", 200}, {"k_values", {1, 10}},
+          {"baselines", {"trpo"}}, {"batch", 1000}, {"iterations", 5}, {"seeds", 3},
+          {"quick", {{"seeds", 1}, {"oracle", {{"demo_steps", 500}}}}}};
+}
+
+std::string ErrorOf(const Json& j) {
+  try {
+    ExperimentConfig::FromJson(j, "cfg.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ExperimentConfigTest, ValidConfigRoundTripsAndQuickOverrides) {
+  const ExperimentConfig c = ExperimentConfig::FromJson(Valid(), "cfg.json");
+  EXPECT_EQ(c.k_values, (std::vector<int>{1, 10}));
+  EXPECT_EQ(c.EffectiveHorizon(), 200);
+  const ExperimentConfig again = ExperimentConfig::FromJson(c.ToJson(), "again");
+  EXPECT_EQ(again.ToJson(), c.ToJson());
+  const ExperimentConfig quick = c.Quick();
+  EXPECT_EQ(quick.seeds, 1);
+  EXPECT_EQ(quick.oracle.demo_steps, 500);
+  EXPECT_EQ(quick.oracle.expert_iterations, c.oracle.expert_iterations);  // untouched keys stay
+  EXPECT_EQ(quick.iterations, 5);
+}
+
+TEST(ExperimentConfigTest, BadConfigsNameTheKey) {
+  Json j = Valid();
+  j["iteratoins"] = 3;
+  EXPECT_THAT(ErrorOf(j), HasSubstr("unknown key 'iteratoins'"));
+  j = Valid();
+  j["batch"] = "big";
+  EXPECT_THAT(ErrorOf(j), HasSubstr("'batch' has the wrong type"));
+  j = Valid();
+  j["k_values"] = {1, 0};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("every k must be >= 1"));
+  j = Valid();
+  j["env"] = "Pong-v5";
+  EXPECT_THAT(ErrorOf(j), HasSubstr("unknown task 'Pong-v5'"));
+  j = Valid();
+  j["oracle"] = {{"method", "magic"}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("'method'"));
+  j = Valid();
+  j["quick"] = {{"seeds", 0}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("quick"));
+  j = Valid();
+  j["baselines"] = {"ppo"};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("'ppo'"));
+}
+
+TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
+  int found = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(THOR_SOURCE_DIR) + "/configs")) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string name = entry.path().stem().string();
+    if (name.rfind("fig", 0) != 0) continue;
+    ++found;
+    const ExperimentConfig c = ExperimentConfig::Load(entry.path().string());
+    EXPECT_EQ(c.figure, name);
+    EXPECT_NO_THROW(c.Quick());
+  }
+  EXPECT_EQ(found, 8);
+}
+
+TEST(ExperimentConfigTest, SweepCommandRejectsBadConfigBeforeAnyRun) {
+  const std::string dir = testing::MakeTempDir("thor_badcfg_");
+  Json j = Valid();
+  j["k_values"] = {0};
+  const std::string path = dir + "/bad.json";
+  {
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(j.dump().c_str(), f);
+    std::fclose(f);
+  }
+  const testing::CliResult r = testing::RunCli("sweep " + path + " --out " + dir + "/sweep");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("k must be >= 1"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/sweep"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace thor::exp
