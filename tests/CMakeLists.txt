@@ -15,3 +15,6 @@ target_compile_definitions(thor_testing PUBLIC
   THOR_CLI_PATH="$<TARGET_FILE:thor_cli>" THOR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 add_subdirectory(core)
+if(THOR_WITH_MUJOCO)
+  add_subdirectory(envs/mujoco)
+endif()

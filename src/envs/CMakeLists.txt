@@ -4,3 +4,7 @@ target_sources(thor PRIVATE
   registry.cc
   sparse_reward.cc
 )
+
+if(THOR_WITH_MUJOCO)
+  add_subdirectory(mujoco)
+endif()

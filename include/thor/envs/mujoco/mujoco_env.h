@@ -1,0 +1,98 @@
+// MujocoEnv: the shared base of the MuJoCo tasks, after Gymnasium 1.4.0's `MujocoEnv` (shared spec envs.md §4)
+// on Debian's libmujoco 2.2.2 through its C API.
+//
+// * Model files are MJCF in assets/mujoco/, found by FindMujocoAsset (THOR_ASSET_DIR, then an install's
+//   share/thor/assets/mujoco next to the executable, then the source tree). Compiled models are shared,
+//   read-only, between copies of a task; each copy owns its mjData.
+// * Action space: Box(ctrlrange) of the actuators (float32 bounds). Step writes the raw action into
+//   `ctrl` (MuJoCo clamps it to ctrlrange inside the physics), runs `frame_skip` mj_step calls, then
+//   mj_rnePostConstraint, as Gymnasium's do_simulation. Derived quantities in mjData (site_xpos,
+//   qfrc_constraint, ...) are therefore those of the last RK4 stage of the last substep; they are read
+//   as they are, without a fresh mj_forward.
+// * State = qpos followed by qvel (na = 0 for every task here). SetState does mj_resetData (which
+//   clears the solver warm start and the time), copies qpos and qvel, then mj_forward (pitfall 12), so
+//   a state set by hand reproduces the trajectory of an env reset to that state bit for bit.
+// * Observations are float64. Reset noise is drawn from the Env's thor::Rng.
+#ifndef THOR_ENVS_MUJOCO_MUJOCO_ENV_H_
+#define THOR_ENVS_MUJOCO_MUJOCO_ENV_H_
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "thor/envs/env.h"
+
+namespace thor::envs {
+
+// Directories searched for model files, in order: $THOR_ASSET_DIR alone if it is set and non-empty;
+// otherwise <dir of the executable>/../share/thor/assets/mujoco (an install), then the source tree's
+// assets/mujoco (the build tree).
+std::vector<std::string> MujocoAssetDirs();
+
+// Path of the model file `file_name` in the first directory of MujocoAssetDirs() holding it; throws
+// thor::Error naming the file and every directory searched if none does.
+std::string FindMujocoAsset(const std::string& file_name);
+
+// Compiles the MJCF file at `path`; throws thor::Error naming the path and MuJoCo's error text if the
+// file is missing or does not compile.
+std::shared_ptr<const mjModel> LoadMujocoModelFile(const std::string& path);
+
+// FindMujocoAsset + LoadMujocoModelFile, with compiled models shared while any copy is alive.
+std::shared_ptr<const mjModel> LoadMujocoModel(const std::string& file_name);
+
+class MujocoEnv : public Env {
+ public:
+  ~MujocoEnv() override;
+  MujocoEnv(const MujocoEnv&) = delete;
+  MujocoEnv& operator=(const MujocoEnv&) = delete;
+
+  int state_dim() const override { return model_->nq + model_->nv; }
+  // qpos followed by qvel.
+  Vec GetState() const override;
+  // `state` = qpos followed by qvel (length state_dim()).
+  void SetState(const Eigen::Ref<const Vec>& state) override;
+  // Gymnasium's set_state, from a freshly reset mjData: mj_resetData, copy, mj_forward.
+  void SetState(const Eigen::Ref<const Vec>& qpos, const Eigen::Ref<const Vec>& qvel);
+  // Joint names for the qpos entries, then "<joint>_dot" for the qvel entries.
+  std::vector<std::string> state_names() const override;
+
+  const mjModel* model() const { return model_.get(); }
+  const mjData* data() const { return data_; }
+  int frame_skip() const { return frame_skip_; }
+  // Time per env step: timestep · frame_skip.
+  double dt() const { return model_->opt.timestep * frame_skip_; }
+  // model.qpos0 and zeros, the centre of the reset distribution.
+  const Vec& init_qpos() const { return init_qpos_; }
+  const Vec& init_qvel() const { return init_qvel_; }
+
+ protected:
+  MujocoEnv(EnvSpec spec, std::shared_ptr<const mjModel> model, int frame_skip, int obs_dim);
+
+  // ctrl = action (raw), frame_skip mj_step calls, mj_rnePostConstraint.
+  void DoSimulation(const Eigen::Ref<const Vec>& action);
+  // Start state init + U(-scale, scale) on qpos and on qvel (qpos drawn first), then SetState.
+  void ResetUniform(Rng& rng, double scale);
+  // Start state: qpos = init + U(-scale, scale), qvel = init + scale · N(0, 1), then SetState.
+  void ResetUniformNormal(Rng& rng, double scale);
+
+  Eigen::Map<const Vec> qpos() const { return Eigen::Map<const Vec>(data_->qpos, model_->nq); }
+  Eigen::Map<const Vec> qvel() const { return Eigen::Map<const Vec>(data_->qvel, model_->nv); }
+
+ private:
+  std::shared_ptr<const mjModel> model_;
+  mjData* data_ = nullptr;
+  int frame_skip_ = 1;
+  Vec init_qpos_;
+  Vec init_qvel_;
+  Vec reset_qpos_;  // scratch for the reset draws
+  Vec reset_qvel_;
+};
+
+// Sum of squares summed left to right (numpy's sum of np.square for these short vectors).
+double SumOfSquares(const Eigen::Ref<const Vec>& x);
+
+}  // namespace thor::envs
+
+#endif  // THOR_ENVS_MUJOCO_MUJOCO_ENV_H_
