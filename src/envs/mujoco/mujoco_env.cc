@@ -170,7 +170,7 @@ void MujocoEnv::DoSimulation(const Eigen::Ref<const Vec>& action) {
   // the raw action: MuJoCo clamps ctrl to ctrlrange inside mj_step
   for (int i = 0; i < model_->nu; ++i) data_->ctrl[i] = action[i];
   for (int i = 0; i < frame_skip_; ++i) mj_step(model_.get(), data_);
-  mj_rnePostConstraint(model_.get(), data_);
+  if (post_constraint_forces_) mj_rnePostConstraint(model_.get(), data_);
 }
 
 void MujocoEnv::ResetUniform(Rng& rng, double scale) {

@@ -139,6 +139,32 @@ TEST(MujocoEnvTest, ControlCostUsesTheRawActionWhilePhysicsClamps) {
   EXPECT_NEAR(rs_in - rs_big, 1e-4 * (25.0 - 1.0), 1e-12);
 }
 
+TEST(MujocoEnvTest, PostConstraintForcesAreOptionalAndDoNotChangeTheDynamics) {
+  HopperEnv plain, with_forces;
+  EXPECT_TRUE(with_forces.post_constraint_forces());  // Gymnasium's default
+  plain.set_post_constraint_forces(false);
+  Vec obs(plain.obs_dim()), obs2(plain.obs_dim());
+  plain.Reset(11, obs);
+  with_forces.Reset(11, obs2);
+  Rng rng(5);
+  for (int t = 0; t < 150; ++t) {
+    const Vec action = RandomAction(plain, rng);
+    plain.StepRaw(action, obs);
+    with_forces.StepRaw(action, obs2);
+  }
+  EXPECT_EQ(plain.GetState(), with_forces.GetState());
+  ASSERT_GT(plain.data()->ncon, 0);
+  // the foot's external (contact) force is filled in only with the option on
+  const int foot = mj_name2id(plain.model(), mjOBJ_BODY, "foot");
+  double with = 0.0, without = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    with += std::abs(with_forces.data()->cfrc_ext[6 * foot + k]);
+    without += std::abs(plain.data()->cfrc_ext[6 * foot + k]);
+  }
+  EXPECT_GT(with, 0.0);
+  EXPECT_EQ(without, 0.0);
+}
+
 TEST(MujocoEnvTest, ModelsAreSharedBetweenCopies) {
   HopperEnv a, b;
   EXPECT_EQ(a.model(), b.model());

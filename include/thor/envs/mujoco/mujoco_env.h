@@ -5,10 +5,13 @@
 //   share/thor/assets/mujoco next to the executable, then the source tree). Compiled models are shared,
 //   read-only, between copies of a task; each copy owns its mjData.
 // * Action space: Box(ctrlrange) of the actuators (float32 bounds). Step writes the raw action into
-//   `ctrl` (MuJoCo clamps it to ctrlrange inside the physics), runs `frame_skip` mj_step calls, then
-//   mj_rnePostConstraint, as Gymnasium's do_simulation. Derived quantities in mjData (site_xpos,
-//   qfrc_constraint, ...) are therefore those of the last RK4 stage of the last substep; they are read
-//   as they are, without a fresh mj_forward.
+//   `ctrl` (MuJoCo clamps it to ctrlrange inside the physics) and runs `frame_skip` mj_step calls, as
+//   Gymnasium's do_simulation. Derived quantities in mjData (site_xpos, qfrc_constraint, ...) are
+//   therefore those of the last RK4 stage of the last substep; they are read as they are, without a
+//   fresh mj_forward.
+// * Then mj_rnePostConstraint, as Gymnasium does. It only fills cacc, cfrc_int and cfrc_ext, which none
+//   of these tasks reads, and costs about 1% (bench/mujoco_bench.cc); set_post_constraint_forces(false)
+//   skips it.
 // * State = qpos followed by qvel (na = 0 for every task here). SetState does mj_resetData (which
 //   clears the solver warm start and the time), copies qpos and qvel, then mj_forward (pitfall 12), so
 //   a state set by hand reproduces the trajectory of an env reset to that state bit for bit.
@@ -63,6 +66,9 @@ class MujocoEnv : public Env {
   int frame_skip() const { return frame_skip_; }
   // Time per env step: timestep · frame_skip.
   double dt() const { return model_->opt.timestep * frame_skip_; }
+  // Whether each step ends with mj_rnePostConstraint (Gymnasium's cacc/cfrc_int/cfrc_ext); default on.
+  void set_post_constraint_forces(bool on) { post_constraint_forces_ = on; }
+  bool post_constraint_forces() const { return post_constraint_forces_; }
   // model.qpos0 and zeros, the centre of the reset distribution.
   const Vec& init_qpos() const { return init_qpos_; }
   const Vec& init_qvel() const { return init_qvel_; }
@@ -70,7 +76,7 @@ class MujocoEnv : public Env {
  protected:
   MujocoEnv(EnvSpec spec, std::shared_ptr<const mjModel> model, int frame_skip, int obs_dim);
 
-  // ctrl = action (raw), frame_skip mj_step calls, mj_rnePostConstraint.
+  // ctrl = action (raw), frame_skip mj_step calls (then mj_rnePostConstraint if enabled).
   void DoSimulation(const Eigen::Ref<const Vec>& action);
   // Start state init + U(-scale, scale) on qpos and on qvel (qpos drawn first), then SetState.
   void ResetUniform(Rng& rng, double scale);
@@ -84,6 +90,7 @@ class MujocoEnv : public Env {
   std::shared_ptr<const mjModel> model_;
   mjData* data_ = nullptr;
   int frame_skip_ = 1;
+  bool post_constraint_forces_ = true;
   Vec init_qpos_;
   Vec init_qvel_;
   Vec reset_qpos_;  // scratch for the reset draws
