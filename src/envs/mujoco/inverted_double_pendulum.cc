@@ -64,6 +64,7 @@ void InvertedDoublePendulumEnv::Observe(Eigen::Ref<Vec> obs) const {
 }
 
 void InvertedDoublePendulumEnv::DoReset(Rng& rng) {
+  after_reset_ = true;
   reward_survive_ = dist_penalty_ = vel_penalty_ = 0.0;
   ResetUniformNormal(rng, config_.reset_noise_scale);
 }
@@ -71,6 +72,7 @@ void InvertedDoublePendulumEnv::DoReset(Rng& rng) {
 StepResult InvertedDoublePendulumEnv::DoStep(const Eigen::Ref<const Vec>& action) {
   using internal::PowSquare;
   DoSimulation(action);
+  after_reset_ = false;
   // the tip's world x and z (called y), straight from mjData after mj_step (last RK4 stage)
   const double x = data()->site_xpos[3 * tip_site_];
   const double y = data()->site_xpos[3 * tip_site_ + 2];
@@ -88,7 +90,8 @@ StepResult InvertedDoublePendulumEnv::DoStep(const Eigen::Ref<const Vec>& action
 }
 
 Info InvertedDoublePendulumEnv::info() const {
-  if (config_.version == 4) return {};
+  // v4 reports nothing, v5 the reward terms of a step (nothing after a reset)
+  if (config_.version == 4 || after_reset_) return {};
   return {{"reward_survive", reward_survive_},
           {"distance_penalty", -dist_penalty_},
           {"velocity_penalty", -vel_penalty_}};

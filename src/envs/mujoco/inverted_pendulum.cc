@@ -37,12 +37,14 @@ InvertedPendulumEnv::InvertedPendulumEnv(const InvertedPendulumConfig& config)
 void InvertedPendulumEnv::Observe(Eigen::Ref<Vec> obs) const { obs << qpos(), qvel(); }
 
 void InvertedPendulumEnv::DoReset(Rng& rng) {
+  after_reset_ = true;
   reward_survive_ = 0.0;
   ResetUniform(rng, config_.reset_noise_scale);
 }
 
 StepResult InvertedPendulumEnv::DoStep(const Eigen::Ref<const Vec>& action) {
   DoSimulation(action);
+  after_reset_ = false;
   // terminated: a non-finite observation or the pole past the angle bound
   bool finite = true;
   for (int i = 0; i < model()->nq; ++i) finite = finite && std::isfinite(data()->qpos[i]);
@@ -56,7 +58,8 @@ StepResult InvertedPendulumEnv::DoStep(const Eigen::Ref<const Vec>& action) {
 }
 
 Info InvertedPendulumEnv::info() const {
-  if (config_.version == 4) return {};
+  // v4 reports nothing, v5 the reward terms of a step (nothing after a reset)
+  if (config_.version == 4 || after_reset_) return {};
   return {{"reward_survive", reward_survive_}};
 }
 

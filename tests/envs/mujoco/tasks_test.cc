@@ -85,6 +85,7 @@ TEST(InvertedPendulumTest, ResetNoiseIsUniformWithinTheScaleAndSeeded) {
     EXPECT_EQ(obs, env.GetState());
   }
   EXPECT_GT(max_abs, 0.0099);  // the full width is used
+  EXPECT_TRUE(env.info().empty());  // Gymnasium's reset info is empty
   env.Reset(42, first);
   env.Reset(42, obs);
   EXPECT_EQ(obs, first);

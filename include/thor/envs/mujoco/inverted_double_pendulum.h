@@ -42,6 +42,7 @@ class InvertedDoublePendulumEnv final : public MujocoEnv {
  private:
   InvertedDoublePendulumConfig config_;
   int tip_site_ = -1;
+  bool after_reset_ = true;       // info() describes a reset rather than a step
   double reward_survive_ = 0.0;   // last step's alive bonus
   double dist_penalty_ = 0.0;     // last step's distance penalty (positive)
   double vel_penalty_ = 0.0;      // last step's velocity penalty (positive)

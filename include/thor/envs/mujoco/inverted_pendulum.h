@@ -37,6 +37,7 @@ class InvertedPendulumEnv final : public MujocoEnv {
 
  private:
   InvertedPendulumConfig config_;
+  bool after_reset_ = true;       // info() describes a reset rather than a step
   double reward_survive_ = 0.0;  // last step's survival reward (v5 info)
 };
 
