@@ -5,3 +5,6 @@ function(thor_add_bench name)
 endfunction()
 
 thor_add_bench(tabular_bench)
+if(THOR_WITH_MUJOCO)
+  thor_add_bench(mujoco_bench)
+endif()
