@@ -10,6 +10,7 @@
 #ifndef THOR_ENVS_ENV_H_
 #define THOR_ENVS_ENV_H_
 
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,6 +56,10 @@ struct EnvSpec {
   std::string reference;          // where the dynamics come from
   std::string reward_summary;     // one line on the reward definition
   std::string dense_twin;         // for sparse-reward tasks: the dense task an expert trains on
+  // Bounds of one step's reward under the default options (Gymnasium's reward_range is (-inf, inf)
+  // for every task; these are tighter where the task allows it).
+  double reward_min = -std::numeric_limits<double>::infinity();
+  double reward_max = std::numeric_limits<double>::infinity();
 };
 
 // Named extra values of the last step (Gymnasium's info dict), e.g. reward components.

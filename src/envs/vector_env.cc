@@ -1,0 +1,175 @@
+#include "thor/envs/vector_env.h"
+
+#include <algorithm>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "thor/core/check.h"
+#include "thor/core/rng.h"
+
+namespace thor::envs {
+
+// Copies are split into contiguous blocks, one per thread (block 0 runs in the caller). Each copy
+// owns its state and RNG stream, so the split changes nothing in the results.
+struct VectorEnv::Impl {
+  enum class Job { kNone, kReset, kStep, kQuit };
+
+  std::vector<std::unique_ptr<Env>> envs;
+  Mat observations, final_observations;
+  Vec rewards;
+  std::vector<uint8_t> terminated, truncated;
+  std::vector<int> time_steps;
+  bool was_reset = false;
+
+  // the job of the current round, read by the workers
+  Job job = Job::kNone;
+  uint64_t reset_seed = 0;
+  const Eigen::Ref<const Mat>* actions = nullptr;
+
+  // worker pool: round `generation` is posted under `mutex`; `pending` counts unfinished blocks
+  std::vector<std::thread> workers;
+  std::vector<int> block_begin;  // block b covers copies [block_begin[b], block_begin[b + 1])
+  std::mutex mutex;
+  std::condition_variable work_ready, work_done;
+  uint64_t generation = 0;
+  int pending = 0;
+
+  void RunBlock(int block) {
+    for (int i = block_begin[block]; i < block_begin[block + 1]; ++i) {
+      if (job == Job::kReset) {
+        ResetCopy(i);
+      } else {
+        StepCopy(i);
+      }
+    }
+  }
+
+  void ResetCopy(int i) {
+    envs[i]->Reset(DeriveSeed(reset_seed, static_cast<uint64_t>(i)), observations.col(i));
+    final_observations.col(i) = observations.col(i);
+    rewards[i] = 0.0;
+    terminated[i] = 0;
+    truncated[i] = 0;
+    time_steps[i] = 0;
+  }
+
+  void StepCopy(int i) {
+    Env& env = *envs[i];
+    const StepResult result = env.Step(actions->col(i), final_observations.col(i));
+    rewards[i] = result.reward;
+    terminated[i] = result.terminated;
+    truncated[i] = result.truncated;
+    if (result.terminated || result.truncated) {
+      // same-step autoreset: continue the copy's own reset stream
+      env.Reset(observations.col(i));
+      time_steps[i] = 0;
+    } else {
+      observations.col(i) = final_observations.col(i);
+      time_steps[i] = env.elapsed_steps();
+    }
+  }
+
+  // runs the posted job over every block and waits for all of them
+  void RunRound() {
+    const int num_blocks = static_cast<int>(block_begin.size()) - 1;
+    if (num_blocks > 1) {
+      std::lock_guard<std::mutex> lock(mutex);
+      pending = num_blocks - 1;
+      ++generation;
+    }
+    if (num_blocks > 1) work_ready.notify_all();
+    RunBlock(0);
+    if (num_blocks > 1) {
+      std::unique_lock<std::mutex> lock(mutex);
+      work_done.wait(lock, [this] { return pending == 0; });
+    }
+  }
+
+  void WorkerLoop(int block) {
+    uint64_t seen = 0;
+    while (true) {
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        work_ready.wait(lock, [&] { return generation != seen; });
+        seen = generation;
+        if (job == Job::kQuit) return;
+      }
+      RunBlock(block);
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (--pending == 0) work_done.notify_one();
+      }
+    }
+  }
+};
+
+VectorEnv::VectorEnv(const Factory& factory, int num_envs, int num_threads)
+    : impl_(std::make_unique<Impl>()) {
+  THOR_CHECK_GT(num_envs, 0);
+  Impl& m = *impl_;
+  for (int i = 0; i < num_envs; ++i) {
+    m.envs.push_back(factory());
+    THOR_CHECK(m.envs.back() != nullptr);
+    THOR_CHECK_EQ(m.envs.back()->obs_dim(), m.envs.front()->obs_dim());
+    THOR_CHECK_EQ(m.envs.back()->act_dim(), m.envs.front()->act_dim());
+  }
+  const int obs_dim = m.envs.front()->obs_dim();
+  m.observations = Mat::Zero(obs_dim, num_envs);
+  m.final_observations = Mat::Zero(obs_dim, num_envs);
+  m.rewards = Vec::Zero(num_envs);
+  m.terminated.assign(num_envs, 0);
+  m.truncated.assign(num_envs, 0);
+  m.time_steps.assign(num_envs, 0);
+
+  // contiguous blocks of nearly equal size
+  const int num_blocks = std::clamp(num_threads, 1, num_envs);
+  for (int b = 0; b <= num_blocks; ++b)
+    m.block_begin.push_back(static_cast<int>(static_cast<int64_t>(num_envs) * b / num_blocks));
+  for (int b = 1; b < num_blocks; ++b) m.workers.emplace_back([&m, b] { m.WorkerLoop(b); });
+}
+
+VectorEnv::~VectorEnv() {
+  Impl& m = *impl_;
+  if (m.workers.empty()) return;
+  {
+    std::lock_guard<std::mutex> lock(m.mutex);
+    m.job = Impl::Job::kQuit;
+    ++m.generation;
+  }
+  m.work_ready.notify_all();
+  for (std::thread& worker : m.workers) worker.join();
+}
+
+void VectorEnv::Reset(uint64_t seed) {
+  Impl& m = *impl_;
+  m.job = Impl::Job::kReset;
+  m.reset_seed = seed;
+  m.RunRound();
+  m.was_reset = true;
+}
+
+void VectorEnv::Step(const Eigen::Ref<const Mat>& actions) {
+  Impl& m = *impl_;
+  THOR_CHECK_MSG(m.was_reset, "VectorEnv::Step before Reset");
+  THOR_CHECK_EQ(actions.rows(), act_dim());
+  THOR_CHECK_EQ(actions.cols(), num_envs());
+  m.job = Impl::Job::kStep;
+  m.actions = &actions;
+  m.RunRound();
+  m.actions = nullptr;
+}
+
+int VectorEnv::num_envs() const { return static_cast<int>(impl_->envs.size()); }
+int VectorEnv::obs_dim() const { return impl_->envs.front()->obs_dim(); }
+int VectorEnv::act_dim() const { return impl_->envs.front()->act_dim(); }
+Env& VectorEnv::env(int i) { return *impl_->envs.at(i); }
+const Env& VectorEnv::env(int i) const { return *impl_->envs.at(i); }
+const Mat& VectorEnv::observations() const { return impl_->observations; }
+const Mat& VectorEnv::final_observations() const { return impl_->final_observations; }
+const Vec& VectorEnv::rewards() const { return impl_->rewards; }
+const std::vector<uint8_t>& VectorEnv::terminated() const { return impl_->terminated; }
+const std::vector<uint8_t>& VectorEnv::truncated() const { return impl_->truncated; }
+const std::vector<int>& VectorEnv::time_steps() const { return impl_->time_steps; }
+
+}  // namespace thor::envs

@@ -1,0 +1,109 @@
+// MountainCar one-step physics against values worked out by hand from envs.md §2.
+#include "thor/envs/mountain_car.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "thor/envs/registry.h"
+
+namespace thor::envs {
+namespace {
+
+StepResult StepFrom(Env& env, double position, double velocity, int action) {
+  Vec obs(2), s(2), a(1);
+  env.Reset(/*seed=*/0, obs);
+  s << position, velocity;
+  env.SetState(s);
+  a[0] = action;
+  return env.StepRaw(a, obs);
+}
+
+TEST(MountainCarTest, SpacesAreGymnasiums) {
+  std::unique_ptr<Env> env = MakeEnv("MountainCar-v0");
+  EXPECT_EQ(env->action_space().n, 3);
+  EXPECT_EQ(env->observation_space().low[0], static_cast<double>(-1.2f));
+  EXPECT_EQ(env->observation_space().high[1], static_cast<double>(0.07f));
+  EXPECT_EQ(env->horizon(), 200);
+}
+
+// At the valley bottom x = -pi/6, cos(3x) = cos(-pi/2) ~ 6e-17: gravity vanishes and the action
+// alone sets the velocity to (a - 1)·0.001 (plus the tiny gravity term).
+TEST(MountainCarTest, ValleyBottomByHand) {
+  MountainCar env(FindSpec("MountainCar-v0"));
+  const double bottom = -3.141592653589793 / 6;
+  StepFrom(env, bottom, 0.0, /*action=*/2);
+  const Vec s = env.GetState();
+  EXPECT_NEAR(s[1], 0.001, 1e-18);
+  EXPECT_EQ(s[0], bottom + s[1]);  // the new velocity moves the car
+  StepFrom(env, bottom, 0.0, /*action=*/0);
+  EXPECT_NEAR(env.GetState()[1], -0.001, 1e-18);
+}
+
+// From rest at -0.5, no push: velocity = cos(-1.5)·(-0.0025) with cos(1.5) = 0.0707372016677029.
+TEST(MountainCarTest, GravityByHand) {
+  MountainCar env(FindSpec("MountainCar-v0"));
+  const StepResult r = StepFrom(env, -0.5, 0.0, /*action=*/1);
+  const Vec s = env.GetState();
+  EXPECT_NEAR(s[1], -0.0025 * 0.0707372016677029, 1e-18);
+  EXPECT_EQ(s[0], -0.5 + s[1]);
+  EXPECT_EQ(r.reward, -1.0);
+  EXPECT_FALSE(r.terminated);
+}
+
+TEST(MountainCarTest, SpeedIsClipped) {
+  MountainCar env(FindSpec("MountainCar-v0"));
+  StepFrom(env, -0.5, 0.0695, /*action=*/2);  // 0.0695 + 0.001 + small > 0.07
+  EXPECT_EQ(env.GetState()[1], 0.07);
+  EXPECT_EQ(env.GetState()[0], -0.5 + 0.07);
+  StepFrom(env, -0.5, -0.0695, /*action=*/0);
+  EXPECT_EQ(env.GetState()[1], -0.07);
+}
+
+TEST(MountainCarTest, LeftWallIsInelastic) {
+  MountainCar env(FindSpec("MountainCar-v0"));
+  StepFrom(env, -1.19, -0.05, /*action=*/0);
+  EXPECT_EQ(env.GetState()[0], -1.2);
+  EXPECT_EQ(env.GetState()[1], 0.0);
+  // at the wall with a positive velocity nothing is zeroed
+  StepFrom(env, -1.2, 0.0, /*action=*/2);
+  EXPECT_GT(env.GetState()[1], 0.0);
+  EXPECT_GT(env.GetState()[0], -1.2);
+}
+
+TEST(MountainCarTest, RightEdgeKeepsVelocityAndGoalTerminates) {
+  MountainCar env(FindSpec("MountainCar-v0"));
+  const StepResult r = StepFrom(env, 0.59, 0.06, /*action=*/2);
+  EXPECT_EQ(env.GetState()[0], 0.6);
+  EXPECT_GT(env.GetState()[1], 0.06);  // not zeroed at the right edge
+  EXPECT_TRUE(r.terminated);
+  EXPECT_EQ(r.reward, -1.0);  // -1 also on the goal step
+  // stepping on: still -1 and terminated
+  Vec a(1), obs(2);
+  a[0] = 2;
+  const StepResult again = env.StepRaw(a, obs);
+  EXPECT_TRUE(again.terminated);
+  EXPECT_EQ(again.reward, -1.0);
+  // beyond 0.5 but moving left: not terminated
+  EXPECT_FALSE(StepFrom(env, 0.55, -0.01, /*action=*/0).terminated);
+}
+
+TEST(MountainCarTest, GoalVelocity) {
+  MountainCar env(FindSpec("MountainCar-v0"), MountainCarConfig{.goal_velocity = 0.05});
+  EXPECT_FALSE(StepFrom(env, 0.55, 0.02, /*action=*/2).terminated);
+  EXPECT_TRUE(StepFrom(env, 0.55, 0.06, /*action=*/2).terminated);
+}
+
+TEST(MountainCarTest, ResetDrawsPositionWithZeroVelocity) {
+  MountainCar env(FindSpec("MountainCar-v0"));
+  Vec obs(2);
+  for (uint64_t seed = 0; seed < 50; ++seed) {
+    env.Reset(seed, obs);
+    EXPECT_GE(env.GetState()[0], -0.6);
+    EXPECT_LT(env.GetState()[0], -0.4);
+    EXPECT_EQ(env.GetState()[1], 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace thor::envs

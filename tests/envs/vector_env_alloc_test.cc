@@ -1,0 +1,53 @@
+// VectorEnv::Step and Env::Step allocate nothing (counted through a replaced operator new).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "thor/envs/registry.h"
+#include "thor/envs/vector_env.h"
+
+namespace {
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace thor::envs {
+namespace {
+
+TEST(NoAllocationTest, StepsAllocateNothing) {
+  for (const std::string id : {"CartPole-v1", "MountainCar-v0", "Acrobot-v1", "SR-CartPole"}) {
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(id + " threads " + std::to_string(threads));
+      VectorEnv venv([&id] { return MakeEnv(id, EnvOptions{.horizon = 20}); }, /*num_envs=*/8,
+                     threads);
+      venv.Reset(/*seed=*/1);
+      const Mat actions = Mat::Ones(1, 8);
+      venv.Step(actions);
+      const long before = allocations.load();
+      for (int t = 0; t < 100; ++t) venv.Step(actions);  // crosses several autoresets
+      EXPECT_EQ(allocations.load() - before, 0);
+
+      std::unique_ptr<Env> env = MakeEnv(id);
+      Vec obs(env->obs_dim()), action = Vec::Ones(1);
+      env->Reset(/*seed=*/2, obs);
+      const long single = allocations.load();
+      for (int t = 0; t < 100; ++t) {
+        const StepResult r = env->Step(action, obs);
+        if (r.terminated || r.truncated) env->Reset(obs);
+      }
+      EXPECT_EQ(allocations.load() - single, 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace thor::envs
