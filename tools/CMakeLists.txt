@@ -1,3 +1,4 @@
 target_sources(thor_cli PRIVATE
+  env_command.cc
   main.cc
 )

@@ -10,6 +10,9 @@ namespace thor::cli {
 // The command line as typed, for run records.
 const std::string& CommandLine();
 
+// `thor env list|info|replay` (tools/env_command.cc).
+void AddEnvCommands(CLI::App& app);
+
 }  // namespace thor::cli
 
 #endif  // THOR_TOOLS_COMMANDS_H_

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("thor ") + thor::GitCommit());
 
+  thor::cli::AddEnvCommands(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -4,3 +4,5 @@ thor_add_test(envs_test
   LABELS unit)
 # replaces the global operator new to count allocations, so it gets its own binary
 thor_add_test(vector_env_alloc_test SOURCES vector_env_alloc_test.cc LABELS unit)
+thor_add_test(env_cli_test SOURCES env_cli_test.cc LABELS integration)
+add_dependencies(env_cli_test thor_cli)

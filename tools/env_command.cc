@@ -1,0 +1,209 @@
+// `thor env list | info ID | replay`: the registered tasks, their description, and a replay of the
+// dynamics from a given full state, generic over the Env API (any task with GetState/SetState).
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "thor/core/error.h"
+#include "thor/envs/registry.h"
+
+namespace thor::cli {
+namespace {
+
+std::string Trim(const std::string& s) {
+  const size_t begin = s.find_first_not_of(" \t\r\n");
+  if (begin == std::string::npos) return "";
+  const size_t end = s.find_last_not_of(" \t\r\n");
+  return s.substr(begin, end - begin + 1);
+}
+
+std::vector<std::string> Split(const std::string& s, char separator) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t at = s.find(separator, start);
+    parts.push_back(s.substr(start, at == std::string::npos ? std::string::npos : at - start));
+    if (at == std::string::npos) return parts;
+    start = at + 1;
+  }
+}
+
+// A finite double from `text`; `what` names the value in the error.
+double ParseNumber(const std::string& text, const std::string& what) {
+  const std::string t = Trim(text);
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(t.c_str(), &end);
+  if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(value))
+    throw Error(Str(what, ": '", t, "' is not a finite number"));
+  return value;
+}
+
+// Comma-separated numbers.
+Vec ParseVector(const std::string& text, const std::string& what) {
+  const std::vector<std::string> parts = Split(text, ',');
+  Vec v(static_cast<Index>(parts.size()));
+  for (size_t i = 0; i < parts.size(); ++i)
+    v[static_cast<Index>(i)] = ParseNumber(parts[i], Str(what, " component ", i));
+  return v;
+}
+
+std::string Number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", x);
+  return buffer;
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+void ListCommand() {
+  const envs::Registry& registry = envs::BuiltinRegistry();
+  std::printf("%-28s %8s\n", "id", "horizon");
+  for (const std::string& id : registry.Ids())
+    std::printf("%-28s %8d\n", id.c_str(), registry.Spec(id).max_episode_steps);
+}
+
+void InfoCommand(const std::string& id) {
+  std::unique_ptr<envs::Env> env = envs::MakeEnv(id);
+  const envs::EnvSpec& spec = env->spec();
+  std::printf("id:                %s\n", spec.id.c_str());
+  std::printf("observation space: %s\n", env->observation_space().ToString().c_str());
+  std::printf("action space:      %s\n", env->action_space().ToString().c_str());
+  std::printf("state (%d):         %s\n", env->state_dim(), JoinNames(env->state_names()).c_str());
+  std::printf("horizon:           %d (time limit H; EnvOptions::horizon or replay --horizon override it)\n",
+              spec.max_episode_steps);
+  std::printf("reward:            %s\n", spec.reward_summary.c_str());
+  std::printf("reward range:      [%s, %s] per step\n", Number(spec.reward_min).c_str(),
+              Number(spec.reward_max).c_str());
+  std::printf("reward threshold:  %s\n",
+              std::isnan(spec.reward_threshold) ? "none" : Number(spec.reward_threshold).c_str());
+  std::printf("reference:         %s\n", spec.reference.c_str());
+  if (!spec.dense_twin.empty()) {
+    std::printf("dense twin:        %s (the expert trains on it with this task's horizon, %d)\n",
+                spec.dense_twin.c_str(), spec.max_episode_steps);
+  }
+}
+
+struct ReplayOptions {
+  std::string env_id;
+  std::string state;
+  std::string actions;
+  std::string actions_file;
+  int horizon = 0;
+  bool raw = false;
+};
+
+// Actions from `--actions A1;A2;...` or from a file with one action per line.
+std::vector<Vec> ReadActions(const ReplayOptions& options) {
+  std::vector<std::string> items;
+  if (!options.actions_file.empty()) {
+    std::ifstream in(options.actions_file);
+    if (!in) throw Error(Str("--actions-file: cannot read '", options.actions_file, "'"));
+    std::string line;
+    while (std::getline(in, line)) {
+      const std::string t = Trim(line);
+      if (!t.empty() && t[0] != '#') items.push_back(t);
+    }
+  } else {
+    items = Split(options.actions, ';');
+    if (!items.empty() && Trim(items.back()).empty()) items.pop_back();  // a trailing ';'
+  }
+  std::vector<Vec> actions;
+  for (size_t i = 0; i < items.size(); ++i)
+    actions.push_back(ParseVector(items[i], Str("action ", i + 1)));
+  return actions;
+}
+
+void ReplayCommand(const ReplayOptions& options) {
+  std::unique_ptr<envs::Env> env = envs::MakeEnv(options.env_id, envs::EnvOptions{options.horizon});
+  const Vec state = ParseVector(options.state, "--state");
+  if (state.size() != env->state_dim()) {
+    throw Error(Str("--state has ", state.size(), " values; ", env->id(), " needs ",
+                    env->state_dim(), " (", JoinNames(env->state_names()), ")"));
+  }
+  const std::vector<Vec> actions = ReadActions(options);
+  const envs::Space& action_space = env->action_space();
+  for (size_t i = 0; i < actions.size(); ++i) {
+    if (!action_space.Contains(actions[i])) {
+      std::string given;
+      for (Index j = 0; j < actions[i].size(); ++j) given += (j ? "," : "") + Number(actions[i][j]);
+      throw Error(Str("action ", i + 1, " (", given, ") is not in the action space ",
+                      action_space.ToString(), " of ", env->id()));
+    }
+  }
+
+  // start: a reset (clears episode bookkeeping and the step count), then the given state
+  Vec obs(env->obs_dim());
+  env->Reset(/*seed=*/0, obs);
+  env->SetState(state);
+  env->Observe(obs);
+
+  const int act_dim = env->act_dim();
+  std::string out = "step";
+  for (int i = 0; i < act_dim; ++i) out += ",a" + std::to_string(i);
+  for (int i = 0; i < env->state_dim(); ++i) out += ",s" + std::to_string(i);
+  for (int i = 0; i < env->obs_dim(); ++i) out += ",o" + std::to_string(i);
+  out += ",reward,terminated,truncated\n";
+  auto row = [&](size_t step, const Vec* action, const envs::StepResult& r) {
+    out += std::to_string(step);
+    for (int i = 0; i < act_dim; ++i) out += "," + (action ? Number((*action)[i]) : std::string());
+    const Vec s = env->GetState();
+    for (Index i = 0; i < s.size(); ++i) out += "," + Number(s[i]);
+    for (Index i = 0; i < obs.size(); ++i) out += "," + Number(obs[i]);
+    out += "," + Number(r.reward) + (r.terminated ? ",1" : ",0") + (r.truncated ? ",1\n" : ",0\n");
+  };
+  row(0, nullptr, envs::StepResult{});
+  for (size_t t = 0; t < actions.size(); ++t) {
+    const envs::StepResult r = options.raw ? env->StepRaw(actions[t], obs) : env->Step(actions[t], obs);
+    row(t + 1, &actions[t], r);
+    if (!options.raw && (r.terminated || r.truncated)) break;
+  }
+  std::fwrite(out.data(), 1, out.size(), stdout);
+}
+
+}  // namespace
+
+void AddEnvCommands(CLI::App& app) {
+  CLI::App* env = app.add_subcommand("env", "List, describe and replay the environments");
+  env->require_subcommand(1);
+
+  env->add_subcommand("list", "List the registered tasks with their horizon")->callback(ListCommand);
+
+  CLI::App* info = env->add_subcommand("info", "Spaces, horizon, reward and reference of a task");
+  auto id = std::make_shared<std::string>();
+  info->add_option("id", *id, "Task id, e.g. CartPole-v1")->required();
+  info->callback([id] { InfoCommand(*id); });
+
+  CLI::App* replay = env->add_subcommand(
+      "replay", "Apply actions from a given full state and print the trajectory as CSV");
+  auto options = std::make_shared<ReplayOptions>();
+  replay->add_option("--env", options->env_id, "Task id")->required();
+  replay->add_option("--state", options->state, "Full start state X0,X1,... (see `thor env info`)")
+      ->required();
+  CLI::Option* inline_actions =
+      replay->add_option("--actions", options->actions, "Actions A1;A2;... (vector components by ',')");
+  CLI::Option* file_actions =
+      replay->add_option("--actions-file", options->actions_file, "File with one action per line");
+  inline_actions->excludes(file_actions);
+  replay->add_option("--horizon", options->horizon, "Time limit H (default: the task's)")
+      ->check(CLI::PositiveNumber);
+  replay->add_flag("--raw", options->raw,
+                   "Bare dynamics: step through every action, ignoring termination and the time limit");
+  replay->callback([options, inline_actions, file_actions] {
+    if (inline_actions->count() == 0 && file_actions->count() == 0)
+      throw Error("env replay: give --actions or --actions-file");
+    ReplayCommand(*options);
+  });
+}
+
+}  // namespace thor::cli
