@@ -20,15 +20,17 @@ double LibmSquare(double x) {
   const double p = x * x;
   // exact residual of the rounded square (an explicit fma, not a contraction)
   const double e = std::fma(x, x, -p);
-  // glibc's pow is within 0.04 ulp of the exact x^2 before its final rounding (worst case 0.54 ulp
-  // after it, e_pow.c), so when x^2 lies more than 0.125 ulp from a rounding midpoint, pow rounds
-  // to the same double as x*x. Otherwise (and for tiny, huge, non-finite or power-of-two p) ask libm.
+  // glibc's pow is within 0.037 ulp of the exact x^2 before its final rounding (e_pow.c: worst
+  // case 0.54 ulp = 0.509 of exp + 1024 ln2 relerr_log 2^53), so when x^2 = p + e lies at least
+  // 1/16 ulp from a rounding midpoint (|e| <= 7/16 ulp), pow rounds to p, as x*x does. Otherwise,
+  // and for tiny, huge, non-finite or power-of-two p (whose lower neighbour is half an ulp away),
+  // ask libm. The acrobot tests compare this with libm on 400k values.
   const uint64_t bits = std::bit_cast<uint64_t>(p);
   const uint64_t exponent = bits & 0x7FF0000000000000ULL;
   const uint64_t mantissa = bits & 0x000FFFFFFFFFFFFFULL;
   if (p >= 0x1p-1000 && p <= 0x1p+1000 && mantissa != 0) {
     const double ulp = std::bit_cast<double>(exponent - (uint64_t{52} << 52));
-    if (std::fabs(e) <= 0.375 * ulp) return p;
+    if (std::fabs(e) <= 0.4375 * ulp) return p;
   }
   return libm_pow(x, 2.0);
 }
@@ -45,15 +47,14 @@ Space AcrobotObservationSpace() {
 
 // Gymnasium's _dsdt: derivative of (theta1, theta2, dtheta1, dtheta2) under torque `a`, transcribed
 // term by term in Gymnasium's evaluation order (envs.md §3); `**2` of state values is libm pow.
-void Derivative(const double* s, double a, bool book, double* ds) {
+// `cos2`, `sin2` are cos(s[1]) and sin(s[1]).
+void Derivative(const double* s, double cos2, double sin2, double a, bool book, double* ds) {
   constexpr double m1 = Acrobot::kLinkMass1, m2 = Acrobot::kLinkMass2;
   constexpr double l1 = Acrobot::kLinkLength1;
   constexpr double lc1 = Acrobot::kLinkComPos1, lc2 = Acrobot::kLinkComPos2;
   constexpr double i1 = Acrobot::kLinkMoi, i2 = Acrobot::kLinkMoi;
   constexpr double g = Acrobot::kGravity, pi = Acrobot::kPi;
   const double theta1 = s[0], theta2 = s[1], dtheta1 = s[2], dtheta2 = s[3];
-  const double cos2 = std::cos(theta2);
-  const double sin2 = std::sin(theta2);
 
   // inertia terms d1, d2 and potential terms phi1, phi2
   const double d1 = m1 * (lc1 * lc1) + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * cos2) + i1 + i2;
@@ -113,10 +114,12 @@ std::vector<std::string> Acrobot::state_names() const {
 }
 
 void Acrobot::UpdateObservation() {
+  cos2_ = std::cos(state_[1]);
+  sin2_ = std::sin(state_[1]);
   obs_[0] = Float32(std::cos(state_[0]));
   obs_[1] = Float32(std::sin(state_[0]));
-  obs_[2] = Float32(std::cos(state_[1]));
-  obs_[3] = Float32(std::sin(state_[1]));
+  obs_[2] = Float32(cos2_);
+  obs_[3] = Float32(sin2_);
   obs_[4] = Float32(state_[2]);
   obs_[5] = Float32(state_[3]);
 }
@@ -137,13 +140,13 @@ StepResult Acrobot::DoStep(const Eigen::Ref<const Vec>& action) {
   constexpr double dt2 = dt / 2.0;
   const double* y0 = state_.data();
   double k1[4], k2[4], k3[4], k4[4], y[4];
-  Derivative(y0, torque, book, k1);
+  Derivative(y0, cos2_, sin2_, torque, book, k1);  // cos/sin of the current theta2 are cached
   for (int i = 0; i < 4; ++i) y[i] = y0[i] + dt2 * k1[i];
-  Derivative(y, torque, book, k2);
+  Derivative(y, std::cos(y[1]), std::sin(y[1]), torque, book, k2);
   for (int i = 0; i < 4; ++i) y[i] = y0[i] + dt2 * k2[i];
-  Derivative(y, torque, book, k3);
+  Derivative(y, std::cos(y[1]), std::sin(y[1]), torque, book, k3);
   for (int i = 0; i < 4; ++i) y[i] = y0[i] + dt * k3[i];
-  Derivative(y, torque, book, k4);
+  Derivative(y, std::cos(y[1]), std::sin(y[1]), torque, book, k4);
   for (int i = 0; i < 4; ++i) y[i] = y0[i] + dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
 
   // wrap the angles, clamp the velocities
@@ -155,9 +158,9 @@ StepResult Acrobot::DoStep(const Eigen::Ref<const Vec>& action) {
   // terminal test on the wrapped float64 state; shares cos(theta1) with the observation
   const double cos1 = std::cos(state_[0]);
   const double sin1 = std::sin(state_[0]);
-  const double cos2 = std::cos(state_[1]);
-  const double sin2 = std::sin(state_[1]);
-  obs_ = {Float32(cos1), Float32(sin1), Float32(cos2), Float32(sin2), Float32(state_[2]),
+  cos2_ = std::cos(state_[1]);
+  sin2_ = std::sin(state_[1]);
+  obs_ = {Float32(cos1), Float32(sin1), Float32(cos2_), Float32(sin2_), Float32(state_[2]),
           Float32(state_[3])};
   StepResult result;
   result.terminated = -cos1 - std::cos(state_[1] + state_[0]) > 1.0;

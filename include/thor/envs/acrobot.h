@@ -58,12 +58,14 @@ class Acrobot final : public Env {
   StepResult DoStep(const Eigen::Ref<const Vec>& action) override;
 
  private:
-  // caches the observation of state_ (its trig values are shared with the terminal test)
+  // caches the observation of state_ and cos/sin of theta2 (reused by the next step's first stage)
   void UpdateObservation();
 
   AcrobotConfig config_;
   std::array<double, 4> state_{};
   std::array<double, 6> obs_{};
+  double cos2_ = 1.0;  // cos(state_[1])
+  double sin2_ = 0.0;  // sin(state_[1])
 };
 
 // libm pow(x, 2.0), bit for bit, without the call when x*x is certainly the same double (exposed
