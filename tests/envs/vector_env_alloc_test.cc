@@ -12,6 +12,9 @@ namespace {
 std::atomic<long> allocations{0};
 }  // namespace
 
+// GCC cannot see that these replace the global new/delete pair, so it flags malloc/free as a mismatch
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
   allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -19,6 +22,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace thor::envs {
 namespace {

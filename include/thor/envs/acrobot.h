@@ -9,7 +9,11 @@
 // (Sutton & Barto) by default; angles wrapped to [-π, π] by repeated ±2π, velocities clamped to
 // ±4π and ±9π. Squares of state-dependent values are libm pow(x, 2.0), as numpy's scalar x**2.
 // Termination: -cos θ1 - cos(θ2 + θ1) > 1 on the wrapped state. Reward: -1, or 0 on a terminal step.
-// Reset: U(-0.1, 0.1)^4 rounded to float32. torque_noise_max is 0 (Gymnasium's default; not offered).
+// Reset: U(-0.1, 0.1)^4 rounded to float32 (thor::Rng, not numpy's stream). Gymnasium takes the
+// reset observation's cos/sin of that float32 state in numpy float32 arithmetic; here they are
+// taken in float64 and rounded, which can differ in the last float32 bit of the reset observation
+// only (after a step, or after SetState, the state is float64 in both).
+// torque_noise_max is 0 (Gymnasium's default; the noisy variant is not offered).
 // Registered as Acrobot-v1 (H = 500, threshold -100); the paper also uses H = 200 (set_horizon).
 #ifndef THOR_ENVS_ACROBOT_H_
 #define THOR_ENVS_ACROBOT_H_
