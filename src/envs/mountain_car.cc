@@ -5,6 +5,7 @@
 
 #include "discrete_action.h"
 #include "thor/core/check.h"
+#include "thor/core/error.h"
 
 namespace thor::envs {
 
@@ -24,8 +25,17 @@ double Clip(double v, double lo, double hi) { return std::min(std::max(v, lo), h
 
 }  // namespace
 
+bool MountainCarConfig::Validate(std::string* error) const {
+  if (std::isfinite(goal_velocity)) return true;
+  if (error) *error = Str("MountainCarConfig.goal_velocity must be finite, got ", goal_velocity);
+  return false;
+}
+
 MountainCar::MountainCar(EnvSpec spec, MountainCarConfig config)
-    : Env(std::move(spec), MountainCarObservationSpace(), Space::Discrete(3)), config_(config) {}
+    : Env(std::move(spec), MountainCarObservationSpace(), Space::Discrete(3)), config_(config) {
+  std::string error;
+  if (!config_.Validate(&error)) throw Error(error);
+}
 
 Vec MountainCar::GetState() const {
   Vec state(2);

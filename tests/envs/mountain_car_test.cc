@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "thor/core/error.h"
 #include "thor/envs/registry.h"
 
 namespace thor::envs {
@@ -92,6 +93,15 @@ TEST(MountainCarTest, GoalVelocity) {
   MountainCar env(FindSpec("MountainCar-v0"), MountainCarConfig{.goal_velocity = 0.05});
   EXPECT_FALSE(StepFrom(env, 0.55, 0.02, /*action=*/2).terminated);
   EXPECT_TRUE(StepFrom(env, 0.55, 0.06, /*action=*/2).terminated);
+}
+
+TEST(MountainCarTest, ConfigValidates) {
+  std::string error;
+  EXPECT_TRUE(MountainCarConfig{}.Validate(&error));
+  EXPECT_FALSE(MountainCarConfig{.goal_velocity = NAN}.Validate(&error));
+  EXPECT_NE(error.find("goal_velocity"), std::string::npos);
+  EXPECT_THROW(MountainCar(FindSpec("MountainCar-v0"), MountainCarConfig{.goal_velocity = INFINITY}),
+               Error);
 }
 
 TEST(MountainCarTest, ResetDrawsPositionWithZeroVelocity) {

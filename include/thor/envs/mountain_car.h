@@ -21,6 +21,9 @@ namespace thor::envs {
 
 struct MountainCarConfig {
   double goal_velocity = 0.0;  // Gymnasium's `goal_velocity` constructor argument
+
+  // False (with a message naming the field) if goal_velocity is not finite.
+  bool Validate(std::string* error) const;
 };
 
 class MountainCar final : public Env {
@@ -34,6 +37,7 @@ class MountainCar final : public Env {
   static constexpr double kResetLow = -0.6;
   static constexpr double kResetHigh = -0.4;
 
+  // Throws thor::Error if `config` does not validate.
   explicit MountainCar(EnvSpec spec, MountainCarConfig config = {});
 
   int state_dim() const override { return 2; }
