@@ -4,6 +4,7 @@ function(thor_add_bench name)
   target_link_libraries(${name} PRIVATE thor benchmark::benchmark thor_options)
 endfunction()
 
+thor_add_bench(envs_bench)
 thor_add_bench(tabular_bench)
 if(THOR_WITH_MUJOCO)
   thor_add_bench(mujoco_bench)

@@ -16,6 +16,8 @@ void AddExperimentCommands(CLI::App& app);
 void PrintSummaryTable(const std::string& sweep_dir);
 // `thor theory ...` (tools/theory_command.cc).
 void AddTheoryCommands(CLI::App& app);
+// `thor env list|info|replay` (tools/env_command.cc).
+void AddEnvCommands(CLI::App& app);
 
 }  // namespace thor::cli
 
