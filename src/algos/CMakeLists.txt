@@ -1,3 +1,4 @@
 target_sources(thor PRIVATE
   advantage.cc
+  oracle.cc
 )

@@ -1,0 +1,49 @@
+// The oracle V^e(s, t): an estimate of the expert's reward-to-go from raw observation s at step t
+// (spec thor.md §2 and §6). Reward convention, as everywhere in THOR-cpp: V^e is a reward-to-go, the
+// paper's cost-to-go is -V^e. THOR shapes rewards with it (eq. 1); TRPO-GAE is the V^e = 0 limit.
+//
+// The oracle is fixed during policy search and sees RAW observations (never the policy's filtered
+// ones) plus the step index; any normalisation of its inputs is the oracle's own business.
+#ifndef THOR_ALGOS_ORACLE_H_
+#define THOR_ALGOS_ORACLE_H_
+
+#include <memory>
+#include <string>
+
+#include "thor/core/types.h"
+
+namespace thor::algos {
+
+class CostToGoOracle {
+ public:
+  virtual ~CostToGoOracle() = default;
+
+  // Writes V^e(raw_obs.col(j), time_steps[j]) to out[j] for every column j.
+  // raw_obs is obs_dim() x n; time_steps and out have n entries. Must be deterministic and must not
+  // depend on how the columns are batched (the policy search calls it on whole batches).
+  virtual void Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
+                      Eigen::Ref<Vec> out) const = 0;
+  // Dimension of the raw observations it accepts.
+  virtual int obs_dim() const = 0;
+};
+
+// V^e = 0 everywhere: THOR with it is TRPO-GAE (for k >= H).
+class ZeroOracle final : public CostToGoOracle {
+ public:
+  explicit ZeroOracle(int obs_dim) : obs_dim_(obs_dim) {}
+  void Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
+              Eigen::Ref<Vec> out) const override;
+  int obs_dim() const override { return obs_dim_; }
+
+ private:
+  int obs_dim_;
+};
+
+// Loads an oracle written by `thor oracle` from `path`. Throws thor::Error naming the path and the
+// problem (missing, truncated, corrupt, wrong version). Defined by the oracle pipeline
+// (src/algos/oracle_file.cc).
+std::unique_ptr<CostToGoOracle> LoadOracle(const std::string& path);
+
+}  // namespace thor::algos
+
+#endif  // THOR_ALGOS_ORACLE_H_
