@@ -1,4 +1,5 @@
 # Each module adds its sources to the `thor` library.
 add_subdirectory(core)
 add_subdirectory(envs)
+add_subdirectory(nn)
 add_subdirectory(algos)

@@ -15,4 +15,5 @@ target_compile_definitions(thor_testing PUBLIC
   THOR_CLI_PATH="$<TARGET_FILE:thor_cli>" THOR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 add_subdirectory(core)
+add_subdirectory(nn)
 add_subdirectory(algos)

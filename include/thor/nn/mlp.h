@@ -1,0 +1,102 @@
+// A small fully connected network on Eigen, one sample per column of a batch Mat.
+//
+//   a_0 = x,  z_l = W_l a_{l-1} + b_l,  a_l = act(z_l) for hidden layers (tanh by default), output a_L = z_L.
+//
+// All parameters live in one flat Vec: for each layer l in order, W_l (out_l x in_l, column-major) then
+// b_l; Eigen::Map views give per-layer access. Besides Forward and Backward (the vector-Jacobian product
+// in parameter space, i.e. the gradient for a given output gradient), the network offers the
+// Jacobian-vector product in parameter space (the output tangent for a parameter direction), which with
+// Backward gives Fisher-vector products J^T M J v without forming J.
+//
+// Glorot-uniform init (Glorot & Bengio 2010): W ~ U(-s, s), s = sqrt(6 / (in + out)), zero biases, the
+// output layer's weights scaled by `output_scale` (0.1 in the TRPO-GAE code base, spec thor.md §4).
+#ifndef THOR_NN_MLP_H_
+#define THOR_NN_MLP_H_
+
+#include <string>
+#include <vector>
+
+#include "thor/core/rng.h"
+#include "thor/core/types.h"
+
+namespace thor::nn {
+
+enum class Activation { kTanh, kRelu };
+
+// Parses "tanh" / "relu"; throws thor::Error otherwise.
+Activation ParseActivation(const std::string& name);
+const char* ActivationName(Activation activation);
+
+// Activations of one batch, kept for Backward and Jvp. Owned by the caller and reused across calls:
+// buffers are only reallocated when the batch size changes.
+struct MlpWorkspace {
+  std::vector<Mat> act;      // a_1..a_L (a_L is the output), each out_l x n
+  std::vector<Mat> grad;     // scratch for Backward: dL/dz_l
+  std::vector<Mat> tangent;  // scratch for Jvp: dz_l
+  const Mat& output() const { return act.back(); }
+};
+
+class Mlp {
+ public:
+  Mlp() = default;
+  // Layer sizes: in_dim, hidden..., out_dim.
+  Mlp(int in_dim, const std::vector<int>& hidden, int out_dim, Activation activation = Activation::kTanh);
+
+  int in_dim() const { return sizes_.front(); }
+  int out_dim() const { return sizes_.back(); }
+  int num_layers() const { return static_cast<int>(sizes_.size()) - 1; }
+  const std::vector<int>& sizes() const { return sizes_; }
+  std::vector<int> hidden() const { return {sizes_.begin() + 1, sizes_.end() - 1}; }
+  Activation activation() const { return activation_; }
+  Index num_params() const { return params_.size(); }
+
+  // The flat parameter vector (layout in the file comment).
+  const Vec& params() const { return params_; }
+  Vec& mutable_params() { return params_; }
+  void set_params(const Eigen::Ref<const Vec>& params);
+  // Offsets of W_l and b_l in params().
+  Index weight_offset(int layer) const { return offsets_[layer]; }
+  Index bias_offset(int layer) const { return offsets_[layer] + Index(sizes_[layer + 1]) * sizes_[layer]; }
+  // Views of W_l (out_l x in_l) and b_l into params().
+  Eigen::Map<const Mat> W(int layer) const;
+  Eigen::Map<const Vec> b(int layer) const;
+
+  // Glorot-uniform weights, zero biases, output weights times `output_scale`.
+  void InitGlorot(Rng& rng, double output_scale = 0.1);
+
+  // Forward pass on x (in_dim x n); the output is ws->output() (out_dim x n).
+  void Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const;
+  // Output only, for one-off evaluations (allocates).
+  Mat Predict(const Eigen::Ref<const Mat>& x) const;
+
+  // Vector-Jacobian product: with ws from Forward(x), adds nothing and writes
+  //   grad_params = sum_j (d out_j / d params)^T grad_out.col(j)
+  // (the gradient of sum_j <grad_out_j, out_j>). If grad_x is non-null, also writes d/dx (in_dim x n).
+  void Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Mat>& grad_out,
+                Eigen::Ref<Vec> grad_params, Mat* grad_x = nullptr) const;
+
+  // Jacobian-vector product in parameter space: with ws from Forward(x), writes
+  //   out_tangent.col(j) = (d out_j / d params) v                     (out_dim x n).
+  void Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Vec>& v,
+           Eigen::Ref<Mat> out_tangent) const;
+
+  // Multiply-adds of one sample's forward pass (a FLOP is 2 of them).
+  double ForwardMacsPerSample() const;
+
+  // Architecture and parameters as JSON ({"sizes": [...], "activation": ..., "params": [...]}), with
+  // doubles written to round-trip exactly.
+  std::string ToJsonString() const;
+  static Mlp FromJsonString(const std::string& text, const std::string& where);
+
+ private:
+  void Resize(MlpWorkspace* ws, Index n) const;
+
+  std::vector<int> sizes_;
+  std::vector<Index> offsets_;
+  Activation activation_ = Activation::kTanh;
+  Vec params_;
+};
+
+}  // namespace thor::nn
+
+#endif  // THOR_NN_MLP_H_

@@ -1,0 +1,3 @@
+target_sources(thor PRIVATE
+  mlp.cc
+)

@@ -1,0 +1,199 @@
+#include "thor/nn/mlp.h"
+
+#include <cmath>
+
+#include "thor/core/check.h"
+#include "thor/core/error.h"
+#include "thor/core/json_config.h"
+
+namespace thor::nn {
+
+Activation ParseActivation(const std::string& name) {
+  if (name == "tanh") return Activation::kTanh;
+  if (name == "relu") return Activation::kRelu;
+  throw Error(Str("activation must be 'tanh' or 'relu', got '", name, "'"));
+}
+
+const char* ActivationName(Activation activation) {
+  return activation == Activation::kTanh ? "tanh" : "relu";
+}
+
+Mlp::Mlp(int in_dim, const std::vector<int>& hidden, int out_dim, Activation activation)
+    : activation_(activation) {
+  THOR_CHECK_GT(in_dim, 0);
+  THOR_CHECK_GT(out_dim, 0);
+  sizes_.push_back(in_dim);
+  for (int h : hidden) {
+    THOR_CHECK_GT(h, 0);
+    sizes_.push_back(h);
+  }
+  sizes_.push_back(out_dim);
+  Index total = 0;
+  for (int l = 0; l < num_layers(); ++l) {
+    offsets_.push_back(total);
+    total += Index(sizes_[l + 1]) * (sizes_[l] + 1);
+  }
+  params_ = Vec::Zero(total);
+}
+
+void Mlp::set_params(const Eigen::Ref<const Vec>& params) {
+  THOR_CHECK_EQ(params.size(), params_.size());
+  params_ = params;
+}
+
+Eigen::Map<const Mat> Mlp::W(int layer) const {
+  return Eigen::Map<const Mat>(params_.data() + weight_offset(layer), sizes_[layer + 1], sizes_[layer]);
+}
+
+Eigen::Map<const Vec> Mlp::b(int layer) const {
+  return Eigen::Map<const Vec>(params_.data() + bias_offset(layer), sizes_[layer + 1]);
+}
+
+void Mlp::InitGlorot(Rng& rng, double output_scale) {
+  params_.setZero();
+  for (int l = 0; l < num_layers(); ++l) {
+    const double s = std::sqrt(6.0 / (sizes_[l] + sizes_[l + 1]));
+    const double scale = (l == num_layers() - 1) ? output_scale : 1.0;
+    // column-major order of W_l, so the draw order is fixed by the layout
+    const Index count = Index(sizes_[l + 1]) * sizes_[l];
+    for (Index i = 0; i < count; ++i) params_[weight_offset(l) + i] = scale * rng.Uniform(-s, s);
+  }
+}
+
+void Mlp::Resize(MlpWorkspace* ws, Index n) const {
+  const int L = num_layers();
+  ws->act.resize(L);
+  ws->grad.resize(L);
+  ws->tangent.resize(L);
+  for (int l = 0; l < L; ++l) ws->act[l].resize(sizes_[l + 1], n);  // no-op when the size holds
+}
+
+void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
+  THOR_CHECK_EQ(x.rows(), in_dim());
+  Resize(ws, x.cols());
+  const int L = num_layers();
+  for (int l = 0; l < L; ++l) {
+    Mat& z = ws->act[l];
+    // z_l = W_l a_{l-1} + b_l
+    if (l == 0)
+      z.noalias() = W(l) * x;
+    else
+      z.noalias() = W(l) * ws->act[l - 1];
+    z.colwise() += b(l);
+    if (l == L - 1) break;
+    // a_l = act(z_l)
+    if (activation_ == Activation::kTanh)
+      z = z.array().tanh();
+    else
+      z = z.array().max(0.0);
+  }
+}
+
+Mat Mlp::Predict(const Eigen::Ref<const Mat>& x) const {
+  MlpWorkspace ws;
+  Forward(x, &ws);
+  return ws.output();
+}
+
+void Mlp::Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Mat>& grad_out,
+                   Eigen::Ref<Vec> grad_params, Mat* grad_x) const {
+  const int L = num_layers();
+  THOR_CHECK_EQ(grad_out.rows(), out_dim());
+  THOR_CHECK_EQ(grad_out.cols(), x.cols());
+  THOR_CHECK_EQ(ws->act.back().cols(), x.cols());
+  THOR_CHECK_EQ(grad_params.size(), num_params());
+  ws->grad.resize(L);
+  ws->grad[L - 1] = grad_out;
+  for (int l = L - 1; l >= 0; --l) {
+    const Mat& g = ws->grad[l];
+    Eigen::Map<Mat> dW(grad_params.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
+    Eigen::Map<Vec> db(grad_params.data() + bias_offset(l), sizes_[l + 1]);
+    // dL/dW_l = g_l a_{l-1}^T, dL/db_l = sum_j g_l
+    if (l == 0)
+      dW.noalias() = g * x.transpose();
+    else
+      dW.noalias() = g * ws->act[l - 1].transpose();
+    db = g.rowwise().sum();
+    if (l == 0) {
+      if (grad_x != nullptr) grad_x->noalias() = W(0).transpose() * g;
+      break;
+    }
+    // g_{l-1} = (W_l^T g_l) * act'(z_{l-1})
+    Mat& gp = ws->grad[l - 1];
+    gp.noalias() = W(l).transpose() * g;
+    const Mat& a = ws->act[l - 1];
+    if (activation_ == Activation::kTanh)
+      gp.array() *= 1.0 - a.array().square();
+    else
+      gp.array() *= (a.array() > 0.0).cast<double>();
+  }
+}
+
+void Mlp::Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Vec>& v,
+              Eigen::Ref<Mat> out_tangent) const {
+  const int L = num_layers();
+  THOR_CHECK_EQ(v.size(), num_params());
+  THOR_CHECK_EQ(out_tangent.rows(), out_dim());
+  THOR_CHECK_EQ(out_tangent.cols(), x.cols());
+  ws->tangent.resize(L);
+  for (int l = 0; l < L; ++l) {
+    Eigen::Map<const Mat> dW(v.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
+    Eigen::Map<const Vec> db(v.data() + bias_offset(l), sizes_[l + 1]);
+    Mat& t = ws->tangent[l];
+    // dz_l = dW_l a_{l-1} + W_l da_{l-1} + db_l, with da_{l-1} = act'(z_{l-1}) dz_{l-1}
+    if (l == 0) {
+      t.noalias() = dW * x;
+    } else {
+      Mat& tp = ws->tangent[l - 1];
+      const Mat& a = ws->act[l - 1];
+      if (activation_ == Activation::kTanh)
+        tp.array() *= 1.0 - a.array().square();
+      else
+        tp.array() *= (a.array() > 0.0).cast<double>();
+      t.noalias() = dW * a;
+      t.noalias() += W(l) * tp;
+    }
+    t.colwise() += db;
+  }
+  out_tangent = ws->tangent[L - 1];
+}
+
+double Mlp::ForwardMacsPerSample() const {
+  double macs = 0.0;
+  for (int l = 0; l < num_layers(); ++l) macs += double(sizes_[l]) * sizes_[l + 1];
+  return macs;
+}
+
+std::string Mlp::ToJsonString() const {
+  Json j;
+  j["sizes"] = sizes_;
+  j["activation"] = ActivationName(activation_);
+  j["params"] = std::vector<double>(params_.data(), params_.data() + params_.size());
+  return j.dump();
+}
+
+Mlp Mlp::FromJsonString(const std::string& text, const std::string& where) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(Str(where, ": not valid JSON: ", e.what()));
+  }
+  RejectUnknownKeys(j, {"sizes", "activation", "params"}, where);
+  std::vector<int> sizes;
+  std::string activation = "tanh";
+  std::vector<double> params;
+  ReadKey(j, "sizes", &sizes, where);
+  ReadKey(j, "activation", &activation, where);
+  ReadKey(j, "params", &params, where);
+  Require(sizes.size() >= 2, Str(where, ": 'sizes' needs at least 2 entries, got ", sizes.size()));
+  for (int s : sizes) Require(s > 0, Str(where, ": layer sizes must be > 0, got ", s));
+  Mlp mlp(sizes.front(), std::vector<int>(sizes.begin() + 1, sizes.end() - 1), sizes.back(),
+          ParseActivation(activation));
+  Require(Index(params.size()) == mlp.num_params(),
+          Str(where, ": expected ", mlp.num_params(), " parameters for sizes, got ", params.size()));
+  mlp.params_ = Eigen::Map<const Vec>(params.data(), Index(params.size()));
+  return mlp;
+}
+
+}  // namespace thor::nn

@@ -1,0 +1,122 @@
+#include "thor/nn/mlp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "testing/grad_check.h"
+#include "thor/core/error.h"
+
+namespace thor::nn {
+namespace {
+
+using testing::ExpectGradientsClose;
+using testing::FiniteDifferenceGradient;
+
+Mat RandomMat(Rng& rng, Index r, Index c) {
+  Mat m(r, c);
+  for (Index j = 0; j < c; ++j)
+    for (Index i = 0; i < r; ++i) m(i, j) = rng.Normal();
+  return m;
+}
+
+TEST(MlpTest, LayoutAndHandComputedForward) {
+  Mlp mlp(/*in_dim=*/2, {2}, /*out_dim=*/1);
+  ASSERT_EQ(mlp.num_params(), 2 * 2 + 2 + 1 * 2 + 1);
+  Vec p(9);
+  // W1 column-major [[1, 2], [3, 4]] -> 1, 3, 2, 4; b1 = (0.5, -0.5); W2 = (1, -2); b2 = 0.25
+  p << 1, 3, 2, 4, 0.5, -0.5, 1, -2, 0.25;
+  mlp.set_params(p);
+  Mat x(2, 1);
+  x << 0.1, -0.2;
+  const Mat y = mlp.Predict(x);
+  const double h0 = std::tanh(1 * 0.1 + 2 * -0.2 + 0.5);
+  const double h1 = std::tanh(3 * 0.1 + 4 * -0.2 - 0.5);
+  EXPECT_DOUBLE_EQ(y(0, 0), h0 - 2 * h1 + 0.25);
+}
+
+TEST(MlpTest, GlorotInitScalesOutputAndZeroesBiases) {
+  Mlp mlp(4, {64, 64}, 3);
+  Rng rng(7);
+  mlp.InitGlorot(rng, 0.1);
+  for (int l = 0; l < mlp.num_layers(); ++l) {
+    EXPECT_EQ(mlp.b(l).norm(), 0.0);
+    const double s = std::sqrt(6.0 / (mlp.sizes()[l] + mlp.sizes()[l + 1])) * (l == 2 ? 0.1 : 1.0);
+    EXPECT_LE(mlp.W(l).cwiseAbs().maxCoeff(), s);
+    EXPECT_GT(mlp.W(l).cwiseAbs().maxCoeff(), 0.9 * s);
+  }
+}
+
+class MlpGradTest : public ::testing::TestWithParam<Activation> {};
+
+TEST_P(MlpGradTest, BackwardMatchesFiniteDifferences) {
+  Rng rng(1);
+  Mlp mlp(3, {5, 4}, 2, GetParam());
+  mlp.InitGlorot(rng, 1.0);
+  for (Index i = 0; i < mlp.num_params(); ++i) mlp.mutable_params()[i] += 0.1 * rng.Normal();
+  const Mat x = RandomMat(rng, 3, 6);
+  const Mat w = RandomMat(rng, 2, 6);
+  auto f = [&](const Vec& p) {
+    Mlp m = mlp;
+    m.set_params(p);
+    return (m.Predict(x).array() * w.array()).sum();
+  };
+  MlpWorkspace ws;
+  mlp.Forward(x, &ws);
+  Vec g(mlp.num_params());
+  Mat gx;
+  mlp.Backward(x, &ws, w, g, &gx);
+  ExpectGradientsClose(g, FiniteDifferenceGradient(f, mlp.params()), 1e-6);
+
+  // input gradient
+  auto fx = [&](const Vec& xv) {
+    Mat xm = Eigen::Map<const Mat>(xv.data(), 3, 6);
+    return (mlp.Predict(xm).array() * w.array()).sum();
+  };
+  const Vec xv = Eigen::Map<const Vec>(x.data(), x.size());
+  ExpectGradientsClose(Eigen::Map<const Vec>(gx.data(), gx.size()), FiniteDifferenceGradient(fx, xv),
+                       1e-6);
+}
+
+TEST_P(MlpGradTest, JvpMatchesFiniteDifferencesAndIsAdjointOfBackward) {
+  Rng rng(2);
+  Mlp mlp(3, {5, 4}, 2, GetParam());
+  mlp.InitGlorot(rng, 1.0);
+  const Mat x = RandomMat(rng, 3, 6);
+  Vec v(mlp.num_params());
+  for (Index i = 0; i < v.size(); ++i) v[i] = rng.Normal();
+  MlpWorkspace ws;
+  mlp.Forward(x, &ws);
+  Mat jv(2, 6);
+  mlp.Jvp(x, &ws, v, jv);
+  // directional derivative by central differences
+  const double h = 1e-6;
+  Mlp mp = mlp, mm = mlp;
+  mp.set_params(mlp.params() + h * v);
+  mm.set_params(mlp.params() - h * v);
+  const Mat fd = (mp.Predict(x) - mm.Predict(x)) / (2 * h);
+  ExpectGradientsClose(Eigen::Map<const Vec>(jv.data(), jv.size()), Eigen::Map<const Vec>(fd.data(), fd.size()),
+                       1e-6);
+  // <J v, w> = <v, J^T w>
+  const Mat w = RandomMat(rng, 2, 6);
+  Vec jtw(mlp.num_params());
+  mlp.Backward(x, &ws, w, jtw);
+  EXPECT_NEAR((jv.array() * w.array()).sum(), v.dot(jtw), 1e-10 * jtw.norm() * v.norm());
+}
+
+INSTANTIATE_TEST_SUITE_P(Activations, MlpGradTest, ::testing::Values(Activation::kTanh, Activation::kRelu));
+
+TEST(MlpTest, JsonRoundTripIsExactAndRejectsBadInput) {
+  Rng rng(3);
+  Mlp mlp(4, {8, 8}, 2);
+  mlp.InitGlorot(rng);
+  const Mlp back = Mlp::FromJsonString(mlp.ToJsonString(), "test");
+  EXPECT_EQ(back.sizes(), mlp.sizes());
+  EXPECT_TRUE(back.params() == mlp.params());
+  EXPECT_THROW(Mlp::FromJsonString("{\"sizes\":[4,2],\"params\":[1]}", "t"), Error);
+  EXPECT_THROW(Mlp::FromJsonString("{\"sizes\":[4,2],\"extra\":1}", "t"), Error);
+  EXPECT_THROW(Mlp::FromJsonString("{", "t"), Error);
+}
+
+}  // namespace
+}  // namespace thor::nn
