@@ -1,0 +1,72 @@
+// Conjugate gradient (for the TRPO step, Schulman et al. 2015 appendix C) and L-BFGS (Nocedal & Wright
+// 2006, alg. 7.4/7.5, for the critic fit). Numerical outcomes are returned as logged structs.
+#ifndef THOR_NN_OPTIM_H_
+#define THOR_NN_OPTIM_H_
+
+#include <functional>
+#include <vector>
+
+#include "thor/core/types.h"
+
+namespace thor::nn {
+
+struct CgSummary {
+  int iterations = 0;            // iterations run
+  double initial_residual = 0;   // |b|
+  double final_residual = 0;     // |b - A x|, from the recursion
+};
+
+// Buffers of the CG loop, owned by the caller so that the loop does not allocate.
+struct CgWorkspace {
+  Vec r, p, Ap;
+};
+
+// Matrix-vector product y = A v, A symmetric positive definite.
+using LinearOperator = std::function<void(const Eigen::Ref<const Vec>& v, Eigen::Ref<Vec> y)>;
+
+// Solves A x = b from x = 0 with at most `max_iters` iterations, stopping when |r|^2 < residual_tol.
+CgSummary ConjugateGradient(const LinearOperator& apply, const Eigen::Ref<const Vec>& b, int max_iters,
+                            double residual_tol, Eigen::Ref<Vec> x, CgWorkspace* ws);
+
+// Objective for L-BFGS: returns f(x) and writes its gradient to grad.
+using Objective = std::function<double(const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> grad)>;
+
+struct LbfgsOptions {
+  int max_iters = 25;         // iterations (updates of x)
+  int memory = 10;            // stored correction pairs
+  int max_evals_per_iter = 20;  // line-search evaluations per iteration
+  double grad_tol = 1e-8;     // stop when max |g_i| <= grad_tol
+  double armijo = 1e-4;       // sufficient-decrease constant c1
+  double rel_tol = 0.0;       // stop when (f_old - f) / max(|f_old|, |f|, 1) <= rel_tol
+};
+
+struct LbfgsSummary {
+  int iterations = 0;
+  int evaluations = 0;
+  double initial_value = 0;
+  double final_value = 0;
+};
+
+// Minimises f from x (updated in place) with a backtracking Armijo line search; the first iteration
+// steps 1/|g|; pairs with s'y <= 0 are skipped.
+LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& options);
+
+// Backtracking line search of the TRPO code base: tries x + frac * full_step for
+// frac = 1, 1/2, ..., 1/2^(max_backtracks-1) and accepts the first with improvement > 0 and
+// improvement / (expected_improve_rate * frac) > accept_ratio, where the improvement is
+// f(x) - f(x + frac full_step) (f is minimised).
+struct LineSearchResult {
+  bool accepted = false;
+  double step_fraction = 0;  // 0 when rejected
+  double improvement = 0;    // f(x) - f(x_new); 0 when rejected
+  double expected = 0;       // expected improvement at the accepted fraction
+  int evaluations = 0;
+};
+LineSearchResult BacktrackingLineSearch(const std::function<double(const Eigen::Ref<const Vec>&)>& f,
+                                        const Eigen::Ref<const Vec>& x, double f_x,
+                                        const Eigen::Ref<const Vec>& full_step, double expected_improve_rate,
+                                        int max_backtracks, double accept_ratio, Eigen::Ref<Vec> x_new);
+
+}  // namespace thor::nn
+
+#endif  // THOR_NN_OPTIM_H_

@@ -1,0 +1,131 @@
+#include "thor/nn/optim.h"
+
+#include <cmath>
+
+#include "thor/core/check.h"
+
+namespace thor::nn {
+
+CgSummary ConjugateGradient(const LinearOperator& apply, const Eigen::Ref<const Vec>& b, int max_iters,
+                            double residual_tol, Eigen::Ref<Vec> x, CgWorkspace* ws) {
+  const Index n = b.size();
+  THOR_CHECK_EQ(x.size(), n);
+  ws->r.resize(n);
+  ws->p.resize(n);
+  ws->Ap.resize(n);
+  // x = 0, r = p = b
+  x.setZero();
+  ws->r = b;
+  ws->p = b;
+  double rdotr = ws->r.squaredNorm();
+  CgSummary summary;
+  summary.initial_residual = std::sqrt(rdotr);
+  for (int i = 0; i < max_iters && rdotr >= residual_tol; ++i) {
+    apply(ws->p, ws->Ap);
+    const double alpha = rdotr / ws->p.dot(ws->Ap);
+    x += alpha * ws->p;
+    ws->r -= alpha * ws->Ap;
+    const double new_rdotr = ws->r.squaredNorm();
+    ws->p = ws->r + (new_rdotr / rdotr) * ws->p;
+    rdotr = new_rdotr;
+    summary.iterations = i + 1;
+  }
+  summary.final_residual = std::sqrt(rdotr);
+  return summary;
+}
+
+LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& options) {
+  const Index n = x.size();
+  const int m = options.memory;
+  std::vector<Vec> s(m, Vec(n)), y(m, Vec(n));
+  std::vector<double> rho(m), alpha(m);
+  Vec g(n), g_new(n), d(n), x_new(n);
+  LbfgsSummary summary;
+  double fx = f(x, g);
+  summary.evaluations = 1;
+  summary.initial_value = fx;
+  int stored = 0, head = 0;  // ring buffer of correction pairs
+  for (int iter = 0; iter < options.max_iters; ++iter) {
+    if (g.cwiseAbs().maxCoeff() <= options.grad_tol) break;
+    // two-loop recursion: d = -H g
+    d = -g;
+    for (int k = 0; k < stored; ++k) {
+      const int i = (head - 1 - k + m) % m;
+      alpha[i] = rho[i] * s[i].dot(d);
+      d -= alpha[i] * y[i];
+    }
+    if (stored > 0) {
+      const int last = (head - 1 + m) % m;
+      d *= s[last].dot(y[last]) / y[last].squaredNorm();
+    }
+    for (int k = stored - 1; k >= 0; --k) {
+      const int i = (head - 1 - k + m) % m;
+      const double beta = rho[i] * y[i].dot(d);
+      d += (alpha[i] - beta) * s[i];
+    }
+    double slope = g.dot(d);
+    if (!(slope < 0)) {  // not a descent direction: restart from steepest descent
+      d = -g;
+      slope = -g.squaredNorm();
+      stored = 0;
+    }
+    // backtracking Armijo line search; the first step is scaled to length 1
+    double step = (stored == 0) ? std::min(1.0, 1.0 / d.norm()) : 1.0;
+    double f_new = 0;
+    bool ok = false;
+    for (int e = 0; e < options.max_evals_per_iter; ++e) {
+      x_new = x + step * d;
+      f_new = f(x_new, g_new);
+      ++summary.evaluations;
+      if (std::isfinite(f_new) && f_new <= fx + options.armijo * step * slope) {
+        ok = true;
+        break;
+      }
+      step *= 0.5;
+    }
+    if (!ok) break;
+    // store the correction pair when the curvature is positive
+    s[head] = x_new - x;
+    y[head] = g_new - g;
+    const double sy = s[head].dot(y[head]);
+    if (sy > 1e-12 * y[head].squaredNorm()) {
+      rho[head] = 1.0 / sy;
+      head = (head + 1) % m;
+      stored = std::min(stored + 1, m);
+    }
+    const double f_old = fx;
+    x = x_new;
+    g = g_new;
+    fx = f_new;
+    summary.iterations = iter + 1;
+    if ((f_old - fx) / std::max({std::abs(f_old), std::abs(fx), 1.0}) <= options.rel_tol) break;
+  }
+  summary.final_value = fx;
+  return summary;
+}
+
+LineSearchResult BacktrackingLineSearch(const std::function<double(const Eigen::Ref<const Vec>&)>& f,
+                                        const Eigen::Ref<const Vec>& x, double f_x,
+                                        const Eigen::Ref<const Vec>& full_step, double expected_improve_rate,
+                                        int max_backtracks, double accept_ratio, Eigen::Ref<Vec> x_new) {
+  LineSearchResult result;
+  double frac = 1.0;
+  for (int i = 0; i < max_backtracks; ++i, frac *= 0.5) {
+    x_new = x + frac * full_step;
+    const double f_new = f(x_new);
+    ++result.evaluations;
+    const double actual = f_x - f_new;
+    const double expected = expected_improve_rate * frac;
+    if (actual > 0 && actual / expected > accept_ratio) {
+      result.accepted = true;
+      result.step_fraction = frac;
+      result.improvement = actual;
+      result.expected = expected;
+      return result;
+    }
+  }
+  x_new = x;
+  return result;
+}
+
+}  // namespace thor::nn

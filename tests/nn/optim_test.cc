@@ -1,0 +1,107 @@
+#include "thor/nn/optim.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "thor/nn/obs_filter.h"
+
+namespace thor::nn {
+namespace {
+
+TEST(ConjugateGradientTest, TwoByTwoByHandAndExactInNSteps) {
+  // A = [[4, 1], [1, 3]], b = (1, 2): x = (1/11, 7/11); CG is exact after 2 iterations
+  Mat A(2, 2);
+  A << 4, 1, 1, 3;
+  Vec b(2);
+  b << 1, 2;
+  LinearOperator apply = [&](const Eigen::Ref<const Vec>& v, Eigen::Ref<Vec> y) { y.noalias() = A * v; };
+  CgWorkspace ws;
+  Vec x(2);
+  // one iteration: x1 = (b'b / b'Ab) b = (5 / 20) b
+  CgSummary one = ConjugateGradient(apply, b, 1, 0.0, x, &ws);
+  EXPECT_EQ(one.iterations, 1);
+  EXPECT_NEAR(x[0], 0.25, 1e-15);
+  EXPECT_NEAR(x[1], 0.5, 1e-15);
+  CgSummary two = ConjugateGradient(apply, b, 10, 1e-20, x, &ws);
+  EXPECT_EQ(two.iterations, 2);
+  EXPECT_NEAR(x[0], 1.0 / 11, 1e-14);
+  EXPECT_NEAR(x[1], 7.0 / 11, 1e-14);
+  EXPECT_NEAR(two.initial_residual, std::sqrt(5.0), 1e-15);
+  EXPECT_LT(two.final_residual, 1e-10);
+}
+
+TEST(LineSearchTest, HandComputedBacktracking) {
+  // f(x) = (x - 1)^2 from x = 0 with full step 4: f(4) = 9 (worse), f(2) = 1 (improvement 0, rejected),
+  // f(1) = 0: improvement 1, expected rate 2 -> expected 2 * 0.25 = 0.5, ratio 2 > 0.1: accepted at 1/4
+  auto f = [](const Eigen::Ref<const Vec>& x) { return (x[0] - 1) * (x[0] - 1); };
+  Vec x = Vec::Zero(1), step = Vec::Constant(1, 4.0), x_new(1);
+  LineSearchResult r = BacktrackingLineSearch(f, x, 1.0, step, 2.0, 10, 0.1, x_new);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(r.step_fraction, 0.25);
+  EXPECT_EQ(r.evaluations, 3);
+  EXPECT_EQ(r.improvement, 1.0);
+  EXPECT_EQ(r.expected, 0.5);
+  EXPECT_EQ(x_new[0], 1.0);
+  // a large accept ratio rejects every fraction: f(4/2^i) improvements 0, 1, 0.75, 0.4375, ... each
+  // below ratio 100 of the expected -> the old parameters are kept
+  r = BacktrackingLineSearch(f, x, 1.0, step, 0.01, 10, 1e4, x_new);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.step_fraction, 0.0);
+  EXPECT_EQ(r.evaluations, 10);
+  EXPECT_EQ(x_new[0], 0.0);
+}
+
+TEST(LbfgsTest, MinimisesRosenbrockAndAQuadratic) {
+  Objective rosen = [](const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> g) {
+    const double a = 1 - x[0], b = x[1] - x[0] * x[0];
+    g[0] = -2 * a - 400 * x[0] * b;
+    g[1] = 200 * b;
+    return a * a + 100 * b * b;
+  };
+  Vec x(2);
+  x << -1.2, 1.0;
+  LbfgsOptions options;
+  options.max_iters = 200;
+  LbfgsSummary s = Lbfgs(rosen, x, options);
+  EXPECT_NEAR(x[0], 1.0, 1e-5);
+  EXPECT_NEAR(x[1], 1.0, 1e-5);
+  EXPECT_LT(s.final_value, 1e-10);
+  EXPECT_DOUBLE_EQ(s.initial_value, 24.2);
+  // on a 5-d quadratic, L-BFGS with memory >= 5 and exact-ish steps converges in few iterations
+  Vec d(5);
+  d << 1, 2, 3, 4, 5;
+  Objective quad = [&](const Eigen::Ref<const Vec>& z, Eigen::Ref<Vec> g) {
+    g = d.asDiagonal() * (z - Vec::Ones(5));
+    return 0.5 * (z - Vec::Ones(5)).dot(g);
+  };
+  Vec z = Vec::Zero(5);
+  options.max_iters = 25;
+  Lbfgs(quad, z, options);
+  EXPECT_LT((z - Vec::Ones(5)).norm(), 1e-6);
+}
+
+TEST(ObsFilterTest, RunningMomentsAndClipping) {
+  ObsFilter filter(1, /*clip=*/5.0);
+  Mat x(1, 4);
+  x << 1, 2, 3, 4;
+  filter.Update(x);
+  EXPECT_EQ(filter.count(), 4);
+  EXPECT_DOUBLE_EQ(filter.mean()[0], 2.5);
+  EXPECT_NEAR(filter.Std()[0], std::sqrt(5.0 / 3.0), 1e-15);  // sample variance 5/3
+  Mat y(1, 3), out(1, 3);
+  y << 2.5, 2.5 + std::sqrt(5.0 / 3.0), 100;
+  filter.Apply(y, out);
+  EXPECT_EQ(out(0, 0), 0.0);
+  EXPECT_NEAR(out(0, 1), 1.0, 1e-7);
+  EXPECT_EQ(out(0, 2), 5.0);
+  // updating in two halves gives the same statistics as in one go
+  ObsFilter halves(1);
+  halves.Update(x.leftCols(2));
+  halves.Update(x.rightCols(2));
+  EXPECT_EQ(halves.mean()[0], filter.mean()[0]);
+  EXPECT_EQ(halves.m2()[0], filter.m2()[0]);
+}
+
+}  // namespace
+}  // namespace thor::nn
