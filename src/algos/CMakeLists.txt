@@ -1,4 +1,10 @@
 target_sources(thor PRIVATE
   advantage.cc
+  checkpoint.cc
+  critic.cc
   oracle.cc
+  policy_search.cc
+  rollout.cc
+  trpo.cc
 )
+set_source_files_properties(trpo.cc critic.cc policy_search.cc rollout.cc PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)

@@ -1,0 +1,59 @@
+// The critic b(s, t) of TRPO-GAE and THOR (spec thor.md §4): an MLP on (filtered observation, t/H).
+// Fit: the target is mixed as 0.1 * new + 0.9 * the current prediction (`mix` = 0.1), the loss is the
+// mean squared error plus l2 * sum of squared weights (biases excluded), minimised by L-BFGS for
+// `lbfgs_iters` iterations on the full batch, warm-started from the current parameters.
+#ifndef THOR_ALGOS_CRITIC_H_
+#define THOR_ALGOS_CRITIC_H_
+
+#include <vector>
+
+#include "thor/core/rng.h"
+#include "thor/core/types.h"
+#include "thor/nn/mlp.h"
+#include "thor/nn/optim.h"
+
+namespace thor::algos {
+
+struct CriticOptions {
+  double mix = 0.1;      // weight of the new target
+  double l2 = 1e-3;      // weight decay on the weights
+  int lbfgs_iters = 25;  // L-BFGS iterations per fit
+};
+
+struct CriticFitSummary {
+  double loss_before = 0;  // objective at the warm start
+  double loss_after = 0;
+  int iterations = 0;
+  int evaluations = 0;
+};
+
+class Critic {
+ public:
+  Critic() = default;
+  Critic(int obs_dim, const std::vector<int>& hidden, nn::Activation activation, int horizon,
+         const CriticOptions& options);
+
+  void Init(Rng& rng, double output_scale);
+  const nn::Mlp& net() const { return net_; }
+  void set_params(const Eigen::Ref<const Vec>& p) { net_.set_params(p); }
+
+  // Features [obs; t / H] (obs_dim + 1 rows).
+  void Features(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const IVec>& time_steps, Mat* features) const;
+  void Predict(const Eigen::Ref<const Mat>& features, Eigen::Ref<Vec> out);
+  // Fits to `targets` (mixed with the current predictions `current`, which are Predict(features)).
+  CriticFitSummary Fit(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& targets,
+                       const Eigen::Ref<const Vec>& current);
+
+ private:
+  nn::Mlp net_;
+  nn::MlpWorkspace ws_;
+  int horizon_ = 1;
+  CriticOptions options_;
+  Vec weight_mask_;  // 1 on weights, 0 on biases
+  Vec grad_;
+  Mat grad_out_;
+};
+
+}  // namespace thor::algos
+
+#endif  // THOR_ALGOS_CRITIC_H_

@@ -1,0 +1,129 @@
+// Checkpoint format: see include/thor/algos/checkpoint.h.
+#include "thor/algos/checkpoint.h"
+
+#include <cstring>
+
+#include "thor/core/check.h"
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/rng.h"
+
+namespace thor::algos {
+namespace {
+
+constexpr char kMagic[8] = {'T', 'H', 'O', 'R', 'P', 'O', 'L', '\0'};
+constexpr size_t kFixedHeader = 32;
+
+template <typename T>
+void Put(std::string* out, T value) {
+  char buf[sizeof(T)];
+  std::memcpy(buf, &value, sizeof(T));  // the project targets little-endian x86-64
+  out->append(buf, sizeof(T));
+}
+
+template <typename T>
+T Get(const std::string& in, size_t at) {
+  T value;
+  std::memcpy(&value, in.data() + at, sizeof(T));
+  return value;
+}
+
+uint64_t Checksum(const char* data, size_t size) { return HashName(std::string_view(data, size)); }
+
+}  // namespace
+
+std::string EncodeCheckpoint(const nn::Policy& policy, const nn::ObsFilter& filter, const Json& meta) {
+  Json header;
+  header["kind"] = policy.kind() == nn::PolicyKind::kCategorical ? "categorical" : "gaussian";
+  header["obs_dim"] = policy.obs_dim();
+  header["action_size"] = policy.action_size();
+  header["hidden"] = policy.net().hidden();
+  header["activation"] = nn::ActivationName(policy.net().activation());
+  header["init_log_std"] = 0.0;
+  header["filter_dim"] = filter.dim();
+  header["filter_clip"] = filter.clip();
+  header["filter_count"] = filter.count();
+  header["meta"] = meta;
+  const std::string text = header.dump();
+  const Vec params = policy.GetParams();
+  const uint64_t payload = uint64_t(params.size() + 2 * filter.dim());
+  std::string out(kMagic, 8);
+  Put<uint32_t>(&out, kCheckpointVersion);
+  Put<uint32_t>(&out, 0);
+  Put<uint64_t>(&out, text.size());
+  Put<uint64_t>(&out, payload);
+  out += text;
+  for (Index i = 0; i < params.size(); ++i) Put<double>(&out, params[i]);
+  for (Index i = 0; i < filter.dim(); ++i) Put<double>(&out, filter.mean()[i]);
+  for (Index i = 0; i < filter.dim(); ++i) Put<double>(&out, filter.m2()[i]);
+  Put<uint64_t>(&out, Checksum(out.data(), out.size()));
+  return out;
+}
+
+PolicyCheckpoint DecodeCheckpoint(const std::string& bytes, const std::string& where) {
+  Require(bytes.size() >= kFixedHeader + 8,
+          Str(where, ": not a THOR policy checkpoint or truncated (", bytes.size(), " bytes)"));
+  Require(std::memcmp(bytes.data(), kMagic, 8) == 0, Str(where, ": not a THOR policy checkpoint (bad magic)"));
+  const uint32_t version = Get<uint32_t>(bytes, 8);
+  Require(version == kCheckpointVersion,
+          Str(where, ": checkpoint format version ", version, " is not supported (expected ", kCheckpointVersion, ")"));
+  const uint64_t header_len = Get<uint64_t>(bytes, 16);
+  const uint64_t payload = Get<uint64_t>(bytes, 24);
+  Require(header_len < (uint64_t(1) << 32) && payload < (uint64_t(1) << 40),
+          Str(where, ": corrupt checkpoint (implausible sizes)"));
+  const uint64_t expected = kFixedHeader + header_len + 8 * payload + 8;
+  Require(bytes.size() >= expected,
+          Str(where, ": truncated checkpoint (expected ", expected, " bytes, got ", bytes.size(), ")"));
+  Require(bytes.size() == expected,
+          Str(where, ": corrupt checkpoint (", bytes.size() - expected, " trailing bytes)"));
+  Require(Get<uint64_t>(bytes, expected - 8) == Checksum(bytes.data(), expected - 8),
+          Str(where, ": corrupt checkpoint (checksum mismatch)"));
+  Json h;
+  try {
+    h = Json::parse(bytes.substr(kFixedHeader, header_len));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(Str(where, ": corrupt checkpoint header: ", e.what()));
+  }
+  std::string kind, activation;
+  int obs_dim = 0, action_size = 0, filter_dim = 0;
+  std::vector<int> hidden;
+  double init_log_std = 0, clip = 5;
+  int64_t count = 0;
+  ReadKey(h, "kind", &kind, where);
+  ReadKey(h, "obs_dim", &obs_dim, where);
+  ReadKey(h, "action_size", &action_size, where);
+  ReadKey(h, "hidden", &hidden, where);
+  ReadKey(h, "activation", &activation, where);
+  ReadKey(h, "init_log_std", &init_log_std, where);
+  ReadKey(h, "filter_dim", &filter_dim, where);
+  ReadKey(h, "filter_clip", &clip, where);
+  ReadKey(h, "filter_count", &count, where);
+  Require(kind == "categorical" || kind == "gaussian", Str(where, ": unknown policy kind '", kind, "'"));
+  Require(obs_dim > 0 && action_size > 0 && filter_dim == obs_dim,
+          Str(where, ": inconsistent dimensions in the checkpoint header"));
+  PolicyCheckpoint ck;
+  ck.policy = nn::Policy(kind == "categorical" ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
+                         action_size, hidden, nn::ParseActivation(activation), init_log_std);
+  Require(uint64_t(ck.policy.num_params() + 2 * obs_dim) == payload,
+          Str(where, ": checkpoint payload holds ", payload, " numbers, the header's policy needs ",
+              ck.policy.num_params() + 2 * obs_dim));
+  size_t at = kFixedHeader + header_len;
+  Vec params(ck.policy.num_params()), mean(obs_dim), m2(obs_dim);
+  for (Index i = 0; i < params.size(); ++i, at += 8) params[i] = Get<double>(bytes, at);
+  for (Index i = 0; i < obs_dim; ++i, at += 8) mean[i] = Get<double>(bytes, at);
+  for (Index i = 0; i < obs_dim; ++i, at += 8) m2[i] = Get<double>(bytes, at);
+  ck.policy.SetParams(params);
+  ck.filter = nn::ObsFilter(obs_dim, clip);
+  ck.filter.SetState(count, mean, m2);
+  ck.meta = h.value("meta", Json::object());
+  return ck;
+}
+
+void SaveCheckpoint(const std::string& path, const nn::Policy& policy, const nn::ObsFilter& filter,
+                    const Json& meta) {
+  WriteFileAtomic(path, EncodeCheckpoint(policy, filter, meta));
+}
+
+PolicyCheckpoint LoadCheckpoint(const std::string& path) { return DecodeCheckpoint(ReadFile(path), path); }
+
+}  // namespace thor::algos

@@ -1,0 +1,150 @@
+#include "thor/algos/trpo.h"
+
+#include <gtest/gtest.h>
+
+#include "thor/algos/checkpoint.h"
+#include "thor/algos/critic.h"
+#include "thor/core/error.h"
+
+namespace thor::algos {
+namespace {
+
+struct Problem {
+  nn::Policy policy;
+  Mat obs, actions, dist;
+  Vec adv;
+};
+
+Problem MakeProblem(nn::PolicyKind kind, uint64_t seed, Index n = 200) {
+  Rng rng(seed);
+  Problem p;
+  p.policy = nn::Policy(kind, 3, kind == nn::PolicyKind::kCategorical ? 3 : 2, {8}, nn::Activation::kTanh);
+  p.policy.Init(rng, 1.0);
+  p.obs.resize(3, n);
+  for (Index i = 0; i < p.obs.size(); ++i) p.obs.data()[i] = rng.Normal();
+  nn::PolicyWorkspace ws;
+  p.policy.Forward(p.obs, &ws);
+  p.dist = ws.dist;
+  p.actions.resize(p.policy.action_rows(), n);
+  p.policy.Sample(ws.dist, rng, p.actions);
+  // advantages that favour action 0 / positive first action coordinate
+  p.adv.resize(n);
+  for (Index j = 0; j < n; ++j) p.adv[j] = (p.actions(0, j) < 0.5 ? 1.0 : -1.0) + 0.1 * rng.Normal();
+  return p;
+}
+
+class TrpoTest : public ::testing::TestWithParam<nn::PolicyKind> {};
+
+TEST_P(TrpoTest, FullStepSitsOnTheKlBoundAndImprovesTheSurrogate) {
+  Problem p = MakeProblem(GetParam(), 1);
+  TrpoOptions options;
+  options.cg_iters = 200;  // exact solve on this small problem
+  TrpoUpdater trpo(options);
+  const Vec theta_old = p.policy.GetParams();
+  const TrpoStepSummary s = trpo.Step(p.obs, p.actions, p.dist, p.adv, &p.policy);
+  ASSERT_TRUE(s.accepted);
+  const Vec delta = p.policy.GetParams() - theta_old;
+  // 0.5 delta' (F + damping I) delta = frac^2 max_kl, at the old parameters
+  nn::Policy old = p.policy;
+  old.SetParams(theta_old);
+  nn::PolicyWorkspace ws;
+  old.Forward(p.obs, &ws);
+  Vec fd(delta.size());
+  old.FisherVectorProduct(p.obs, &ws, delta, options.cg_damping, fd);
+  EXPECT_NEAR(0.5 * delta.dot(fd), s.step_fraction * s.step_fraction * options.max_kl, 1e-9);
+  // the reported improvement is the surrogate's, recomputed here
+  nn::PolicyWorkspace ws_new;
+  p.policy.Forward(p.obs, &ws_new);
+  Vec lp_new(p.obs.cols()), lp_old(p.obs.cols());
+  p.policy.LogProb(ws_new.dist, p.actions, lp_new);
+  p.policy.LogProb(p.dist, p.actions, lp_old);
+  const double surr = ((lp_new - lp_old).array().exp() * p.adv.array()).mean();
+  EXPECT_NEAR(surr - p.adv.mean(), s.improvement, 1e-12);
+  EXPECT_GT(s.improvement, 0.0);
+  EXPECT_GT(s.kl, 0.0);
+  EXPECT_LT(s.kl, 2.0 * options.max_kl);
+}
+
+TEST_P(TrpoTest, ZeroAdvantagesKeepTheOldParameters) {
+  Problem p = MakeProblem(GetParam(), 2);
+  p.adv.setZero();
+  TrpoUpdater trpo({});
+  const Vec theta_old = p.policy.GetParams();
+  const TrpoStepSummary s = trpo.Step(p.obs, p.actions, p.dist, p.adv, &p.policy);
+  EXPECT_FALSE(s.accepted);
+  EXPECT_EQ(s.step_fraction, 0.0);
+  EXPECT_TRUE(p.policy.GetParams() == theta_old);
+  EXPECT_EQ(s.kl, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, TrpoTest, ::testing::Values(nn::PolicyKind::kCategorical, nn::PolicyKind::kGaussian));
+
+TEST(CriticTest, FitMixesTargetsAndLowersTheLoss) {
+  Rng rng(3);
+  Critic critic(2, {16}, nn::Activation::kTanh, /*horizon=*/100, CriticOptions{});
+  critic.Init(rng, 0.1);
+  const Index n = 300;
+  Mat obs(2, n);
+  IVec t(n);
+  for (Index j = 0; j < n; ++j) {
+    obs(0, j) = rng.Normal();
+    obs(1, j) = rng.Normal();
+    t[j] = int(j % 100);
+  }
+  Mat f;
+  critic.Features(obs, t, &f);
+  EXPECT_EQ(f.rows(), 3);
+  EXPECT_EQ(f(2, 50), 0.5);  // t / H
+  const Vec target = (f.row(0).array().sin() + f.row(2).array()).matrix().transpose();
+  Vec current(n);
+  critic.Predict(f, current);
+  // the objective at the warm start: MSE to 0.1 target + 0.9 current, plus l2 |W|^2
+  const Vec mixed = 0.1 * target + 0.9 * current;
+  double w2 = 0;
+  for (int l = 0; l < critic.net().num_layers(); ++l) w2 += critic.net().W(l).squaredNorm();
+  const CriticFitSummary s = critic.Fit(f, target, current);
+  EXPECT_NEAR(s.loss_before, (current - mixed).squaredNorm() / n + 1e-3 * w2, 1e-12);
+  EXPECT_LT(s.loss_after, 0.5 * s.loss_before);
+  EXPECT_EQ(s.iterations, 25);
+}
+
+TEST(CheckpointTest, RoundTripsAndDetectsTruncationAndCorruption) {
+  Rng rng(4);
+  nn::Policy policy(nn::PolicyKind::kGaussian, 3, 2, {5}, nn::Activation::kTanh, -0.5);
+  policy.Init(rng, 0.1);
+  nn::ObsFilter filter(3);
+  Mat x(3, 4);
+  for (Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
+  filter.Update(x);
+  const std::string bytes = EncodeCheckpoint(policy, filter, {{"env", "X"}});
+  const PolicyCheckpoint back = DecodeCheckpoint(bytes, "mem");
+  EXPECT_TRUE(back.policy.GetParams() == policy.GetParams());
+  EXPECT_EQ(back.policy.kind(), nn::PolicyKind::kGaussian);
+  EXPECT_EQ(back.filter.count(), 4);
+  EXPECT_TRUE(back.filter.mean() == filter.mean());
+  EXPECT_TRUE(back.filter.m2() == filter.m2());
+  EXPECT_EQ(back.meta["env"], "X");
+  auto message = [](const std::string& b) {
+    try {
+      DecodeCheckpoint(b, "f.bin");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(bytes.substr(0, bytes.size() - 9)).find("truncated"), std::string::npos);
+  EXPECT_NE(message(bytes.substr(0, 10)).find("truncated"), std::string::npos);
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x10;
+  EXPECT_NE(message(flipped).find("checksum"), std::string::npos);
+  std::string bad_magic = bytes;
+  bad_magic[0] = 'X';
+  EXPECT_NE(message(bad_magic).find("magic"), std::string::npos);
+  std::string version = bytes;
+  version[8] = 9;
+  EXPECT_NE(message(version).find("version 9"), std::string::npos);
+  EXPECT_NE(message(bytes + "x").find("trailing"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace thor::algos
