@@ -2,3 +2,4 @@
 add_subdirectory(core)
 add_subdirectory(envs)
 add_subdirectory(algos)
+add_subdirectory(exp)

@@ -16,3 +16,4 @@ target_compile_definitions(thor_testing PUBLIC
 
 add_subdirectory(core)
 add_subdirectory(algos)
+add_subdirectory(exp)
