@@ -1,3 +1,4 @@
 target_sources(thor PRIVATE
+  adam.cc
   mlp.cc
 )
