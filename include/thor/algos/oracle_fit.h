@@ -1,0 +1,191 @@
+// Training the oracle V^e from expert demonstrations by TD learning (spec thor.md §6, the authors'
+// procedure), and the network oracle it produces.
+//
+// Network: input (raw observation, step index t) standardised by the training demonstrations' mean and
+// std; one hidden layer of 64 tanh units; linear output; MSE + l2 * sum of squared weights (biases
+// free); Adam; minibatches of 32; Glorot-uniform weights, zero biases.
+// Schedule (method td-schedule): Monte-Carlo discounted returns for 10 epochs, then TD fits with
+// lookahead n = 49, 47, ..., 3, 1 (5 epochs each) on the targets
+//   y_t = sum_{i<m} gamma^i r_{t+i} + gamma^m f(s_{t+m}, t+m),   m = min(n, T - t),
+// with f frozen at the start of each stage. The lookahead is cut at the path end; the value there is 0
+// when the path is finished (terminated, or reached the horizon H, after which the value is 0, spec §1),
+// and f(s_T) otherwise (a demonstration cut before H; its Monte-Carlo return takes 0 there).
+// Options: method td0 (stages of n = 1 only, from the initial network) and mc (Monte-Carlo only).
+//
+// Choice of this project (the spec is silent): targets are standardised by the training set's
+// Monte-Carlo returns (mean and std, fixed for the whole fit) and the network predicts the standardised
+// value, so that Adam's step size suits tasks whose returns are O(100). `standardize_targets = false`
+// gives the literal procedure.
+//
+// Reward convention: V^e is a reward-to-go (the paper's cost-to-go is -V^e).
+#ifndef THOR_ALGOS_ORACLE_FIT_H_
+#define THOR_ALGOS_ORACLE_FIT_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "thor/algos/oracle.h"
+#include "thor/core/json_config.h"
+#include "thor/core/types.h"
+#include "thor/exp/demonstrations.h"
+#include "thor/nn/adam.h"
+#include "thor/nn/mlp.h"
+
+namespace thor::algos {
+
+// ------------------------------------------------------------------------------------------------
+// Targets over one path (pure functions). `values` has T + 1 entries: f at s_0 .. s_T, where the last
+// entry is the value after the path end (0 for a finished path).
+
+// n-step targets y_t = sum_{i<m} gamma^i r_{t+i} + gamma^m values[t+m], m = min(n, T - t); n >= 1.
+void NStepTargets(const Eigen::Ref<const Vec>& rewards, const Eigen::Ref<const Vec>& values,
+                  double discount, int lookahead, Eigen::Ref<Vec> targets);
+
+// Monte-Carlo discounted returns G_t = sum_{i<T-t} gamma^i r_{t+i} + gamma^{T-t} end_value.
+void DiscountedReturns(const Eigen::Ref<const Vec>& rewards, double discount, double end_value,
+                       Eigen::Ref<Vec> returns);
+
+// Targets of one demonstrated episode: `values` holds f at s_0 .. s_T (T + 1 entries); they are
+// replaced by 0 at step indices >= horizon and at s_T when the episode is finished (terminated or at
+// the horizon). lookahead >= 1 gives NStepTargets; lookahead = 0 the Monte-Carlo returns (0 after
+// the path end, whatever `values` holds).
+void EpisodeTargets(const exp::Episode& episode, int horizon, const Eigen::Ref<const Vec>& values,
+                    double discount, int lookahead, Eigen::Ref<Vec> targets);
+
+// The lookaheads of the TD schedule: max, max - stride, ..., down to 1 (or the last value >= 1 and
+// then 1), e.g. 49, 47, ..., 3, 1.
+std::vector<int> TdScheduleLookaheads(int max_lookahead, int stride);
+
+// ------------------------------------------------------------------------------------------------
+
+// V^e as a network on standardised (raw observation, t); 0 for t >= horizon (spec §1).
+class MlpOracle final : public CostToGoOracle {
+ public:
+  MlpOracle() = default;
+  MlpOracle(nn::Mlp net, Vec input_mean, Vec input_std, double target_mean, double target_scale,
+            int horizon);
+
+  void Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
+              Eigen::Ref<Vec> out) const override;
+  int obs_dim() const override { return static_cast<int>(input_mean_.size()) - 1; }
+
+  // Standardised network inputs (obs_dim + 1 rows) for raw observations and step indices.
+  void Features(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
+                Eigen::Ref<Mat> features) const;
+
+  const nn::Mlp& net() const { return net_; }
+  nn::Mlp& mutable_net() { return net_; }
+  const Vec& input_mean() const { return input_mean_; }
+  const Vec& input_std() const { return input_std_; }
+  double target_mean() const { return target_mean_; }
+  double target_scale() const { return target_scale_; }
+  int horizon() const { return horizon_; }
+
+ private:
+  nn::Mlp net_;
+  Vec input_mean_;  // obs_dim + 1 (the last entry is for t)
+  Vec input_std_;
+  double target_mean_ = 0.0;   // V = target_mean + target_scale * net output
+  double target_scale_ = 1.0;
+  int horizon_ = 0;
+};
+
+enum class OracleFitMethod { kTdSchedule, kTd0, kMonteCarlo };
+// Parses "td-schedule" / "td0" / "mc"; throws thor::Error otherwise.
+OracleFitMethod ParseOracleFitMethod(const std::string& name);
+const char* OracleFitMethodName(OracleFitMethod method);
+
+struct OracleFitConfig {
+  OracleFitMethod method = OracleFitMethod::kTdSchedule;
+  double discount = 0.995;         // gamma of V^e: use the policy search's (spec §4 default)
+  int hidden = 64;                 // tanh units of the one hidden layer
+  double l2 = 1e-5;                // weight of the sum of squared weights in the loss
+  nn::AdamConfig adam;             // Adam (lr 1e-3 default)
+  int minibatch = 32;              // minibatch size
+  int mc_epochs = 10;              // epochs of the Monte-Carlo stage (td-schedule and mc)
+  int td_epochs = 5;               // epochs of each TD stage
+  int max_lookahead = 49;          // first lookahead of the TD schedule
+  int lookahead_stride = 2;        // decrease of the lookahead between stages
+  int td0_stages = 30;             // number of n = 1 stages of method td0
+  bool standardize_targets = true; // predict standardised values (see the file comment)
+  double holdout_fraction = 0.2;   // share of episodes held out for the accuracy report
+  uint64_t seed = 0;               // split, init and minibatch order
+
+  bool Validate(std::string* error) const;
+  Json ToJson() const;
+  // Reads the keys above from `j` (unknown keys rejected); `where` names the source.
+  static OracleFitConfig FromJson(const Json& j, const std::string& where);
+};
+
+// Accuracy of V^e against the discounted Monte-Carlo returns of a set of episodes (every state
+// s_t with t < T).
+struct OracleAccuracy {
+  int episodes = 0;
+  int64_t states = 0;
+  double rmse = 0.0;
+  double mae = 0.0;
+  double r2 = 0.0;           // 1 - SSE / SST (SST about the set's own mean return)
+  double return_mean = 0.0;  // mean MC return of the set
+  double return_std = 0.0;
+  // RMSE per bin of step indices [bin_edges[i], bin_edges[i+1]); empty bins have states 0.
+  std::vector<int> bin_edges;
+  std::vector<double> bin_rmse;
+  std::vector<int64_t> bin_states;
+
+  Json ToJson() const;
+};
+
+// One stage of the fit.
+struct OracleStageLog {
+  std::string name;     // "mc", "td49", ..., "td1"
+  int lookahead = 0;    // 0 for mc
+  int epochs = 0;
+  double train_loss = 0.0;     // mean minibatch MSE (standardised units) of the last epoch
+  double holdout_rmse = 0.0;   // against held-out MC returns after the stage (NaN without holdout)
+};
+
+struct OracleFitResult {
+  MlpOracle oracle;
+  std::vector<int> train_episodes;    // indices into demos.episodes
+  std::vector<int> holdout_episodes;
+  OracleAccuracy train_accuracy;
+  OracleAccuracy holdout_accuracy;    // episodes = 0 without holdout
+  std::vector<OracleStageLog> stages;
+
+  Json ToJson() const;  // everything but the network
+};
+
+// Accuracy of `oracle` on the episodes `which` of `demos` (all if empty) with `bins` step-index bins
+// over [0, horizon).
+OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const exp::Demonstrations& demos,
+                              const std::vector<int>& which, double discount, int bins = 10);
+
+// Fits V^e to `demos` (validated) by `config`. `progress`, if set, is called after every stage.
+OracleFitResult FitOracle(const exp::Demonstrations& demos, const OracleFitConfig& config,
+                          const std::function<void(const OracleStageLog&)>& progress = {});
+
+// ------------------------------------------------------------------------------------------------
+// The oracle file (src/algos/oracle_file.cc): JSON, format "thor-oracle" version 1, holding the task,
+// the horizon and discount, the input standardisation, the target scale, the network, the fit report
+// (`meta`), and an FNV-1a checksum of the canonical dump of everything else. LoadOracle (oracle.h)
+// reads it.
+
+// Writes `oracle` atomically to `path`. `meta` (e.g. the fit report and the demonstrations' path) is
+// stored as given; `env_id` and `discount` are checked by readers that care.
+void SaveOracle(const std::string& path, const MlpOracle& oracle, const std::string& env_id,
+                double discount, const Json& meta);
+
+// Reads an oracle file with its header; throws thor::Error naming the path and the problem.
+struct OracleFile {
+  MlpOracle oracle;
+  std::string env_id;
+  double discount = 0.0;
+  Json meta;
+};
+OracleFile ReadOracleFile(const std::string& path);
+
+}  // namespace thor::algos
+
+#endif  // THOR_ALGOS_ORACLE_FIT_H_
