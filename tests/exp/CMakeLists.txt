@@ -1,3 +1,3 @@
-thor_add_test(exp_test SOURCES demonstrations_test.cc LABELS unit)
+thor_add_test(exp_test SOURCES demonstrations_test.cc expert_rollout_test.cc LABELS unit)
 target_include_directories(exp_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(exp_test PRIVATE ${HDF5_C_LIBRARIES})

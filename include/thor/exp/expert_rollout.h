@@ -1,0 +1,36 @@
+// Recording demonstrations from an expert policy (spec thor.md §5, step 2): the *stochastic* expert
+// acts on its filtered observations (the filter frozen as saved with the policy) for whole episodes
+// until at least `min_steps` steps are recorded; the raw observations s_0 .. s_T, actions, the task's
+// own rewards, terminated/truncated and the step index are kept.
+//
+// Seeds: episode e is reset with DeriveSeed(seed, "demos/reset/<e>") (stored as the episode's seed);
+// actions come from one stream DeriveSeed(seed, "demos/actions").
+#ifndef THOR_EXP_EXPERT_ROLLOUT_H_
+#define THOR_EXP_EXPERT_ROLLOUT_H_
+
+#include <cstdint>
+#include <functional>
+
+#include "thor/envs/env.h"
+#include "thor/exp/demonstrations.h"
+#include "thor/nn/obs_filter.h"
+#include "thor/nn/policy.h"
+
+namespace thor::exp {
+
+struct ExpertRolloutConfig {
+  int64_t min_steps = 25000;   // at least this many steps, in whole episodes (10000 for Acrobot)
+  uint64_t seed = 0;           // reset and action streams
+  bool deterministic = false;  // act with the policy's mode instead of sampling (not the paper's)
+};
+
+// Rolls out `policy` on `env` (time limit as set on env). info.producer / commit are left to the
+// caller except commit, which is set to this binary's. Throws thor::Error if the policy does not fit
+// the env's spaces.
+Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
+                             const ExpertRolloutConfig& config,
+                             const std::function<void(int64_t steps)>& progress = {});
+
+}  // namespace thor::exp
+
+#endif  // THOR_EXP_EXPERT_ROLLOUT_H_

@@ -1,0 +1,81 @@
+#include "thor/exp/expert_rollout.h"
+
+#include <string>
+#include <vector>
+
+#include "thor/core/build_info.h"
+#include "thor/core/check.h"
+#include "thor/core/error.h"
+#include "thor/core/rng.h"
+
+namespace thor::exp {
+
+Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
+                             const ExpertRolloutConfig& config,
+                             const std::function<void(int64_t steps)>& progress) {
+  const envs::Space& action_space = env.action_space();
+  const bool discrete = action_space.is_discrete();
+  Require(config.min_steps >= 1, Str("demonstrations: min_steps must be >= 1, got ", config.min_steps));
+  Require(policy.obs_dim() == env.obs_dim() && filter.dim() == env.obs_dim(),
+          Str("expert policy takes ", policy.obs_dim(), " observations (filter ", filter.dim(), "), ",
+              env.id(), " gives ", env.obs_dim()));
+  Require(discrete == (policy.kind() == nn::PolicyKind::kCategorical) &&
+              (discrete ? policy.action_size() == action_space.n
+                        : policy.action_size() == action_space.dim()),
+          Str("expert policy's actions (", policy.action_size(),
+              policy.kind() == nn::PolicyKind::kCategorical ? " categorical" : " Gaussian",
+              ") do not fit ", env.id(), "'s action space ", action_space.ToString()));
+
+  Demonstrations demos;
+  demos.info.env_id = env.id();
+  demos.info.horizon = env.horizon();
+  demos.info.obs_dim = env.obs_dim();
+  demos.info.act_dim = env.act_dim();
+  demos.info.action_n = discrete ? action_space.n : 0;
+  demos.info.commit = GitCommit();
+
+  Rng action_rng(DeriveSeed(config.seed, "demos/actions"));
+  const int d = env.obs_dim();
+  Vec obs(d);
+  Mat filtered(d, 1);
+  Mat action(policy.action_rows(), 1);
+  nn::PolicyWorkspace ws;
+  int64_t total = 0;
+  for (int64_t e = 0; total < config.min_steps; ++e) {
+    // one whole episode
+    Episode ep;
+    ep.id = e;
+    const uint64_t reset_seed = DeriveSeed(config.seed, Str("demos/reset/", e));
+    ep.seed = static_cast<int64_t>(reset_seed >> 1);  // HDF5 int64; the reset uses this value
+    env.Reset(static_cast<uint64_t>(ep.seed), obs);
+    std::vector<double> observations(obs.data(), obs.data() + d);
+    std::vector<double> actions, rewards;
+    for (int t = 0;; ++t) {
+      ep.time_steps.push_back(t);
+      filter.Apply(obs, filtered);
+      policy.Forward(filtered, &ws);
+      if (config.deterministic) policy.Mode(ws.dist, action);
+      else policy.Sample(ws.dist, action_rng, action);
+      actions.insert(actions.end(), action.data(), action.data() + action.size());
+      const envs::StepResult step = env.Step(action.col(0), obs);
+      observations.insert(observations.end(), obs.data(), obs.data() + d);
+      rewards.push_back(step.reward);
+      ep.terminations.push_back(step.terminated);
+      ep.truncations.push_back(step.truncated);
+      if (step.terminated || step.truncated) {
+        ep.time_steps.push_back(t + 1);
+        break;
+      }
+    }
+    const Index T = static_cast<Index>(rewards.size());
+    ep.observations = Eigen::Map<const Mat>(observations.data(), d, T + 1);
+    ep.actions = Eigen::Map<const Mat>(actions.data(), policy.action_rows(), T);
+    ep.rewards = Eigen::Map<const Vec>(rewards.data(), T);
+    total += T;
+    demos.episodes.push_back(std::move(ep));
+    if (progress) progress(total);
+  }
+  return demos;
+}
+
+}  // namespace thor::exp

@@ -1,0 +1,115 @@
+#include "thor/exp/expert_rollout.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "thor/core/error.h"
+#include "thor/core/rng.h"
+
+namespace thor::exp {
+namespace {
+
+// A walk on the integers: x_0 ~ UniformInt(3), action 1 moves right, 0 left; reward -1 per step;
+// terminated when x reaches 4; horizon 6 by default.
+envs::EnvSpec WalkSpec() {
+  envs::EnvSpec spec;
+  spec.id = "Walk-v0";
+  spec.max_episode_steps = 6;
+  return spec;
+}
+
+class Walk final : public envs::Env {
+ public:
+  Walk()
+      : Env(WalkSpec(), envs::Space::Box(Vec::Constant(1, -10), Vec::Constant(1, 10)),
+            envs::Space::Discrete(2)) {}
+  int state_dim() const override { return 1; }
+  Vec GetState() const override { return Vec::Constant(1, x_); }
+  void SetState(const Eigen::Ref<const Vec>& s) override { x_ = s(0); }
+  void Observe(Eigen::Ref<Vec> obs) const override { obs(0) = x_; }
+
+ protected:
+  void DoReset(Rng& rng) override { x_ = double(rng.UniformInt(3)); }
+  envs::StepResult DoStep(const Eigen::Ref<const Vec>& a) override {
+    x_ += a(0) == 1 ? 1.0 : -1.0;
+    return {.reward = -1.0, .terminated = x_ >= 4, .truncated = false};
+  }
+
+ private:
+  double x_ = 0;
+};
+
+nn::Policy RightLeaning() {
+  nn::Policy policy(nn::PolicyKind::kCategorical, 1, 2, {4});
+  Rng rng(3);
+  policy.Init(rng, 1.0);
+  return policy;
+}
+
+TEST(ExpertRolloutTest, WholeEpisodesUntilEnoughStepsAndReplayable) {
+  Walk env;
+  const nn::Policy policy = RightLeaning();
+  const nn::ObsFilter filter(1);
+  const Demonstrations d = RollOutExpert(env, policy, filter, {.min_steps = 50, .seed = 5});
+  d.Validate("test");
+  EXPECT_EQ(d.info.env_id, "Walk-v0");
+  EXPECT_EQ(d.info.horizon, 6);
+  EXPECT_EQ(d.info.action_n, 2);
+  // at least 50 steps, and the last episode was started below 50
+  EXPECT_GE(d.total_steps(), 50);
+  EXPECT_LT(d.total_steps() - d.episodes.back().length(), 50);
+  bool some_terminated = false, some_truncated = false;
+  for (const Episode& ep : d.episodes) {
+    // each episode ends exactly once, at its last step
+    EXPECT_TRUE(ep.terminations.back() || ep.truncations.back());
+    some_terminated |= ep.terminations.back() != 0;
+    some_truncated |= ep.truncations.back() != 0;
+    EXPECT_EQ(ep.time_steps.front(), 0);
+    EXPECT_EQ(ep.time_steps.back(), ep.length());
+    EXPECT_TRUE(ep.Finished(6));
+    // replaying the recorded actions from the recorded seed gives the recorded observations
+    Walk replay;
+    Vec obs(1);
+    replay.Reset(static_cast<uint64_t>(ep.seed), obs);
+    EXPECT_EQ(obs(0), ep.observations(0, 0));
+    for (int t = 0; t < ep.length(); ++t) {
+      const envs::StepResult r = replay.Step(ep.actions.col(t), obs);
+      EXPECT_EQ(obs(0), ep.observations(0, t + 1));
+      EXPECT_EQ(r.reward, ep.rewards(t));
+      EXPECT_EQ(r.terminated, ep.terminations[t] != 0);
+      EXPECT_EQ(r.truncated, ep.truncations[t] != 0);
+    }
+  }
+  EXPECT_TRUE(some_terminated);
+  EXPECT_TRUE(some_truncated);
+}
+
+TEST(ExpertRolloutTest, SeededAndStochastic) {
+  Walk env;
+  const nn::Policy policy = RightLeaning();
+  const nn::ObsFilter filter(1);
+  const Demonstrations a = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 1});
+  const Demonstrations b = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 1});
+  const Demonstrations c = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 2});
+  ASSERT_EQ(a.episodes.size(), b.episodes.size());
+  for (size_t e = 0; e < a.episodes.size(); ++e) {
+    EXPECT_EQ(a.episodes[e].actions, b.episodes[e].actions);
+    EXPECT_EQ(a.episodes[e].observations, b.episodes[e].observations);
+  }
+  bool differs = a.episodes.size() != c.episodes.size();
+  for (size_t e = 0; !differs && e < a.episodes.size(); ++e)
+    differs = a.episodes[e].actions != c.episodes[e].actions;
+  EXPECT_TRUE(differs);
+}
+
+TEST(ExpertRolloutTest, RejectsAPolicyForAnotherTask) {
+  Walk env;
+  const nn::Policy policy(nn::PolicyKind::kCategorical, 1, 3, {4});
+  EXPECT_THROW(RollOutExpert(env, policy, nn::ObsFilter(1), {.min_steps = 5}), Error);
+  const nn::Policy wide(nn::PolicyKind::kCategorical, 2, 2, {4});
+  EXPECT_THROW(RollOutExpert(env, wide, nn::ObsFilter(2), {.min_steps = 5}), Error);
+}
+
+}  // namespace
+}  // namespace thor::exp
