@@ -3,6 +3,8 @@ target_sources(thor PRIVATE
   checkpoint.cc
   critic.cc
   oracle.cc
+  oracle_file.cc
+  oracle_fit.cc
   policy_search.cc
   rollout.cc
   trpo.cc

@@ -1,4 +1,5 @@
 target_sources(thor PRIVATE
+  adam.cc
   mlp.cc
   obs_filter.cc
   optim.cc
