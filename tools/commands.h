@@ -12,6 +12,8 @@ const std::string& CommandLine();
 
 // `thor env list|info|replay` (tools/env_command.cc).
 void AddEnvCommands(CLI::App& app);
+// thor train / eval / check (tools/train_command.cc).
+void AddTrainCommands(CLI::App& app);
 
 }  // namespace thor::cli
 

@@ -114,6 +114,12 @@ std::string RunName(const PolicySearchConfig& config) {
 
 namespace {
 
+std::string FormatFixed(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f", v);
+  return buf;
+}
+
 double ExplainedVariance(const Vec& pred, const Vec& target) {
   const double var = (target.array() - target.mean()).square().mean();
   const Vec diff = target - pred;
@@ -123,67 +129,57 @@ double ExplainedVariance(const Vec& pred, const Vec& target) {
 
 }  // namespace
 
-PolicySearchResult RunPolicySearch(const PolicySearchConfig& config, const CostToGoOracle* oracle,
-                                   const std::string& out_dir, const std::string& command_line,
-                                   bool show_progress) {
-  std::string error;
-  Require(config.Validate(&error), "config: " + error);
-  const auto t_start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  };
+class PolicySearchImpl {
+ public:
+  PolicySearchImpl(const PolicySearchConfig& c, const CostToGoOracle* o) : config(c), oracle(o) {
+    std::string error;
+    if (!config.Validate(&error)) throw Error("config: " + error);
+    // the task and its copies
+    envs::EnvOptions env_options;
+    env_options.horizon = config.horizon;
+    const std::string env_id = config.env;
+    envs::VectorEnv::Factory factory = [env_id, env_options] { return envs::MakeEnv(env_id, env_options); };
+    const std::unique_ptr<envs::Env> probe = factory();
+    obs_dim = probe->obs_dim();
+    H = probe->horizon();
+    k = EffectiveHorizonK(config, H);
+    if (oracle != nullptr)
+      Require(oracle->obs_dim() == obs_dim, Str("oracle expects observations of dimension ", oracle->obs_dim(),
+                                                ", task '", env_id, "' has ", obs_dim));
+    collector = std::make_unique<RolloutCollector>(factory, config.num_envs, config.num_threads,
+                                                   DeriveSeed(config.seed, "rollout"));
+    // policy, filter and critic, each initialised from its own stream
+    const nn::Activation act = nn::ParseActivation(config.activation);
+    const envs::Space& aspace = probe->action_space();
+    policy = nn::Policy(aspace.is_discrete() ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
+                        aspace.is_discrete() ? aspace.n : aspace.dim(), config.policy_hidden, act,
+                        config.init_log_std);
+    Rng policy_rng(DeriveSeed(config.seed, "policy_init"));
+    policy.Init(policy_rng, config.output_scale);
+    filter = nn::ObsFilter(obs_dim, config.obs_clip);
+    critic = Critic(obs_dim, config.critic_hidden, act, H,
+                    CriticOptions{config.critic_mix, config.critic_l2, config.critic_lbfgs_iters});
+    Rng critic_rng(DeriveSeed(config.seed, "critic_init"));
+    critic.Init(critic_rng, config.output_scale);
+    trpo = std::make_unique<TrpoUpdater>(
+        TrpoOptions{config.max_kl, config.cg_iters, config.cg_damping, config.max_backtracks, config.accept_ratio});
+    adv_config.discount = config.discount;
+    adv_config.gae_lambda = config.gae_lambda;
+    adv_config.horizon_k = k;
+    adv_config.tail = ParseTail(config.tail);
+  }
 
-  // the task and its copies
-  envs::EnvOptions env_options;
-  env_options.horizon = config.horizon;
-  const std::string env_id = config.env;
-  envs::VectorEnv::Factory factory = [env_id, env_options] { return envs::MakeEnv(env_id, env_options); };
-  const std::unique_ptr<envs::Env> probe = factory();
-  const int obs_dim = probe->obs_dim();
-  const int H = probe->horizon();
-  const int k = EffectiveHorizonK(config, H);
-  if (oracle != nullptr)
-    Require(oracle->obs_dim() == obs_dim, Str("oracle expects observations of dimension ", oracle->obs_dim(),
-                                              ", task '", env_id, "' has ", obs_dim));
-  RolloutCollector collector(factory, config.num_envs, config.num_threads, DeriveSeed(config.seed, "rollout"));
-
-  // policy, filter and critic, each initialised from its own stream
-  const nn::Activation act = nn::ParseActivation(config.activation);
-  const envs::Space& aspace = probe->action_space();
-  nn::Policy policy(aspace.is_discrete() ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
-                    aspace.is_discrete() ? aspace.n : aspace.dim(), config.policy_hidden, act,
-                    config.init_log_std);
-  Rng policy_rng(DeriveSeed(config.seed, "policy_init"));
-  policy.Init(policy_rng, config.output_scale);
-  nn::ObsFilter filter(obs_dim, config.obs_clip);
-  CriticOptions critic_options{config.critic_mix, config.critic_l2, config.critic_lbfgs_iters};
-  Critic critic(obs_dim, config.critic_hidden, act, H, critic_options);
-  Rng critic_rng(DeriveSeed(config.seed, "critic_init"));
-  critic.Init(critic_rng, config.output_scale);
-  TrpoUpdater trpo({config.max_kl, config.cg_iters, config.cg_damping, config.max_backtracks, config.accept_ratio});
-  AdvantageConfig adv_config;
-  adv_config.discount = config.discount;
-  adv_config.gae_lambda = config.gae_lambda;
-  adv_config.horizon_k = k;
-  adv_config.tail = ParseTail(config.tail);
-
-  Json full = config.ToJson();
-  full["resolved"] = {{"horizon", H}, {"horizon_k", k}, {"obs_dim", obs_dim}, {"oracle", oracle != nullptr}};
-  RunDir run_dir(out_dir, full, config.seed, command_line);
-  Logger logger(run_dir.File("progress.csv"), run_dir.File("progress.jsonl"));
-  ProgressLine progress(config.iterations, show_progress);
-
-  Batch batch;
-  Vec ve, shaped, values, advantages, returns, pred_after;
-  Mat features;
-  PolicySearchResult result;
-  double env_steps = 0;
-  for (int it = 0; it < config.iterations; ++it) {
-    // Alg. 1 line 4: roll out the current policy
-    collector.Collect(policy, &filter, /*filter_update=*/true, config.timesteps_per_batch, uint64_t(it),
-                      /*deterministic=*/false, &batch);
+  IterationReport Iterate(int it, Logger* logger) {
+    using Clock = std::chrono::steady_clock;
+    auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    IterationReport rep;
+    const Clock::time_point t0 = Clock::now();
+    // Alg. 1 line 4: roll out the current policy (whole episodes)
+    collector->Collect(policy, &filter, /*filter_update=*/true, config.timesteps_per_batch, uint64_t(it),
+                       /*deterministic=*/false, &batch);
     const Index T = batch.num_steps();
     env_steps += double(batch.env_steps);
+    const Clock::time_point t1 = Clock::now();
 
     // eq. 1: shaped rewards r' = r + gamma Ve(s', t+1) - Ve(s, t), Ve = 0 after a path's end
     shaped = batch.rewards;
@@ -192,13 +188,12 @@ PolicySearchResult RunPolicySearch(const PolicySearchConfig& config, const CostT
       oracle->Values(batch.raw_obs, batch.time_steps, ve);
       for (int p = 0; p < batch.num_paths(); ++p) {
         const Index s = batch.path_start[p], L = batch.path_length[p];
-        Vec v(L + 1);
-        v.head(L) = ve.segment(s, L);
-        v[L] = 0.0;
-        ShapeRewards(batch.rewards.segment(s, L), v, config.discount, shaped.segment(s, L));
+        path_values.resize(L + 1);
+        path_values.head(L) = ve.segment(s, L);
+        path_values[L] = 0.0;
+        ShapeRewards(batch.rewards.segment(s, L), path_values, config.discount, shaped.segment(s, L));
       }
     }
-
     // old critic b(s, t/H), 0 after the end of a path; k-step truncated GAE per path (spec §3)
     critic.Features(batch.obs, batch.time_steps, &features);
     values.resize(T);
@@ -207,68 +202,136 @@ PolicySearchResult RunPolicySearch(const PolicySearchConfig& config, const CostT
     returns.resize(T);
     for (int p = 0; p < batch.num_paths(); ++p) {
       const Index s = batch.path_start[p], L = batch.path_length[p];
-      Vec b(L + 1);
-      b.head(L) = values.segment(s, L);
-      b[L] = 0.0;
-      TruncatedAdvantage(shaped.segment(s, L), b, adv_config, advantages.segment(s, L), returns.segment(s, L));
+      path_values.resize(L + 1);
+      path_values.head(L) = values.segment(s, L);
+      path_values[L] = 0.0;
+      TruncatedAdvantage(shaped.segment(s, L), path_values, adv_config, advantages.segment(s, L),
+                         returns.segment(s, L));
     }
     const double ev_before = ExplainedVariance(values, returns);
     Standardize(advantages);
+    const Clock::time_point t2 = Clock::now();
 
-    // refit the critic on G
+    // refit the critic on the truncated shaped return G
     const CriticFitSummary fit = critic.Fit(features, returns, values);
-    pred_after.resize(T);
-    critic.Predict(features, pred_after);
-    const double ev_after = ExplainedVariance(pred_after, returns);
+    const Clock::time_point t3 = Clock::now();
 
-    // TRPO step on the policy
-    const TrpoStepSummary step = trpo.Step(batch.obs, batch.actions, batch.dist, advantages, &policy);
+    // one TRPO step on the policy
+    const TrpoStepSummary step = trpo->Step(batch.obs, batch.actions, batch.dist, advantages, &policy);
+    const Clock::time_point t4 = Clock::now();
 
-    // log the row
     const Vec& ep = batch.episode_returns;
-    const double mean = ep.mean();
-    const double std = std::sqrt((ep.array() - mean).square().mean());
-    logger.Record("iteration", it);
-    logger.Record("env_steps", env_steps);
-    logger.Record("ep_reward_mean", mean);
-    logger.Record("ep_reward_std", std);
-    logger.Record("ep_count", double(batch.num_paths()));
-    logger.Record("ep_len_mean", double(T) / batch.num_paths());
-    logger.Record("kl", step.kl);
-    logger.Record("entropy", step.entropy);
-    logger.Record("wall_s", elapsed());
-    logger.Record("surrogate_improvement", step.improvement);
-    logger.Record("expected_improvement", step.expected_improvement);
-    logger.Record("line_search_fraction", step.step_fraction);
-    logger.Record("step_accepted", step.accepted ? 1 : 0);
-    logger.Record("cg_iterations", step.cg.iterations);
-    logger.Record("cg_residual", step.cg.final_residual);
-    logger.Record("critic_loss_before", fit.loss_before);
-    logger.Record("critic_loss_after", fit.loss_after);
-    logger.Record("critic_evals", fit.evaluations);
-    logger.Record("explained_variance_before", ev_before);
-    logger.Record("explained_variance_after", ev_after);
-    logger.Record("shaped_reward_mean", shaped.mean());
-    logger.Dump();
-    result.curve.push_back({it, mean, env_steps});
-    progress.Update(it + 1, Str("reward ", mean, "  ", long(env_steps / std::max(elapsed(), 1e-9)), " steps/s"));
+    rep.ep_reward_mean = ep.mean();
+    rep.ep_reward_std = std::sqrt((ep.array() - rep.ep_reward_mean).square().mean());
+    rep.ep_count = batch.num_paths();
+    rep.steps = T;
+    rep.policy_columns = collector->last_forward_columns();
+    rep.critic_evals = fit.evaluations;
+    rep.cg_iterations = step.cg.iterations;
+    rep.line_search_evals = step.line_search_evals;
+    rep.rollout_s = seconds(t0, t1);
+    rep.advantage_s = seconds(t1, t2);
+    rep.critic_s = seconds(t2, t3);
+    rep.policy_s = seconds(t3, t4);
+    if (logger != nullptr) {
+      // explained variance after the fit (diagnostic, outside the timed phases)
+      pred_after.resize(T);
+      critic.Predict(features, pred_after);
+      logger->Record("iteration", it);
+      logger->Record("env_steps", env_steps);
+      logger->Record("ep_reward_mean", rep.ep_reward_mean);
+      logger->Record("ep_reward_std", rep.ep_reward_std);
+      logger->Record("ep_count", rep.ep_count);
+      logger->Record("ep_len_mean", double(T) / rep.ep_count);
+      logger->Record("kl", step.kl);
+      logger->Record("entropy", step.entropy);
+      logger->Record("surrogate_improvement", step.improvement);
+      logger->Record("expected_improvement", step.expected_improvement);
+      logger->Record("line_search_fraction", step.step_fraction);
+      logger->Record("step_accepted", step.accepted ? 1 : 0);
+      logger->Record("cg_iterations", step.cg.iterations);
+      logger->Record("cg_residual", step.cg.final_residual);
+      logger->Record("critic_loss_before", fit.loss_before);
+      logger->Record("critic_loss_after", fit.loss_after);
+      logger->Record("critic_evals", fit.evaluations);
+      logger->Record("explained_variance_before", ev_before);
+      logger->Record("explained_variance_after", ExplainedVariance(pred_after, returns));
+      logger->Record("shaped_reward_mean", shaped.mean());
+    }
+    return rep;
+  }
 
+  PolicySearchConfig config;
+  const CostToGoOracle* oracle;
+  int obs_dim = 0, H = 0, k = 0;
+  std::unique_ptr<RolloutCollector> collector;
+  nn::Policy policy;
+  nn::ObsFilter filter;
+  Critic critic;
+  std::unique_ptr<TrpoUpdater> trpo;
+  AdvantageConfig adv_config;
+  Batch batch;
+  Vec ve, shaped, values, advantages, returns, pred_after, path_values;
+  Mat features;
+  double env_steps = 0;
+};
+
+PolicySearch::PolicySearch(const PolicySearchConfig& config, const CostToGoOracle* oracle)
+    : impl_(std::make_unique<PolicySearchImpl>(config, oracle)) {}
+PolicySearch::~PolicySearch() = default;
+IterationReport PolicySearch::Iterate(int it, Logger* logger) { return impl_->Iterate(it, logger); }
+int PolicySearch::horizon() const { return impl_->H; }
+int PolicySearch::horizon_k() const { return impl_->k; }
+int PolicySearch::obs_dim() const { return impl_->obs_dim; }
+bool PolicySearch::Finite() const {
+  return impl_->policy.GetParams().allFinite() && impl_->critic.net().params().allFinite();
+}
+void PolicySearch::Save(const std::string& path, const Json& meta) const {
+  SaveCheckpoint(path, impl_->policy, impl_->filter, meta);
+}
+std::vector<int> PolicySearch::policy_sizes() const { return impl_->policy.net().sizes(); }
+std::vector<int> PolicySearch::critic_sizes() const { return impl_->critic.net().sizes(); }
+
+PolicySearchResult RunPolicySearch(const PolicySearchConfig& config, const CostToGoOracle* oracle,
+                                   const std::string& out_dir, const std::string& command_line,
+                                   bool show_progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
+  PolicySearch search(config, oracle);
+  Json full = config.ToJson();
+  full["resolved"] = {{"horizon", search.horizon()}, {"horizon_k", search.horizon_k()},
+                      {"obs_dim", search.obs_dim()}, {"oracle", oracle != nullptr}};
+  RunDir run_dir(out_dir, full, config.seed, command_line);
+  Logger logger(run_dir.File("progress.csv"), run_dir.File("progress.jsonl"));
+  ProgressLine progress(config.iterations, show_progress);
+  PolicySearchResult result;
+  double env_steps = 0;
+  for (int it = 0; it < config.iterations; ++it) {
+    const IterationReport rep = search.Iterate(it, &logger);
+    env_steps += double(rep.steps);
+    logger.Record("wall_s", elapsed());
+    logger.Dump();
+    result.curve.push_back({it, rep.ep_reward_mean, env_steps});
+    progress.Update(it + 1, Str("reward ", FormatFixed(rep.ep_reward_mean), "  ",
+                                long(env_steps / std::max(elapsed(), 1e-9)), " steps/s"));
     if (config.checkpoint_every > 0 && (it + 1) % config.checkpoint_every == 0) {
       char name[64];
       std::snprintf(name, sizeof(name), "policy_iter%04d.bin", it + 1);
-      SaveCheckpoint(run_dir.File(name), policy, filter, {{"env", env_id}, {"iteration", it + 1}});
+      search.Save(run_dir.File(name), {{"env", config.env}, {"iteration", it + 1}});
     }
     // numerical trouble: stop and mark the run diverged
-    if (!policy.GetParams().allFinite() || !critic.net().params().allFinite() || !std::isfinite(mean)) {
+    if (!search.Finite() || !std::isfinite(rep.ep_reward_mean)) {
       result.diverged = true;
       break;
     }
-    if (config.stop_early && mean >= config.stop_reward) break;
+    if (config.stop_early && rep.ep_reward_mean >= config.stop_reward) break;
   }
   progress.Finish();
   result.wall_s = elapsed();
-  SaveCheckpoint(run_dir.File("policy.bin"), policy, filter,
-                 {{"env", env_id}, {"horizon", H}, {"iteration", int(result.curve.size())}});
+  search.Save(run_dir.File("policy.bin"),
+              {{"env", config.env}, {"horizon", search.horizon()}, {"iteration", int(result.curve.size())}});
   double last10 = 0;
   const size_t n = result.curve.size();
   const size_t from = n > 10 ? n - 10 : 0;

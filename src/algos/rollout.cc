@@ -42,6 +42,7 @@ struct RolloutCollector::Impl {
   std::vector<uint8_t> active;
   Mat filtered, actions;
   nn::PolicyWorkspace ws;
+  Index forward_columns = 0;
 
   Impl(const envs::VectorEnv::Factory& factory, int num_envs, int num_threads, uint64_t s)
       : vec(factory, num_envs, num_threads), seed(s), action_rng(DeriveSeed(s, "actions")),
@@ -56,6 +57,7 @@ RolloutCollector::~RolloutCollector() = default;
 
 int RolloutCollector::obs_dim() const { return impl_->vec.obs_dim(); }
 int RolloutCollector::horizon() const { return impl_->vec.env(0).horizon(); }
+Index RolloutCollector::last_forward_columns() const { return impl_->forward_columns; }
 
 void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, bool filter_update,
                                Index min_steps, uint64_t iteration, bool deterministic, Batch* batch) {
@@ -79,6 +81,7 @@ void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, 
   m.actions.resize(arows, n);
   Index recorded = 0;
   int num_active = n;
+  m.forward_columns = 0;
 
   while (num_active > 0) {
     const Mat& raw = m.vec.observations();
@@ -89,6 +92,7 @@ void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, 
     filter->Apply(raw, m.filtered);
     // one batched forward pass for all copies, actions drawn in copy order
     policy.Forward(m.filtered, &m.ws);
+    m.forward_columns += n;
     if (deterministic)
       policy.Mode(m.ws.dist, m.actions);
     else

@@ -82,8 +82,10 @@ void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
     z.colwise() += b(l);
     if (l == L - 1) break;
     // a_l = act(z_l)
+    // tanh(z) = 2 / (1 + exp(-2z)) - 1: Eigen 3.4 vectorises exp but not tanh for doubles, and this
+    // form saturates cleanly (exp overflow gives -1); absolute error ~1e-16
     if (activation_ == Activation::kTanh)
-      z = z.array().tanh();
+      z.array() = 2.0 / (1.0 + (-2.0 * z.array()).exp()) - 1.0;
     else
       z = z.array().max(0.0);
   }

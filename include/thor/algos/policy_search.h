@@ -13,11 +13,17 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "thor/algos/oracle.h"
 #include "thor/core/json_config.h"
+#include "thor/core/types.h"
+
+namespace thor {
+class Logger;
+}
 
 namespace thor::algos {
 
@@ -65,6 +71,40 @@ struct PolicySearchConfig {
 int EffectiveHorizonK(const PolicySearchConfig& config, int horizon);
 // runs/<env>__<algo>__k<k>__s<seed> name component ("kH" when k >= H).
 std::string RunName(const PolicySearchConfig& config);
+
+// What one iteration did: metrics, work counts (for FLOP accounting) and wall time per phase.
+struct IterationReport {
+  double ep_reward_mean = 0, ep_reward_std = 0;
+  int ep_count = 0;
+  Index steps = 0;            // steps in the batch
+  Index policy_columns = 0;   // columns the policy's forward pass ran on during the rollout
+  int critic_evals = 0;       // L-BFGS objective evaluations
+  int cg_iterations = 0;
+  int line_search_evals = 0;
+  double rollout_s = 0, advantage_s = 0, critic_s = 0, policy_s = 0;
+};
+
+class PolicySearchImpl;
+
+// The loop's state, one iteration at a time (RunPolicySearch drives it and logs; benchmarks time it).
+class PolicySearch {
+ public:
+  PolicySearch(const PolicySearchConfig& config, const CostToGoOracle* oracle);
+  ~PolicySearch();
+  // Runs iteration `it`, recording its row into `logger` when non-null.
+  IterationReport Iterate(int it, Logger* logger);
+  int horizon() const;
+  int horizon_k() const;
+  int obs_dim() const;
+  bool Finite() const;  // policy and critic parameters are finite
+  void Save(const std::string& path, const Json& meta) const;
+  // Multiply-adds of one forward pass of one sample through the policy / critic network.
+  std::vector<int> policy_sizes() const;
+  std::vector<int> critic_sizes() const;
+
+ private:
+  std::unique_ptr<PolicySearchImpl> impl_;
+};
 
 struct IterationStats {
   int iteration = 0;

@@ -49,6 +49,8 @@ class RolloutCollector {
 
   int obs_dim() const;
   int horizon() const;  // time limit H of the copies
+  // Columns the policy's forward pass ran on in the last Collect (N per step, idle copies included).
+  Index last_forward_columns() const;
 
   // Fills `batch`. If `filter_update`, every observation acted on is added to `filter` first (in copy
   // order, at each step). `deterministic` acts with the policy's mode instead of sampling.

@@ -1,0 +1,84 @@
+// One TRPO-GAE iteration on CartPole-v1 at 5000 steps, split into rollout, advantage, critic fit and
+// policy step, for 32-32 and 64-64 policy and critic networks, on one thread.
+//
+// Reports per iteration (mean over the benchmark's iterations): the time of each phase, the training
+// throughput in env steps per second of training, the FLOPs of the network work (2 per multiply-add;
+// matrix products only: forward, backward, Jacobian-vector products; elementwise tanh/exp not counted)
+// and the fraction of 50 GFLOP/s, the double-precision rate one core reaches on these shapes.
+//
+//   cmake -S . -B build-bench -G Ninja -DTHOR_BUILD_BENCH=ON && cmake --build build-bench -j2 --target trpo_bench
+//   ./build-bench/bench/trpo_bench
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "thor/algos/policy_search.h"
+
+namespace {
+
+// Multiply-adds per sample of a forward pass, a backward pass (weight gradients of every layer plus
+// input gradients of every layer but the first) and a JVP (the same shape as the backward).
+struct NetCost {
+  double fwd = 0, bwd = 0, jvp = 0;
+  explicit NetCost(const std::vector<int>& s) {
+    for (size_t l = 0; l + 1 < s.size(); ++l) fwd += double(s[l]) * s[l + 1];
+    const double first = double(s[0]) * s[1];
+    bwd = 2 * fwd - first;
+    jvp = 2 * fwd - first;
+  }
+};
+
+void BM_TrpoIteration(benchmark::State& state) {
+  const int h = int(state.range(0));
+  thor::algos::PolicySearchConfig c;
+  c.env = "CartPole-v1";
+  c.algo = "trpo";
+  c.seed = 1;
+  c.policy_hidden = c.critic_hidden = {h, h};
+  c.timesteps_per_batch = 5000;
+  c.num_envs = int(state.range(1));
+  thor::algos::PolicySearch search(c, nullptr);
+  const NetCost pc(search.policy_sizes()), cc(search.critic_sizes());
+  // warm up a few iterations so that episodes have a realistic length
+  int it = 0;
+  for (; it < 3; ++it) search.Iterate(it, nullptr);
+  double rollout = 0, adv = 0, critic = 0, policy = 0, steps = 0, macs = 0;
+  for (auto _ : state) {
+    const thor::algos::IterationReport r = search.Iterate(it++, nullptr);
+    rollout += r.rollout_s;
+    adv += r.advantage_s;
+    critic += r.critic_s;
+    policy += r.policy_s;
+    steps += double(r.steps);
+    const double T = double(r.steps);
+    macs += double(r.policy_columns) * pc.fwd;                   // rollout forward passes
+    macs += 2 * T * cc.fwd;                                      // critic predictions (old values, warm start)
+    macs += double(r.critic_evals) * T * (cc.fwd + cc.bwd);      // L-BFGS evaluations
+    macs += T * (pc.fwd + pc.bwd);                               // surrogate gradient
+    macs += double(r.cg_iterations + 1) * T * (pc.jvp + pc.bwd); // FVPs (CG + the step scale)
+    macs += double(r.line_search_evals + 1) * T * pc.fwd;        // line search + KL/entropy pass
+  }
+  const double n = double(state.iterations());
+  const double total = rollout + adv + critic + policy;
+  state.counters["rollout_ms"] = 1e3 * rollout / n;
+  state.counters["advantage_ms"] = 1e3 * adv / n;
+  state.counters["critic_ms"] = 1e3 * critic / n;
+  state.counters["policy_ms"] = 1e3 * policy / n;
+  state.counters["steps_per_iter"] = steps / n;
+  state.counters["train_steps_per_s"] = steps / total;
+  state.counters["GFLOP_per_iter"] = 2 * macs / n * 1e-9;
+  state.counters["GFLOP_per_s"] = 2 * macs / total * 1e-9;
+  state.counters["frac_of_50GFLOPs"] = 2 * macs / total * 1e-9 / 50.0;
+}
+
+BENCHMARK(BM_TrpoIteration)
+    ->ArgNames({"hidden", "num_envs"})
+    ->Args({32, 8})
+    ->Args({64, 8})
+    ->Args({32, 16})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
