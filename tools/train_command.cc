@@ -140,6 +140,8 @@ int RunCheck(const std::string& which, int seeds, const std::string& out_root, i
       c.iterations = t.iterations;
       c.timesteps_per_batch = 5000;
       c.num_threads = threads;
+      c.stop_early = true;  // stop at the threshold: the check asks when it is reached
+      c.stop_reward = t.threshold;
       const std::string dir = out_root + "/" + algos::RunName(c);
       const algos::PolicySearchResult r = algos::RunPolicySearch(c, nullptr, dir, CommandLine(), false);
       int first = -1;

@@ -1,5 +1,6 @@
 #include "thor/nn/mlp.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "thor/core/check.h"
@@ -68,26 +69,46 @@ void Mlp::Resize(MlpWorkspace* ws, Index n) const {
   for (int l = 0; l < L; ++l) ws->act[l].resize(sizes_[l + 1], n);  // no-op when the size holds
 }
 
+namespace {
+// Columns per block: products run on blocks of the batch so that activations and Eigen's packing
+// buffers stay in cache (and on the stack) whatever the batch size.
+constexpr Index kBlock = 256;
+
+void ApplyActivation(Activation activation, Eigen::Ref<Mat> z) {
+  // tanh(z) = 2 / (1 + exp(-2z)) - 1: Eigen 3.4 vectorises exp but not tanh for doubles, and this
+  // form saturates cleanly (exp overflow gives -1); absolute error ~1e-16
+  if (activation == Activation::kTanh)
+    z.array() = 2.0 / (1.0 + (-2.0 * z.array()).exp()) - 1.0;
+  else
+    z.array() = z.array().max(0.0);
+}
+
+// g *= act'(z), from the activation a = act(z).
+void MultiplyDerivative(Activation activation, const Eigen::Ref<const Mat>& a, Eigen::Ref<Mat> g) {
+  if (activation == Activation::kTanh)
+    g.array() *= 1.0 - a.array().square();
+  else
+    g.array() *= (a.array() > 0.0).cast<double>();
+}
+}  // namespace
+
 void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
   THOR_CHECK_EQ(x.rows(), in_dim());
-  Resize(ws, x.cols());
+  const Index n = x.cols();
+  Resize(ws, n);
   const int L = num_layers();
-  for (int l = 0; l < L; ++l) {
-    Mat& z = ws->act[l];
-    // z_l = W_l a_{l-1} + b_l
-    if (l == 0)
-      z.noalias() = W(l) * x;
-    else
-      z.noalias() = W(l) * ws->act[l - 1];
-    z.colwise() += b(l);
-    if (l == L - 1) break;
-    // a_l = act(z_l)
-    // tanh(z) = 2 / (1 + exp(-2z)) - 1: Eigen 3.4 vectorises exp but not tanh for doubles, and this
-    // form saturates cleanly (exp overflow gives -1); absolute error ~1e-16
-    if (activation_ == Activation::kTanh)
-      z.array() = 2.0 / (1.0 + (-2.0 * z.array()).exp()) - 1.0;
-    else
-      z = z.array().max(0.0);
+  for (Index c = 0; c < n; c += kBlock) {
+    const Index w = std::min(kBlock, n - c);
+    for (int l = 0; l < L; ++l) {
+      Eigen::Ref<Mat> z = ws->act[l].middleCols(c, w);
+      // z_l = W_l a_{l-1} + b_l, a_l = act(z_l)
+      if (l == 0)
+        z.noalias() = W(l) * x.middleCols(c, w);
+      else
+        z.noalias() = W(l) * ws->act[l - 1].middleCols(c, w);
+      z.colwise() += b(l);
+      if (l < L - 1) ApplyActivation(activation_, z);
+    }
   }
 }
 
@@ -100,64 +121,69 @@ Mat Mlp::Predict(const Eigen::Ref<const Mat>& x) const {
 void Mlp::Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Mat>& grad_out,
                    Eigen::Ref<Vec> grad_params, Mat* grad_x) const {
   const int L = num_layers();
+  const Index n = x.cols();
   THOR_CHECK_EQ(grad_out.rows(), out_dim());
-  THOR_CHECK_EQ(grad_out.cols(), x.cols());
-  THOR_CHECK_EQ(ws->act.back().cols(), x.cols());
+  THOR_CHECK_EQ(grad_out.cols(), n);
+  THOR_CHECK_EQ(ws->act.back().cols(), n);
   THOR_CHECK_EQ(grad_params.size(), num_params());
   ws->grad.resize(L);
-  ws->grad[L - 1] = grad_out;
-  for (int l = L - 1; l >= 0; --l) {
-    const Mat& g = ws->grad[l];
-    Eigen::Map<Mat> dW(grad_params.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
-    Eigen::Map<Vec> db(grad_params.data() + bias_offset(l), sizes_[l + 1]);
-    // dL/dW_l = g_l a_{l-1}^T, dL/db_l = sum_j g_l
-    if (l == 0)
-      dW.noalias() = g * x.transpose();
-    else
-      dW.noalias() = g * ws->act[l - 1].transpose();
-    db = g.rowwise().sum();
-    if (l == 0) {
-      if (grad_x != nullptr) grad_x->noalias() = W(0).transpose() * g;
-      break;
+  for (int l = 0; l < L; ++l) ws->grad[l].resize(sizes_[l + 1], kBlock);
+  if (grad_x != nullptr) grad_x->resize(in_dim(), n);
+  grad_params.setZero();
+  for (Index c = 0; c < n; c += kBlock) {
+    const Index w = std::min(kBlock, n - c);
+    ws->grad[L - 1].leftCols(w) = grad_out.middleCols(c, w);
+    for (int l = L - 1; l >= 0; --l) {
+      Eigen::Ref<Mat> g = ws->grad[l].leftCols(w);
+      Eigen::Map<Mat> dW(grad_params.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
+      Eigen::Map<Vec> db(grad_params.data() + bias_offset(l), sizes_[l + 1]);
+      // dL/dW_l += g_l a_{l-1}^T, dL/db_l += sum_j g_l
+      if (l == 0)
+        dW.noalias() += g * x.middleCols(c, w).transpose();
+      else
+        dW.noalias() += g * ws->act[l - 1].middleCols(c, w).transpose();
+      db += g.rowwise().sum();
+      if (l == 0) {
+        if (grad_x != nullptr) grad_x->middleCols(c, w).noalias() = W(0).transpose() * g;
+        break;
+      }
+      // g_{l-1} = (W_l^T g_l) * act'(z_{l-1})
+      Eigen::Ref<Mat> gp = ws->grad[l - 1].leftCols(w);
+      gp.noalias() = W(l).transpose() * g;
+      MultiplyDerivative(activation_, ws->act[l - 1].middleCols(c, w), gp);
     }
-    // g_{l-1} = (W_l^T g_l) * act'(z_{l-1})
-    Mat& gp = ws->grad[l - 1];
-    gp.noalias() = W(l).transpose() * g;
-    const Mat& a = ws->act[l - 1];
-    if (activation_ == Activation::kTanh)
-      gp.array() *= 1.0 - a.array().square();
-    else
-      gp.array() *= (a.array() > 0.0).cast<double>();
   }
 }
 
 void Mlp::Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Vec>& v,
               Eigen::Ref<Mat> out_tangent) const {
   const int L = num_layers();
+  const Index n = x.cols();
   THOR_CHECK_EQ(v.size(), num_params());
   THOR_CHECK_EQ(out_tangent.rows(), out_dim());
-  THOR_CHECK_EQ(out_tangent.cols(), x.cols());
+  THOR_CHECK_EQ(out_tangent.cols(), n);
   ws->tangent.resize(L);
-  for (int l = 0; l < L; ++l) {
-    Eigen::Map<const Mat> dW(v.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
-    Eigen::Map<const Vec> db(v.data() + bias_offset(l), sizes_[l + 1]);
-    Mat& t = ws->tangent[l];
-    // dz_l = dW_l a_{l-1} + W_l da_{l-1} + db_l, with da_{l-1} = act'(z_{l-1}) dz_{l-1}
-    if (l == 0) {
-      t.noalias() = dW * x;
-    } else {
-      Mat& tp = ws->tangent[l - 1];
-      const Mat& a = ws->act[l - 1];
-      if (activation_ == Activation::kTanh)
-        tp.array() *= 1.0 - a.array().square();
-      else
-        tp.array() *= (a.array() > 0.0).cast<double>();
-      t.noalias() = dW * a;
-      t.noalias() += W(l) * tp;
+  for (int l = 0; l < L; ++l) ws->tangent[l].resize(sizes_[l + 1], kBlock);
+  for (Index c = 0; c < n; c += kBlock) {
+    const Index w = std::min(kBlock, n - c);
+    for (int l = 0; l < L; ++l) {
+      Eigen::Map<const Mat> dW(v.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
+      Eigen::Map<const Vec> db(v.data() + bias_offset(l), sizes_[l + 1]);
+      Eigen::Ref<Mat> t = ws->tangent[l].leftCols(w);
+      // dz_l = dW_l a_{l-1} + W_l da_{l-1} + db_l, with da_{l-1} = act'(z_{l-1}) dz_{l-1}
+      if (l == 0) {
+        t.noalias() = dW * x.middleCols(c, w);
+      } else {
+        Eigen::Ref<Mat> tp = ws->tangent[l - 1].leftCols(w);
+        const Eigen::Ref<const Mat> a = ws->act[l - 1].middleCols(c, w);
+        MultiplyDerivative(activation_, a, tp);
+        t.noalias() = dW * a;
+        t.noalias() += W(l) * tp;
+      }
+      t.colwise() += db;
     }
-    t.colwise() += db;
+    out_tangent.middleCols(c, w) = ws->tangent[L - 1].leftCols(w);
   }
-  out_tangent = ws->tangent[L - 1];
 }
 
 double Mlp::ForwardMacsPerSample() const {

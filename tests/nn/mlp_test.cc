@@ -106,6 +106,41 @@ TEST_P(MlpGradTest, JvpMatchesFiniteDifferencesAndIsAdjointOfBackward) {
 
 INSTANTIATE_TEST_SUITE_P(Activations, MlpGradTest, ::testing::Values(Activation::kTanh, Activation::kRelu));
 
+TEST(MlpTest, LargeBatchesAgreeWithPiecewiseEvaluation) {
+  // batches wider than the internal block size (256) must give the same numbers as small pieces
+  Rng rng(4);
+  Mlp mlp(3, {7, 5}, 2);
+  mlp.InitGlorot(rng, 1.0);
+  const Index n = 600;
+  const Mat x = RandomMat(rng, 3, n), w = RandomMat(rng, 2, n);
+  Vec v(mlp.num_params());
+  for (Index i = 0; i < v.size(); ++i) v[i] = rng.Normal();
+  MlpWorkspace ws;
+  mlp.Forward(x, &ws);
+  const Mat y = ws.output();
+  Vec g(mlp.num_params());
+  Mat gx;
+  mlp.Backward(x, &ws, w, g, &gx);
+  Mat jv(2, n);
+  mlp.Jvp(x, &ws, v, jv);
+  Vec g_sum = Vec::Zero(mlp.num_params());
+  for (Index c = 0; c < n; c += 100) {
+    const Mat xc = x.middleCols(c, 100);
+    MlpWorkspace wc;
+    mlp.Forward(xc, &wc);
+    EXPECT_LT((wc.output() - y.middleCols(c, 100)).cwiseAbs().maxCoeff(), 1e-14);
+    Vec gc(mlp.num_params());
+    Mat gxc;
+    mlp.Backward(xc, &wc, w.middleCols(c, 100), gc, &gxc);
+    g_sum += gc;
+    EXPECT_LT((gxc - gx.middleCols(c, 100)).cwiseAbs().maxCoeff(), 1e-13);
+    Mat jc(2, 100);
+    mlp.Jvp(xc, &wc, v, jc);
+    EXPECT_LT((jc - jv.middleCols(c, 100)).cwiseAbs().maxCoeff(), 1e-13);
+  }
+  EXPECT_LT((g_sum - g).cwiseAbs().maxCoeff(), 1e-11 * g.cwiseAbs().maxCoeff());
+}
+
 TEST(MlpTest, JsonRoundTripIsExactAndRejectsBadInput) {
   Rng rng(3);
   Mlp mlp(4, {8, 8}, 2);
