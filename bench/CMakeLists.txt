@@ -6,6 +6,7 @@ endfunction()
 
 thor_add_bench(envs_bench)
 thor_add_bench(tabular_bench)
+thor_add_bench(trpo_bench)
 if(THOR_WITH_MUJOCO)
   thor_add_bench(mujoco_bench)
 endif()

@@ -3,4 +3,5 @@ target_sources(thor_cli PRIVATE
   env_command.cc
   main.cc
   theory_command.cc
+  train_command.cc
 )

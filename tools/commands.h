@@ -18,6 +18,8 @@ void PrintSummaryTable(const std::string& sweep_dir);
 void AddTheoryCommands(CLI::App& app);
 // `thor env list|info|replay` (tools/env_command.cc).
 void AddEnvCommands(CLI::App& app);
+// thor train / eval / check (tools/train_command.cc).
+void AddTrainCommands(CLI::App& app);
 
 }  // namespace thor::cli
 

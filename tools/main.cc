@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   thor::cli::AddEnvCommands(app);
   thor::cli::AddExperimentCommands(app);
   thor::cli::AddTheoryCommands(app);
+  thor::cli::AddTrainCommands(app);
 
   try {
     app.parse(argc, argv);
