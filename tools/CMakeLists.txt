@@ -1,4 +1,5 @@
 target_sources(thor_cli PRIVATE
   env_command.cc
   main.cc
+  oracle_command.cc
 )

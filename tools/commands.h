@@ -12,6 +12,8 @@ const std::string& CommandLine();
 
 // `thor env list|info|replay` (tools/env_command.cc).
 void AddEnvCommands(CLI::App& app);
+// thor expert / demos / oracle / pipeline (tools/oracle_command.cc).
+void AddOracleCommands(CLI::App& app);
 
 }  // namespace thor::cli
 

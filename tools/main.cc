@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("thor ") + thor::GitCommit());
 
   thor::cli::AddEnvCommands(app);
+  thor::cli::AddOracleCommands(app);
 
   try {
     app.parse(argc, argv);
