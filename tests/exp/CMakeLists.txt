@@ -1,3 +1,5 @@
 thor_add_test(exp_test SOURCES demonstrations_test.cc expert_rollout_test.cc LABELS unit)
 target_include_directories(exp_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(exp_test PRIVATE ${HDF5_C_LIBRARIES})
+thor_add_test(oracle_cli_test SOURCES oracle_cli_test.cc LABELS integration)
+add_dependencies(oracle_cli_test thor_cli)
