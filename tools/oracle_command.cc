@@ -381,6 +381,9 @@ void RunPipeline(const PipelineOptions& o) {
   std::printf("\n%s (%s, H = %d), %d seeds, %d iterations of >= %d steps\n", plan.name.c_str(),
               plan.env.c_str(), plan.horizon, o.seeds, o.iterations, o.batch);
   std::printf("final reward = mean ep_reward_mean of the last 10 iterations; AUC = mean over all iterations\n");
+  if (plan.env.rfind("SR-", 0) == 0)
+    std::printf("%s: this project's sparse-reward definition (spec thor.md §7), the paper's is unpublished\n",
+                plan.env.c_str());
   std::printf("%-12s %22s %22s\n", "config", "final reward (mean+-std)", "AUC (mean+-std)");
   for (const Row& r : rows) {
     const auto [fm, fs] = mean_std(r.final_reward);
