@@ -1,7 +1,8 @@
 target_sources(thor_cli PRIVATE
-  exp_command.cc
   env_command.cc
+  exp_command.cc
   main.cc
+  oracle_command.cc
   theory_command.cc
   train_command.cc
 )

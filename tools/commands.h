@@ -20,6 +20,8 @@ void AddTheoryCommands(CLI::App& app);
 void AddEnvCommands(CLI::App& app);
 // thor train / eval / check (tools/train_command.cc).
 void AddTrainCommands(CLI::App& app);
+// thor expert / demos / oracle / pipeline (tools/oracle_command.cc).
+void AddOracleCommands(CLI::App& app);
 
 }  // namespace thor::cli
 

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   thor::cli::AddExperimentCommands(app);
   thor::cli::AddTheoryCommands(app);
   thor::cli::AddTrainCommands(app);
+  thor::cli::AddOracleCommands(app);
 
   try {
     app.parse(argc, argv);
