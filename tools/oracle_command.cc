@@ -205,13 +205,15 @@ struct TaskPlan {
   std::string expert_env;  // the dense twin for sparse-reward tasks
   int64_t demo_steps = 0;
   std::vector<int> ks;     // spec §8
+  int expert_horizon = 0;  // horizon the expert trains with (0: the task's)
 };
 
 TaskPlan FindTask(const std::string& name) {
   if (name == "mountaincar") return {name, "MountainCar-v0", 200, "MountainCar-v0", 25000, {1, 2, 3, 10}};
   if (name == "sr-cartpole") return {name, "SR-CartPole", 200, "CartPole-v1", 25000, {1, 10, 50, 100, 200}};
   if (name == "acrobot500") return {name, "Acrobot-v1", 500, "Acrobot-v1", 10000, {1, 10, 50, 100, 500}};
-  if (name == "acrobot200") return {name, "Acrobot-v1", 200, "Acrobot-v1", 10000, {1, 10, 50, 100, 200}};
+  // the expert trains on Acrobot-v1's own horizon, where random exploration reaches the goal
+  if (name == "acrobot200") return {name, "Acrobot-v1", 200, "Acrobot-v1", 10000, {1, 10, 50, 100, 200}, 500};
   throw Error(Str("unknown task '", name, "' (expected mountaincar, sr-cartpole, acrobot500 or acrobot200)"));
 }
 
@@ -274,7 +276,7 @@ void RunPipeline(const PipelineOptions& o) {
   // 1. the expert (TRPO-GAE on the dense twin)
   ExpertOptions eo;
   eo.env = plan.expert_env;
-  eo.horizon = plan.horizon;
+  eo.horizon = plan.expert_horizon > 0 ? plan.expert_horizon : plan.horizon;
   eo.out = dir + "/expert";
   eo.iterations = o.expert_iterations;
   eo.batch = o.expert_batch;

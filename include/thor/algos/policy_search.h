@@ -37,7 +37,8 @@ struct PolicySearchConfig {
   uint64_t seed = 0;                   // run seed
   int iterations = 200;                // policy updates
   int timesteps_per_batch = 5000;      // minimum steps per batch
-  int num_envs = 8;                    // env copies stepped together (changes the batch)
+  int num_envs = 1;                    // env copies stepped together; 1 gives the serial batches of
+                                       // the TRPO-GAE code (more copies overshoot the batch by more)
   int num_threads = 1;                 // threads stepping the copies (never changes the batch)
   double discount = 0.995;             // gamma
   double gae_lambda = 0.97;            // lambda
