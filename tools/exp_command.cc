@@ -2,8 +2,10 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "thor/core/data_files.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/experiment_config.h"
+#include "thor/exp/oracle_pipeline.h"
 #include "thor/exp/plot.h"
 #include "thor/exp/sweep.h"
 
@@ -40,6 +42,36 @@ void RunSweepCommand(const SweepArgs& args) {
   if (outcome.failed > 0) throw Error(Str(outcome.failed, " runs failed; run the sweep again to retry them"));
 }
 
+struct ReproduceArgs {
+  std::string figure;
+  int seeds = 0;
+  int jobs = 2;
+  std::string out;
+  bool quick = false;
+};
+
+// The whole chain of one figure: expert, demonstrations, oracle, sweep, plot, report.
+void RunReproduce(const ReproduceArgs& args) {
+  const bool is_file = args.figure.find('/') != std::string::npos || args.figure.ends_with(".json");
+  const std::string path = is_file ? args.figure
+                                   : FindDataFile("THOR_CONFIG_DIR", "configs", args.figure + ".json",
+                                                  "experiment config");
+  exp::ExperimentConfig config = exp::ExperimentConfig::Load(path);
+  if (args.quick) config = config.Quick();
+  if (args.seeds < 0) throw Error(Str("--seeds must be >= 1, got ", args.seeds));
+  exp::ExperimentRunOptions run;
+  run.dir = !args.out.empty() ? args.out : Str("results/", config.figure, args.quick ? "-quick" : "");
+  run.seeds = args.seeds > 0 ? args.seeds : config.seeds;
+  run.jobs = args.jobs;
+  run.command_line = CommandLine();
+  const std::string sweep_dir = exp::RunExperiment(config, run);
+  const exp::FigurePaths figure = exp::PlotSweep(sweep_dir);
+  const std::string report = exp::WriteReport(sweep_dir);
+  std::printf("\n");
+  PrintSummaryTable(sweep_dir);
+  std::printf("\nfigure: %s (and %s)\nreport: %s\n", figure.png.c_str(), figure.svg.c_str(), report.c_str());
+}
+
 }  // namespace
 
 void PrintSummaryTable(const std::string& sweep_dir) {
@@ -67,6 +99,16 @@ void AddExperimentCommands(CLI::App& app) {
   sweep->add_option("--oracle", args->oracle, "oracle file for the THOR runs");
   sweep->add_flag("--quick", args->quick, "apply the config's `quick` overrides");
   sweep->callback([args] { RunSweepCommand(*args); });
+
+  auto repro = std::make_shared<ReproduceArgs>();
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce", "Reproduce a figure of the paper: expert, demonstrations, oracle, sweep, plot, report");
+  reproduce->add_option("figure", repro->figure, "fig1a..fig1d, fig2a..fig2d, or a config file")->required();
+  reproduce->add_option("--seeds", repro->seeds, "seeds per configuration (default: the config's, 25)");
+  reproduce->add_option("--jobs", repro->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
+  reproduce->add_option("--out", repro->out, "output directory (default results/<figure>[-quick])");
+  reproduce->add_flag("--quick", repro->quick, "the config's small version (about ten minutes on two cores)");
+  reproduce->callback([repro] { RunReproduce(*repro); });
 
   auto dir = std::make_shared<std::string>();
   CLI::App* plot = app.add_subcommand("plot", "Plot a sweep's learning curves (PNG and SVG)");

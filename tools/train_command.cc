@@ -42,7 +42,7 @@ std::vector<int> ParseHidden(const std::string& text) {
 
 struct TrainArgs {
   std::string config_file, env, algo, tail, oracle, out, hidden;
-  int iters = 0, batch = 0, k = -1, num_envs = 0, threads = 0;
+  int iters = 0, batch = 0, k = -1, num_envs = 0, threads = 0, horizon = 0;
   long long seed = -1;
   std::vector<std::string> sets;
   bool quiet = false;
@@ -55,6 +55,7 @@ algos::PolicySearchConfig BuildConfig(const TrainArgs& a) {
   if (!a.algo.empty()) c.algo = a.algo;
   if (!a.tail.empty()) c.tail = a.tail;
   if (!a.oracle.empty()) c.oracle = a.oracle;
+  if (a.horizon > 0) c.horizon = a.horizon;
   if (a.iters > 0) c.iterations = a.iters;
   if (a.batch > 0) c.timesteps_per_batch = a.batch;
   if (a.k >= 0) c.horizon_k = a.k;
@@ -182,6 +183,7 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--k", args->k, "THOR's truncation k (0: k >= H)");
   train->add_option("--tail", args->tail, "none | critic");
   train->add_option("--oracle", args->oracle, "oracle file written by `thor oracle`");
+  train->add_option("--horizon", args->horizon, "time limit H (default: the task's)")->check(CLI::PositiveNumber);
   train->add_option("--iters", args->iters, "iterations");
   train->add_option("--batch", args->batch, "minimum steps per batch");
   train->add_option("--hidden", args->hidden, "hidden sizes of policy and critic, e.g. 64,64");

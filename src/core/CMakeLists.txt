@@ -1,5 +1,6 @@
 target_sources(thor PRIVATE
   check.cc
+  data_files.cc
   file_io.cc
   json_config.cc
   logger.cc

@@ -27,7 +27,8 @@ Json ApplyQuick(Json base, const Json& quick, const std::string& where) {
 }  // namespace
 
 Json OracleRecipe::ToJson() const {
-  return {{"expert_env", expert_env},         {"expert_iterations", expert_iterations},
+  return {{"expert_env", expert_env},         {"expert_horizon", expert_horizon},
+          {"expert_iterations", expert_iterations},
           {"expert_batch", expert_batch},     {"expert_discount", expert_discount},
           {"expert_lambda", expert_lambda},   {"demo_steps", demo_steps},
           {"method", method}};
@@ -35,17 +36,20 @@ Json OracleRecipe::ToJson() const {
 
 OracleRecipe OracleRecipe::FromJson(const Json& j, const std::string& where) {
   RejectUnknownKeys(j,
-                    {"expert_env", "expert_iterations", "expert_batch", "expert_discount",
+                    {"expert_env", "expert_horizon", "expert_iterations", "expert_batch", "expert_discount",
                      "expert_lambda", "demo_steps", "method"},
                     where);
   OracleRecipe r;
   ReadKey(j, "expert_env", &r.expert_env, where);
+  ReadKey(j, "expert_horizon", &r.expert_horizon, where);
   ReadKey(j, "expert_iterations", &r.expert_iterations, where);
   ReadKey(j, "expert_batch", &r.expert_batch, where);
   ReadKey(j, "expert_discount", &r.expert_discount, where);
   ReadKey(j, "expert_lambda", &r.expert_lambda, where);
   ReadKey(j, "demo_steps", &r.demo_steps, where);
   ReadKey(j, "method", &r.method, where);
+  if (r.expert_horizon < 0)
+    throw Error(Str(where, ": key 'expert_horizon' must be >= 0, got ", r.expert_horizon));
   RequirePositive(r.expert_iterations, "expert_iterations", where);
   RequirePositive(r.expert_batch, "expert_batch", where);
   RequirePositive(r.demo_steps, "demo_steps", where);

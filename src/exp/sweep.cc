@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 
+#include "thor/core/data_files.h"
 #include "thor/core/file_io.h"
 #include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
@@ -52,10 +53,9 @@ pid_t Launch(const std::string& binary, const RunSpec& run) {
 }
 
 std::string SelfExecutable() {
-  std::error_code ec;
-  const auto path = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw Error("cannot locate the thor executable (/proc/self/exe)");
-  return path.string();
+  const std::string path = ExecutablePath();
+  if (path.empty()) throw Error("cannot locate the thor executable (/proc/self/exe)");
+  return path;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@ namespace thor::exp {
 // How the oracle of an experiment is made (spec §5-6): expert on the dense twin, demos, TD fit.
 struct OracleRecipe {
   std::string expert_env;     // task the expert trains on ("" = the task's dense twin, else the task)
+  int expert_horizon = 0;     // horizon the expert trains with (0 = the experiment's)
   int expert_iterations = 50;  // TRPO-GAE iterations of the expert
   int expert_batch = 10000;    // steps per expert iteration
   double expert_discount = 0.99;

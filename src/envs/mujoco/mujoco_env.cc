@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "thor/core/check.h"
+#include "thor/core/data_files.h"
 #include "thor/core/error.h"
 
 namespace thor::envs {
@@ -33,40 +34,12 @@ Space UnboundedBox(int dim) {
   return Space::Box(Vec::Constant(dim, -inf), Vec::Constant(dim, inf));
 }
 
-std::string ExecutableDir() {
-  std::error_code error;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
-  if (error) return "";
-  return exe.parent_path().string();
-}
-
 }  // namespace
 
-std::vector<std::string> MujocoAssetDirs() {
-  const char* override_dir = std::getenv("THOR_ASSET_DIR");
-  if (override_dir != nullptr && override_dir[0] != '\0') return {override_dir};
-  std::vector<std::string> dirs;
-  // an installed binary prefers its own share/ directory over the tree it was built from
-  const std::string exe_dir = ExecutableDir();
-  if (!exe_dir.empty())
-    dirs.push_back((fs::path(exe_dir) / ".." / "share" / "thor" / "assets" / "mujoco").lexically_normal().string());
-  dirs.push_back(std::string(THOR_SOURCE_DIR) + "/assets/mujoco");
-  return dirs;
-}
+std::vector<std::string> MujocoAssetDirs() { return DataDirs("THOR_ASSET_DIR", "assets/mujoco"); }
 
 std::string FindMujocoAsset(const std::string& file_name) {
-  const std::vector<std::string> dirs = MujocoAssetDirs();
-  std::string searched;
-  for (const std::string& dir : dirs) {
-    const fs::path path = fs::path(dir) / file_name;
-    std::error_code error;
-    if (fs::is_regular_file(path, error)) return path.string();
-    searched += (searched.empty() ? "" : ", ") + path.string();
-  }
-  const bool overridden = std::getenv("THOR_ASSET_DIR") != nullptr && std::getenv("THOR_ASSET_DIR")[0] != '\0';
-  throw Error(Str("MuJoCo model file '", file_name, "' not found; searched ", searched,
-                  overridden ? " (THOR_ASSET_DIR is set; unset it to use the built-in assets)"
-                             : " (set THOR_ASSET_DIR to the directory holding the model files)"));
+  return FindDataFile("THOR_ASSET_DIR", "assets/mujoco", file_name, "MuJoCo model file");
 }
 
 std::shared_ptr<const mjModel> LoadMujocoModelFile(const std::string& path) {

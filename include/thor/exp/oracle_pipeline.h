@@ -1,0 +1,85 @@
+// The oracle pipeline of the paper (spec thor.md §5-6) as library functions, each writing a file the
+// next one reads: TrainExpert (TRPO-GAE, gamma 0.99, lambda 1.0) -> RecordDemos (stochastic expert,
+// HDF5 in Minari's layout) -> FitOracleFile (TD schedule, td0 or mc; held-out accuracy). PrepareOracle
+// chains them for an experiment, reusing every artifact whose stamp (the config it was made with)
+// matches; RunExperiment then sweeps THOR's k values and the baselines over seeds.
+#ifndef THOR_EXP_ORACLE_PIPELINE_H_
+#define THOR_EXP_ORACLE_PIPELINE_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "thor/algos/oracle_fit.h"
+#include "thor/algos/policy_search.h"
+#include "thor/core/json_config.h"
+#include "thor/exp/experiment_config.h"
+#include "thor/exp/sweep.h"
+
+namespace thor::exp {
+
+struct ExpertOptions {
+  std::string env;
+  int horizon = 0;
+  std::string out;
+  int iterations = 100;
+  int batch = 5000;
+  uint64_t seed = 0;
+  std::vector<std::string> set;
+};
+
+struct DemosOptions {
+  std::string expert;  // run dir with policy.bin
+  int64_t steps = 25000;
+  std::string out;
+  uint64_t seed = 0;
+  std::string env;     // task to record on; default the expert's
+  int horizon = 0;     // 0: the task's default (or the expert's, when recording on its own task)
+  bool deterministic = false;
+};
+
+struct OracleOptions {
+  std::string demos;
+  std::string out;
+  std::string method = "td-schedule";
+  double gamma = 0.995;
+  uint64_t seed = 0;
+  double holdout = 0.2;
+  std::vector<std::string> set;
+};
+
+// The policy-search config of an expert run (TRPO-GAE, the authors' expert settings).
+algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o);
+algos::PolicySearchResult TrainExpert(const ExpertOptions& o, const std::string& command_line);
+
+Json DemosStamp(const DemosOptions& o);
+void RecordDemos(const DemosOptions& o, const std::string& command_line);
+
+algos::OracleFitConfig OracleConfig(const OracleOptions& o);
+algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line);
+
+// Whether `artifact` exists and `stamp_path` holds exactly `stamp`.
+bool StampMatches(const std::string& artifact, const std::string& stamp_path, const Json& stamp);
+void WriteStamp(const std::string& stamp_path, const Json& stamp);
+
+// Expert, demonstrations and oracle for `config` under `dir`; returns the oracle file.
+std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
+                          const std::string& command_line);
+
+// The held-out and training accuracy recorded in an oracle file, as flat key/value pairs.
+Json OracleAccuracySummary(const std::string& oracle_path);
+
+struct ExperimentRunOptions {
+  std::string dir;           // everything goes under it: oracle/, sweep/
+  int seeds = 1;             // seeds 0..seeds-1 per configuration
+  int jobs = 2;              // runs at once
+  std::string command_line;  // recorded in the artifacts
+};
+
+// PrepareOracle (when the config has k values), then the resumable sweep; returns the sweep dir.
+// Throws thor::Error if any run failed.
+std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOptions& options);
+
+}  // namespace thor::exp
+
+#endif  // THOR_EXP_ORACLE_PIPELINE_H_

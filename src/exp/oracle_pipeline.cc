@@ -1,0 +1,269 @@
+#include "thor/exp/oracle_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "thor/algos/checkpoint.h"
+#include "thor/core/build_info.h"
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/progress.h"
+#include "thor/core/run_dir.h"
+#include "thor/envs/registry.h"
+#include "thor/exp/demonstrations.h"
+#include "thor/exp/expert_rollout.h"
+
+namespace thor::exp {
+
+// ------------------------------------------------------------------------------------------------
+// expert
+
+
+algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
+  algos::PolicySearchConfig c;
+  c.env = o.env;
+  c.horizon = o.horizon;
+  c.algo = "trpo";
+  c.discount = 0.99;   // the authors' expert settings (spec §5)
+  c.gae_lambda = 1.0;
+  c.iterations = o.iterations;
+  c.timesteps_per_batch = o.batch;
+  c.seed = o.seed;
+  c.ApplyOverrides(o.set);
+  return c;
+}
+
+algos::PolicySearchResult TrainExpert(const ExpertOptions& o, const std::string& command_line) {
+  const algos::PolicySearchConfig c = ExpertConfig(o);
+  std::printf("expert: TRPO-GAE on %s (H %s), gamma %g, lambda %g, %d iterations of %d steps -> %s\n",
+              c.env.c_str(), c.horizon ? std::to_string(c.horizon).c_str() : "default", c.discount,
+              c.gae_lambda, c.iterations, c.timesteps_per_batch, o.out.c_str());
+  algos::PolicySearchResult r = algos::RunPolicySearch(c, nullptr, o.out, command_line, true);
+  if (!r.curve.empty())
+    std::printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s\n",
+                r.curve.back().ep_reward_mean, r.curve.size(), r.wall_s, r.diverged ? " DIVERGED" : "");
+  return r;
+}
+
+// ------------------------------------------------------------------------------------------------
+// demos
+
+
+Json DemosStamp(const DemosOptions& o) {
+  return Json{{"expert", o.expert}, {"steps", o.steps},   {"seed", o.seed},
+              {"env", o.env},       {"horizon", o.horizon}, {"deterministic", o.deterministic}};
+}
+
+void RecordDemos(const DemosOptions& o, const std::string& command_line) {
+  const std::string policy_path = o.expert + "/policy.bin";
+  const algos::PolicyCheckpoint ckpt = algos::LoadCheckpoint(policy_path);
+  std::string expert_env;
+  int expert_horizon = 0;
+  if (ckpt.meta.contains("env")) ReadKey(ckpt.meta, "env", &expert_env, policy_path);
+  if (ckpt.meta.contains("horizon")) ReadKey(ckpt.meta, "horizon", &expert_horizon, policy_path);
+  const std::string env_id = o.env.empty() ? expert_env : o.env;
+  Require(!env_id.empty(), Str(policy_path, ": the checkpoint names no env; pass --env"));
+  envs::EnvOptions env_options;
+  env_options.horizon = o.horizon > 0 ? o.horizon : (o.env.empty() ? expert_horizon : 0);
+  const std::unique_ptr<envs::Env> env = envs::MakeEnv(env_id, env_options);
+
+  exp::ExpertRolloutConfig rc;
+  rc.min_steps = o.steps;
+  rc.seed = o.seed;
+  rc.deterministic = o.deterministic;
+  ProgressLine progress(static_cast<long>(o.steps));
+  exp::Demonstrations demos = exp::RollOutExpert(
+      *env, ckpt.policy, ckpt.filter, rc,
+      [&](int64_t steps) { progress.Update(static_cast<long>(steps), "steps"); });
+  progress.Finish();
+  Json producer = DemosStamp(o);
+  producer["command"] = command_line;
+  producer["expert_env"] = expert_env;
+  demos.info.producer = producer.dump();
+  exp::SaveDemonstrations(o.out, demos);
+
+  // undiscounted returns and how the episodes ended
+  double sum = 0, sq = 0;
+  int terminated = 0;
+  for (const exp::Episode& ep : demos.episodes) {
+    const double g = ep.rewards.sum();
+    sum += g;
+    sq += g * g;
+    terminated += ep.terminations.back() != 0;
+  }
+  const double n = double(demos.episodes.size());
+  const double mean = sum / n;
+  std::printf("demos: %s H=%d: %zu episodes, %lld steps, return %.4g +- %.3g, %d terminated, %d truncated -> %s\n",
+              env_id.c_str(), demos.info.horizon, demos.episodes.size(),
+              static_cast<long long>(demos.total_steps()), mean,
+              std::sqrt(std::max(0.0, sq / n - mean * mean)), terminated,
+              static_cast<int>(n) - terminated, o.out.c_str());
+}
+
+// ------------------------------------------------------------------------------------------------
+// oracle
+
+
+algos::OracleFitConfig OracleConfig(const OracleOptions& o) {
+  algos::OracleFitConfig c;
+  c.method = algos::ParseOracleFitMethod(o.method);
+  c.discount = o.gamma;
+  c.seed = o.seed;
+  c.holdout_fraction = o.holdout;
+  Json j = c.ToJson();
+  for (const std::string& a : o.set) ApplyOverride(&j, a);
+  return algos::OracleFitConfig::FromJson(j, "--set");
+}
+
+namespace {
+
+void PrintAccuracy(const char* name, const algos::OracleAccuracy& a) {
+  std::printf("  %-8s %4d episodes %7lld states  RMSE %9.4g  MAE %9.4g  R^2 %7.4f  (MC return %.4g +- %.4g)\n",
+              name, a.episodes, static_cast<long long>(a.states), a.rmse, a.mae, a.r2, a.return_mean,
+              a.return_std);
+}
+
+}  // namespace
+
+algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line) {
+  const algos::OracleFitConfig config = OracleConfig(o);
+  const exp::Demonstrations demos = exp::LoadDemonstrations(o.demos);
+  std::printf("oracle: %s on %s (H %d, %zu episodes, %lld steps), gamma %g\n",
+              algos::OracleFitMethodName(config.method), demos.info.env_id.c_str(), demos.info.horizon,
+              demos.episodes.size(), static_cast<long long>(demos.total_steps()), config.discount);
+  const algos::OracleFitResult r = algos::FitOracle(demos, config, [](const algos::OracleStageLog& s) {
+    std::printf("  stage %-5s %2d epochs  train MSE %.4g  held-out RMSE %.4g\n", s.name.c_str(), s.epochs,
+                s.train_loss, s.holdout_rmse);
+    std::fflush(stdout);
+  });
+  std::printf("accuracy against discounted Monte-Carlo returns:\n");
+  PrintAccuracy("train", r.train_accuracy);
+  if (r.holdout_accuracy.episodes > 0) {
+    PrintAccuracy("held-out", r.holdout_accuracy);
+    std::printf("  held-out RMSE by step index:");
+    for (size_t b = 0; b < r.holdout_accuracy.bin_rmse.size(); ++b)
+      if (r.holdout_accuracy.bin_states[b] > 0)
+        std::printf(" [%d,%d) %.3g", r.holdout_accuracy.bin_edges[b], r.holdout_accuracy.bin_edges[b + 1],
+                    r.holdout_accuracy.bin_rmse[b]);
+    std::printf("\n");
+  }
+  Json meta{{"demonstrations", o.demos},
+            {"fit_config", config.ToJson()},
+            {"fit", r.ToJson()},
+            {"command", command_line},
+            {"commit", GitCommit()}};
+  algos::SaveOracle(o.out, r.oracle, demos.info.env_id, config.discount, meta);
+  std::printf("oracle: wrote %s\n", o.out.c_str());
+  return r;
+}
+
+// ------------------------------------------------------------------------------------------------
+// the whole chain
+
+bool StampMatches(const std::string& artifact, const std::string& stamp_path, const Json& stamp) {
+  if (!FileExists(artifact) || !FileExists(stamp_path)) return false;
+  try {
+    return ReadJsonFile(stamp_path) == stamp;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+void WriteStamp(const std::string& stamp_path, const Json& stamp) {
+  WriteFileAtomic(stamp_path, stamp.dump(1) + "\n");
+}
+
+std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
+                          const std::string& command_line) {
+  MakeDirs(dir);
+  const OracleRecipe& recipe = config.oracle;
+  const int horizon = config.EffectiveHorizon();
+
+  // 1. the expert: TRPO-GAE on the dense twin of a sparse task, else on the task itself
+  ExpertOptions eo;
+  const std::string twin = envs::FindSpec(config.env).dense_twin;
+  eo.env = !recipe.expert_env.empty() ? recipe.expert_env : (!twin.empty() ? twin : config.env);
+  eo.horizon = recipe.expert_horizon > 0 ? recipe.expert_horizon : horizon;
+  eo.out = dir + "/expert";
+  eo.iterations = recipe.expert_iterations;
+  eo.batch = recipe.expert_batch;
+  eo.seed = DeriveSeed(0, "expert");
+  eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
+  const Json expert_stamp = ExpertConfig(eo).ToJson();
+  if (StampMatches(eo.out + "/policy.bin", dir + "/expert.stamp.json", expert_stamp) &&
+      RunDir::IsFinished(eo.out)) {
+    std::printf("oracle pipeline: reusing expert %s\n", eo.out.c_str());
+  } else {
+    TrainExpert(eo, command_line);
+    WriteStamp(dir + "/expert.stamp.json", expert_stamp);
+  }
+
+  // 2. demonstrations of the stochastic expert on the task itself, with its own rewards
+  DemosOptions d;
+  d.expert = eo.out;
+  d.steps = recipe.demo_steps;
+  d.out = dir + "/demos.h5";
+  d.env = config.env;
+  d.horizon = horizon;
+  d.seed = DeriveSeed(0, "demos");
+  const Json demos_stamp{{"expert", expert_stamp}, {"demos", DemosStamp(d)}};
+  if (StampMatches(d.out, dir + "/demos.stamp.json", demos_stamp)) {
+    std::printf("oracle pipeline: reusing demonstrations %s\n", d.out.c_str());
+  } else {
+    RecordDemos(d, command_line);
+    WriteStamp(dir + "/demos.stamp.json", demos_stamp);
+  }
+
+  // 3. the oracle, with the discount of the policy search it will shape
+  OracleOptions oo;
+  oo.demos = d.out;
+  oo.out = dir + "/oracle.json";
+  oo.method = recipe.method;
+  oo.gamma = config.train.value("discount", algos::PolicySearchConfig().discount);
+  const Json oracle_stamp{{"demos", demos_stamp}, {"fit", OracleConfig(oo).ToJson()}};
+  if (StampMatches(oo.out, dir + "/oracle.stamp.json", oracle_stamp)) {
+    std::printf("oracle pipeline: reusing oracle %s\n", oo.out.c_str());
+  } else {
+    FitOracleFile(oo, command_line);
+    WriteStamp(dir + "/oracle.stamp.json", oracle_stamp);
+  }
+  return oo.out;
+}
+
+Json OracleAccuracySummary(const std::string& oracle_path) {
+  const algos::OracleFile file = algos::ReadOracleFile(oracle_path);
+  Json summary = Json::object();
+  const Json& fit = file.meta.value("fit", Json::object());
+  for (const char* part : {"holdout_accuracy", "train_accuracy"}) {
+    if (!fit.contains(part)) continue;
+    for (const char* key : {"episodes", "states", "rmse", "mae", "r2", "return_mean", "return_std"})
+      if (fit[part].contains(key)) summary[Str(part == std::string("holdout_accuracy") ? "held-out " : "train ", key)] = fit[part][key];
+  }
+  summary["method"] = file.meta.value("fit_config", Json::object()).value("method", Json());
+  return summary;
+}
+
+std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOptions& options) {
+  const std::string sweep_dir = options.dir + "/sweep";
+  std::string oracle;
+  if (!config.k_values.empty()) oracle = PrepareOracle(config, options.dir + "/oracle", options.command_line);
+  const std::vector<RunSpec> runs = PlanSweep(config, sweep_dir, oracle, options.seeds);
+  WritePlan(config, runs, sweep_dir);
+  if (!oracle.empty())
+    WriteFileAtomic(sweep_dir + "/oracle_accuracy.json", OracleAccuracySummary(oracle).dump(2) + "\n");
+  std::printf("%s: %zu runs (%d seeds) in %s, %d at a time\n", config.figure.c_str(), runs.size(),
+              options.seeds, sweep_dir.c_str(), options.jobs);
+  std::fflush(stdout);
+  SweepOptions sweep;
+  sweep.jobs = options.jobs;
+  const SweepOutcome outcome = RunSweep(runs, sweep);
+  std::printf("%s: %d runs kept, %d finished now, %d failed\n", config.figure.c_str(), outcome.skipped,
+              outcome.completed, outcome.failed);
+  for (const std::string& failed : outcome.failed_dirs)
+    std::printf("  failed: %s (see %s/log.txt)\n", failed.c_str(), failed.c_str());
+  if (outcome.failed > 0) throw Error(Str(outcome.failed, " runs failed; run the command again to retry them"));
+  return sweep_dir;
+}
+
+}  // namespace thor::exp

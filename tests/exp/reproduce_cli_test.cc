@@ -1,0 +1,72 @@
+// End to end through the CLI: `thor reproduce` on a tiny config runs expert, demonstrations, oracle,
+// sweep, plot and report; a second call reuses every artifact and leaves the results unchanged.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "testing/run_cli.h"
+#include "thor/core/file_io.h"
+#include "thor/core/json_config.h"
+#include "thor/exp/curves.h"
+
+namespace thor::exp {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
+  const std::string dir = testing::MakeTempDir("thor_repro_");
+  const Json config = {{"figure", "tiny"},
+                       {"title", "tiny SR-CartPole"},
+                       {"env", "SR-CartPole"},
+                       {"horizon", 50},
+                       {"k_values", {1, 5}},
+                       {"baselines", {"trpo"}},
+                       {"batch", 300},
+                       {"iterations", 3},
+                       {"seeds", 2},
+                       {"train", {{"policy_hidden", {8}}, {"critic_hidden", {8}}}},
+                       {"oracle", {{"expert_iterations", 2}, {"expert_batch", 300}, {"demo_steps", 300}}}};
+  WriteFileAtomic(dir + "/tiny.json", config.dump());
+  const testing::CliResult first = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out --jobs 2");
+  ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
+  EXPECT_THAT(first.out, HasSubstr("6 runs (2 seeds)"));
+  EXPECT_THAT(first.out, HasSubstr("0 runs kept, 6 finished now, 0 failed"));
+  const std::string sweep = dir + "/out/sweep";
+  EXPECT_TRUE(std::filesystem::exists(sweep + "/figure.png"));
+  EXPECT_TRUE(std::filesystem::exists(sweep + "/figure.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/oracle/demos.h5"));
+  const std::string report = ReadFile(sweep + "/report.md");
+  EXPECT_THAT(report, HasSubstr("AggreVaTeD (THOR k=1) | 2 |"));
+  EXPECT_THAT(report, HasSubstr("TRPO-GAE | 2 |"));
+  EXPECT_THAT(report, HasSubstr("held-out rmse"));
+  EXPECT_THAT(report, HasSubstr("Sparse-reward task"));
+  // every THOR run was given the oracle, the baseline was not
+  const Json plan = ReadJsonFile(sweep + "/sweep.json");
+  for (const Json& run : plan["runs"]) {
+    const Json recorded = ReadJsonFile(run["dir"].get<std::string>() + "/config.json")["config"];
+    EXPECT_EQ(recorded["oracle"].get<std::string>().empty(), run["label"] == "trpo") << run["dir"];
+    EXPECT_EQ(recorded["horizon"], 50);
+  }
+  const std::vector<GroupSummary> before = SummarizeSweep(sweep);
+
+  const testing::CliResult second = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out --jobs 2");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_THAT(second.out, HasSubstr("reusing expert"));
+  EXPECT_THAT(second.out, HasSubstr("reusing oracle"));
+  EXPECT_THAT(second.out, HasSubstr("6 runs kept, 0 finished now"));
+  const std::vector<GroupSummary> after = SummarizeSweep(sweep);
+  ASSERT_EQ(before.size(), after.size());
+  for (size_t g = 0; g < before.size(); ++g) EXPECT_EQ(before[g].mean, after[g].mean);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReproduceCliTest, UnknownFigureIsAClearError) {
+  const testing::CliResult r = testing::RunCli("reproduce fig9z --quick");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("fig9z.json"));
+}
+
+}  // namespace
+}  // namespace thor::exp
