@@ -1,5 +1,7 @@
 #include "thor/exp/oracle_pipeline.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -39,7 +41,7 @@ algos::PolicySearchResult TrainExpert(const ExpertOptions& o, const std::string&
   std::printf("expert: TRPO-GAE on %s (H %s), gamma %g, lambda %g, %d iterations of %d steps -> %s\n",
               c.env.c_str(), c.horizon ? std::to_string(c.horizon).c_str() : "default", c.discount,
               c.gae_lambda, c.iterations, c.timesteps_per_batch, o.out.c_str());
-  algos::PolicySearchResult r = algos::RunPolicySearch(c, nullptr, o.out, command_line, true);
+  algos::PolicySearchResult r = algos::RunPolicySearch(c, nullptr, o.out, command_line, ::isatty(STDERR_FILENO) == 1);
   if (!r.curve.empty())
     std::printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s\n",
                 r.curve.back().ep_reward_mean, r.curve.size(), r.wall_s, r.diverged ? " DIVERGED" : "");
