@@ -28,7 +28,7 @@ Json ApplyQuick(Json base, const Json& quick, const std::string& where) {
 
 Json OracleRecipe::ToJson() const {
   return {{"expert_env", expert_env},         {"expert_horizon", expert_horizon},
-          {"expert_iterations", expert_iterations},
+          {"expert_seed", expert_seed},              {"expert_iterations", expert_iterations},
           {"expert_batch", expert_batch},     {"expert_discount", expert_discount},
           {"expert_lambda", expert_lambda},   {"demo_steps", demo_steps},
           {"method", method}};
@@ -36,12 +36,13 @@ Json OracleRecipe::ToJson() const {
 
 OracleRecipe OracleRecipe::FromJson(const Json& j, const std::string& where) {
   RejectUnknownKeys(j,
-                    {"expert_env", "expert_horizon", "expert_iterations", "expert_batch", "expert_discount",
+                    {"expert_env", "expert_horizon", "expert_seed", "expert_iterations", "expert_batch", "expert_discount",
                      "expert_lambda", "demo_steps", "method"},
                     where);
   OracleRecipe r;
   ReadKey(j, "expert_env", &r.expert_env, where);
   ReadKey(j, "expert_horizon", &r.expert_horizon, where);
+  ReadKey(j, "expert_seed", &r.expert_seed, where);
   ReadKey(j, "expert_iterations", &r.expert_iterations, where);
   ReadKey(j, "expert_batch", &r.expert_batch, where);
   ReadKey(j, "expert_discount", &r.expert_discount, where);

@@ -190,7 +190,7 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   eo.out = dir + "/expert";
   eo.iterations = recipe.expert_iterations;
   eo.batch = recipe.expert_batch;
-  eo.seed = DeriveSeed(0, "expert");
+  eo.seed = recipe.expert_seed;
   eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
   const Json expert_stamp = ExpertConfig(eo).ToJson();
   if (StampMatches(eo.out + "/policy.bin", dir + "/expert.stamp.json", expert_stamp) &&
@@ -208,7 +208,7 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   d.out = dir + "/demos.h5";
   d.env = config.env;
   d.horizon = horizon;
-  d.seed = DeriveSeed(0, "demos");
+  d.seed = DeriveSeed(recipe.expert_seed, "demos");
   const Json demos_stamp{{"expert", expert_stamp}, {"demos", DemosStamp(d)}};
   if (StampMatches(d.out, dir + "/demos.stamp.json", demos_stamp)) {
     std::printf("oracle pipeline: reusing demonstrations %s\n", d.out.c_str());

@@ -15,6 +15,7 @@ namespace thor::exp {
 struct OracleRecipe {
   std::string expert_env;     // task the expert trains on ("" = the task's dense twin, else the task)
   int expert_horizon = 0;     // horizon the expert trains with (0 = the experiment's)
+  uint64_t expert_seed = 0;    // run seed of the expert (its demonstrations derive their own)
   int expert_iterations = 50;  // TRPO-GAE iterations of the expert
   int expert_batch = 10000;    // steps per expert iteration
   double expert_discount = 0.99;
