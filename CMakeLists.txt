@@ -67,6 +67,12 @@ set_target_properties(thor_cli PROPERTIES OUTPUT_NAME thor RUNTIME_OUTPUT_DIRECT
 target_link_libraries(thor_cli PRIVATE thor CLI11::CLI11 thor_options)
 add_subdirectory(tools)
 
+include(GNUInstallDirs)
+install(TARGETS thor_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# experiment configs, found at run time next to an installed binary (core/data_files.h)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/thor/configs
+        FILES_MATCHING PATTERN "*.json")
+
 if(THOR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

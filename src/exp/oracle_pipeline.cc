@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "thor/algos/checkpoint.h"
 #include "thor/core/build_info.h"
@@ -176,6 +177,21 @@ void WriteStamp(const std::string& stamp_path, const Json& stamp) {
   WriteFileAtomic(stamp_path, stamp.dump(1) + "\n");
 }
 
+namespace {
+
+// Runs `make` unless the artifact is there and was made with exactly `stamp`; then records the stamp.
+void MakeUnlessStamped(bool artifact_exists, const std::string& stamp_path, const Json& stamp,
+                       const std::string& what, const std::function<void()>& make) {
+  if (artifact_exists && StampMatches(stamp_path, stamp_path, stamp)) {
+    std::printf("oracle pipeline: reusing %s\n", what.c_str());
+    return;
+  }
+  make();
+  WriteStamp(stamp_path, stamp);
+}
+
+}  // namespace
+
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
                           const std::string& command_line) {
   MakeDirs(dir);
@@ -193,13 +209,9 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   eo.seed = recipe.expert_seed;
   eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
   const Json expert_stamp = ExpertConfig(eo).ToJson();
-  if (StampMatches(eo.out + "/policy.bin", dir + "/expert.stamp.json", expert_stamp) &&
-      RunDir::IsFinished(eo.out)) {
-    std::printf("oracle pipeline: reusing expert %s\n", eo.out.c_str());
-  } else {
-    TrainExpert(eo, command_line);
-    WriteStamp(dir + "/expert.stamp.json", expert_stamp);
-  }
+  MakeUnlessStamped(RunDir::IsFinished(eo.out) && FileExists(eo.out + "/policy.bin"),
+                    dir + "/expert.stamp.json", expert_stamp, "expert " + eo.out,
+                    [&] { TrainExpert(eo, command_line); });
 
   // 2. demonstrations of the stochastic expert on the task itself, with its own rewards
   DemosOptions d;
@@ -210,12 +222,8 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   d.horizon = horizon;
   d.seed = DeriveSeed(recipe.expert_seed, "demos");
   const Json demos_stamp{{"expert", expert_stamp}, {"demos", DemosStamp(d)}};
-  if (StampMatches(d.out, dir + "/demos.stamp.json", demos_stamp)) {
-    std::printf("oracle pipeline: reusing demonstrations %s\n", d.out.c_str());
-  } else {
-    RecordDemos(d, command_line);
-    WriteStamp(dir + "/demos.stamp.json", demos_stamp);
-  }
+  MakeUnlessStamped(FileExists(d.out), dir + "/demos.stamp.json", demos_stamp, "demonstrations " + d.out,
+                    [&] { RecordDemos(d, command_line); });
 
   // 3. the oracle, with the discount of the policy search it will shape
   OracleOptions oo;
@@ -224,12 +232,8 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   oo.method = recipe.method;
   oo.gamma = config.train.value("discount", algos::PolicySearchConfig().discount);
   const Json oracle_stamp{{"demos", demos_stamp}, {"fit", OracleConfig(oo).ToJson()}};
-  if (StampMatches(oo.out, dir + "/oracle.stamp.json", oracle_stamp)) {
-    std::printf("oracle pipeline: reusing oracle %s\n", oo.out.c_str());
-  } else {
-    FitOracleFile(oo, command_line);
-    WriteStamp(dir + "/oracle.stamp.json", oracle_stamp);
-  }
+  MakeUnlessStamped(FileExists(oo.out), dir + "/oracle.stamp.json", oracle_stamp, "oracle " + oo.out,
+                    [&] { FitOracleFile(oo, command_line); });
   return oo.out;
 }
 
