@@ -11,7 +11,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libhdf5-dev
-  gnuplot-nox python3-matplotlib
+  gnuplot-nox
 )
 
 missing=()
