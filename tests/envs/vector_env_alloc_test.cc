@@ -1,28 +1,10 @@
 // VectorEnv::Step and Env::Step allocate nothing (counted through a replaced operator new).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "testing/allocation_counter.h"
 
 #include "thor/envs/registry.h"
 #include "thor/envs/vector_env.h"
-
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-// GCC cannot see that these replace the global new/delete pair, so it flags malloc/free as a mismatch
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace thor::envs {
 namespace {
@@ -36,19 +18,19 @@ TEST(NoAllocationTest, StepsAllocateNothing) {
       venv.Reset(/*seed=*/1);
       const Mat actions = Mat::Ones(1, 8);
       venv.Step(actions);
-      const long before = allocations.load();
+      const long before = thor::testing::AllocationCount();
       for (int t = 0; t < 100; ++t) venv.Step(actions);  // crosses several autoresets
-      EXPECT_EQ(allocations.load() - before, 0);
+      EXPECT_EQ(thor::testing::AllocationCount() - before, 0);
 
       std::unique_ptr<Env> env = MakeEnv(id);
       Vec obs(env->obs_dim()), action = Vec::Ones(1);
       env->Reset(/*seed=*/2, obs);
-      const long single = allocations.load();
+      const long single = thor::testing::AllocationCount();
       for (int t = 0; t < 100; ++t) {
         const StepResult r = env->Step(action, obs);
         if (r.terminated || r.truncated) env->Reset(obs);
       }
-      EXPECT_EQ(allocations.load() - single, 0);
+      EXPECT_EQ(thor::testing::AllocationCount() - single, 0);
     }
   }
 }
