@@ -29,17 +29,7 @@ void RunSweepCommand(const SweepArgs& args) {
   const std::string out = !args.out.empty() ? args.out
                                             : Str("sweeps/", config.figure.empty() ? "sweep" : config.figure,
                                                   args.quick ? "-quick" : "");
-  const std::vector<exp::RunSpec> runs = exp::PlanSweep(config, out, args.oracle, seeds);
-  exp::WritePlan(config, runs, out);
-  std::printf("sweep %s: %zu runs (%d seeds) in %s, %d at a time\n", config.figure.c_str(), runs.size(),
-              seeds, out.c_str(), args.jobs);
-  exp::SweepOptions options;
-  options.jobs = args.jobs;
-  const exp::SweepOutcome outcome = exp::RunSweep(runs, options);
-  std::printf("sweep %s: %d kept, %d finished now, %d failed\n", config.figure.c_str(), outcome.skipped,
-              outcome.completed, outcome.failed);
-  for (const std::string& dir : outcome.failed_dirs) std::printf("  failed: %s (see %s/log.txt)\n", dir.c_str(), dir.c_str());
-  if (outcome.failed > 0) throw Error(Str(outcome.failed, " runs failed; run the sweep again to retry them"));
+  exp::ExecuteSweep(config, out, args.oracle, seeds, args.jobs);
 }
 
 struct ReproduceArgs {

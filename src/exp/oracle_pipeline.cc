@@ -164,8 +164,8 @@ algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& 
 // ------------------------------------------------------------------------------------------------
 // the whole chain
 
-bool StampMatches(const std::string& artifact, const std::string& stamp_path, const Json& stamp) {
-  if (!FileExists(artifact) || !FileExists(stamp_path)) return false;
+bool StampMatches(const std::string& stamp_path, const Json& stamp) {
+  if (!FileExists(stamp_path)) return false;
   try {
     return ReadJsonFile(stamp_path) == stamp;
   } catch (const Error&) {
@@ -182,7 +182,7 @@ namespace {
 // Runs `make` unless the artifact is there and was made with exactly `stamp`; then records the stamp.
 void MakeUnlessStamped(bool artifact_exists, const std::string& stamp_path, const Json& stamp,
                        const std::string& what, const std::function<void()>& make) {
-  if (artifact_exists && StampMatches(stamp_path, stamp_path, stamp)) {
+  if (artifact_exists && StampMatches(stamp_path, stamp)) {
     std::printf("oracle pipeline: reusing %s\n", what.c_str());
     return;
   }
@@ -254,21 +254,12 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   const std::string sweep_dir = options.dir + "/sweep";
   std::string oracle;
   if (!config.k_values.empty()) oracle = PrepareOracle(config, options.dir + "/oracle", options.command_line);
-  const std::vector<RunSpec> runs = PlanSweep(config, sweep_dir, oracle, options.seeds);
-  WritePlan(config, runs, sweep_dir);
-  if (!oracle.empty())
+  if (!oracle.empty()) {
+    // the report reads the oracle's accuracy from the sweep directory
+    MakeDirs(sweep_dir);
     WriteFileAtomic(sweep_dir + "/oracle_accuracy.json", OracleAccuracySummary(oracle).dump(2) + "\n");
-  std::printf("%s: %zu runs (%d seeds) in %s, %d at a time\n", config.figure.c_str(), runs.size(),
-              options.seeds, sweep_dir.c_str(), options.jobs);
-  std::fflush(stdout);
-  SweepOptions sweep;
-  sweep.jobs = options.jobs;
-  const SweepOutcome outcome = RunSweep(runs, sweep);
-  std::printf("%s: %d runs kept, %d finished now, %d failed\n", config.figure.c_str(), outcome.skipped,
-              outcome.completed, outcome.failed);
-  for (const std::string& failed : outcome.failed_dirs)
-    std::printf("  failed: %s (see %s/log.txt)\n", failed.c_str(), failed.c_str());
-  if (outcome.failed > 0) throw Error(Str(outcome.failed, " runs failed; run the command again to retry them"));
+  }
+  ExecuteSweep(config, sweep_dir, oracle, options.seeds, options.jobs);
   return sweep_dir;
 }
 

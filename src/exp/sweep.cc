@@ -182,4 +182,21 @@ SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& opti
   return outcome;
 }
 
+void ExecuteSweep(const ExperimentConfig& config, const std::string& sweep_dir, const std::string& oracle_path,
+                  int seeds, int jobs) {
+  const std::vector<RunSpec> runs = PlanSweep(config, sweep_dir, oracle_path, seeds);
+  WritePlan(config, runs, sweep_dir);
+  std::printf("%s: %zu runs (%d seeds) in %s, %d at a time\n", config.figure.c_str(), runs.size(), seeds,
+              sweep_dir.c_str(), jobs);
+  std::fflush(stdout);
+  SweepOptions options;
+  options.jobs = jobs;
+  const SweepOutcome outcome = RunSweep(runs, options);
+  std::printf("%s: %d runs kept, %d finished now, %d failed\n", config.figure.c_str(), outcome.skipped,
+              outcome.completed, outcome.failed);
+  for (const std::string& failed : outcome.failed_dirs)
+    std::printf("  failed: %s (see %s/log.txt)\n", failed.c_str(), failed.c_str());
+  if (outcome.failed > 0) throw Error(Str(outcome.failed, " runs failed; run the command again to retry them"));
+}
+
 }  // namespace thor::exp

@@ -58,8 +58,8 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line);
 algos::OracleFitConfig OracleConfig(const OracleOptions& o);
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line);
 
-// Whether `artifact` exists and `stamp_path` holds exactly `stamp`.
-bool StampMatches(const std::string& artifact, const std::string& stamp_path, const Json& stamp);
+// Whether `stamp_path` holds exactly `stamp` (false if it is missing or unreadable).
+bool StampMatches(const std::string& stamp_path, const Json& stamp);
 void WriteStamp(const std::string& stamp_path, const Json& stamp);
 
 // Expert, demonstrations and oracle for `config` under `dir`; returns the oracle file.

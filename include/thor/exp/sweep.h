@@ -47,6 +47,11 @@ struct SweepOutcome {
 
 SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& options);
 
+// PlanSweep, WritePlan and RunSweep of `config` in `sweep_dir`, with a line before and after on stdout;
+// throws thor::Error naming the failed runs' logs if any run failed.
+void ExecuteSweep(const ExperimentConfig& config, const std::string& sweep_dir, const std::string& oracle_path,
+                  int seeds, int jobs);
+
 }  // namespace thor::exp
 
 #endif  // THOR_EXP_SWEEP_H_
