@@ -12,7 +12,7 @@ add_library(thor_testing STATIC testing/run_cli.cc)
 target_include_directories(thor_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(thor_testing PUBLIC thor PRIVATE thor_options)
 target_compile_definitions(thor_testing PUBLIC
-  THOR_CLI_PATH="$<TARGET_FILE:thor_cli>" THOR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  THOR_CLI_PATH="$<TARGET_FILE:thor_cli>")
 
 add_subdirectory(core)
 add_subdirectory(envs)

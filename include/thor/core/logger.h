@@ -26,7 +26,6 @@ class Logger {
 
   // Value recorded under `key` in the current row (NaN if absent).
   double Get(const std::string& key) const;
-  const std::vector<std::pair<std::string, double>>& row() const { return row_; }
 
  private:
   std::FILE* csv_ = nullptr;
