@@ -1,5 +1,6 @@
 #include "thor/exp/experiment_config.h"
 
+#include "thor/algos/oracle_fit.h"
 #include "thor/envs/registry.h"
 
 namespace thor::exp {
@@ -58,8 +59,11 @@ OracleRecipe OracleRecipe::FromJson(const Json& j, const std::string& where) {
     throw Error(Str(where, ": key 'expert_discount' must be in [0, 1], got ", r.expert_discount));
   if (!(r.expert_lambda >= 0 && r.expert_lambda <= 1))
     throw Error(Str(where, ": key 'expert_lambda' must be in [0, 1], got ", r.expert_lambda));
-  if (r.method != "td-schedule" && r.method != "td0" && r.method != "mc")
-    throw Error(Str(where, ": key 'method' must be td-schedule, td0 or mc, got '", r.method, "'"));
+  try {
+    algos::ParseOracleFitMethod(r.method);
+  } catch (const Error& e) {
+    throw Error(Str(where, ": key 'method': ", e.what()));
+  }
   if (!r.expert_env.empty() && !envs::BuiltinRegistry().Contains(r.expert_env))
     throw Error(Str(where, ": key 'expert_env': unknown task '", r.expert_env, "'"));
   return r;
