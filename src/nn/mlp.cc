@@ -6,6 +6,7 @@
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 #include "thor/core/json_config.h"
+#include "dense_kernels.h"
 
 namespace thor::nn {
 
@@ -66,7 +67,9 @@ void Mlp::Resize(MlpWorkspace* ws, Index n) const {
   ws->act.resize(L);
   ws->grad.resize(L);
   ws->tangent.resize(L);
-  for (int l = 0; l < L; ++l) ws->act[l].resize(sizes_[l + 1], n);  // no-op when the size holds
+  ws->cols = n;
+  for (int l = 0; l < L; ++l)
+    if (ws->act[l].rows() != sizes_[l + 1] || ws->act[l].cols() < n) ws->act[l].resize(sizes_[l + 1], n + n / 4);
 }
 
 namespace {
@@ -75,12 +78,17 @@ namespace {
 constexpr Index kBlock = 256;
 
 void ApplyActivation(Activation activation, Eigen::Ref<Mat> z) {
-  // tanh(z) = 2 / (1 + exp(-2z)) - 1: Eigen 3.4 vectorises exp but not tanh for doubles, and this
-  // form saturates cleanly (exp overflow gives -1); absolute error ~1e-16
-  if (activation == Activation::kTanh)
-    z.array() = 2.0 / (1.0 + (-2.0 * z.array()).exp()) - 1.0;
-  else
+  if (activation == Activation::kTanh) {
+    for (Index j = 0; j < z.cols(); ++j) kernels::Tanh(z.col(j).data(), z.rows());
+  } else {
     z.array() = z.array().max(0.0);
+  }
+}
+
+// A read-only view of a block (both arms of a conditional as the same type, without copies).
+template <class Block>
+Eigen::Ref<const Mat> ConstBlock(const Block& block) {
+  return Eigen::Ref<const Mat>(block);
 }
 
 // g *= act'(z), from the activation a = act(z).
@@ -101,13 +109,19 @@ void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
     const Index w = std::min(kBlock, n - c);
     for (int l = 0; l < L; ++l) {
       Eigen::Ref<Mat> z = ws->act[l].middleCols(c, w);
+      const Eigen::Ref<const Mat> in = (l == 0) ? ConstBlock(x.middleCols(c, w)) : ConstBlock(ws->act[l - 1].middleCols(c, w));
+      const bool hidden = l < L - 1;
       // z_l = W_l a_{l-1} + b_l, a_l = act(z_l)
-      if (l == 0)
-        z.noalias() = W(l) * x.middleCols(c, w);
-      else
-        z.noalias() = W(l) * ws->act[l - 1].middleCols(c, w);
-      z.colwise() += b(l);
-      if (l < L - 1) ApplyActivation(activation_, z);
+      if (kernels::RowsSupported(z.rows())) {
+        const bool fuse_tanh = hidden && activation_ == Activation::kTanh;
+        kernels::Gemm(fuse_tanh ? kernels::Epilogue::kBiasTanh : kernels::Epilogue::kBias, W(l).data(), z.rows(),
+                      in.rows(), in.data(), in.outerStride(), w, z.data(), z.outerStride(), b(l).data());
+        if (hidden && !fuse_tanh) ApplyActivation(activation_, z);
+      } else {
+        z.noalias() = W(l) * in;
+        z.colwise() += b(l);
+        if (hidden) ApplyActivation(activation_, z);
+      }
     }
   }
 }
@@ -124,24 +138,30 @@ void Mlp::Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen
   const Index n = x.cols();
   THOR_CHECK_EQ(grad_out.rows(), out_dim());
   THOR_CHECK_EQ(grad_out.cols(), n);
-  THOR_CHECK_EQ(ws->act.back().cols(), n);
+  THOR_CHECK_EQ(ws->cols, n);
   THOR_CHECK_EQ(grad_params.size(), num_params());
   ws->grad.resize(L);
   for (int l = 0; l < L; ++l) ws->grad[l].resize(sizes_[l + 1], kBlock);
   if (grad_x != nullptr) grad_x->resize(in_dim(), n);
+  // W_l^T, so that the kernels find the columns of g_{l-1} = W_l^T g_l contiguous
+  ws->weights_t.resize(L);
+  for (int l = 1; l < L; ++l)
+    if (kernels::RowsSupported(sizes_[l])) ws->weights_t[l] = W(l).transpose();
   grad_params.setZero();
   for (Index c = 0; c < n; c += kBlock) {
     const Index w = std::min(kBlock, n - c);
     ws->grad[L - 1].leftCols(w) = grad_out.middleCols(c, w);
     for (int l = L - 1; l >= 0; --l) {
       Eigen::Ref<Mat> g = ws->grad[l].leftCols(w);
+      const Eigen::Ref<const Mat> in = (l == 0) ? ConstBlock(x.middleCols(c, w)) : ConstBlock(ws->act[l - 1].middleCols(c, w));
       Eigen::Map<Mat> dW(grad_params.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
       Eigen::Map<Vec> db(grad_params.data() + bias_offset(l), sizes_[l + 1]);
       // dL/dW_l += g_l a_{l-1}^T, dL/db_l += sum_j g_l
-      if (l == 0)
-        dW.noalias() += g * x.middleCols(c, w).transpose();
+      if (kernels::RowsSupported(g.rows()))
+        kernels::AddOuterProducts(g.data(), g.rows(), g.outerStride(), in.data(), in.rows(), in.outerStride(), w,
+                                  dW.data());
       else
-        dW.noalias() += g * ws->act[l - 1].middleCols(c, w).transpose();
+        dW.noalias() += g * in.transpose();
       db += g.rowwise().sum();
       if (l == 0) {
         if (grad_x != nullptr) grad_x->middleCols(c, w).noalias() = W(0).transpose() * g;
@@ -149,8 +169,15 @@ void Mlp::Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen
       }
       // g_{l-1} = (W_l^T g_l) * act'(z_{l-1})
       Eigen::Ref<Mat> gp = ws->grad[l - 1].leftCols(w);
-      gp.noalias() = W(l).transpose() * g;
-      MultiplyDerivative(activation_, ws->act[l - 1].middleCols(c, w), gp);
+      const Eigen::Ref<const Mat> a = ws->act[l - 1].middleCols(c, w);
+      if (kernels::RowsSupported(gp.rows()) && activation_ == Activation::kTanh) {
+        THOR_CHECK_EQ(a.outerStride(), gp.outerStride());
+        kernels::Gemm(kernels::Epilogue::kTanhGrad, ws->weights_t[l].data(), gp.rows(), g.rows(), g.data(),
+                      g.outerStride(), w, gp.data(), gp.outerStride(), nullptr, a.data());
+      } else {
+        gp.noalias() = W(l).transpose() * g;
+        MultiplyDerivative(activation_, a, gp);
+      }
     }
   }
 }
@@ -162,6 +189,7 @@ void Mlp::Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref
   THOR_CHECK_EQ(v.size(), num_params());
   THOR_CHECK_EQ(out_tangent.rows(), out_dim());
   THOR_CHECK_EQ(out_tangent.cols(), n);
+  THOR_CHECK_EQ(ws->cols, n);
   ws->tangent.resize(L);
   for (int l = 0; l < L; ++l) ws->tangent[l].resize(sizes_[l + 1], kBlock);
   for (Index c = 0; c < n; c += kBlock) {
@@ -171,16 +199,21 @@ void Mlp::Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref
       Eigen::Map<const Vec> db(v.data() + bias_offset(l), sizes_[l + 1]);
       Eigen::Ref<Mat> t = ws->tangent[l].leftCols(w);
       // dz_l = dW_l a_{l-1} + W_l da_{l-1} + db_l, with da_{l-1} = act'(z_{l-1}) dz_{l-1}
-      if (l == 0) {
-        t.noalias() = dW * x.middleCols(c, w);
+      const Eigen::Ref<const Mat> in = (l == 0) ? ConstBlock(x.middleCols(c, w)) : ConstBlock(ws->act[l - 1].middleCols(c, w));
+      if (l > 0) MultiplyDerivative(activation_, in, ws->tangent[l - 1].leftCols(w));
+      if (kernels::RowsSupported(t.rows())) {
+        kernels::Gemm(kernels::Epilogue::kBias, dW.data(), t.rows(), in.rows(), in.data(), in.outerStride(), w,
+                      t.data(), t.outerStride(), db.data());
+        if (l > 0) {
+          const Eigen::Ref<const Mat> tp = ws->tangent[l - 1].leftCols(w);
+          kernels::Gemm(kernels::Epilogue::kAdd, W(l).data(), t.rows(), tp.rows(), tp.data(), tp.outerStride(), w,
+                        t.data(), t.outerStride());
+        }
       } else {
-        Eigen::Ref<Mat> tp = ws->tangent[l - 1].leftCols(w);
-        const Eigen::Ref<const Mat> a = ws->act[l - 1].middleCols(c, w);
-        MultiplyDerivative(activation_, a, tp);
-        t.noalias() = dW * a;
-        t.noalias() += W(l) * tp;
+        t.noalias() = dW * in;
+        if (l > 0) t.noalias() += W(l) * ws->tangent[l - 1].leftCols(w);
+        t.colwise() += db;
       }
-      t.colwise() += db;
     }
     out_tangent.middleCols(c, w) = ws->tangent[L - 1].leftCols(w);
   }

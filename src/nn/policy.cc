@@ -34,7 +34,7 @@ void Policy::Init(Rng& rng, double output_scale) {
 
 void Policy::Forward(const Eigen::Ref<const Mat>& obs, PolicyWorkspace* ws) const {
   net_.Forward(obs, &ws->net);
-  const Mat& out = ws->net.output();
+  const auto out = ws->net.output();
   const Index n = out.cols();
   ws->dist.resize(dist_rows(), n);
   if (kind_ == PolicyKind::kCategorical) {
@@ -123,7 +123,8 @@ void Policy::Kl(const Eigen::Ref<const Mat>& p, const Eigen::Ref<const Mat>& q, 
       for (Index i = 0; i < d; ++i) {
         const double lp = p(d + i, j), lq = q(d + i, j);
         const double dm = p(i, j) - q(i, j);
-        s += lq - lp + (std::exp(2 * lp) + dm * dm) * 0.5 * std::exp(-2 * lq) - 0.5;
+        // sigma_p^2 / sigma_q^2 as one exp, so that KL(p, p) is exactly 0
+        s += lq - lp + 0.5 * (std::exp(2 * (lp - lq)) + dm * dm * std::exp(-2 * lq)) - 0.5;
       }
       out[j] = s;
     }

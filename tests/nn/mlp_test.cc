@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "testing/grad_check.h"
 #include "thor/core/error.h"
@@ -47,11 +49,17 @@ TEST(MlpTest, GlorotInitScalesOutputAndZeroesBiases) {
   }
 }
 
-class MlpGradTest : public ::testing::TestWithParam<Activation> {};
+// Hidden sizes {5, 4} run every layer through Eigen; {8, 16} run the hidden layers through the
+// dense kernels (row counts that are multiples of 8), the output layer through Eigen.
+class MlpGradTest : public ::testing::TestWithParam<std::tuple<Activation, std::vector<int>>> {
+ protected:
+  Activation Act() const { return std::get<0>(GetParam()); }
+  std::vector<int> Hidden() const { return std::get<1>(GetParam()); }
+};
 
 TEST_P(MlpGradTest, BackwardMatchesFiniteDifferences) {
   Rng rng(1);
-  Mlp mlp(3, {5, 4}, 2, GetParam());
+  Mlp mlp(3, Hidden(), 2, Act());
   mlp.InitGlorot(rng, 1.0);
   for (Index i = 0; i < mlp.num_params(); ++i) mlp.mutable_params()[i] += 0.1 * rng.Normal();
   const Mat x = RandomMat(rng, 3, 6);
@@ -80,7 +88,7 @@ TEST_P(MlpGradTest, BackwardMatchesFiniteDifferences) {
 
 TEST_P(MlpGradTest, JvpMatchesFiniteDifferencesAndIsAdjointOfBackward) {
   Rng rng(2);
-  Mlp mlp(3, {5, 4}, 2, GetParam());
+  Mlp mlp(3, Hidden(), 2, Act());
   mlp.InitGlorot(rng, 1.0);
   const Mat x = RandomMat(rng, 3, 6);
   Vec v(mlp.num_params());
@@ -104,7 +112,9 @@ TEST_P(MlpGradTest, JvpMatchesFiniteDifferencesAndIsAdjointOfBackward) {
   EXPECT_NEAR((jv.array() * w.array()).sum(), v.dot(jtw), 1e-10 * jtw.norm() * v.norm());
 }
 
-INSTANTIATE_TEST_SUITE_P(Activations, MlpGradTest, ::testing::Values(Activation::kTanh, Activation::kRelu));
+INSTANTIATE_TEST_SUITE_P(ActivationsAndSizes, MlpGradTest,
+                         ::testing::Combine(::testing::Values(Activation::kTanh, Activation::kRelu),
+                                            ::testing::Values(std::vector<int>{5, 4}, std::vector<int>{8, 16})));
 
 TEST(MlpTest, LargeBatchesAgreeWithPiecewiseEvaluation) {
   // batches wider than the internal block size (256) must give the same numbers as small pieces

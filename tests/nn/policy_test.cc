@@ -22,7 +22,8 @@ struct Fixture {
 Fixture MakeSetup(PolicyKind kind, uint64_t seed) {
   Rng rng(seed);
   Fixture s;
-  s.policy = Policy(kind, /*obs_dim=*/3, /*action_size=*/kind == PolicyKind::kCategorical ? 4 : 2, {6, 5},
+  s.policy = Policy(kind, /*obs_dim=*/3, /*action_size=*/kind == PolicyKind::kCategorical ? 4 : 2,
+                    /*hidden=*/{8, 5},  // the first layer through the dense kernels, the second through Eigen
                     Activation::kTanh, /*init_log_std=*/-0.3);
   s.policy.Init(rng, /*output_scale=*/1.0);
   const Index n = 7;
@@ -157,7 +158,7 @@ TEST_P(PolicyGradTest, FisherVectorProductIsTheKlHessianByFiniteDifferences) {
   Vec fv(theta.size());
   s.policy.FisherVectorProduct(s.obs, &ws, v, /*damping=*/0.0, fv);
   // central difference of the KL(current || .) gradient along v
-  const double h = 1e-5;
+  const double h = 3e-6;  // the truncation error (~h^2) must stay below the tolerance
   auto grad_at = [&](const Vec& p) {
     Policy q = s.policy;
     q.SetParams(p);

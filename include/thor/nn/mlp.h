@@ -28,12 +28,16 @@ Activation ParseActivation(const std::string& name);
 const char* ActivationName(Activation activation);
 
 // Activations of one batch, kept for Backward and Jvp. Owned by the caller and reused across calls:
-// buffers are only reallocated when the batch size changes.
+// the activation buffers only grow (batches differ in size from one iteration to the next, and a
+// reallocation each time would cost fresh pages from the kernel on every iteration).
 struct MlpWorkspace {
-  std::vector<Mat> act;      // a_1..a_L (a_L is the output), each out_l x n
-  std::vector<Mat> grad;     // scratch for Backward: dL/dz_l
-  std::vector<Mat> tangent;  // scratch for Jvp: dz_l
-  const Mat& output() const { return act.back(); }
+  Index cols = 0;              // columns of the last Forward
+  std::vector<Mat> act;        // a_1..a_L (a_L is the output), out_l x (at least cols)
+  std::vector<Mat> grad;       // scratch for Backward: dL/dz_l
+  std::vector<Mat> tangent;    // scratch for Jvp: dz_l
+  std::vector<Mat> weights_t;  // scratch for Backward: W_l^T
+  // The network output of the last Forward (out_dim x cols).
+  Eigen::Block<const Mat, Eigen::Dynamic, Eigen::Dynamic, true> output() const { return act.back().leftCols(cols); }
 };
 
 class Mlp {

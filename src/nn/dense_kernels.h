@@ -1,0 +1,44 @@
+// Matrix kernels for the MLP's hidden layers, where Eigen's general GEMM loses half the machine:
+// the shapes are a small weight matrix (m x k, m and k about 32-64) against a long batch of columns,
+// so there is nothing to gain from packing and blocking, and bias, tanh and tanh' can be fused into
+// the store of each register tile instead of costing extra passes over memory.
+//
+// All matrices are column-major with an explicit leading dimension (distance between columns), so
+// blocks of a batch (middleCols of an Eigen matrix) are passed as a pointer and its outer stride.
+// The register tiles hold 8 rows of doubles per vector: the kernels take m % 8 == 0 (RowsSupported);
+// other layers (the output layer) stay with Eigen.
+#ifndef THOR_NN_DENSE_KERNELS_H_
+#define THOR_NN_DENSE_KERNELS_H_
+
+#include "thor/core/types.h"
+
+namespace thor::nn::kernels {
+
+// True when the kernels take an output of `rows` rows.
+inline bool RowsSupported(Index rows) { return rows > 0 && rows % 8 == 0; }
+
+// What happens to each tile of A X before it is stored to Y.
+enum class Epilogue {
+  kStore,         // Y = A X
+  kAdd,           // Y += A X
+  kBias,          // Y = A X + b
+  kBiasTanh,      // Y = tanh(A X + b)
+  kTanhGrad,      // Y = (A X) * (1 - T^2), T the tanh activations (same shape and stride as Y)
+};
+
+// Y (m x n) = epilogue(A X) with A (m x k, leading dimension m), X (k x n, leading dimension ldx),
+// Y with leading dimension ldy; `bias` (m) for the bias epilogues, `act` for kTanhGrad.
+void Gemm(Epilogue epilogue, const double* A, Index m, Index k, const double* X, Index ldx, Index n, double* Y,
+          Index ldy, const double* bias = nullptr, const double* act = nullptr);
+
+// G (m x k, leading dimension m) += Y X^T with Y (m x n, leading dimension ldy) and X (k x n,
+// leading dimension ldx): the weight gradient of a layer, summed over the batch's columns.
+void AddOuterProducts(const double* Y, Index m, Index ldy, const double* X, Index k, Index ldx, Index n, double* G);
+
+// x <- tanh(x) for `count` contiguous doubles, from expm1 (see dense_kernels.cc); the tests bound
+// its error against std::tanh.
+void Tanh(double* x, Index count);
+
+}  // namespace thor::nn::kernels
+
+#endif  // THOR_NN_DENSE_KERNELS_H_
