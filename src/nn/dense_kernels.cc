@@ -108,7 +108,7 @@ inline void Columns(const double* A, Index m, Index k, const double* X, Index ld
 template <Epilogue E>
 void GemmWith(const double* A, Index m, Index k, const double* X, Index ldx, Index n, double* Y, Index ldy,
               const double* bias, const double* act) {
-  constexpr int kCols = 4;
+  constexpr int kCols = 6;
   Index j = 0;
   for (; j + kCols <= n; j += kCols)
     Columns<kCols, E>(A, m, k, X + j * ldx, ldx, Y + j * ldy, ldy, bias, act ? act + j * ldy : nullptr);
@@ -137,8 +137,15 @@ inline void OuterTile(const double* Y, Index ldy, const double* X, Index ldx, In
 template <int MV>
 void OuterRows(const double* Y, Index ldy, const double* X, Index k, Index ldx, Index n, double* G, Index ldg) {
   Index p = 0;
-  for (; p + 4 <= k; p += 4) OuterTile<MV, 4>(Y, ldy, X + p, ldx, n, G + p * ldg, ldg);
-  for (; p < k; ++p) OuterTile<MV, 1>(Y, ldy, X + p, ldx, n, G + p * ldg, ldg);
+  for (; p + 6 <= k; p += 6) OuterTile<MV, 6>(Y, ldy, X + p, ldx, n, G + p * ldg, ldg);
+  switch (k - p) {
+    case 5: OuterTile<MV, 5>(Y, ldy, X + p, ldx, n, G + p * ldg, ldg); break;
+    case 4: OuterTile<MV, 4>(Y, ldy, X + p, ldx, n, G + p * ldg, ldg); break;
+    case 3: OuterTile<MV, 3>(Y, ldy, X + p, ldx, n, G + p * ldg, ldg); break;
+    case 2: OuterTile<MV, 2>(Y, ldy, X + p, ldx, n, G + p * ldg, ldg); break;
+    case 1: OuterTile<MV, 1>(Y, ldy, X + p, ldx, n, G + p * ldg, ldg); break;
+    default: break;
+  }
 }
 
 }  // namespace
