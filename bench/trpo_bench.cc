@@ -4,7 +4,8 @@
 // Reports per iteration (mean over the benchmark's iterations): the time of each phase, the training
 // throughput in env steps per second of training, the FLOPs of the network work (2 per multiply-add;
 // matrix products only: forward, backward, Jacobian-vector products; elementwise tanh/exp not counted)
-// and the fraction of 50 GFLOP/s, the double-precision rate one core reaches on these shapes.
+// and the fraction of 50 GFLOP/s, the double-precision rate one core reaches on these shapes (with
+// float32 networks, --set precision=float32, the vector units do twice that).
 //
 //   cmake -S . -B build-bench -G Ninja -DTHOR_BUILD_BENCH=ON && cmake --build build-bench -j2 --target trpo_bench
 //   ./build-bench/bench/trpo_bench
@@ -37,6 +38,7 @@ void BM_TrpoIteration(benchmark::State& state) {
   c.policy_hidden = c.critic_hidden = {h, h};
   c.timesteps_per_batch = 5000;
   c.num_envs = int(state.range(1));
+  c.precision = state.range(2) != 0 ? "float32" : "float64";
   thor::algos::PolicySearch search(c, nullptr);
   const NetCost pc(search.policy_sizes()), cc(search.critic_sizes());
   // warm up a few iterations so that episodes have a realistic length
@@ -72,10 +74,12 @@ void BM_TrpoIteration(benchmark::State& state) {
 }
 
 BENCHMARK(BM_TrpoIteration)
-    ->ArgNames({"hidden", "num_envs"})
-    ->Args({32, 8})
-    ->Args({64, 8})
-    ->Args({32, 16})
+    ->ArgNames({"hidden", "num_envs", "float32"})
+    ->Args({32, 8, 0})
+    ->Args({64, 8, 0})
+    ->Args({32, 16, 0})
+    ->Args({32, 8, 1})
+    ->Args({64, 8, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -123,7 +123,8 @@ struct CheckTask {
   int iterations;
 };
 
-int RunCheck(const std::string& which, int seeds, const std::string& out_root, int threads) {
+int RunCheck(const std::string& which, int seeds, const std::string& out_root, int threads,
+             const std::vector<std::string>& sets) {
   std::vector<CheckTask> tasks = {{"cartpole", "CartPole-v1", 475.0, 60},
                                   {"acrobot", "Acrobot-v1", -100.0, 60},
                                   {"pendulum", "InvertedPendulum-v4", 950.0, 100}};
@@ -143,6 +144,9 @@ int RunCheck(const std::string& which, int seeds, const std::string& out_root, i
       c.num_threads = threads;
       c.stop_early = true;  // stop at the threshold: the check asks when it is reached
       c.stop_reward = t.threshold;
+      c.ApplyOverrides(sets);
+      std::string error;
+      if (!c.Validate(&error)) throw Error("config: " + error);
       const std::string dir = out_root + "/" + algos::RunName(c);
       const algos::PolicySearchResult r = algos::RunPolicySearch(c, nullptr, dir, CommandLine(), false);
       int first = -1;
@@ -210,6 +214,7 @@ void AddTrainCommands(CLI::App& app) {
   auto seeds = std::make_shared<int>(5);
   auto out_root = std::make_shared<std::string>("runs/check");
   auto threads = std::make_shared<int>(1);
+  auto sets = std::make_shared<std::vector<std::string>>();
   CLI::App* check = app.add_subcommand(
       "check", "Learning checks over seeds: CartPole-v1 475 / Acrobot-v1 -100 in 60 iterations, "
                "InvertedPendulum-v4 950 in 100 (5000 steps each)");
@@ -217,9 +222,10 @@ void AddTrainCommands(CLI::App& app) {
   check->add_option("--seeds", *seeds, "seeds 0..N-1");
   check->add_option("--out", *out_root, "directory for the run directories");
   check->add_option("--threads", *threads, "threads stepping env copies");
+  check->add_option("--set", *sets, "key=value config override for every run, e.g. precision=float32 (repeatable)");
   check->callback([=] {
     Require(*seeds >= 1, Str("--seeds must be >= 1, got ", *seeds));
-    const int rc = RunCheck(*task, *seeds, *out_root, *threads);
+    const int rc = RunCheck(*task, *seeds, *out_root, *threads, *sets);
     if (rc != 0) {
       std::fflush(stdout);
       std::exit(rc);  // some seed missed its threshold

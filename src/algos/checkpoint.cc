@@ -39,6 +39,7 @@ std::string EncodeCheckpoint(const nn::Policy& policy, const nn::ObsFilter& filt
   header["action_size"] = policy.action_size();
   header["hidden"] = policy.net().hidden();
   header["activation"] = nn::ActivationName(policy.net().activation());
+  header["precision"] = nn::PrecisionName(policy.net().precision());
   header["init_log_std"] = 0.0;
   header["filter_dim"] = filter.dim();
   header["filter_clip"] = filter.clip();
@@ -84,7 +85,7 @@ PolicyCheckpoint DecodeCheckpoint(const std::string& bytes, const std::string& w
   } catch (const nlohmann::json::exception& e) {
     throw Error(Str(where, ": corrupt checkpoint header: ", e.what()));
   }
-  std::string kind, activation;
+  std::string kind, activation, precision = "float64";
   int obs_dim = 0, action_size = 0, filter_dim = 0;
   std::vector<int> hidden;
   double init_log_std = 0, clip = 5;
@@ -94,6 +95,7 @@ PolicyCheckpoint DecodeCheckpoint(const std::string& bytes, const std::string& w
   ReadKey(h, "action_size", &action_size, where);
   ReadKey(h, "hidden", &hidden, where);
   ReadKey(h, "activation", &activation, where);
+  ReadKey(h, "precision", &precision, where);
   ReadKey(h, "init_log_std", &init_log_std, where);
   ReadKey(h, "filter_dim", &filter_dim, where);
   ReadKey(h, "filter_clip", &clip, where);
@@ -104,6 +106,9 @@ PolicyCheckpoint DecodeCheckpoint(const std::string& bytes, const std::string& w
   PolicyCheckpoint ck;
   ck.policy = nn::Policy(kind == "categorical" ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
                          action_size, hidden, nn::ParseActivation(activation), init_log_std);
+  Require(precision == "float64" || precision == "float32",
+          Str(where, ": precision must be 'float64' or 'float32', got '", precision, "'"));
+  ck.policy.set_precision(nn::ParsePrecision(precision));
   Require(uint64_t(ck.policy.num_params() + 2 * obs_dim) == payload,
           Str(where, ": checkpoint payload holds ", payload, " numbers, the header's policy needs ",
               ck.policy.num_params() + 2 * obs_dim));

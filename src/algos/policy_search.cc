@@ -50,6 +50,8 @@ bool PolicySearchConfig::Validate(std::string* error) const {
     if (h < 1) return fail(Str("critic_hidden sizes must be >= 1, got ", h));
   if (activation != "tanh" && activation != "relu")
     return fail(Str("activation must be 'tanh' or 'relu', got '", activation, "'"));
+  if (precision != "float64" && precision != "float32")
+    return fail(Str("precision must be 'float64' or 'float32', got '", precision, "'"));
   if (!(output_scale > 0)) return fail(Str("output_scale must be > 0, got ", output_scale));
   if (!std::isfinite(init_log_std)) return fail("init_log_std must be finite");
   if (!(obs_clip > 0)) return fail(Str("obs_clip must be > 0, got ", obs_clip));
@@ -68,7 +70,7 @@ bool PolicySearchConfig::Validate(std::string* error) const {
 #define THOR_CONFIG_KEYS(X)                                                                              \
   X(env) X(horizon) X(algo) X(horizon_k) X(tail) X(oracle) X(seed) X(iterations) X(timesteps_per_batch) \
   X(num_envs) X(num_threads) X(discount) X(gae_lambda) X(policy_hidden) X(critic_hidden) X(activation)   \
-  X(output_scale) X(init_log_std) X(obs_clip) X(max_kl) X(cg_iters) X(cg_damping) X(max_backtracks)    \
+  X(precision) X(output_scale) X(init_log_std) X(obs_clip) X(max_kl) X(cg_iters) X(cg_damping) X(max_backtracks)    \
   X(accept_ratio) X(critic_mix) X(critic_l2) X(critic_lbfgs_iters) X(checkpoint_every) X(stop_reward)  \
   X(stop_early)
 
@@ -156,11 +158,13 @@ class PolicySearchImpl {
                         config.init_log_std);
     Rng policy_rng(DeriveSeed(config.seed, "policy_init"));
     policy.Init(policy_rng, config.output_scale);
+    policy.set_precision(nn::ParsePrecision(config.precision));
     filter = nn::ObsFilter(obs_dim, config.obs_clip);
     critic = Critic(obs_dim, config.critic_hidden, act, H,
                     CriticOptions{config.critic_mix, config.critic_l2, config.critic_lbfgs_iters});
     Rng critic_rng(DeriveSeed(config.seed, "critic_init"));
     critic.Init(critic_rng, config.output_scale);
+    critic.set_precision(nn::ParsePrecision(config.precision));
     trpo = std::make_unique<TrpoUpdater>(
         TrpoOptions{config.max_kl, config.cg_iters, config.cg_damping, config.max_backtracks, config.accept_ratio});
     adv_config.discount = config.discount;

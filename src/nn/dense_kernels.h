@@ -5,8 +5,8 @@
 //
 // All matrices are column-major with an explicit leading dimension (distance between columns), so
 // blocks of a batch (middleCols of an Eigen matrix) are passed as a pointer and its outer stride.
-// The register tiles hold 8 rows of doubles per vector: the kernels take m % 8 == 0 (RowsSupported);
-// other layers (the output layer) stay with Eigen.
+// The register tiles hold 8 doubles or 16 floats per vector: the kernels take m a multiple of that
+// (RowsSupported); other layers (the output layer) stay with Eigen.
 #ifndef THOR_NN_DENSE_KERNELS_H_
 #define THOR_NN_DENSE_KERNELS_H_
 
@@ -14,8 +14,17 @@
 
 namespace thor::nn::kernels {
 
-// True when the kernels take an output of `rows` rows.
-inline bool RowsSupported(Index rows) { return rows > 0 && rows % 8 == 0; }
+// Lanes of T in one 64-byte vector: 8 doubles or 16 floats.
+template <typename T>
+constexpr int Lanes() {
+  return int(64 / sizeof(T));
+}
+
+// True when the kernels take an output of `rows` rows (a multiple of the lanes).
+template <typename T>
+bool RowsSupported(Index rows) {
+  return rows > 0 && rows % Lanes<T>() == 0;
+}
 
 // What happens to each tile of A X before it is stored to Y.
 enum class Epilogue {
@@ -28,16 +37,20 @@ enum class Epilogue {
 
 // Y (m x n) = epilogue(A X) with A (m x k, leading dimension m), X (k x n, leading dimension ldx),
 // Y with leading dimension ldy; `bias` (m) for the bias epilogues, `act` for kTanhGrad.
-void Gemm(Epilogue epilogue, const double* A, Index m, Index k, const double* X, Index ldx, Index n, double* Y,
-          Index ldy, const double* bias = nullptr, const double* act = nullptr);
+// T is double or float.
+template <typename T>
+void Gemm(Epilogue epilogue, const T* A, Index m, Index k, const T* X, Index ldx, Index n, T* Y, Index ldy,
+          const T* bias = nullptr, const T* act = nullptr);
 
 // G (m x k, leading dimension m) += Y X^T with Y (m x n, leading dimension ldy) and X (k x n,
 // leading dimension ldx): the weight gradient of a layer, summed over the batch's columns.
-void AddOuterProducts(const double* Y, Index m, Index ldy, const double* X, Index k, Index ldx, Index n, double* G);
+template <typename T>
+void AddOuterProducts(const T* Y, Index m, Index ldy, const T* X, Index k, Index ldx, Index n, T* G);
 
-// x <- tanh(x) for `count` contiguous doubles, from expm1 (see dense_kernels.cc); the tests bound
-// its error against std::tanh.
-void Tanh(double* x, Index count);
+// x <- tanh(x) for `count` contiguous values, from expm1 (see dense_kernels.cc); the tests bound its
+// error against std::tanh (double: relative 1e-15; float: a few float ulps).
+template <typename T>
+void Tanh(T* x, Index count);
 
 }  // namespace thor::nn::kernels
 

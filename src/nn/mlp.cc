@@ -62,68 +62,204 @@ void Mlp::InitGlorot(Rng& rng, double output_scale) {
   }
 }
 
-void Mlp::Resize(MlpWorkspace* ws, Index n) const {
-  const int L = num_layers();
-  ws->act.resize(L);
-  ws->grad.resize(L);
-  ws->tangent.resize(L);
-  ws->cols = n;
-  for (int l = 0; l < L; ++l)
-    if (ws->act[l].rows() != sizes_[l + 1] || ws->act[l].cols() < n) ws->act[l].resize(sizes_[l + 1], n + n / 4);
-}
-
 namespace {
+
+template <typename T>
+using MatT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+template <typename T>
+using VecT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
 // Columns per block: products run on blocks of the batch so that activations and Eigen's packing
-// buffers stay in cache (and on the stack) whatever the batch size.
+// buffers stay in cache whatever the batch size.
 constexpr Index kBlock = 256;
 
-void ApplyActivation(Activation activation, Eigen::Ref<Mat> z) {
+// A view of the first `cols` columns of m, which is (re)allocated only to grow, with slack.
+template <typename M>
+Eigen::Block<M, Eigen::Dynamic, Eigen::Dynamic, true> GrowTo(M* m, Index rows, Index cols) {
+  if (m->rows() != rows || m->cols() < cols) m->resize(rows, cols + cols / 4);
+  return m->leftCols(cols);
+}
+
+template <typename T>
+void ApplyActivation(Activation activation, Eigen::Ref<MatT<T>> z) {
   if (activation == Activation::kTanh) {
     for (Index j = 0; j < z.cols(); ++j) kernels::Tanh(z.col(j).data(), z.rows());
   } else {
-    z.array() = z.array().max(0.0);
+    z.array() = z.array().max(T(0));
   }
 }
 
 // A read-only view of a block (both arms of a conditional as the same type, without copies).
-template <class Block>
-Eigen::Ref<const Mat> ConstBlock(const Block& block) {
-  return Eigen::Ref<const Mat>(block);
+template <typename T, class Block>
+Eigen::Ref<const MatT<T>> ConstBlock(const Block& block) {
+  return Eigen::Ref<const MatT<T>>(block);
 }
 
 // g *= act'(z), from the activation a = act(z).
-void MultiplyDerivative(Activation activation, const Eigen::Ref<const Mat>& a, Eigen::Ref<Mat> g) {
+template <typename T>
+void MultiplyDerivative(Activation activation, const Eigen::Ref<const MatT<T>>& a, Eigen::Ref<MatT<T>> g) {
   if (activation == Activation::kTanh)
-    g.array() *= 1.0 - a.array().square();
+    g.array() *= T(1) - a.array().square();
   else
-    g.array() *= (a.array() > 0.0).cast<double>();
+    g.array() *= (a.array() > T(0)).template cast<T>();
 }
+
+// The passes of the network in arithmetic T on a flat parameter vector (Mlp's layout) of T.
+template <typename T>
+class Passes {
+ public:
+  Passes(const std::vector<int>& sizes, const std::vector<Index>& offsets, Activation activation, const T* params)
+      : sizes_(sizes), offsets_(offsets), activation_(activation), params_(params) {}
+
+  void Forward(const Eigen::Ref<const MatT<T>>& x, internal::MlpBuffers<T>* ws) const {
+    const Index n = x.cols();
+    const int L = num_layers();
+    ws->act.resize(L);
+    for (int l = 0; l < L; ++l) GrowTo(&ws->act[l], sizes_[l + 1], n);
+    for (Index c = 0; c < n; c += kBlock) {
+      const Index w = std::min(kBlock, n - c);
+      for (int l = 0; l < L; ++l) {
+        Eigen::Ref<MatT<T>> z = ws->act[l].middleCols(c, w);
+        const Eigen::Ref<const MatT<T>> in =
+            (l == 0) ? ConstBlock<T>(x.middleCols(c, w)) : ConstBlock<T>(ws->act[l - 1].middleCols(c, w));
+        const bool hidden = l < L - 1;
+        // z_l = W_l a_{l-1} + b_l, a_l = act(z_l)
+        if (kernels::RowsSupported<T>(z.rows())) {
+          const bool fuse_tanh = hidden && activation_ == Activation::kTanh;
+          kernels::Gemm<T>(fuse_tanh ? kernels::Epilogue::kBiasTanh : kernels::Epilogue::kBias, W(l).data(),
+                           z.rows(), in.rows(), in.data(), in.outerStride(), w, z.data(), z.outerStride(),
+                           b(l).data());
+          if (hidden && !fuse_tanh) ApplyActivation<T>(activation_, z);
+        } else {
+          z.noalias() = W(l) * in;
+          z.colwise() += b(l);
+          if (hidden) ApplyActivation<T>(activation_, z);
+        }
+      }
+    }
+  }
+
+  void Backward(const Eigen::Ref<const MatT<T>>& x, internal::MlpBuffers<T>* ws,
+                const Eigen::Ref<const MatT<T>>& grad_out, T* grad_params_data, Index num_params,
+                MatT<T>* grad_x) const {
+    const int L = num_layers();
+    const Index n = x.cols();
+    ws->grad.resize(L);
+    for (int l = 0; l < L; ++l) ws->grad[l].resize(sizes_[l + 1], kBlock);
+    if (grad_x != nullptr) grad_x->resize(sizes_[0], n);
+    // W_l^T, so that the kernels find the columns of g_{l-1} = W_l^T g_l contiguous
+    ws->weights_t.resize(L);
+    for (int l = 1; l < L; ++l)
+      if (kernels::RowsSupported<T>(sizes_[l])) ws->weights_t[l] = W(l).transpose();
+    Eigen::Map<VecT<T>> grad_params(grad_params_data, num_params);
+    grad_params.setZero();
+    for (Index c = 0; c < n; c += kBlock) {
+      const Index w = std::min(kBlock, n - c);
+      ws->grad[L - 1].leftCols(w) = grad_out.middleCols(c, w);
+      for (int l = L - 1; l >= 0; --l) {
+        Eigen::Ref<MatT<T>> g = ws->grad[l].leftCols(w);
+        const Eigen::Ref<const MatT<T>> in =
+            (l == 0) ? ConstBlock<T>(x.middleCols(c, w)) : ConstBlock<T>(ws->act[l - 1].middleCols(c, w));
+        Eigen::Map<MatT<T>> dW(grad_params_data + offsets_[l], sizes_[l + 1], sizes_[l]);
+        Eigen::Map<VecT<T>> db(grad_params_data + bias_offset(l), sizes_[l + 1]);
+        // dL/dW_l += g_l a_{l-1}^T, dL/db_l += sum_j g_l
+        if (kernels::RowsSupported<T>(g.rows()))
+          kernels::AddOuterProducts<T>(g.data(), g.rows(), g.outerStride(), in.data(), in.rows(), in.outerStride(),
+                                       w, dW.data());
+        else
+          dW.noalias() += g * in.transpose();
+        db += g.rowwise().sum();
+        if (l == 0) {
+          if (grad_x != nullptr) grad_x->middleCols(c, w).noalias() = W(0).transpose() * g;
+          break;
+        }
+        // g_{l-1} = (W_l^T g_l) * act'(z_{l-1})
+        Eigen::Ref<MatT<T>> gp = ws->grad[l - 1].leftCols(w);
+        const Eigen::Ref<const MatT<T>> a = ws->act[l - 1].middleCols(c, w);
+        if (kernels::RowsSupported<T>(gp.rows()) && activation_ == Activation::kTanh) {
+          THOR_CHECK_EQ(a.outerStride(), gp.outerStride());
+          kernels::Gemm<T>(kernels::Epilogue::kTanhGrad, ws->weights_t[l].data(), gp.rows(), g.rows(), g.data(),
+                           g.outerStride(), w, gp.data(), gp.outerStride(), nullptr, a.data());
+        } else {
+          gp.noalias() = W(l).transpose() * g;
+          MultiplyDerivative<T>(activation_, a, gp);
+        }
+      }
+    }
+  }
+
+  void Jvp(const Eigen::Ref<const MatT<T>>& x, internal::MlpBuffers<T>* ws, const T* v,
+           Eigen::Ref<MatT<T>> out_tangent) const {
+    const int L = num_layers();
+    const Index n = x.cols();
+    ws->tangent.resize(L);
+    for (int l = 0; l < L; ++l) ws->tangent[l].resize(sizes_[l + 1], kBlock);
+    for (Index c = 0; c < n; c += kBlock) {
+      const Index w = std::min(kBlock, n - c);
+      for (int l = 0; l < L; ++l) {
+        Eigen::Map<const MatT<T>> dW(v + offsets_[l], sizes_[l + 1], sizes_[l]);
+        Eigen::Map<const VecT<T>> db(v + bias_offset(l), sizes_[l + 1]);
+        Eigen::Ref<MatT<T>> t = ws->tangent[l].leftCols(w);
+        // dz_l = dW_l a_{l-1} + W_l da_{l-1} + db_l, with da_{l-1} = act'(z_{l-1}) dz_{l-1}
+        const Eigen::Ref<const MatT<T>> in =
+            (l == 0) ? ConstBlock<T>(x.middleCols(c, w)) : ConstBlock<T>(ws->act[l - 1].middleCols(c, w));
+        if (l > 0) MultiplyDerivative<T>(activation_, in, ws->tangent[l - 1].leftCols(w));
+        if (kernels::RowsSupported<T>(t.rows())) {
+          kernels::Gemm<T>(kernels::Epilogue::kBias, dW.data(), t.rows(), in.rows(), in.data(), in.outerStride(), w,
+                           t.data(), t.outerStride(), db.data());
+          if (l > 0) {
+            const Eigen::Ref<const MatT<T>> tp = ws->tangent[l - 1].leftCols(w);
+            kernels::Gemm<T>(kernels::Epilogue::kAdd, W(l).data(), t.rows(), tp.rows(), tp.data(), tp.outerStride(),
+                             w, t.data(), t.outerStride());
+          }
+        } else {
+          t.noalias() = dW * in;
+          if (l > 0) t.noalias() += W(l) * ws->tangent[l - 1].leftCols(w);
+          t.colwise() += db;
+        }
+      }
+      out_tangent.middleCols(c, w) = ws->tangent[L - 1].leftCols(w);
+    }
+  }
+
+ private:
+  int num_layers() const { return int(sizes_.size()) - 1; }
+  Index bias_offset(int l) const { return offsets_[l] + Index(sizes_[l + 1]) * sizes_[l]; }
+  Eigen::Map<const MatT<T>> W(int l) const { return {params_ + offsets_[l], sizes_[l + 1], sizes_[l]}; }
+  Eigen::Map<const VecT<T>> b(int l) const { return {params_ + bias_offset(l), sizes_[l + 1]}; }
+
+  const std::vector<int>& sizes_;
+  const std::vector<Index>& offsets_;
+  Activation activation_;
+  const T* params_;
+};
+
 }  // namespace
+
+Precision ParsePrecision(const std::string& name) {
+  if (name == "float64") return Precision::kFloat64;
+  if (name == "float32") return Precision::kFloat32;
+  throw Error(Str("precision must be 'float64' or 'float32', got '", name, "'"));
+}
+
+const char* PrecisionName(Precision precision) {
+  return precision == Precision::kFloat64 ? "float64" : "float32";
+}
 
 void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
   THOR_CHECK_EQ(x.rows(), in_dim());
   const Index n = x.cols();
-  Resize(ws, n);
-  const int L = num_layers();
-  for (Index c = 0; c < n; c += kBlock) {
-    const Index w = std::min(kBlock, n - c);
-    for (int l = 0; l < L; ++l) {
-      Eigen::Ref<Mat> z = ws->act[l].middleCols(c, w);
-      const Eigen::Ref<const Mat> in = (l == 0) ? ConstBlock(x.middleCols(c, w)) : ConstBlock(ws->act[l - 1].middleCols(c, w));
-      const bool hidden = l < L - 1;
-      // z_l = W_l a_{l-1} + b_l, a_l = act(z_l)
-      if (kernels::RowsSupported(z.rows())) {
-        const bool fuse_tanh = hidden && activation_ == Activation::kTanh;
-        kernels::Gemm(fuse_tanh ? kernels::Epilogue::kBiasTanh : kernels::Epilogue::kBias, W(l).data(), z.rows(),
-                      in.rows(), in.data(), in.outerStride(), w, z.data(), z.outerStride(), b(l).data());
-        if (hidden && !fuse_tanh) ApplyActivation(activation_, z);
-      } else {
-        z.noalias() = W(l) * in;
-        z.colwise() += b(l);
-        if (hidden) ApplyActivation(activation_, z);
-      }
-    }
+  ws->cols = n;
+  ws->precision = precision_;
+  if (precision_ == Precision::kFloat64) {
+    Passes<double>(sizes_, offsets_, activation_, params_.data()).Forward(x, &ws->f64);
+    return;
   }
+  internal::MlpBuffers<float>& f = ws->f32;
+  f.params = params_.cast<float>();
+  GrowTo(&f.x, in_dim(), n) = x.cast<float>();
+  Passes<float>(sizes_, offsets_, activation_, f.params.data()).Forward(f.x.leftCols(n), &f);
+  GrowTo(&ws->output32, out_dim(), n) = f.act.back().leftCols(n).cast<double>();
 }
 
 Mat Mlp::Predict(const Eigen::Ref<const Mat>& x) const {
@@ -134,89 +270,46 @@ Mat Mlp::Predict(const Eigen::Ref<const Mat>& x) const {
 
 void Mlp::Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Mat>& grad_out,
                    Eigen::Ref<Vec> grad_params, Mat* grad_x) const {
-  const int L = num_layers();
   const Index n = x.cols();
   THOR_CHECK_EQ(grad_out.rows(), out_dim());
   THOR_CHECK_EQ(grad_out.cols(), n);
   THOR_CHECK_EQ(ws->cols, n);
+  THOR_CHECK(ws->precision == precision_);
   THOR_CHECK_EQ(grad_params.size(), num_params());
-  ws->grad.resize(L);
-  for (int l = 0; l < L; ++l) ws->grad[l].resize(sizes_[l + 1], kBlock);
-  if (grad_x != nullptr) grad_x->resize(in_dim(), n);
-  // W_l^T, so that the kernels find the columns of g_{l-1} = W_l^T g_l contiguous
-  ws->weights_t.resize(L);
-  for (int l = 1; l < L; ++l)
-    if (kernels::RowsSupported(sizes_[l])) ws->weights_t[l] = W(l).transpose();
-  grad_params.setZero();
-  for (Index c = 0; c < n; c += kBlock) {
-    const Index w = std::min(kBlock, n - c);
-    ws->grad[L - 1].leftCols(w) = grad_out.middleCols(c, w);
-    for (int l = L - 1; l >= 0; --l) {
-      Eigen::Ref<Mat> g = ws->grad[l].leftCols(w);
-      const Eigen::Ref<const Mat> in = (l == 0) ? ConstBlock(x.middleCols(c, w)) : ConstBlock(ws->act[l - 1].middleCols(c, w));
-      Eigen::Map<Mat> dW(grad_params.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
-      Eigen::Map<Vec> db(grad_params.data() + bias_offset(l), sizes_[l + 1]);
-      // dL/dW_l += g_l a_{l-1}^T, dL/db_l += sum_j g_l
-      if (kernels::RowsSupported(g.rows()))
-        kernels::AddOuterProducts(g.data(), g.rows(), g.outerStride(), in.data(), in.rows(), in.outerStride(), w,
-                                  dW.data());
-      else
-        dW.noalias() += g * in.transpose();
-      db += g.rowwise().sum();
-      if (l == 0) {
-        if (grad_x != nullptr) grad_x->middleCols(c, w).noalias() = W(0).transpose() * g;
-        break;
-      }
-      // g_{l-1} = (W_l^T g_l) * act'(z_{l-1})
-      Eigen::Ref<Mat> gp = ws->grad[l - 1].leftCols(w);
-      const Eigen::Ref<const Mat> a = ws->act[l - 1].middleCols(c, w);
-      if (kernels::RowsSupported(gp.rows()) && activation_ == Activation::kTanh) {
-        THOR_CHECK_EQ(a.outerStride(), gp.outerStride());
-        kernels::Gemm(kernels::Epilogue::kTanhGrad, ws->weights_t[l].data(), gp.rows(), g.rows(), g.data(),
-                      g.outerStride(), w, gp.data(), gp.outerStride(), nullptr, a.data());
-      } else {
-        gp.noalias() = W(l).transpose() * g;
-        MultiplyDerivative(activation_, a, gp);
-      }
-    }
+  if (precision_ == Precision::kFloat64) {
+    Passes<double>(sizes_, offsets_, activation_, params_.data())
+        .Backward(x, &ws->f64, grad_out, grad_params.data(), num_params(), grad_x);
+    return;
   }
+  internal::MlpBuffers<float>& f = ws->f32;
+  f.params = params_.cast<float>();
+  GrowTo(&f.grad_out, out_dim(), n) = grad_out.cast<float>();
+  f.grad_params.resize(num_params());
+  Passes<float>(sizes_, offsets_, activation_, f.params.data())
+      .Backward(f.x.leftCols(n), &f, f.grad_out.leftCols(n), f.grad_params.data(), num_params(),
+                grad_x != nullptr ? &f.grad_x : nullptr);
+  grad_params = f.grad_params.cast<double>();
+  if (grad_x != nullptr) *grad_x = f.grad_x.cast<double>();
 }
 
 void Mlp::Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Vec>& v,
               Eigen::Ref<Mat> out_tangent) const {
-  const int L = num_layers();
   const Index n = x.cols();
   THOR_CHECK_EQ(v.size(), num_params());
   THOR_CHECK_EQ(out_tangent.rows(), out_dim());
   THOR_CHECK_EQ(out_tangent.cols(), n);
   THOR_CHECK_EQ(ws->cols, n);
-  ws->tangent.resize(L);
-  for (int l = 0; l < L; ++l) ws->tangent[l].resize(sizes_[l + 1], kBlock);
-  for (Index c = 0; c < n; c += kBlock) {
-    const Index w = std::min(kBlock, n - c);
-    for (int l = 0; l < L; ++l) {
-      Eigen::Map<const Mat> dW(v.data() + weight_offset(l), sizes_[l + 1], sizes_[l]);
-      Eigen::Map<const Vec> db(v.data() + bias_offset(l), sizes_[l + 1]);
-      Eigen::Ref<Mat> t = ws->tangent[l].leftCols(w);
-      // dz_l = dW_l a_{l-1} + W_l da_{l-1} + db_l, with da_{l-1} = act'(z_{l-1}) dz_{l-1}
-      const Eigen::Ref<const Mat> in = (l == 0) ? ConstBlock(x.middleCols(c, w)) : ConstBlock(ws->act[l - 1].middleCols(c, w));
-      if (l > 0) MultiplyDerivative(activation_, in, ws->tangent[l - 1].leftCols(w));
-      if (kernels::RowsSupported(t.rows())) {
-        kernels::Gemm(kernels::Epilogue::kBias, dW.data(), t.rows(), in.rows(), in.data(), in.outerStride(), w,
-                      t.data(), t.outerStride(), db.data());
-        if (l > 0) {
-          const Eigen::Ref<const Mat> tp = ws->tangent[l - 1].leftCols(w);
-          kernels::Gemm(kernels::Epilogue::kAdd, W(l).data(), t.rows(), tp.rows(), tp.data(), tp.outerStride(), w,
-                        t.data(), t.outerStride());
-        }
-      } else {
-        t.noalias() = dW * in;
-        if (l > 0) t.noalias() += W(l) * ws->tangent[l - 1].leftCols(w);
-        t.colwise() += db;
-      }
-    }
-    out_tangent.middleCols(c, w) = ws->tangent[L - 1].leftCols(w);
+  THOR_CHECK(ws->precision == precision_);
+  if (precision_ == Precision::kFloat64) {
+    Passes<double>(sizes_, offsets_, activation_, params_.data()).Jvp(x, &ws->f64, v.data(), out_tangent);
+    return;
   }
+  internal::MlpBuffers<float>& f = ws->f32;
+  f.params = params_.cast<float>();
+  f.direction = v.cast<float>();
+  Eigen::Ref<MatT<float>> t = GrowTo(&f.out_tangent, out_dim(), n);
+  Passes<float>(sizes_, offsets_, activation_, f.params.data()).Jvp(f.x.leftCols(n), &f, f.direction.data(), t);
+  out_tangent = t.cast<double>();
 }
 
 double Mlp::ForwardMacsPerSample() const {
@@ -229,6 +322,7 @@ std::string Mlp::ToJsonString() const {
   Json j;
   j["sizes"] = sizes_;
   j["activation"] = ActivationName(activation_);
+  j["precision"] = PrecisionName(precision_);
   j["params"] = std::vector<double>(params_.data(), params_.data() + params_.size());
   return j.dump();
 }
@@ -240,17 +334,23 @@ Mlp Mlp::FromJsonString(const std::string& text, const std::string& where) {
   } catch (const nlohmann::json::exception& e) {
     throw Error(Str(where, ": not valid JSON: ", e.what()));
   }
-  RejectUnknownKeys(j, {"sizes", "activation", "params"}, where);
+  RejectUnknownKeys(j, {"sizes", "activation", "precision", "params"}, where);
   std::vector<int> sizes;
-  std::string activation = "tanh";
+  std::string activation = "tanh", precision = "float64";
   std::vector<double> params;
   ReadKey(j, "sizes", &sizes, where);
   ReadKey(j, "activation", &activation, where);
+  ReadKey(j, "precision", &precision, where);
   ReadKey(j, "params", &params, where);
   Require(sizes.size() >= 2, Str(where, ": 'sizes' needs at least 2 entries, got ", sizes.size()));
   for (int s : sizes) Require(s > 0, Str(where, ": layer sizes must be > 0, got ", s));
   Mlp mlp(sizes.front(), std::vector<int>(sizes.begin() + 1, sizes.end() - 1), sizes.back(),
           ParseActivation(activation));
+  try {
+    mlp.set_precision(ParsePrecision(precision));
+  } catch (const Error& e) {
+    throw Error(Str(where, ": ", e.what()));
+  }
   Require(Index(params.size()) == mlp.num_params(),
           Str(where, ": expected ", mlp.num_params(), " parameters for sizes, got ", params.size()));
   mlp.params_ = Eigen::Map<const Vec>(params.data(), Index(params.size()));

@@ -71,6 +71,27 @@ TEST(PolicySearchTest, SameSeedSameProgressAndThreadCountDoesNotMatter) {
   EXPECT_THAT(a, ::testing::HasSubstr(",kl,entropy,"));
 }
 
+// float32 networks: deterministic too, a different run from float64 (the arithmetic is used), and
+// learning at the same pace (CartPole at 32-32, the benchmark's size, 8 iterations of 2000 steps).
+TEST(PolicySearchTest, Float32NetworksAreDeterministicAndLearn) {
+  PolicySearchConfig c = SmallConfig();
+  c.precision = "float32";
+  const std::string a = ProgressWithoutTime(RunSearch(c, "f32a"));
+  EXPECT_EQ(ProgressWithoutTime(RunSearch(c, "f32b")), a);
+  c.precision = "float64";
+  EXPECT_NE(ProgressWithoutTime(RunSearch(c, "f64")), a);
+  for (const char* precision : {"float64", "float32"}) {
+    PolicySearchConfig l = SmallConfig();
+    l.precision = precision;
+    l.policy_hidden = l.critic_hidden = {32, 32};
+    l.iterations = 8;
+    l.timesteps_per_batch = 2000;
+    const PolicySearchResult r = RunPolicySearch(l, nullptr, testing::MakeTempDir("thor_ps_") + "/learn", "test", false);
+    // a random policy scores about 22; measured 100-200 after 8 iterations for both precisions
+    EXPECT_GT(r.curve.back().ep_reward_mean, 80.0) << precision;
+  }
+}
+
 TEST(PolicySearchTest, ThorWithoutTruncationOrOracleIsTrpoForBothTails) {
   PolicySearchConfig trpo = SmallConfig();
   const std::string ref = ProgressWithoutTime(RunSearch(trpo, "trpo"));
@@ -147,6 +168,10 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   bad.env = "NoSuchEnv-v0";
   EXPECT_FALSE(bad.Validate(&error));
   EXPECT_THAT(error, ::testing::HasSubstr("NoSuchEnv-v0"));
+  bad = PolicySearchConfig();
+  bad.precision = "float16";
+  EXPECT_FALSE(bad.Validate(&error));
+  EXPECT_THAT(error, ::testing::HasSubstr("float16"));
   bad = PolicySearchConfig();
   bad.algo = "aggrevated";
   EXPECT_FALSE(bad.Validate(&error));

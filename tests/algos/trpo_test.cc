@@ -124,6 +124,11 @@ TEST(CheckpointTest, RoundTripsAndDetectsTruncationAndCorruption) {
   EXPECT_TRUE(back.filter.mean() == filter.mean());
   EXPECT_TRUE(back.filter.m2() == filter.m2());
   EXPECT_EQ(back.meta["env"], "X");
+  EXPECT_EQ(back.policy.net().precision(), nn::Precision::kFloat64);
+  nn::Policy f32 = policy;
+  f32.set_precision(nn::Precision::kFloat32);
+  EXPECT_EQ(DecodeCheckpoint(EncodeCheckpoint(f32, filter, {}), "mem").policy.net().precision(),
+            nn::Precision::kFloat32);
   auto message = [](const std::string& b) {
     try {
       DecodeCheckpoint(b, "f.bin");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "thor/core/rng.h"
@@ -15,10 +16,6 @@ Mat RandomMat(Rng& rng, Index r, Index c) {
   Mat m(r, c);
   for (Index i = 0; i < m.size(); ++i) m.data()[i] = rng.Normal();
   return m;
-}
-
-double MaxRelativeError(const Mat& got, const Mat& want) {
-  return (got - want).cwiseAbs().maxCoeff() / std::max(1.0, want.cwiseAbs().maxCoeff());
 }
 
 TEST(DenseKernelsTest, TanhAgreesWithLibmToAFewUlps) {
@@ -59,72 +56,115 @@ TEST(DenseKernelsTest, TanhSpecialValuesAndSymmetry) {
   EXPECT_EQ(x[7], -x[8]);  // odd to the last bit
 }
 
+TEST(DenseKernelsTest, FloatTanhAgreesWithLibmToAFewFloatUlps) {
+  std::vector<float> x;
+  for (float v = -12.0f; v <= 12.0f; v += 1.0f / 512) x.push_back(v);
+  for (float v = 1e-30f; v < 1.0f; v *= 1.7f) {
+    x.push_back(v);
+    x.push_back(-v);
+  }
+  x.push_back(0.0f);
+  x.push_back(-0.0f);
+  std::vector<float> y = x;
+  Tanh(y.data(), Index(y.size()));
+  double worst = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double want = std::tanh(double(x[i]));
+    worst = std::max(worst, want == 0 ? std::abs(double(y[i])) : std::abs(y[i] - want) / std::abs(want));
+    EXPECT_EQ(std::signbit(y[i]), std::signbit(x[i])) << x[i];
+  }
+  EXPECT_LT(worst, 4 * 6e-8);  // float's epsilon is 1.2e-7: within 2 ulps
+}
+
 struct Shape {
   Index m, k, n;
 };
 
-class GemmTest : public ::testing::TestWithParam<Shape> {};
+// The kernels in double and in float against Eigen in the same type, over row counts from one to
+// several register tiles (4 vectors each) with every remainder, inner dimensions below and above a
+// tile's 6 columns, batch widths with and without a remainder, and strided operands.
+template <typename T>
+class GemmTest : public ::testing::Test {
+ protected:
+  using MatT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  static std::vector<Shape> Shapes() {
+    constexpr Index L = Lanes<T>();
+    return {{L, 1, 1}, {L, 5, 7}, {2 * L, 2, 4}, {3 * L, 32, 9}, {4 * L, 32, 257}, {5 * L, 3, 6}, {8 * L, 64, 33},
+            {9 * L, 7, 5}};
+  }
+  static MatT Random(Rng& rng, Index r, Index c) { return RandomMat(rng, r, c).cast<T>(); }
+  static double Tolerance() { return std::is_same_v<T, double> ? 1e-13 : 2e-5; }
+};
+using Scalars = ::testing::Types<double, float>;
+TYPED_TEST_SUITE(GemmTest, Scalars);
 
-TEST_P(GemmTest, EveryEpilogueMatchesEigenWithStridedOperands) {
-  const auto [m, k, n] = GetParam();
-  Rng rng(uint64_t(m * 1000 + k * 10 + n));
-  const Mat A = RandomMat(rng, m, k);
-  const Vec b = RandomMat(rng, m, 1);
-  // operands are blocks of taller matrices, so leading dimensions differ from the row counts
-  Mat Xbig = RandomMat(rng, k + 3, n);
-  const Mat X = Xbig.topRows(k);
-  const Mat T = RandomMat(rng, m, n).array().tanh().matrix();  // activations for kTanhGrad
-  const Mat AX = A * X;
-  for (Epilogue e : {Epilogue::kStore, Epilogue::kAdd, Epilogue::kBias, Epilogue::kBiasTanh, Epilogue::kTanhGrad}) {
-    const Mat Y0 = RandomMat(rng, m + 5, n);
-    Mat Y = Y0;
-    Mat Tbig = Mat::Zero(m + 5, n);
-    Tbig.topRows(m) = T;
-    Gemm(e, A.data(), m, k, Xbig.data(), Xbig.rows(), n, Y.data(), Y.rows(), b.data(), Tbig.data());
-    Mat want;
-    switch (e) {
-      case Epilogue::kStore: want = AX; break;
-      case Epilogue::kAdd: want = Y0.topRows(m) + AX; break;
-      case Epilogue::kBias: want = AX.colwise() + b; break;
-      case Epilogue::kBiasTanh: want = (AX.colwise() + b).array().tanh().matrix(); break;
-      case Epilogue::kTanhGrad: want = (AX.array() * (1.0 - T.array().square())).matrix(); break;
+TYPED_TEST(GemmTest, EveryEpilogueMatchesEigenWithStridedOperands) {
+  using T = TypeParam;
+  using M = typename TestFixture::MatT;
+  for (const auto& [m, k, n] : TestFixture::Shapes()) {
+    SCOPED_TRACE(::testing::Message() << "m " << m << " k " << k << " n " << n);
+    Rng rng(uint64_t(m * 1000 + k * 10 + n));
+    const M A = TestFixture::Random(rng, m, k);
+    const M b = TestFixture::Random(rng, m, 1);
+    // operands are blocks of taller matrices, so leading dimensions differ from the row counts
+    const M Xbig = TestFixture::Random(rng, k + 3, n);
+    const M X = Xbig.topRows(k);
+    const M Tact = TestFixture::Random(rng, m, n).array().tanh().matrix();  // activations for kTanhGrad
+    const M AX = A * X;
+    for (Epilogue e :
+         {Epilogue::kStore, Epilogue::kAdd, Epilogue::kBias, Epilogue::kBiasTanh, Epilogue::kTanhGrad}) {
+      const M Y0 = TestFixture::Random(rng, m + 5, n);
+      M Y = Y0;
+      M Tbig = M::Zero(m + 5, n);
+      Tbig.topRows(m) = Tact;
+      Gemm<T>(e, A.data(), m, k, Xbig.data(), Xbig.rows(), n, Y.data(), Y.rows(), b.data(), Tbig.data());
+      M want;
+      switch (e) {
+        case Epilogue::kStore: want = AX; break;
+        case Epilogue::kAdd: want = Y0.topRows(m) + AX; break;
+        case Epilogue::kBias: want = AX.colwise() + b.col(0); break;
+        case Epilogue::kBiasTanh: want = (AX.colwise() + b.col(0)).array().tanh().matrix(); break;
+        case Epilogue::kTanhGrad: want = (AX.array() * (T(1) - Tact.array().square())).matrix(); break;
+      }
+      const double err = double((Y.topRows(m) - want).cwiseAbs().maxCoeff()) /
+                         std::max(1.0, double(want.cwiseAbs().maxCoeff()));
+      EXPECT_LT(err, TestFixture::Tolerance()) << "epilogue " << int(e);
+      EXPECT_EQ(Y.bottomRows(5), Y0.bottomRows(5)) << "epilogue " << int(e);  // rows below m are left alone
     }
-    EXPECT_LT(MaxRelativeError(Y.topRows(m), want), 1e-13) << "epilogue " << int(e);
-    // rows below m are left alone
-    EXPECT_EQ(Y.bottomRows(5), Y0.bottomRows(5)) << "epilogue " << int(e);
   }
 }
 
-TEST_P(GemmTest, AddOuterProductsMatchesEigen) {
-  const auto [m, k, n] = GetParam();
-  Rng rng(uint64_t(7 + m * 1000 + k * 10 + n));
-  const Mat Ybig = RandomMat(rng, m + 2, n);
-  const Mat Xbig = RandomMat(rng, k + 1, n);
-  const Mat G0 = RandomMat(rng, m, k);
-  Mat G = G0;
-  AddOuterProducts(Ybig.data(), m, Ybig.rows(), Xbig.data(), k, Xbig.rows(), n, G.data());
-  const Mat want = G0 + Ybig.topRows(m) * Xbig.topRows(k).transpose();
-  EXPECT_LT(MaxRelativeError(G, want), 1e-13);
+TYPED_TEST(GemmTest, AddOuterProductsMatchesEigen) {
+  using T = TypeParam;
+  using M = typename TestFixture::MatT;
+  for (const auto& [m, k, n] : TestFixture::Shapes()) {
+    SCOPED_TRACE(::testing::Message() << "m " << m << " k " << k << " n " << n);
+    Rng rng(uint64_t(7 + m * 1000 + k * 10 + n));
+    const M Ybig = TestFixture::Random(rng, m + 2, n);
+    const M Xbig = TestFixture::Random(rng, k + 1, n);
+    const M G0 = TestFixture::Random(rng, m, k);
+    M G = G0;
+    AddOuterProducts<T>(Ybig.data(), m, Ybig.rows(), Xbig.data(), k, Xbig.rows(), n, G.data());
+    const M want = G0 + Ybig.topRows(m) * Xbig.topRows(k).transpose();
+    const double err =
+        double((G - want).cwiseAbs().maxCoeff()) / std::max(1.0, double(want.cwiseAbs().maxCoeff()));
+    EXPECT_LT(err, TestFixture::Tolerance());
+  }
 }
 
-// Row counts from one to several register tiles (32 rows each) with every remainder; inner
-// dimensions below and above a tile's 4 columns; batch widths with and without a remainder.
-INSTANTIATE_TEST_SUITE_P(Shapes, GemmTest,
-                         ::testing::Values(Shape{8, 1, 1}, Shape{8, 5, 7}, Shape{16, 2, 4}, Shape{24, 32, 9},
-                                           Shape{32, 32, 257}, Shape{40, 3, 6}, Shape{64, 64, 33},
-                                           Shape{72, 7, 5}, Shape{96, 33, 12}));
-
 TEST(DenseKernelsDeathTest, RowCountsTheKernelsDoNotTakeAreRefused) {
-  EXPECT_TRUE(RowsSupported(8));
-  EXPECT_TRUE(RowsSupported(64));
-  EXPECT_FALSE(RowsSupported(0));
-  EXPECT_FALSE(RowsSupported(7));
-  EXPECT_FALSE(RowsSupported(12));
+  EXPECT_TRUE(RowsSupported<double>(8));
+  EXPECT_TRUE(RowsSupported<double>(64));
+  EXPECT_FALSE(RowsSupported<double>(0));
+  EXPECT_FALSE(RowsSupported<double>(7));
+  EXPECT_FALSE(RowsSupported<double>(12));
+  EXPECT_TRUE(RowsSupported<float>(32));
+  EXPECT_FALSE(RowsSupported<float>(8));
   const Mat A = Mat::Ones(12, 2), X = Mat::Ones(2, 3);
   Mat Y(12, 3);
   // a caller's bug, so a check that aborts with the condition
-  EXPECT_DEATH(Gemm(Epilogue::kStore, A.data(), 12, 2, X.data(), 2, 3, Y.data(), 12), "RowsSupported");
-  EXPECT_DEATH(Gemm(Epilogue::kBias, A.data(), 8, 2, X.data(), 2, 3, Y.data(), 8), "bias");  // no bias given
+  EXPECT_DEATH(Gemm<double>(Epilogue::kStore, A.data(), 12, 2, X.data(), 2, 3, Y.data(), 12), "RowsSupported");
+  EXPECT_DEATH(Gemm<double>(Epilogue::kBias, A.data(), 8, 2, X.data(), 2, 3, Y.data(), 8), "bias");  // no bias
 }
 
 }  // namespace

@@ -161,6 +161,54 @@ TEST(MlpTest, JsonRoundTripIsExactAndRejectsBadInput) {
   EXPECT_THROW(Mlp::FromJsonString("{\"sizes\":[4,2],\"params\":[1]}", "t"), Error);
   EXPECT_THROW(Mlp::FromJsonString("{\"sizes\":[4,2],\"extra\":1}", "t"), Error);
   EXPECT_THROW(Mlp::FromJsonString("{", "t"), Error);
+  // the precision round-trips; an unknown one is refused with the file's name
+  Mlp f32 = mlp;
+  f32.set_precision(Precision::kFloat32);
+  EXPECT_EQ(Mlp::FromJsonString(f32.ToJsonString(), "test").precision(), Precision::kFloat32);
+  EXPECT_EQ(Mlp::FromJsonString("{\"sizes\":[1,1],\"params\":[1,0]}", "t").precision(), Precision::kFloat64);
+  try {
+    Mlp::FromJsonString("{\"sizes\":[1,1],\"precision\":\"float16\",\"params\":[1,0]}", "net.json");
+    FAIL() << "float16 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("net.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("float16"), std::string::npos) << e.what();
+  }
+}
+
+// float32 arithmetic gives the float64 results to float accuracy, through the kernels ({32, 16}) and
+// through Eigen ({5, 4}), for outputs, parameter and input gradients and JVPs; and the workspace
+// refuses a Backward after a Forward of the other precision.
+TEST(MlpTest, Float32AgreesWithFloat64ToFloatAccuracy) {
+  for (const std::vector<int>& hidden : {std::vector<int>{32, 16}, std::vector<int>{5, 4}}) {
+    Rng rng(11);
+    Mlp f64(3, hidden, 2);
+    f64.InitGlorot(rng, 1.0);
+    Mlp f32 = f64;
+    f32.set_precision(Precision::kFloat32);
+    const Mat x = RandomMat(rng, 3, 300);
+    const Mat w = RandomMat(rng, 2, 300);
+    Vec v(f64.num_params());
+    for (Index i = 0; i < v.size(); ++i) v[i] = rng.Normal();
+    MlpWorkspace w64, w32;
+    f64.Forward(x, &w64);
+    f32.Forward(x, &w32);
+    auto close = [](const auto& a, const auto& b) {
+      return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, double(b.cwiseAbs().maxCoeff()));
+    };
+    EXPECT_LT(close(w32.output(), w64.output()), 1e-5);
+    EXPECT_GT(close(w32.output(), w64.output()), 0.0);  // it did compute in float
+    Vec g64(f64.num_params()), g32(f64.num_params());
+    Mat gx64, gx32;
+    f64.Backward(x, &w64, w, g64, &gx64);
+    f32.Backward(x, &w32, w, g32, &gx32);
+    EXPECT_LT((g32 - g64).norm() / g64.norm(), 1e-5);
+    EXPECT_LT(close(gx32, gx64), 1e-5);
+    Mat j64(2, 300), j32(2, 300);
+    f64.Jvp(x, &w64, v, j64);
+    f32.Jvp(x, &w32, v, j32);
+    EXPECT_LT(close(j32, j64), 1e-5);
+    EXPECT_DEATH(f64.Backward(x, &w32, w, g64), "precision");
+  }
 }
 
 }  // namespace

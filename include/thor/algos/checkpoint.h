@@ -6,8 +6,9 @@
 //   bytes 12-15  0 (reserved)
 //   bytes 16-23  header length H in bytes (uint64)
 //   bytes 24-31  payload length P in doubles (uint64)
-//   H bytes      JSON header: kind, obs_dim, action_size, hidden, activation, init_log_std,
-//                filter_dim, filter_clip, filter_count, plus the caller's "meta" object
+//   H bytes      JSON header: kind, obs_dim, action_size, hidden, activation, precision (optional,
+//                float64 when absent), init_log_std, filter_dim, filter_clip, filter_count, plus the
+//                caller's "meta" object
 //   8 P bytes    doubles: policy parameters, filter mean, filter sum of squared deviations
 //   8 bytes      FNV-1a 64 checksum of every byte before it (uint64)
 //

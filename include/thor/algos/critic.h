@@ -36,6 +36,7 @@ class Critic {
   void Init(Rng& rng, double output_scale);
   const nn::Mlp& net() const { return net_; }
   void set_params(const Eigen::Ref<const Vec>& p) { net_.set_params(p); }
+  void set_precision(nn::Precision precision) { net_.set_precision(precision); }
 
   // Features [obs; t / H] (obs_dim + 1 rows).
   void Features(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const IVec>& time_steps, Mat* features) const;

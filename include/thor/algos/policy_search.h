@@ -45,6 +45,7 @@ struct PolicySearchConfig {
   std::vector<int> policy_hidden{64, 64};  // policy MLP hidden sizes
   std::vector<int> critic_hidden{64, 64};  // critic MLP hidden sizes
   std::string activation = "tanh";     // hidden activation of both networks
+  std::string precision = "float64";   // arithmetic of both networks: float64 | float32
   double output_scale = 0.1;           // Glorot scale of the output layers
   double init_log_std = 0.0;           // Gaussian policies' initial log-std
   double obs_clip = 5.0;               // observation filter clip

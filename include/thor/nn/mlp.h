@@ -27,17 +27,41 @@ enum class Activation { kTanh, kRelu };
 Activation ParseActivation(const std::string& name);
 const char* ActivationName(Activation activation);
 
-// Activations of one batch, kept for Backward and Jvp. Owned by the caller and reused across calls:
-// the activation buffers only grow (batches differ in size from one iteration to the next, and a
-// reallocation each time would cost fresh pages from the kernel on every iteration).
+// Arithmetic of the forward and backward passes. Parameters, inputs and outputs are double either
+// way; kFloat32 converts them at the boundary and computes in float (twice the vector lanes), the
+// precision of the PyTorch baselines.
+enum class Precision { kFloat64, kFloat32 };
+
+// Parses "float64" / "float32"; throws thor::Error otherwise.
+Precision ParsePrecision(const std::string& name);
+const char* PrecisionName(Precision precision);
+
+namespace internal {
+// The buffers of one precision: activations a_1..a_L (a_L is the output), each out_l x (at least n:
+// they only grow, as batches differ in size from one iteration to the next and a reallocation each
+// time would cost fresh pages from the kernel), scratch for Backward/Jvp, and for float32 the
+// converted operands.
+template <typename T>
+struct MlpBuffers {
+  using MatT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  using VecT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  std::vector<MatT> act, grad, tangent, weights_t;
+  MatT x, grad_out, out_tangent, grad_x;
+  VecT params, direction, grad_params;
+};
+}  // namespace internal
+
+// Activations of one batch, kept for Backward and Jvp. Owned by the caller and reused across calls.
 struct MlpWorkspace {
-  Index cols = 0;              // columns of the last Forward
-  std::vector<Mat> act;        // a_1..a_L (a_L is the output), out_l x (at least cols)
-  std::vector<Mat> grad;       // scratch for Backward: dL/dz_l
-  std::vector<Mat> tangent;    // scratch for Jvp: dz_l
-  std::vector<Mat> weights_t;  // scratch for Backward: W_l^T
+  Index cols = 0;                              // columns of the last Forward
+  Precision precision = Precision::kFloat64;   // arithmetic of the last Forward
+  internal::MlpBuffers<double> f64;
+  internal::MlpBuffers<float> f32;
+  Mat output32;  // the output of the last float32 Forward, as double
   // The network output of the last Forward (out_dim x cols).
-  Eigen::Block<const Mat, Eigen::Dynamic, Eigen::Dynamic, true> output() const { return act.back().leftCols(cols); }
+  Eigen::Block<const Mat, Eigen::Dynamic, Eigen::Dynamic, true> output() const {
+    return (precision == Precision::kFloat64 ? f64.act.back() : output32).leftCols(cols);
+  }
 };
 
 class Mlp {
@@ -52,6 +76,8 @@ class Mlp {
   const std::vector<int>& sizes() const { return sizes_; }
   std::vector<int> hidden() const { return {sizes_.begin() + 1, sizes_.end() - 1}; }
   Activation activation() const { return activation_; }
+  Precision precision() const { return precision_; }
+  void set_precision(Precision precision) { precision_ = precision; }
   Index num_params() const { return params_.size(); }
 
   // The flat parameter vector (layout in the file comment).
@@ -87,17 +113,16 @@ class Mlp {
   // Multiply-adds of one sample's forward pass (a FLOP is 2 of them).
   double ForwardMacsPerSample() const;
 
-  // Architecture and parameters as JSON ({"sizes": [...], "activation": ..., "params": [...]}), with
-  // doubles written to round-trip exactly.
+  // Architecture and parameters as JSON ({"sizes": [...], "activation": ..., "precision": ...,
+  // "params": [...]}; a missing precision reads as float64), with doubles written to round-trip exactly.
   std::string ToJsonString() const;
   static Mlp FromJsonString(const std::string& text, const std::string& where);
 
  private:
-  void Resize(MlpWorkspace* ws, Index n) const;
-
   std::vector<int> sizes_;
   std::vector<Index> offsets_;
   Activation activation_ = Activation::kTanh;
+  Precision precision_ = Precision::kFloat64;
   Vec params_;
 };
 

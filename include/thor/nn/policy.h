@@ -49,6 +49,8 @@ class Policy {
   int dist_rows() const { return kind_ == PolicyKind::kCategorical ? net_.out_dim() : 2 * net_.out_dim(); }
   Index num_params() const { return net_.num_params() + log_std_.size(); }
   const Mlp& net() const { return net_; }
+  // Arithmetic of the network's passes (parameters and results stay double).
+  void set_precision(Precision precision) { net_.set_precision(precision); }
   const Vec& log_std() const { return log_std_; }
 
   Vec GetParams() const;
