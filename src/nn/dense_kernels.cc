@@ -35,6 +35,9 @@ template <typename T>
 inline void Store(T* p, VecOf<T> v) {
   std::memcpy(p, &v, sizeof v);
 }
+// x in every lane. In the products' inner loops this compiles to a scalar add from memory and a
+// register broadcast reused by every row vector of the tile; spellings that let the compiler fold
+// the broadcast into each multiply-add instead were measured 10-15% slower (load-bound).
 template <typename T>
 inline VecOf<T> Splat(T x) {
   return VecOf<T>{} + x;
