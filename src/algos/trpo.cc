@@ -62,12 +62,13 @@ TrpoStepSummary TrpoUpdater::Step(const Eigen::Ref<const Mat>& obs, const Eigen:
   }
   policy->SetParams(theta_new_);
 
-  // diagnostics of the new policy: mean KL(old, new) and entropy
-  policy->Forward(obs, &ws_);
+  // diagnostics of the new policy: mean KL(old, new) and entropy, on the forward pass already done at
+  // its parameters: the accepted trial of the line search, or the old policy's when no step was taken
+  const Mat& new_dist = summary.accepted ? trial_ws_.dist : ws_.dist;
   scratch_.resize(n);
-  policy->Kl(old_dist, ws_.dist, scratch_);
+  policy->Kl(old_dist, new_dist, scratch_);
   summary.kl = scratch_.mean();
-  policy->Entropy(ws_.dist, scratch_);
+  policy->Entropy(new_dist, scratch_);
   summary.entropy = scratch_.mean();
   return summary;
 }

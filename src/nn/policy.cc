@@ -34,6 +34,7 @@ void Policy::Init(Rng& rng, double output_scale) {
 
 void Policy::Forward(const Eigen::Ref<const Mat>& obs, PolicyWorkspace* ws) const {
   net_.Forward(obs, &ws->net);
+  ws->prob_valid = false;
   const auto out = ws->net.output();
   const Index n = out.cols();
   ws->dist.resize(dist_rows(), n);
@@ -193,10 +194,15 @@ void Policy::FisherVectorProduct(const Eigen::Ref<const Mat>& obs, PolicyWorkspa
   // t = J v
   net_.Jvp(obs, &ws->net, v.head(np), ws->tangent);
   if (kind_ == PolicyKind::kCategorical) {
-    // M t with M = diag(p) - p p^T, the Hessian of KL(p || softmax(z)) in z
+    // M t with M = diag(p) - p p^T, the Hessian of KL(p || softmax(z)) in z; p is the same for every
+    // FVP of a CG solve, so it is computed once
+    if (!ws->prob_valid) {
+      ws->prob = ws->dist.array().exp();
+      ws->prob_valid = true;
+    }
     for (Index j = 0; j < n; ++j) {
-      const double pt = (ws->dist.col(j).array().exp() * ws->tangent.col(j).array()).sum();
-      ws->grad_out.col(j).array() = ws->dist.col(j).array().exp() * (ws->tangent.col(j).array() - pt) / double(n);
+      const double pt = (ws->prob.col(j).array() * ws->tangent.col(j).array()).sum();
+      ws->grad_out.col(j).array() = ws->prob.col(j).array() * (ws->tangent.col(j).array() - pt) / double(n);
     }
   } else {
     // M = diag(1 / sigma^2) in the mean; 2 per log-std entry

@@ -31,6 +31,8 @@ struct PolicyWorkspace {
   Mat dist;       // the batch's distribution (see the file comment)
   Mat grad_out;   // gradient in the network output
   Mat tangent;    // J v
+  Mat prob;       // categorical: exp(dist), computed once per Forward by the first FVP
+  bool prob_valid = false;
   Vec net_grad;   // scratch in parameter space
 };
 
