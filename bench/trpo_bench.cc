@@ -44,7 +44,7 @@ void BM_TrpoIteration(benchmark::State& state) {
   // warm up a few iterations so that episodes have a realistic length
   int it = 0;
   for (; it < 3; ++it) search.Iterate(it, nullptr);
-  double rollout = 0, adv = 0, critic = 0, policy = 0, steps = 0, macs = 0;
+  double rollout = 0, adv = 0, critic = 0, policy = 0, steps = 0, macs = 0, critic_evals = 0;
   for (auto _ : state) {
     const thor::algos::IterationReport r = search.Iterate(it++, nullptr);
     rollout += r.rollout_s;
@@ -52,6 +52,7 @@ void BM_TrpoIteration(benchmark::State& state) {
     critic += r.critic_s;
     policy += r.policy_s;
     steps += double(r.steps);
+    critic_evals += double(r.critic_evals);
     const double T = double(r.steps);
     macs += double(r.policy_columns) * pc.fwd;                   // rollout forward passes
     macs += 2 * T * cc.fwd;                                      // critic predictions (old values, warm start)
@@ -67,6 +68,7 @@ void BM_TrpoIteration(benchmark::State& state) {
   state.counters["critic_ms"] = 1e3 * critic / n;
   state.counters["policy_ms"] = 1e3 * policy / n;
   state.counters["steps_per_iter"] = steps / n;
+  state.counters["critic_evals"] = critic_evals / n;
   state.counters["train_steps_per_s"] = steps / total;
   state.counters["GFLOP_per_iter"] = 2 * macs / n * 1e-9;
   state.counters["GFLOP_per_s"] = 2 * macs / total * 1e-9;
@@ -75,9 +77,11 @@ void BM_TrpoIteration(benchmark::State& state) {
 
 BENCHMARK(BM_TrpoIteration)
     ->ArgNames({"hidden", "num_envs", "float32"})
+    ->Args({32, 1, 0})
     ->Args({32, 8, 0})
     ->Args({64, 8, 0})
     ->Args({32, 16, 0})
+    ->Args({32, 1, 1})
     ->Args({32, 8, 1})
     ->Args({64, 8, 1})
     ->Unit(benchmark::kMillisecond)
