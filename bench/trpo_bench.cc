@@ -1,5 +1,7 @@
 // One TRPO-GAE iteration on CartPole-v1 at 5000 steps, split into rollout, advantage, critic fit and
-// policy step, for 32-32 and 64-64 policy and critic networks, on one thread.
+// policy step, for 32-32 and 64-64 policy and critic networks, float64 and float32 arithmetic, with
+// one env copy (the default: batches of about 5000 steps) or 8 and 16 (whole episodes of every copy,
+// so batches of about 7500), on one thread.
 //
 // Reports per iteration (mean over the benchmark's iterations): the time of each phase, the training
 // throughput in env steps per second of training, the FLOPs of the network work (2 per multiply-add;
