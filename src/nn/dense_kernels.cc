@@ -1,5 +1,6 @@
 #include "dense_kernels.h"
 
+#include <array>
 #include <cstdint>
 #include <cstring>
 
@@ -43,73 +44,65 @@ inline VecOf<T> Splat(T x) {
   return VecOf<T>{} + x;
 }
 
-// tanh of eight doubles (accuracy in the header): tanh|x| = -m / (2 + m) with m = expm1(-2|x|),
-// which has no cancellation near 0.
-inline Simd<double>::V TanhV(Simd<double>::V x) {
-  using V = Simd<double>::V;
-  using VI = Simd<double>::VI;
-  const VI sign_bit = VI{} + INT64_MIN;
-  const VI sign = (VI)x & sign_bit;
-  const V ax = (V)((VI)x & ~sign_bit);
-  // y = -2|x| >= -40 (beyond, the quotient rounds to 1); y = k ln2 + r with |r| <= ln2 / 2
-  V y = -2.0 * ax;
-  y = y < -40.0 ? Splat<double>(-40.0) : y;
-  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
-  const V t = y * 1.4426950408889634 + kMagic;
-  const V kf = t - kMagic;
-  V r = y - kf * 6.93147180369123816490e-01;  // ln 2, high part (exact in kf * hi)
-  r = r - kf * 1.90821492927058770002e-10;    // ln 2, low part
-  // expm1(r) by its Taylor series to r^13 (relative error < 1e-17 for |r| <= ln2 / 2)
-  V p = Splat<double>(1.0 / 6227020800.0);
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r;
-  // expm1(y) = 2^k expm1(r) + (2^k - 1)
-  const VI k = (VI)t - (VI)Splat<double>(kMagic);
-  const V scale = (V)((k + 1023) << 52);
-  const V m = scale * p + (scale - 1.0);
-  const V magnitude = -m / (2.0 + m);  // >= 0, but -0 at x = 0
-  return (V)(((VI)magnitude & ~sign_bit) | sign);
+// Constants of tanh in T: the clamp of y = -2|x| beyond which the quotient rounds to 1; 1.5 *
+// 2^(mantissa bits), whose addition rounds to an integer; ln 2 in two parts (the high part ends in
+// zero bits, so that k * hi is exact for the k that occur); the exponent's bias and width; and the
+// degree of expm1's Taylor series on |r| <= ln2 / 2 (relative error below 1e-17 in double, 1e-9 in
+// float).
+template <typename T>
+struct TanhConstants;
+template <>
+struct TanhConstants<double> {
+  static constexpr double kClamp = -40.0, kMagic = 6755399441055744.0, kLog2e = 1.4426950408889634,
+                          kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  static constexpr int kMantissaBits = 52, kExponentBias = 1023, kDegree = 13;
+  static constexpr int64_t kSignBit = INT64_MIN;
+};
+template <>
+struct TanhConstants<float> {
+  static constexpr float kClamp = -20.0f, kMagic = 12582912.0f, kLog2e = 1.44269504f,
+                         kLn2Hi = 0.693145751953125f, kLn2Lo = 1.428606765330187e-06f;
+  static constexpr int kMantissaBits = 23, kExponentBias = 127, kDegree = 8;
+  static constexpr int32_t kSignBit = INT32_MIN;
+};
+
+// 1/n! for n = 0..N, exact factorials in T for the degrees above.
+template <typename T, int N>
+constexpr std::array<T, N + 1> InverseFactorials() {
+  std::array<T, N + 1> c{};
+  T factorial = 1;
+  for (int n = 0; n <= N; ++n) {
+    if (n > 0) factorial *= T(n);
+    c[n] = T(1) / factorial;
+  }
+  return c;
 }
 
-// tanh of sixteen floats, the same way (y >= -20, where the quotient rounds to 1 in float; expm1(r)
-// to r^8: relative error < 1e-9 for |r| <= ln2 / 2).
-inline Simd<float>::V TanhV(Simd<float>::V x) {
-  using V = Simd<float>::V;
-  using VI = Simd<float>::VI;
-  const VI sign_bit = VI{} + INT32_MIN;
+// tanh on the lanes of a vector (accuracy in the header): tanh|x| = -m / (2 + m) with m = expm1(-2|x|),
+// which has no cancellation near 0, and expm1(y) = 2^k expm1(r) + (2^k - 1) for y = k ln2 + r.
+template <typename T>
+inline VecOf<T> TanhV(VecOf<T> x) {
+  using C = TanhConstants<T>;
+  using V = VecOf<T>;
+  using VI = typename Simd<T>::VI;
+  static constexpr auto kCoefficients = InverseFactorials<T, C::kDegree>();
+  const VI sign_bit = VI{} + C::kSignBit;
   const VI sign = (VI)x & sign_bit;
   const V ax = (V)((VI)x & ~sign_bit);
-  V y = -2.0f * ax;
-  y = y < -20.0f ? Splat<float>(-20.0f) : y;
-  constexpr float kMagic = 12582912.0f;  // 1.5 * 2^23
-  const V t = y * 1.44269504f + kMagic;
-  const V kf = t - kMagic;
-  V r = y - kf * 0.693145751953125f;  // ln 2, high part (exact in kf * hi)
-  r = r - kf * 1.428606765330187e-06f;
-  V p = Splat<float>(1.0f / 40320.0f);
-  p = p * r + 1.0f / 5040.0f;
-  p = p * r + 1.0f / 720.0f;
-  p = p * r + 1.0f / 120.0f;
-  p = p * r + 1.0f / 24.0f;
-  p = p * r + 1.0f / 6.0f;
-  p = p * r + 0.5f;
-  p = p * r + 1.0f;
+  V y = T(-2) * ax;
+  y = y < C::kClamp ? Splat<T>(C::kClamp) : y;
+  const V t = y * C::kLog2e + C::kMagic;
+  const V kf = t - C::kMagic;
+  V r = y - kf * C::kLn2Hi;
+  r = r - kf * C::kLn2Lo;
+  V p = Splat<T>(kCoefficients[C::kDegree]);
+#pragma GCC unroll 16
+  for (int n = C::kDegree - 1; n >= 1; --n) p = p * r + kCoefficients[n];
   p = p * r;
-  const VI k = (VI)t - (VI)Splat<float>(kMagic);
-  const V scale = (V)((k + 127) << 23);
-  const V m = scale * p + (scale - 1.0f);
-  const V magnitude = -m / (2.0f + m);
+  const VI k = (VI)t - (VI)Splat<T>(C::kMagic);
+  const V scale = (V)((k + C::kExponentBias) << C::kMantissaBits);
+  const V m = scale * p + (scale - T(1));
+  const V magnitude = -m / (T(2) + m);  // >= 0, but -0 at x = 0
   return (V)(((VI)magnitude & ~sign_bit) | sign);
 }
 
@@ -134,7 +127,7 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
       V out = acc[v][c];
       if constexpr (E == Epilogue::kAdd) out += Load(y);
       if constexpr (E == Epilogue::kBias || E == Epilogue::kBiasTanh) out += Load(bias + kLanes * v);
-      if constexpr (E == Epilogue::kBiasTanh) out = TanhV(out);
+      if constexpr (E == Epilogue::kBiasTanh) out = TanhV<T>(out);
       if constexpr (E == Epilogue::kTanhGrad) {
         const V a = Load(act + c * ldy + kLanes * v);
         out *= T(1) - a * a;
@@ -249,13 +242,13 @@ void Tanh(T* x, Index count) {
   for (; i + kUnroll * kLanes <= count; i += kUnroll * kLanes) {
     V v[kUnroll];
     for (Index u = 0; u < kUnroll; ++u) v[u] = Load(x + i + u * kLanes);
-    for (Index u = 0; u < kUnroll; ++u) Store(x + i + u * kLanes, TanhV(v[u]));
+    for (Index u = 0; u < kUnroll; ++u) Store(x + i + u * kLanes, TanhV<T>(v[u]));
   }
-  for (; i + kLanes <= count; i += kLanes) Store(x + i, TanhV(Load(x + i)));
+  for (; i + kLanes <= count; i += kLanes) Store(x + i, TanhV<T>(Load(x + i)));
   if (i < count) {
     T tail[kLanes] = {};
     std::memcpy(tail, x + i, sizeof(T) * size_t(count - i));
-    Store(tail, TanhV(Load(tail)));
+    Store(tail, TanhV<T>(Load(tail)));
     std::memcpy(x + i, tail, sizeof(T) * size_t(count - i));
   }
 }
