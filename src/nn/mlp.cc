@@ -104,12 +104,12 @@ void MultiplyDerivative(Activation activation, const Eigen::Ref<const MatT<T>>& 
     g.array() *= (a.array() > T(0)).template cast<T>();
 }
 
-// The passes of the network in arithmetic T on a flat parameter vector (Mlp's layout) of T.
+// The passes of the network `net` in arithmetic T, on `params`: net's parameters in T, in net's layout.
 template <typename T>
 class Passes {
  public:
-  Passes(const std::vector<int>& sizes, const std::vector<Index>& offsets, Activation activation, const T* params)
-      : sizes_(sizes), offsets_(offsets), activation_(activation), params_(params) {}
+  Passes(const Mlp& net, const T* params)
+      : net_(net), sizes_(net.sizes()), activation_(net.activation()), params_(params) {}
 
   void Forward(const Eigen::Ref<const MatT<T>>& x, internal::MlpBuffers<T>* ws) const {
     const Index n = x.cols();
@@ -160,8 +160,8 @@ class Passes {
         Eigen::Ref<MatT<T>> g = ws->grad[l].leftCols(w);
         const Eigen::Ref<const MatT<T>> in =
             (l == 0) ? ConstBlock<T>(x.middleCols(c, w)) : ConstBlock<T>(ws->act[l - 1].middleCols(c, w));
-        Eigen::Map<MatT<T>> dW(grad_params_data + offsets_[l], sizes_[l + 1], sizes_[l]);
-        Eigen::Map<VecT<T>> db(grad_params_data + bias_offset(l), sizes_[l + 1]);
+        Eigen::Map<MatT<T>> dW(grad_params_data + net_.weight_offset(l), sizes_[l + 1], sizes_[l]);
+        Eigen::Map<VecT<T>> db(grad_params_data + net_.bias_offset(l), sizes_[l + 1]);
         // dL/dW_l += g_l a_{l-1}^T, dL/db_l += sum_j g_l
         if (kernels::RowsSupported<T>(g.rows()))
           kernels::AddOuterProducts<T>(g.data(), g.rows(), g.outerStride(), in.data(), in.rows(), in.outerStride(),
@@ -197,8 +197,8 @@ class Passes {
     for (Index c = 0; c < n; c += kBlock) {
       const Index w = std::min(kBlock, n - c);
       for (int l = 0; l < L; ++l) {
-        Eigen::Map<const MatT<T>> dW(v + offsets_[l], sizes_[l + 1], sizes_[l]);
-        Eigen::Map<const VecT<T>> db(v + bias_offset(l), sizes_[l + 1]);
+        Eigen::Map<const MatT<T>> dW(v + net_.weight_offset(l), sizes_[l + 1], sizes_[l]);
+        Eigen::Map<const VecT<T>> db(v + net_.bias_offset(l), sizes_[l + 1]);
         Eigen::Ref<MatT<T>> t = ws->tangent[l].leftCols(w);
         // dz_l = dW_l a_{l-1} + W_l da_{l-1} + db_l, with da_{l-1} = act'(z_{l-1}) dz_{l-1}
         const Eigen::Ref<const MatT<T>> in =
@@ -223,13 +223,12 @@ class Passes {
   }
 
  private:
-  int num_layers() const { return int(sizes_.size()) - 1; }
-  Index bias_offset(int l) const { return offsets_[l] + Index(sizes_[l + 1]) * sizes_[l]; }
-  Eigen::Map<const MatT<T>> W(int l) const { return {params_ + offsets_[l], sizes_[l + 1], sizes_[l]}; }
-  Eigen::Map<const VecT<T>> b(int l) const { return {params_ + bias_offset(l), sizes_[l + 1]}; }
+  int num_layers() const { return net_.num_layers(); }
+  Eigen::Map<const MatT<T>> W(int l) const { return {params_ + net_.weight_offset(l), sizes_[l + 1], sizes_[l]}; }
+  Eigen::Map<const VecT<T>> b(int l) const { return {params_ + net_.bias_offset(l), sizes_[l + 1]}; }
 
+  const Mlp& net_;
   const std::vector<int>& sizes_;
-  const std::vector<Index>& offsets_;
   Activation activation_;
   const T* params_;
 };
@@ -252,13 +251,13 @@ void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
   ws->cols = n;
   ws->precision = precision_;
   if (precision_ == Precision::kFloat64) {
-    Passes<double>(sizes_, offsets_, activation_, params_.data()).Forward(x, &ws->f64);
+    Passes<double>(*this, params_.data()).Forward(x, &ws->f64);
     return;
   }
   internal::MlpBuffers<float>& f = ws->f32;
   f.params = params_.cast<float>();
   GrowTo(&f.x, in_dim(), n) = x.cast<float>();
-  Passes<float>(sizes_, offsets_, activation_, f.params.data()).Forward(f.x.leftCols(n), &f);
+  Passes<float>(*this, f.params.data()).Forward(f.x.leftCols(n), &f);
   GrowTo(&ws->output32, out_dim(), n) = f.act.back().leftCols(n).cast<double>();
 }
 
@@ -277,7 +276,7 @@ void Mlp::Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen
   THOR_CHECK(ws->precision == precision_);
   THOR_CHECK_EQ(grad_params.size(), num_params());
   if (precision_ == Precision::kFloat64) {
-    Passes<double>(sizes_, offsets_, activation_, params_.data())
+    Passes<double>(*this, params_.data())
         .Backward(x, &ws->f64, grad_out, grad_params.data(), num_params(), grad_x);
     return;
   }
@@ -285,7 +284,7 @@ void Mlp::Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen
   f.params = params_.cast<float>();
   GrowTo(&f.grad_out, out_dim(), n) = grad_out.cast<float>();
   f.grad_params.resize(num_params());
-  Passes<float>(sizes_, offsets_, activation_, f.params.data())
+  Passes<float>(*this, f.params.data())
       .Backward(f.x.leftCols(n), &f, f.grad_out.leftCols(n), f.grad_params.data(), num_params(),
                 grad_x != nullptr ? &f.grad_x : nullptr);
   grad_params = f.grad_params.cast<double>();
@@ -301,14 +300,14 @@ void Mlp::Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref
   THOR_CHECK_EQ(ws->cols, n);
   THOR_CHECK(ws->precision == precision_);
   if (precision_ == Precision::kFloat64) {
-    Passes<double>(sizes_, offsets_, activation_, params_.data()).Jvp(x, &ws->f64, v.data(), out_tangent);
+    Passes<double>(*this, params_.data()).Jvp(x, &ws->f64, v.data(), out_tangent);
     return;
   }
   internal::MlpBuffers<float>& f = ws->f32;
   f.params = params_.cast<float>();
   f.direction = v.cast<float>();
   Eigen::Ref<MatT<float>> t = GrowTo(&f.out_tangent, out_dim(), n);
-  Passes<float>(sizes_, offsets_, activation_, f.params.data()).Jvp(f.x.leftCols(n), &f, f.direction.data(), t);
+  Passes<float>(*this, f.params.data()).Jvp(f.x.leftCols(n), &f, f.direction.data(), t);
   out_tangent = t.cast<double>();
 }
 

@@ -18,6 +18,20 @@ Mat RandomMat(Rng& rng, Index r, Index c) {
   return m;
 }
 
+// The kernels' tanh on x, and its worst relative error against libm's tanh in double (absolute where
+// tanh is 0).
+template <typename T>
+double WorstTanhError(const std::vector<T>& x, std::vector<T>* y) {
+  *y = x;
+  Tanh(y->data(), Index(y->size()));
+  double worst = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double want = std::tanh(double(x[i])), got = double((*y)[i]);
+    worst = std::max(worst, want == 0 ? std::abs(got) : std::abs(got - want) / std::abs(want));
+  }
+  return worst;
+}
+
 TEST(DenseKernelsTest, TanhAgreesWithLibmToAFewUlps) {
   std::vector<double> x;
   for (double v = -25.0; v <= 25.0; v += 1.0 / 1024) x.push_back(v);
@@ -29,16 +43,10 @@ TEST(DenseKernelsTest, TanhAgreesWithLibmToAFewUlps) {
   x.push_back(std::log(2.0) / 4);
   x.push_back(19.0);
   x.push_back(20.5);
-  std::vector<double> y = x;
-  Tanh(y.data(), Index(y.size()));  // also covers the unrolled loop and the tail (size % 32 != 0)
-  ASSERT_NE(y.size() % 32, 0u);
-  double worst = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double want = std::tanh(x[i]);
-    worst = std::max(worst, want == 0 ? std::abs(y[i]) : std::abs(y[i] - want) / std::abs(want));
-  }
+  ASSERT_NE(x.size() % 32, 0u);  // the unrolled loop and the tail are both covered
+  std::vector<double> y;
   // measured 4.8e-16; an error in a series coefficient or the reduction gives 1e-12 or worse
-  EXPECT_LT(worst, 1e-15);
+  EXPECT_LT(WorstTanhError(x, &y), 1e-15);
 }
 
 TEST(DenseKernelsTest, TanhSpecialValuesAndSymmetry) {
@@ -65,15 +73,9 @@ TEST(DenseKernelsTest, FloatTanhAgreesWithLibmToAFewFloatUlps) {
   }
   x.push_back(0.0f);
   x.push_back(-0.0f);
-  std::vector<float> y = x;
-  Tanh(y.data(), Index(y.size()));
-  double worst = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double want = std::tanh(double(x[i]));
-    worst = std::max(worst, want == 0 ? std::abs(double(y[i])) : std::abs(y[i] - want) / std::abs(want));
-    EXPECT_EQ(std::signbit(y[i]), std::signbit(x[i])) << x[i];
-  }
-  EXPECT_LT(worst, 4 * 6e-8);  // float's epsilon is 1.2e-7: within 2 ulps
+  std::vector<float> y;
+  EXPECT_LT(WorstTanhError(x, &y), 4 * 6e-8);  // float's epsilon is 1.2e-7: within 2 ulps
+  for (size_t i = 0; i < x.size(); ++i) EXPECT_EQ(std::signbit(y[i]), std::signbit(x[i])) << x[i];
 }
 
 struct Shape {
