@@ -3,9 +3,16 @@
 #define THOR_TOOLS_COMMANDS_H_
 
 #include <CLI/CLI.hpp>
+#include <limits>
 #include <string>
 
 namespace thor::cli {
+
+// Checks of counts (>= 1) and of seeds or k (>= 0). Where a default is taken from a config, 0 or -1
+// means "not given", so a typed 0 must be refused rather than read as "not given". (CLI11's
+// PositiveNumber would print its range up to DBL_MAX.)
+inline const CLI::Range kCount(1, std::numeric_limits<int>::max());
+inline const CLI::Range kNonNegative(0LL, std::numeric_limits<long long>::max());
 
 // The command line as typed, for run records.
 const std::string& CommandLine();

@@ -196,7 +196,7 @@ void AddEnvCommands(CLI::App& app) {
       replay->add_option("--actions-file", options->actions_file, "File with one action per line");
   inline_actions->excludes(file_actions);
   replay->add_option("--horizon", options->horizon, "Time limit H (default: the task's)")
-      ->check(CLI::PositiveNumber);
+      ->check(kCount);
   replay->add_flag("--raw", options->raw,
                    "Bare dynamics: step through every action, ignoring termination and the time limit");
   replay->callback([options, inline_actions, file_actions] {

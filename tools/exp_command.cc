@@ -24,7 +24,6 @@ struct SweepArgs {
 void RunSweepCommand(const SweepArgs& args) {
   exp::ExperimentConfig config = exp::ExperimentConfig::Load(args.config);
   if (args.quick) config = config.Quick();
-  if (args.seeds < 0) throw Error(Str("--seeds must be >= 1, got ", args.seeds));
   const int seeds = args.seeds > 0 ? args.seeds : config.seeds;
   const std::string out = !args.out.empty() ? args.out
                                             : Str("sweeps/", config.figure.empty() ? "sweep" : config.figure,
@@ -48,7 +47,6 @@ void RunReproduce(const ReproduceArgs& args) {
                                                   "experiment config");
   exp::ExperimentConfig config = exp::ExperimentConfig::Load(path);
   if (args.quick) config = config.Quick();
-  if (args.seeds < 0) throw Error(Str("--seeds must be >= 1, got ", args.seeds));
   exp::ExperimentRunOptions run;
   run.dir = !args.out.empty() ? args.out : Str("results/", config.figure, args.quick ? "-quick" : "");
   run.seeds = args.seeds > 0 ? args.seeds : config.seeds;
@@ -83,7 +81,7 @@ void AddExperimentCommands(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand("sweep", "Run every (configuration, seed) of an experiment config, resumably");
   sweep->add_option("config", args->config, "experiment config (configs/fig*.json)")->required()->check(CLI::ExistingFile);
-  sweep->add_option("--seeds", args->seeds, "number of seeds (default: the config's)");
+  sweep->add_option("--seeds", args->seeds, "number of seeds (default: the config's)")->check(kCount);
   sweep->add_option("--jobs", args->jobs, "runs at once")->check(CLI::Range(1, 256));
   sweep->add_option("--out", args->out, "sweep directory (default sweeps/<figure>)");
   sweep->add_option("--oracle", args->oracle, "oracle file for the THOR runs");
@@ -94,7 +92,7 @@ void AddExperimentCommands(CLI::App& app) {
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "Reproduce a figure of the paper: expert, demonstrations, oracle, sweep, plot, report");
   reproduce->add_option("figure", repro->figure, "fig1a..fig1d, fig2a..fig2d, or a config file")->required();
-  reproduce->add_option("--seeds", repro->seeds, "seeds per configuration (default: the config's, 25)");
+  reproduce->add_option("--seeds", repro->seeds, "seeds per configuration (default: the config's, 25)")->check(kCount);
   reproduce->add_option("--jobs", repro->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
   reproduce->add_option("--out", repro->out, "output directory (default results/<figure>[-quick])");
   reproduce->add_flag("--quick", repro->quick, "the config's small version (about ten minutes on two cores)");

@@ -109,9 +109,9 @@ void AddOracleCommands(CLI::App& app) {
   p->add_option("--task", pipe->task, "mountaincar | sr-cartpole | acrobot500 | acrobot200")->required();
   p->add_option("--seeds", pipe->seeds, "Seeds per configuration")->capture_default_str();
   p->add_option("--root", pipe->root, "Directory for every artifact")->capture_default_str();
-  p->add_option("--iterations", pipe->iterations, "Policy-search iterations (default: the config's)");
-  p->add_option("--batch", pipe->batch, "Minimum steps per batch (default: the config's)");
-  p->add_option("--expert-iterations", pipe->expert_iterations, "Expert TRPO iterations (default: the config's)");
+  p->add_option("--iterations", pipe->iterations, "Policy-search iterations (default: the config's)")->check(kCount);
+  p->add_option("--batch", pipe->batch, "Minimum steps per batch (default: the config's)")->check(kCount);
+  p->add_option("--expert-iterations", pipe->expert_iterations, "Expert TRPO iterations (default: the config's)")->check(kCount);
   p->add_option("--jobs", pipe->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
   p->add_option("--method", pipe->method, "Oracle fit: td-schedule | td0 | mc (default: the config's)");
   p->add_option("--set", pipe->set, "Override for every THOR/TRPO-GAE run, key=value (repeatable)");

@@ -205,6 +205,13 @@ TEST(TrainCliTest, TrainEvalAndBrokenCheckpoint) {
   r = testing::RunCli("train --env CartPole-v1 --hidden 64,x --out " + dir + "3");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, ::testing::HasSubstr("--hidden"));
+  // a value that is not a count is refused, never replaced by the default
+  for (const std::string flag : {"--iters 0", "--batch -5", "--seed -1", "--k -2", "--num-envs 0"}) {
+    r = testing::RunCli("train --env CartPole-v1 " + flag + " --out " + dir + "4");
+    EXPECT_NE(r.exit_code, 0) << flag;
+    EXPECT_THAT(r.err, ::testing::HasSubstr(flag.substr(0, flag.find(' ')))) << flag;
+    EXPECT_FALSE(std::filesystem::exists(dir + "4")) << flag;
+  }
 }
 
 }  // namespace
