@@ -18,6 +18,7 @@
 #include "thor/core/error.h"
 #include "thor/core/json_config.h"
 #include "thor/envs/registry.h"
+#include "thor/exp/curves.h"
 
 namespace thor::cli {
 namespace {
@@ -110,11 +111,10 @@ void RunEval(const std::string& run, int episodes, bool deterministic, long long
     collector.Collect(ck.policy, &filter, /*filter_update=*/false, /*min_steps=*/1, uint64_t(e), deterministic, &batch);
     returns.push_back(batch.episode_returns[0]);
   }
-  double mean = 0, var = 0;
-  for (double r : returns) mean += r / returns.size();
-  for (double r : returns) var += (r - mean) * (r - mean) / returns.size();
+  double mean = 0, std = 0;
+  exp::MeanStd(returns, &mean, &std);
   std::printf("%s: %d episodes (%s), ep_reward_mean %.6g, ep_reward_std %.6g\n", env.c_str(), episodes,
-              deterministic ? "deterministic" : "stochastic", mean, std::sqrt(var));
+              deterministic ? "deterministic" : "stochastic", mean, std);
 }
 
 struct CheckTask {
