@@ -2,6 +2,7 @@
 // command line, evaluation of a trained policy, and the learning checks of the TRPO issue.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -150,9 +151,10 @@ int RunCheck(const std::string& which, int seeds, const std::string& out_root, i
       const std::string dir = out_root + "/" + algos::RunName(c);
       const algos::PolicySearchResult r = algos::RunPolicySearch(c, nullptr, dir, CommandLine(), false);
       int first = -1;
-      double best = -1e300, steps_at = 0;
+      double best = -1e300, best_episode = -1e300, steps_at = 0;
       for (const algos::IterationStats& st : r.curve) {
         if (st.ep_reward_mean > best) best = st.ep_reward_mean;
+        best_episode = std::max(best_episode, st.ep_reward_max);
         if (first < 0 && st.ep_reward_mean >= t.threshold) {
           first = st.iteration + 1;
           steps_at = st.env_steps;
@@ -162,7 +164,8 @@ int RunCheck(const std::string& which, int seeds, const std::string& out_root, i
       passed += ok;
       std::printf("%s seed %d: %s", t.env.c_str(), s, ok ? "PASS" : "FAIL");
       if (ok) std::printf(" reached %.0f at iteration %d (%.0f env steps)", t.threshold, first, steps_at);
-      std::printf(", best %.1f, final %.1f, reward at iters 10/20/40: %.1f/%.1f/%.1f, %.1f s\n", best,
+      std::printf(", best %.1f (best episode %.1f), final %.1f, reward at iters 10/20/40: %.1f/%.1f/%.1f, %.1f s\n",
+                  best, best_episode,
                   r.curve.back().ep_reward_mean, r.curve[std::min<size_t>(9, r.curve.size() - 1)].ep_reward_mean,
                   r.curve[std::min<size_t>(19, r.curve.size() - 1)].ep_reward_mean,
                   r.curve[std::min<size_t>(39, r.curve.size() - 1)].ep_reward_mean, r.wall_s);

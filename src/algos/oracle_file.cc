@@ -1,6 +1,7 @@
 // The oracle file written by `thor oracle` and read by LoadOracle (thor/algos/oracle.h):
-//   {"format": "thor-oracle", "format_version": 1, "env_id": ..., "horizon": H, "obs_dim": d,
+//   {"format": "thor-oracle", "format_version": 2, "env_id": ..., "horizon": H, "obs_dim": d,
 //    "discount": gamma, "input_mean": [d + 1], "input_std": [d + 1], "target_mean": .., "target_scale": ..,
+//    "time_input": bool (version 2; version 1 files have none and use t),
 //    "network": {"sizes", "activation", "params"}, "meta": {...}, "checksum": "<16 hex digits>"}
 // The checksum is FNV-1a 64 of the compact dump of the object without "checksum" (nlohmann's dump
 // is canonical: sorted keys, shortest round-trip doubles), so an edited or damaged file is refused.
@@ -22,7 +23,7 @@ namespace thor::algos {
 namespace {
 
 constexpr const char* kOracleFormat = "thor-oracle";
-constexpr int kOracleFormatVersion = 1;
+constexpr int kOracleFormatVersion = 2;
 
 std::string Checksum(const Json& body) {
   char hex[17];
@@ -46,6 +47,7 @@ void SaveOracle(const std::string& path, const MlpOracle& oracle, const std::str
             {"input_std", ToVector(oracle.input_std())},
             {"target_mean", oracle.target_mean()},
             {"target_scale", oracle.target_scale()},
+            {"time_input", oracle.time_input()},
             {"network", Json::parse(oracle.net().ToJsonString())},
             {"meta", meta}};
   body["checksum"] = Checksum(body);
@@ -72,8 +74,8 @@ OracleFile ReadOracleFile(const std::string& path) {
               kOracleFormatVersion, ")"));
   RejectUnknownKeys(j,
                     {"format", "format_version", "env_id", "horizon", "obs_dim", "discount",
-                     "input_mean", "input_std", "target_mean", "target_scale", "network", "meta",
-                     "checksum"},
+                     "input_mean", "input_std", "target_mean", "target_scale", "time_input", "network",
+                     "meta", "checksum"},
                     where);
   for (const char* key : {"env_id", "horizon", "obs_dim", "discount", "input_mean", "input_std",
                           "target_mean", "target_scale", "network", "checksum"})
@@ -100,6 +102,11 @@ OracleFile ReadOracleFile(const std::string& path) {
   ReadKey(j, "input_std", &std_dev, where);
   ReadKey(j, "target_mean", &target_mean, where);
   ReadKey(j, "target_scale", &target_scale, where);
+  bool time_input = true;
+  if (version >= 2) {
+    Require(j.contains("time_input"), Str(where, ": missing key 'time_input' (format_version 2)"));
+    ReadKey(j, "time_input", &time_input, where);
+  }
   if (j.contains("meta")) file.meta = j["meta"];
   Require(horizon >= 1, Str(where, ": horizon must be >= 1, got ", horizon));
   Require(obs_dim >= 1, Str(where, ": obs_dim must be >= 1, got ", obs_dim));
@@ -117,7 +124,7 @@ OracleFile ReadOracleFile(const std::string& path) {
   Require(net.params().allFinite(), where + ": the network has non-finite parameters");
   file.oracle = MlpOracle(std::move(net), Eigen::Map<const Vec>(mean.data(), Index(mean.size())),
                           Eigen::Map<const Vec>(std_dev.data(), Index(std_dev.size())), target_mean,
-                          target_scale, horizon);
+                          target_scale, horizon, time_input);
   return file;
 }
 

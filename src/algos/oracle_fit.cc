@@ -75,13 +75,14 @@ std::vector<int> TdScheduleLookaheads(int max_lookahead, int stride) {
 // the network oracle
 
 MlpOracle::MlpOracle(nn::Mlp net, Vec input_mean, Vec input_std, double target_mean,
-                     double target_scale, int horizon)
+                     double target_scale, int horizon, bool time_input)
     : net_(std::move(net)),
       input_mean_(std::move(input_mean)),
       input_std_(std::move(input_std)),
       target_mean_(target_mean),
       target_scale_(target_scale),
-      horizon_(horizon) {
+      horizon_(horizon),
+      time_input_(time_input) {
   THOR_CHECK_EQ(input_mean_.size(), input_std_.size());
   THOR_CHECK_EQ(net_.in_dim(), input_mean_.size());
   THOR_CHECK_EQ(net_.out_dim(), 1);
@@ -99,6 +100,7 @@ void MlpOracle::Features(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<
   features.topRows(d) = raw_obs;
   features.row(d) = time_steps.cast<double>().transpose();
   features = (features.colwise() - input_mean_).array().colwise() / input_std_.array();
+  if (!time_input_) features.row(d).setZero();
 }
 
 void MlpOracle::Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
@@ -170,6 +172,7 @@ Json OracleFitConfig::ToJson() const {
               {"lookahead_stride", lookahead_stride},
               {"td0_stages", td0_stages},
               {"standardize_targets", standardize_targets},
+              {"time_input", time_input},
               {"holdout_fraction", holdout_fraction},
               {"seed", seed}};
 }
@@ -178,8 +181,8 @@ OracleFitConfig OracleFitConfig::FromJson(const Json& j, const std::string& wher
   RejectUnknownKeys(j,
                     {"method", "discount", "hidden", "l2", "learning_rate", "beta1", "beta2",
                      "epsilon", "minibatch", "mc_epochs", "td_epochs", "max_lookahead",
-                     "lookahead_stride", "td0_stages", "standardize_targets", "holdout_fraction",
-                     "seed"},
+                     "lookahead_stride", "td0_stages", "standardize_targets", "time_input",
+                     "holdout_fraction", "seed"},
                     where);
   OracleFitConfig c;
   std::string method = OracleFitMethodName(c.method);
@@ -199,6 +202,7 @@ OracleFitConfig OracleFitConfig::FromJson(const Json& j, const std::string& wher
   ReadKey(j, "lookahead_stride", &c.lookahead_stride, where);
   ReadKey(j, "td0_stages", &c.td0_stages, where);
   ReadKey(j, "standardize_targets", &c.standardize_targets, where);
+  ReadKey(j, "time_input", &c.time_input, where);
   ReadKey(j, "holdout_fraction", &c.holdout_fraction, where);
   ReadKey(j, "seed", &c.seed, where);
   std::string error;
@@ -439,8 +443,9 @@ class Fitter {
     Rng init_rng(DeriveSeed(config_.seed, "oracle/init"));
     mlp.InitGlorot(init_rng, /*output_scale=*/1.0);
     result_->oracle = MlpOracle(std::move(mlp), mean, std_dev, target_mean, target_scale,
-                                demos_.info.horizon);
+                                demos_.info.horizon, config_.time_input);
     set_.features = (raw.colwise() - mean).array().colwise() / std_dev.array();
+    if (!config_.time_input) set_.features.row(d).setZero();
   }
 
   // n-step targets of every training sample with the current network frozen as f

@@ -227,6 +227,8 @@ class PolicySearchImpl {
     const Vec& ep = batch.episode_returns;
     rep.ep_reward_mean = ep.mean();
     rep.ep_reward_std = std::sqrt((ep.array() - rep.ep_reward_mean).square().mean());
+    rep.ep_reward_min = ep.minCoeff();
+    rep.ep_reward_max = ep.maxCoeff();
     rep.ep_count = batch.num_paths();
     rep.steps = T;
     rep.policy_columns = collector->last_forward_columns();
@@ -247,6 +249,8 @@ class PolicySearchImpl {
       logger->Record("ep_reward_std", rep.ep_reward_std);
       logger->Record("ep_count", rep.ep_count);
       logger->Record("ep_len_mean", double(T) / rep.ep_count);
+      logger->Record("ep_reward_min", rep.ep_reward_min);
+      logger->Record("ep_reward_max", rep.ep_reward_max);
       logger->Record("kl", step.kl);
       logger->Record("entropy", step.entropy);
       logger->Record("surrogate_improvement", step.improvement);
@@ -317,7 +321,7 @@ PolicySearchResult RunPolicySearch(const PolicySearchConfig& config, const CostT
     env_steps += double(rep.steps);
     logger.Record("wall_s", elapsed());
     logger.Dump();
-    result.curve.push_back({it, rep.ep_reward_mean, env_steps});
+    result.curve.push_back({it, rep.ep_reward_mean, env_steps, rep.ep_reward_max});
     progress.Update(it + 1, Str("reward ", FormatFixed(rep.ep_reward_mean), "  ",
                                 long(env_steps / std::max(elapsed(), 1e-9)), " steps/s"));
     if (config.checkpoint_every > 0 && (it + 1) % config.checkpoint_every == 0) {

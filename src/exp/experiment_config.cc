@@ -32,13 +32,13 @@ Json OracleRecipe::ToJson() const {
           {"expert_seed", expert_seed},              {"expert_iterations", expert_iterations},
           {"expert_batch", expert_batch},     {"expert_discount", expert_discount},
           {"expert_lambda", expert_lambda},   {"demo_steps", demo_steps},
-          {"method", method}};
+          {"method", method},                 {"time_input", time_input}};
 }
 
 OracleRecipe OracleRecipe::FromJson(const Json& j, const std::string& where) {
   RejectUnknownKeys(j,
                     {"expert_env", "expert_horizon", "expert_seed", "expert_iterations", "expert_batch", "expert_discount",
-                     "expert_lambda", "demo_steps", "method"},
+                     "expert_lambda", "demo_steps", "method", "time_input"},
                     where);
   OracleRecipe r;
   ReadKey(j, "expert_env", &r.expert_env, where);
@@ -50,6 +50,7 @@ OracleRecipe OracleRecipe::FromJson(const Json& j, const std::string& where) {
   ReadKey(j, "expert_lambda", &r.expert_lambda, where);
   ReadKey(j, "demo_steps", &r.demo_steps, where);
   ReadKey(j, "method", &r.method, where);
+  ReadKey(j, "time_input", &r.time_input, where);
   if (r.expert_horizon < 0)
     throw Error(Str(where, ": key 'expert_horizon' must be >= 0, got ", r.expert_horizon));
   RequirePositive(r.expert_iterations, "expert_iterations", where);

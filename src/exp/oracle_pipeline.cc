@@ -230,6 +230,7 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   oo.demos = d.out;
   oo.out = dir + "/oracle.json";
   oo.method = recipe.method;
+  if (!recipe.time_input) oo.set.push_back("time_input=false");
   oo.gamma = config.train.value("discount", algos::PolicySearchConfig().discount);
   const Json oracle_stamp{{"demos", demos_stamp}, {"fit", OracleConfig(oo).ToJson()}};
   MakeUnlessStamped(FileExists(oo.out), dir + "/oracle.stamp.json", oracle_stamp, "oracle " + oo.out,

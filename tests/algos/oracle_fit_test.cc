@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cinttypes>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -167,6 +169,31 @@ TEST(OracleFitTest, EveryMethodLearnsTheToyValue) {
     EXPECT_GT(r.holdout_accuracy.r2, 0.96) << OracleFitMethodName(m);
     EXPECT_LT(r.holdout_accuracy.rmse, 0.4) << OracleFitMethodName(m);
   }
+}
+
+// Without the time input the fitted V^e is a function of the state alone: the same x at other
+// steps (before H) gives the same value, bit for bit, and the value after H is still 0.
+TEST(OracleFitTest, WithoutTimeInputTheValueIgnoresTheStep) {
+  OracleFitConfig c = SmallConfig(OracleFitMethod::kTdSchedule);
+  c.time_input = false;
+  const OracleFitResult r = FitOracle(Toy(200, 1), c);
+  EXPECT_FALSE(r.oracle.time_input());
+  Mat x(1, 4);
+  x << 0.3, 0.3, 0.3, 0.3;
+  IVec t(4);
+  t << 0, 3, 7, 8;
+  Vec v(4);
+  r.oracle.Values(x, t, v);
+  EXPECT_EQ(v(0), v(1));
+  EXPECT_EQ(v(0), v(2));
+  EXPECT_EQ(v(3), 0.0);
+  // with the time input the step changes the value, and fits the toy better: its horizon of 8
+  // cuts episodes, so its value does depend on t
+  c.time_input = true;
+  const OracleFitResult timed = FitOracle(Toy(200, 1), c);
+  timed.oracle.Values(x, t, v);
+  EXPECT_NE(v(0), v(2));
+  EXPECT_LT(r.holdout_accuracy.r2 + 0.2, timed.holdout_accuracy.r2);
 }
 
 TEST(OracleFitTest, StagesFollowTheSchedule) {
@@ -336,6 +363,33 @@ TEST_F(OracleFileTest, RoundTripGivesTheSameValues) {
   EXPECT_EQ(file.discount, 0.99);
   EXPECT_EQ(file.meta["note"], "test");
   EXPECT_EQ(file.oracle.horizon(), 20);
+  EXPECT_TRUE(file.oracle.time_input());
+}
+
+TEST_F(OracleFileTest, TimeInputIsSavedAndVersionOneFilesUseTheStep) {
+  const MlpOracle base = SomeOracle();
+  const MlpOracle untimed(base.net(), base.input_mean(), base.input_std(), base.target_mean(),
+                          base.target_scale(), base.horizon(), /*time_input=*/false);
+  SaveOracle(path_, untimed, "Toy-v0", 0.99, Json::object());
+  EXPECT_FALSE(ReadOracleFile(path_).oracle.time_input());
+  // rewrites the file with `j` under a valid checksum (FNV-1a 64 of the body, as SaveOracle)
+  const auto reseal = [&](Json j) {
+    j.erase("checksum");
+    char hex[17];
+    std::snprintf(hex, sizeof(hex), "%016" PRIx64, HashName(j.dump()));
+    j["checksum"] = hex;
+    WriteFileAtomic(path_, j.dump());
+  };
+  // a version-1 file (no key) is read as the time-input oracle it was
+  Json j = Json::parse(ReadFile(path_));
+  j.erase("time_input");
+  j["format_version"] = 1;
+  reseal(j);
+  EXPECT_TRUE(ReadOracleFile(path_).oracle.time_input());
+  // version 2 requires the key
+  j["format_version"] = 2;
+  reseal(j);
+  EXPECT_THAT(LoadError(), HasSubstr("missing key 'time_input'"));
 }
 
 TEST_F(OracleFileTest, TruncatedFile) {

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -69,6 +70,24 @@ TEST(PolicySearchTest, SameSeedSameProgressAndThreadCountDoesNotMatter) {
   // columns the issue asks for
   EXPECT_THAT(a, ::testing::StartsWith("iteration,env_steps,ep_reward_mean,ep_reward_std,ep_count,"));
   EXPECT_THAT(a, ::testing::HasSubstr(",kl,entropy,"));
+  EXPECT_THAT(a, ::testing::HasSubstr(",ep_reward_min,ep_reward_max,"));
+}
+
+// CartPole pays 1 per step and a batch holds whole episodes, so the returns sum to the batch's
+// steps; the worst and best episode bracket the mean (strictly, as episodes differ in length).
+TEST(PolicySearchTest, IterationReportsTheBatchsEpisodeRewards) {
+  PolicySearch search(SmallConfig(), nullptr);
+  for (int it = 0; it < 2; ++it) {
+    const IterationReport r = search.Iterate(it, nullptr);
+    EXPECT_DOUBLE_EQ(r.ep_reward_mean * r.ep_count, double(r.steps));
+    ASSERT_GT(r.ep_reward_std, 0.0);
+    EXPECT_LT(r.ep_reward_min, r.ep_reward_mean);
+    EXPECT_GT(r.ep_reward_max, r.ep_reward_mean);
+    EXPECT_GE(r.ep_reward_min, 1.0);
+    EXPECT_LE(r.ep_reward_max, 500.0);
+    EXPECT_EQ(r.ep_reward_min, std::floor(r.ep_reward_min));
+    EXPECT_EQ(r.ep_reward_max, std::floor(r.ep_reward_max));
+  }
 }
 
 // float32 networks: deterministic too, a different run from float64 (the arithmetic is used), and

@@ -75,7 +75,7 @@ TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
     EXPECT_EQ(c.figure, name);
     EXPECT_NO_THROW(c.Quick());
   }
-  EXPECT_EQ(found, 8);
+  EXPECT_EQ(found, 10);
 }
 
 TEST(ExperimentConfigTest, SweepCommandRejectsBadConfigBeforeAnyRun) {

@@ -60,12 +60,14 @@ std::vector<int> TdScheduleLookaheads(int max_lookahead, int stride);
 
 // ------------------------------------------------------------------------------------------------
 
-// V^e as a network on standardised (raw observation, t); 0 for t >= horizon (spec §1).
+// V^e as a network on standardised (raw observation, t); 0 for t >= horizon (spec §1). Without the
+// time input (`time_input` false) the t feature is held at 0, so V^e is a function of the state alone,
+// the stationary V^e of the paper: the network keeps its obs_dim + 1 inputs, the last one unused.
 class MlpOracle final : public CostToGoOracle {
  public:
   MlpOracle() = default;
   MlpOracle(nn::Mlp net, Vec input_mean, Vec input_std, double target_mean, double target_scale,
-            int horizon);
+            int horizon, bool time_input = true);
 
   void Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
               Eigen::Ref<Vec> out) const override;
@@ -82,6 +84,7 @@ class MlpOracle final : public CostToGoOracle {
   double target_mean() const { return target_mean_; }
   double target_scale() const { return target_scale_; }
   int horizon() const { return horizon_; }
+  bool time_input() const { return time_input_; }
 
  private:
   nn::Mlp net_;
@@ -90,6 +93,7 @@ class MlpOracle final : public CostToGoOracle {
   double target_mean_ = 0.0;   // V = target_mean + target_scale * net output
   double target_scale_ = 1.0;
   int horizon_ = 0;
+  bool time_input_ = true;
 };
 
 enum class OracleFitMethod { kTdSchedule, kTd0, kMonteCarlo };
@@ -110,6 +114,10 @@ struct OracleFitConfig {
   int lookahead_stride = 2;        // decrease of the lookahead between stages
   int td0_stages = 30;             // number of n = 1 stages of method td0
   bool standardize_targets = true; // predict standardised values (see the file comment)
+  // V^e(s, t) (spec §1, the authors') or V^e(s) (the paper's stationary oracle). Demonstrations that
+  // end at the goal tie late t to states near it, and a learner far from the goal at a late t is
+  // then credited by t alone: a time-input oracle extrapolates to t the expert never reached.
+  bool time_input = true;
   double holdout_fraction = 0.2;   // share of episodes held out for the accuracy report
   uint64_t seed = 0;               // split, init and minibatch order
 

@@ -77,6 +77,9 @@ std::string RunName(const PolicySearchConfig& config);
 // What one iteration did: metrics, work counts (for FLOP accounting) and wall time per phase.
 struct IterationReport {
   double ep_reward_mean = 0, ep_reward_std = 0;
+  // the batch's worst and best episode: on a sparse task the best shows whether any episode
+  // reached the reward at all, which the mean hides
+  double ep_reward_min = 0, ep_reward_max = 0;
   int ep_count = 0;
   Index steps = 0;            // steps in the batch
   Index policy_columns = 0;   // columns the policy's forward pass ran on during the rollout
@@ -112,6 +115,7 @@ struct IterationStats {
   int iteration = 0;
   double ep_reward_mean = 0;
   double env_steps = 0;
+  double ep_reward_max = 0;
 };
 
 struct PolicySearchResult {

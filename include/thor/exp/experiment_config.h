@@ -22,6 +22,7 @@ struct OracleRecipe {
   double expert_lambda = 1.0;
   int demo_steps = 25000;      // at least this many demonstration steps
   std::string method = "td-schedule";  // td-schedule | td0 | mc
+  bool time_input = true;              // V^e(s, t) (spec §1) or V^e(s) (OracleFitConfig::time_input)
 
   Json ToJson() const;
   static OracleRecipe FromJson(const Json& j, const std::string& where);
