@@ -91,7 +91,7 @@ void AddExperimentCommands(CLI::App& app) {
   auto repro = std::make_shared<ReproduceArgs>();
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "Reproduce a figure of the paper: expert, demonstrations, oracle, sweep, plot, report");
-  reproduce->add_option("figure", repro->figure, "fig1a..fig1d, fig2a..fig2d, or a config file")->required();
+  reproduce->add_option("figure", repro->figure, "fig1a..fig1d, fig1c-stationary, fig1d-stationary, fig2a..fig2d, or a config file")->required();
   reproduce->add_option("--seeds", repro->seeds, "seeds per configuration (default: the config's, 25)")->check(kCount);
   reproduce->add_option("--jobs", repro->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
   reproduce->add_option("--out", repro->out, "output directory (default results/<figure>[-quick])");

@@ -248,6 +248,7 @@ Json OracleAccuracySummary(const std::string& oracle_path) {
       if (fit[part].contains(key)) summary[Str(part == std::string("holdout_accuracy") ? "held-out " : "train ", key)] = fit[part][key];
   }
   summary["method"] = file.meta.value("fit_config", Json::object()).value("method", Json());
+  summary["time input"] = file.oracle.time_input();
   return summary;
 }
 

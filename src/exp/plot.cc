@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 
 #include "thor/core/error.h"
@@ -86,7 +87,9 @@ FigurePaths PlotSweep(const std::string& sweep_dir) {
 
 std::string WriteReport(const std::string& sweep_dir) {
   Json config;
-  ReadPlan(sweep_dir, &config);
+  // the plan, not the config, knows the seeds: `--seeds N` overrides the config's count
+  std::set<int> seeds;
+  for (const RunSpec& run : ReadPlan(sweep_dir, &config)) seeds.insert(run.seed);
   int missing = 0;
   const std::vector<GroupSummary> groups = SummarizeSweep(sweep_dir, &missing);
   std::ostringstream md;
@@ -94,7 +97,7 @@ std::string WriteReport(const std::string& sweep_dir) {
   md << "Task `" << config.value("env", std::string("?")) << "`, horizon H = "
      << config.value("horizon", 0) << " (0 = the task's default), " << config.value("batch", 0)
      << " steps per iteration, " << config.value("iterations", 0) << " iterations, "
-     << config.value("seeds", 0) << " seeds planned";
+     << seeds.size() << " seeds planned";
   if (missing > 0) md << " (" << missing << " runs not finished: left out below)";
   md << ".\n\n";
   if (FileExists(sweep_dir + "/figure.png"))

@@ -18,7 +18,7 @@ namespace {
 std::string MakeSweep() {
   const std::string dir = testing::MakeTempDir("thor_curves_");
   Json plan = {{"config", {{"title", "test sweep"}, {"env", "X"}, {"horizon", 5}, {"batch", 10},
-                           {"iterations", 3}, {"seeds", 2}}},
+                           {"iterations", 3}, {"seeds", 25}}},  // as if run with --seeds 3
                {"runs", Json::array()}};
   const double rewards[2][2][3] = {{{1, 2, 3}, {3, 4, 5}}, {{0, 0, 0}, {0, 0, 6}}};
   for (int g = 0; g < 2; ++g) {
@@ -76,6 +76,7 @@ TEST(CurvesTest, PlotAndReportAreWritten) {
   const std::string report = ReadFile(WriteReport(dir));
   EXPECT_THAT(report, ::testing::HasSubstr("| G0 | 2 | 3.00 ± 1.00 | 3.00 ± 1.00 |"));
   EXPECT_THAT(report, ::testing::HasSubstr("| G1 | 2 | 1.00 ± 1.00 | 1.00 ± 1.00 |"));
+  EXPECT_THAT(report, ::testing::HasSubstr("3 seeds planned"));  // the plan's, not the config's 25
   EXPECT_THAT(report, ::testing::HasSubstr("1 runs not finished"));
   EXPECT_THAT(report, ::testing::HasSubstr("figure.png"));
   std::filesystem::remove_all(dir);

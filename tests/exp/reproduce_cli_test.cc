@@ -41,6 +41,7 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_THAT(report, HasSubstr("AggreVaTeD (THOR k=1) | 2 |"));
   EXPECT_THAT(report, HasSubstr("TRPO-GAE | 2 |"));
   EXPECT_THAT(report, HasSubstr("held-out rmse"));
+  EXPECT_THAT(report, HasSubstr("| time input | true |"));
   EXPECT_THAT(report, HasSubstr("Sparse-reward task"));
   // every THOR run was given the oracle, the baseline was not
   const Json plan = ReadJsonFile(sweep + "/sweep.json");
