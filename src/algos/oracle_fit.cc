@@ -410,11 +410,15 @@ class Fitter {
       cols += demos_.episodes[e].length() + 1;
     }
     Mat raw(d + 1, cols);
+    IVec steps(cols);
     for (size_t k = 0; k < set_.episodes.size(); ++k) {
       const exp::Episode& ep = demos_.episodes[set_.episodes[k]];
       const Index T = ep.length();
       raw.block(0, set_.first_col[k], d, T + 1) = ep.observations;
-      for (Index j = 0; j <= T; ++j) raw(d, set_.first_col[k] + j) = double(ep.time_steps[j]);
+      for (Index j = 0; j <= T; ++j) {
+        steps(set_.first_col[k] + j) = static_cast<int>(ep.time_steps[j]);
+        raw(d, set_.first_col[k] + j) = double(ep.time_steps[j]);
+      }
       for (Index t = 0; t < T; ++t) set_.sample_cols.push_back(set_.first_col[k] + t);
     }
     // the demonstration set's mean and std of (obs, t); a constant input keeps scale 1
@@ -444,8 +448,9 @@ class Fitter {
     mlp.InitGlorot(init_rng, /*output_scale=*/1.0);
     result_->oracle = MlpOracle(std::move(mlp), mean, std_dev, target_mean, target_scale,
                                 demos_.info.horizon, config_.time_input);
-    set_.features = (raw.colwise() - mean).array().colwise() / std_dev.array();
-    if (!config_.time_input) set_.features.row(d).setZero();
+    // the oracle's own input map, so training and evaluation see the same features
+    set_.features.resize(d + 1, cols);
+    result_->oracle.Features(raw.topRows(d), steps, set_.features);
   }
 
   // n-step targets of every training sample with the current network frozen as f
