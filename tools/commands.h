@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include "thor/core/messages.h"
+
 namespace thor::cli {
 
 // Checks of counts (>= 1) and of seeds or k (>= 0). Where a default is taken from a config, 0 or -1
@@ -16,6 +18,8 @@ inline const CLI::Range kNonNegative(0LL, std::numeric_limits<long long>::max())
 
 // The command line as typed, for run records.
 const std::string& CommandLine();
+// The library's messages, printed to stdout one line each.
+MessageSink PrintLines();
 
 // `thor sweep`, `thor plot`, `thor report`.
 void AddExperimentCommands(CLI::App& app);
@@ -27,7 +31,7 @@ void AddTheoryCommands(CLI::App& app);
 void AddEnvCommands(CLI::App& app);
 // thor train / eval / check (tools/train_command.cc).
 void AddTrainCommands(CLI::App& app);
-// thor expert / demos / oracle / pipeline (tools/oracle_command.cc).
+// thor expert / demos / oracle (tools/oracle_command.cc).
 void AddOracleCommands(CLI::App& app);
 
 }  // namespace thor::cli

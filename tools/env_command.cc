@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "thor/core/format.h"
 #include "thor/core/error.h"
 #include "thor/envs/registry.h"
 
@@ -54,12 +55,6 @@ Vec ParseVector(const std::string& text, const std::string& what) {
   return v;
 }
 
-std::string Number(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", x);
-  return buffer;
-}
-
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -83,10 +78,10 @@ void InfoCommand(const std::string& id) {
   std::printf("horizon:           %d (time limit H; EnvOptions::horizon or replay --horizon override it)\n",
               spec.max_episode_steps);
   std::printf("reward:            %s\n", spec.reward_summary.c_str());
-  std::printf("reward range:      [%s, %s] per step\n", Number(spec.reward_min).c_str(),
-              Number(spec.reward_max).c_str());
+  std::printf("reward range:      [%s, %s] per step\n", FormatDouble(spec.reward_min).c_str(),
+              FormatDouble(spec.reward_max).c_str());
   std::printf("reward threshold:  %s\n",
-              std::isnan(spec.reward_threshold) ? "none" : Number(spec.reward_threshold).c_str());
+              std::isnan(spec.reward_threshold) ? "none" : FormatDouble(spec.reward_threshold).c_str());
   std::printf("reference:         %s\n", spec.reference.c_str());
   if (!spec.dense_twin.empty()) {
     std::printf("dense twin:        %s (the expert trains on it with this task's horizon, %d)\n",
@@ -136,7 +131,7 @@ void ReplayCommand(const ReplayOptions& options) {
   for (size_t i = 0; i < actions.size(); ++i) {
     if (!action_space.Contains(actions[i])) {
       std::string given;
-      for (Index j = 0; j < actions[i].size(); ++j) given += (j ? "," : "") + Number(actions[i][j]);
+      for (Index j = 0; j < actions[i].size(); ++j) given += (j ? "," : "") + FormatDouble(actions[i][j]);
       throw Error(Str("action ", i + 1, " (", given, ") is not in the action space ",
                       action_space.ToString(), " of ", env->id()));
     }
@@ -156,11 +151,11 @@ void ReplayCommand(const ReplayOptions& options) {
   out += ",reward,terminated,truncated\n";
   auto row = [&](size_t step, const Vec* action, const envs::StepResult& r) {
     out += std::to_string(step);
-    for (int i = 0; i < act_dim; ++i) out += "," + (action ? Number((*action)[i]) : std::string());
+    for (int i = 0; i < act_dim; ++i) out += "," + (action ? FormatDouble((*action)[i]) : std::string());
     const Vec s = env->GetState();
-    for (Index i = 0; i < s.size(); ++i) out += "," + Number(s[i]);
-    for (Index i = 0; i < obs.size(); ++i) out += "," + Number(obs[i]);
-    out += "," + Number(r.reward) + (r.terminated ? ",1" : ",0") + (r.truncated ? ",1\n" : ",0\n");
+    for (Index i = 0; i < s.size(); ++i) out += "," + FormatDouble(s[i]);
+    for (Index i = 0; i < obs.size(); ++i) out += "," + FormatDouble(obs[i]);
+    out += "," + FormatDouble(r.reward) + (r.terminated ? ",1" : ",0") + (r.truncated ? ",1\n" : ",0\n");
   };
   row(0, nullptr, envs::StepResult{});
   for (size_t t = 0; t < actions.size(); ++t) {

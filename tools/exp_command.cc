@@ -1,8 +1,11 @@
-// `thor sweep`, `thor plot`, `thor report`: running an experiment's runs and turning them into figures.
+// `thor sweep`, `thor reproduce` (alias `thor pipeline`), `thor plot`, `thor report`: running an
+// experiment's runs and turning them into figures.
 #include <cstdio>
 
 #include "commands.h"
 #include "thor/core/data_files.h"
+#include "thor/core/error.h"
+#include "thor/core/json_config.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/experiment_config.h"
 #include "thor/exp/oracle_pipeline.h"
@@ -28,36 +31,81 @@ void RunSweepCommand(const SweepArgs& args) {
   const std::string out = !args.out.empty() ? args.out
                                             : Str("sweeps/", config.figure.empty() ? "sweep" : config.figure,
                                                   args.quick ? "-quick" : "");
-  exp::ExecuteSweep(config, out, args.oracle, seeds, args.jobs);
+  exp::SweepOptions options;
+  options.jobs = args.jobs;
+  options.show_progress = true;
+  exp::ExecuteSweep(config, out, args.oracle, seeds, options, PrintLines());
 }
 
+// `thor reproduce` and its older name `thor pipeline --task`: one figure's whole chain.
 struct ReproduceArgs {
-  std::string figure;
+  std::string figure;  // a config name (configs/<figure>.json) or a file
+  std::string task;    // `thor pipeline --task`: mountaincar | sr-cartpole | acrobot500 | acrobot200
   int seeds = 0;
   int jobs = 2;
   std::string out;
   bool quick = false;
+  int iterations = 0;         // 0: the config's
+  int batch = 0;              // 0: the config's
+  int expert_iterations = 0;  // 0: the config's
+  std::string method;         // "": the config's
+  std::vector<std::string> set;
 };
+
+// `thor pipeline --task` names the paper's figure config of the task.
+const char* FigureOfTask(const std::string& task) {
+  if (task == "mountaincar") return "fig1a";
+  if (task == "sr-cartpole") return "fig1b";
+  if (task == "acrobot500") return "fig1c";
+  if (task == "acrobot200") return "fig1d";
+  throw Error(Str("unknown task '", task, "' (expected mountaincar, sr-cartpole, acrobot500 or acrobot200)"));
+}
 
 // The whole chain of one figure: expert, demonstrations, oracle, sweep, plot, report.
 void RunReproduce(const ReproduceArgs& args) {
-  const bool is_file = args.figure.find('/') != std::string::npos || args.figure.ends_with(".json");
-  const std::string path = is_file ? args.figure
-                                   : FindDataFile("THOR_CONFIG_DIR", "configs", args.figure + ".json",
-                                                  "experiment config");
+  const std::string figure = args.task.empty() ? args.figure : FigureOfTask(args.task);
+  const bool is_file = figure.find('/') != std::string::npos || figure.ends_with(".json");
+  const std::string path =
+      is_file ? figure : FindDataFile("THOR_CONFIG_DIR", "configs", figure + ".json", "experiment config");
   exp::ExperimentConfig config = exp::ExperimentConfig::Load(path);
   if (args.quick) config = config.Quick();
+  if (args.iterations > 0 || args.batch > 0 || args.expert_iterations > 0 || !args.method.empty() ||
+      !args.set.empty()) {
+    Json j = config.ToJson();
+    if (args.iterations > 0) j["iterations"] = args.iterations;
+    if (args.batch > 0) j["batch"] = args.batch;
+    if (args.expert_iterations > 0) j["oracle"]["expert_iterations"] = args.expert_iterations;
+    if (!args.method.empty()) j["oracle"]["method"] = args.method;
+    for (const std::string& assignment : args.set) ApplyOverride(&j["train"], assignment);
+    config = exp::ExperimentConfig::FromJson(j, path + " (with the command's overrides)");
+  }
   exp::ExperimentRunOptions run;
   run.dir = !args.out.empty() ? args.out : Str("results/", config.figure, args.quick ? "-quick" : "");
   run.seeds = args.seeds > 0 ? args.seeds : config.seeds;
   run.jobs = args.jobs;
   run.command_line = CommandLine();
+  run.say = PrintLines();
+  run.show_progress = true;
   const std::string sweep_dir = exp::RunExperiment(config, run);
-  const exp::FigurePaths figure = exp::PlotSweep(sweep_dir);
+  const exp::FigurePaths paths = exp::PlotSweep(sweep_dir);
   const std::string report = exp::WriteReport(sweep_dir);
-  std::printf("\n");
+  std::printf("\n%s (%s, H = %d), %d seeds, %d iterations of >= %d steps\n", config.title.c_str(),
+              config.env.c_str(), config.EffectiveHorizon(), run.seeds, config.iterations, config.batch);
   PrintSummaryTable(sweep_dir);
-  std::printf("\nfigure: %s (and %s)\nreport: %s\n", figure.png.c_str(), figure.svg.c_str(), report.c_str());
+  std::printf("\nfigure: %s (and %s)\nreport: %s\n", paths.png.c_str(), paths.svg.c_str(), report.c_str());
+}
+
+// The options `thor reproduce` and `thor pipeline` share.
+void AddReproduceOptions(CLI::App* app, ReproduceArgs* args) {
+  app->add_option("--seeds", args->seeds, "seeds per configuration (default: the config's)")->check(kCount);
+  app->add_option("--jobs", args->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
+  app->add_option("--iterations", args->iterations, "policy-search iterations (default: the config's)")->check(kCount);
+  app->add_option("--batch", args->batch, "minimum steps per batch (default: the config's)")->check(kCount);
+  app->add_option("--expert-iterations", args->expert_iterations, "expert TRPO iterations (default: the config's)")
+      ->check(kCount);
+  app->add_option("--method", args->method, "oracle fit: td-schedule | td0 | mc (default: the config's)");
+  app->add_option("--set", args->set, "training setting of every run, key=value (repeatable)");
+  app->add_flag("--quick", args->quick, "the config's small version");
 }
 
 }  // namespace
@@ -92,11 +140,23 @@ void AddExperimentCommands(CLI::App& app) {
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "Reproduce a figure of the paper: expert, demonstrations, oracle, sweep, plot, report");
   reproduce->add_option("figure", repro->figure, "fig1a..fig1d, fig1c-stationary, fig1d-stationary, fig2a..fig2d, or a config file")->required();
-  reproduce->add_option("--seeds", repro->seeds, "seeds per configuration (default: the config's, 25)")->check(kCount);
-  reproduce->add_option("--jobs", repro->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
   reproduce->add_option("--out", repro->out, "output directory (default results/<figure>[-quick])");
-  reproduce->add_flag("--quick", repro->quick, "the config's small version (about ten minutes on two cores)");
+  AddReproduceOptions(reproduce, repro.get());
   reproduce->callback([repro] { RunReproduce(*repro); });
+
+  // the older name of reproduce, by task: artifacts under <root>/<task>
+  auto pipe = std::make_shared<ReproduceArgs>();
+  auto root = std::make_shared<std::string>("runs/pipeline");
+  pipe->seeds = 5;
+  CLI::App* pipeline = app.add_subcommand("pipeline", "`thor reproduce` by task name (Figure 1's tasks)");
+  pipeline->add_option("--task", pipe->task, "mountaincar | sr-cartpole | acrobot500 | acrobot200")->required();
+  pipeline->add_option("--root", *root, "directory for every artifact")->capture_default_str();
+  AddReproduceOptions(pipeline, pipe.get());
+  pipeline->callback([pipe, root] {
+    ReproduceArgs args = *pipe;
+    args.out = *root + "/" + args.task;
+    RunReproduce(args);
+  });
 
   auto dir = std::make_shared<std::string>();
   CLI::App* plot = app.add_subcommand("plot", "Plot a sweep's learning curves (PNG and SVG)");

@@ -14,6 +14,13 @@ std::string command_line;
 
 const std::string& CommandLine() { return command_line; }
 
+MessageSink PrintLines() {
+  return [](const std::string& line) {
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  };
+}
+
 }  // namespace thor::cli
 
 int main(int argc, char** argv) {

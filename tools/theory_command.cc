@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "thor/core/format.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/json_config.h"
@@ -28,15 +29,8 @@ namespace {
 
 using tabular::DeterministicPolicy;
 
-// %.10g: short and exact enough for the terminal.
-std::string Short(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", x);
-  return buffer;
-}
-
 void RequireDiscount(double gamma) {
-  Require(gamma >= 0.0 && gamma < 1.0, Str("--gamma must be in [0, 1), got ", Short(gamma)));
+  Require(gamma >= 0.0 && gamma < 1.0, Str("--gamma must be in [0, 1), got ", FormatShort(gamma, 10)));
 }
 
 void RequireHorizonK(int k) { Require(k >= 1, Str("--k must be >= 1, got ", k)); }
@@ -49,7 +43,7 @@ std::string PolicyString(const DeterministicPolicy& policy) {
 
 std::string VecString(const Vec& v) {
   std::string out = "[";
-  for (Index i = 0; i < v.size(); ++i) out += Str(i ? ", " : "", Short(v(i)));
+  for (Index i = 0; i < v.size(); ++i) out += Str(i ? ", " : "", FormatShort(v(i), 10));
   return out + "]";
 }
 
@@ -74,7 +68,7 @@ std::string LowerBoundText(const LowerBoundArgs& args) {
              args.horizon == 0 ? std::string("infinite (lumped to top/bottom, 2 states)")
                                : Str("finite, H = ", args.horizon, " (", 2 * args.horizon + 2,
                                      " states)"),
-             ", gamma = ", Short(args.gamma), ", delta = ", Short(args.delta), ", k = ", args.k,
+             ", gamma = ", FormatShort(args.gamma, 10), ", delta = ", FormatShort(args.delta, 10), ", k = ", args.k,
              "\n");
   char line[256];
   auto row = [&](const char* name, double value, const std::string& note) {
@@ -84,7 +78,7 @@ std::string LowerBoundText(const LowerBoundArgs& args) {
   row("epsilon = ||Ve - V*||_inf", r.epsilon, "(0.5 + delta)");
   row("J(pi*)", r.j_optimal, "");
   row("J(one-step greedy on Ve)", r.j_greedy,
-      Str("(formula ", Short(r.greedy_gap_formula), args.horizon == 0 ? " = gamma/(1-gamma))" : ")"));
+      Str("(formula ", FormatShort(r.greedy_gap_formula, 10), args.horizon == 0 ? " = gamma/(1-gamma))" : ")"));
   row("J(k-step lookahead)", r.j_lookahead, "");
   row("J(stationary k-step)", r.j_stationary,
       r.stationary_exact ? "(exhaustive search)" : "(local search, not exact)");
@@ -102,8 +96,8 @@ void RunLowerBound(const LowerBoundArgs& args) {
   RequireDiscount(args.gamma);
   RequireHorizonK(args.k);
   Require(args.delta >= tabular::kMinDelta && std::isfinite(args.delta),
-          Str("--delta must be finite and >= ", Short(tabular::kMinDelta),
-              " (smaller offsets round to a tie in double precision), got ", Short(args.delta)));
+          Str("--delta must be finite and >= ", FormatShort(tabular::kMinDelta, 10),
+              " (smaller offsets round to a tie in double precision), got ", FormatShort(args.delta, 10)));
   Require(args.horizon >= 0,
           Str("--horizon must be >= 0 (0 = infinite chain), got ", args.horizon));
   if (!args.json) {
@@ -149,7 +143,7 @@ tabular::SweepConfig ToSweepConfig(const SweepArgs& args) {
   Require(!args.ks.empty(), "--k needs at least one value");
   for (const int k : args.ks) RequireHorizonK(k);
   Require(args.eps >= 0.0 && std::isfinite(args.eps),
-          Str("--eps must be finite and >= 0, got ", Short(args.eps)));
+          Str("--eps must be finite and >= 0, got ", FormatShort(args.eps, 10)));
   RequireDiscount(args.gamma);
   tabular::SweepConfig config;
   config.garnet.num_states = args.states;

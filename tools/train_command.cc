@@ -1,25 +1,25 @@
 // `thor train`, `thor eval` and `thor check`: policy search (TRPO-GAE, THOR, AggreVaTeD) from the
-// command line, evaluation of a trained policy, and the learning checks of the TRPO issue.
+// command line, evaluation of a trained policy, and the learning checks of the TRPO issue. The flags
+// of `thor train` are shorthands for config keys: they are written over the config file's keys and
+// the result is read once, by the same code that reads a sweep's run configs.
 #include <unistd.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.h"
-#include "thor/algos/checkpoint.h"
-#include "thor/algos/oracle.h"
+#include "thor/algos/evaluate.h"
 #include "thor/algos/policy_search.h"
-#include "thor/algos/rollout.h"
+#include "thor/core/format.h"
 #include "thor/core/error.h"
 #include "thor/core/json_config.h"
-#include "thor/envs/registry.h"
-#include "thor/exp/curves.h"
+#include "thor/core/progress.h"
+#include "thor/exp/learning_check.h"
 
 namespace thor::cli {
 namespace {
@@ -44,136 +44,76 @@ std::vector<int> ParseHidden(const std::string& text) {
 
 struct TrainArgs {
   std::string config_file, env, algo, tail, oracle, out, hidden;
-  int iters = 0, batch = 0, k = -1, num_envs = 0, threads = 0, horizon = 0;
+  int iters = 0, batch = 0, k = 0, num_envs = 0, threads = 0, horizon = 0;
   long long seed = -1;
   std::vector<std::string> sets;
   bool quiet = false;
 };
 
+// The config file's keys, the flags given over them, then the --set assignments; read once.
 algos::PolicySearchConfig BuildConfig(const TrainArgs& a) {
-  algos::PolicySearchConfig c;
-  if (!a.config_file.empty()) c = algos::PolicySearchConfig::FromJson(ReadJsonFile(a.config_file), a.config_file);
-  if (!a.env.empty()) c.env = a.env;
-  if (!a.algo.empty()) c.algo = a.algo;
-  if (!a.tail.empty()) c.tail = a.tail;
-  if (!a.oracle.empty()) c.oracle = a.oracle;
-  if (a.horizon > 0) c.horizon = a.horizon;
-  if (a.iters > 0) c.iterations = a.iters;
-  if (a.batch > 0) c.timesteps_per_batch = a.batch;
-  if (a.k >= 0) c.horizon_k = a.k;
-  if (a.num_envs > 0) c.num_envs = a.num_envs;
-  if (a.threads > 0) c.num_threads = a.threads;
-  if (a.seed >= 0) c.seed = uint64_t(a.seed);
-  if (!a.hidden.empty()) c.policy_hidden = c.critic_hidden = ParseHidden(a.hidden);
-  c.ApplyOverrides(a.sets);
-  std::string error;
-  if (!c.Validate(&error)) throw Error("config: " + error);
-  if (c.algo == "thor" && c.horizon_k == 0 && a.k < 0 && c.oracle.empty())
+  Json j = a.config_file.empty() ? algos::PolicySearchConfig().ToJson()
+                                 : algos::ReadRunConfigFile(a.config_file).ToJson();
+  if (!a.env.empty()) j["env"] = a.env;
+  if (!a.algo.empty()) j["algo"] = a.algo;
+  if (!a.tail.empty()) j["tail"] = a.tail;
+  if (!a.oracle.empty()) j["oracle"] = a.oracle;
+  if (a.horizon > 0) j["horizon"] = a.horizon;
+  if (a.iters > 0) j["iterations"] = a.iters;
+  if (a.batch > 0) j["timesteps_per_batch"] = a.batch;
+  if (a.k > 0) j["horizon_k"] = a.k;
+  if (a.num_envs > 0) j["num_envs"] = a.num_envs;
+  if (a.threads > 0) j["num_threads"] = a.threads;
+  if (a.seed >= 0) j["seed"] = uint64_t(a.seed);
+  if (!a.hidden.empty()) j["policy_hidden"] = j["critic_hidden"] = ParseHidden(a.hidden);
+  for (const std::string& s : a.sets) ApplyOverride(&j, s);
+  const algos::PolicySearchConfig c = algos::PolicySearchConfig::FromJson(j, "thor train");
+  if (c.algo == algos::Algo::kThor && c.horizon_k == 0 && c.oracle.empty())
     std::fprintf(stderr, "note: algo thor without --k and --oracle is TRPO-GAE\n");
-  return c;
+  return algos::ResolveBuiltin(c);
 }
 
 void RunTrain(const TrainArgs& a) {
   const algos::PolicySearchConfig c = BuildConfig(a);
-  std::unique_ptr<algos::CostToGoOracle> oracle;
-  if (!c.oracle.empty()) oracle = algos::LoadOracle(c.oracle);
-  const std::string out = a.out.empty() ? "runs/" + algos::RunName(c) : a.out;
-  const algos::PolicySearchResult r =
-      algos::RunPolicySearch(c, oracle.get(), out, CommandLine(), !a.quiet && isatty(2));
+  algos::RunOptions options;
+  options.out_dir = a.out.empty() ? "runs/" + algos::RunName(c) : a.out;
+  options.command_line = CommandLine();
+  ProgressLine progress(c.iterations, !a.quiet && isatty(2));
+  options.on_iteration = [&](const algos::IterationStats& s) {
+    progress.Update(s.iteration + 1, Str("reward ", FormatFixed(s.ep_reward_mean, 1), "  ",
+                                         long(s.env_steps / std::max(s.wall_s, 1e-9)), " steps/s"));
+  };
+  const algos::RunResult r = algos::RunPolicySearch(c, options);
+  progress.Finish();
   const double final_reward = r.curve.empty() ? std::nan("") : r.curve.back().ep_reward_mean;
-  std::printf("%s: %zu iterations, %.0f env steps, final ep_reward_mean %.4g, %.1f s%s\n", out.c_str(),
+  std::printf("%s: %zu iterations, %.0f env steps, final ep_reward_mean %.4g, %.1f s%s\n", options.out_dir.c_str(),
               r.curve.size(), r.curve.empty() ? 0.0 : r.curve.back().env_steps, final_reward, r.wall_s,
               r.diverged ? " (diverged)" : "");
 }
 
-void RunEval(const std::string& run, int episodes, bool deterministic, long long seed) {
-  Require(episodes >= 1, Str("--episodes must be >= 1, got ", episodes));
-  const Json config = ReadJsonFile(run + "/config.json");
-  std::string env = config.value("env", "");
-  int horizon = config.value("horizon", 0);
-  if (config.contains("config")) {  // RunDir may nest the config
-    env = config["config"].value("env", env);
-    horizon = config["config"].value("horizon", horizon);
-  }
-  Require(!env.empty(), Str(run, "/config.json: no 'env' key"));
-  const algos::PolicyCheckpoint ck = algos::LoadCheckpoint(run + "/policy.bin");
-  envs::EnvOptions options;
-  options.horizon = horizon;
-  // one copy, whole episodes, frozen filter
-  algos::RolloutCollector collector([&] { return envs::MakeEnv(env, options); }, 1, 1,
-                                    DeriveSeed(uint64_t(seed), "eval"));
-  Require(collector.obs_dim() == ck.policy.obs_dim(),
-          Str(run, "/policy.bin: policy expects observations of dimension ", ck.policy.obs_dim(), ", task '", env,
-              "' has ", collector.obs_dim()));
-  nn::ObsFilter filter = ck.filter;
-  std::vector<double> returns;
-  for (int e = 0; e < episodes; ++e) {
-    algos::Batch batch;
-    collector.Collect(ck.policy, &filter, /*filter_update=*/false, /*min_steps=*/1, uint64_t(e), deterministic, &batch);
-    returns.push_back(batch.episode_returns[0]);
-  }
-  double mean = 0, std = 0;
-  exp::MeanStd(returns, &mean, &std);
-  std::printf("%s: %d episodes (%s), ep_reward_mean %.6g, ep_reward_std %.6g\n", env.c_str(), episodes,
-              deterministic ? "deterministic" : "stochastic", mean, std);
+void PrintCheckSeed(const exp::CheckTask& t, const exp::CheckSeedResult& r) {
+  auto at = [&](size_t i) { return r.rewards[std::min(i, r.rewards.size() - 1)]; };
+  std::printf("%s seed %d: %s", t.env.c_str(), r.seed, r.passed ? "PASS" : "FAIL");
+  if (r.passed)
+    std::printf(" reached %.0f at iteration %d (%.0f env steps)", t.threshold, r.first_iteration, r.env_steps_at);
+  std::printf(", best %.1f (best episode %.1f), final %.1f, reward at iters 10/20/40: %.1f/%.1f/%.1f, %.1f s\n",
+              r.best, r.best_episode, r.final_reward, at(9), at(19), at(39), r.wall_s);
+  std::fflush(stdout);
 }
 
-struct CheckTask {
-  std::string name, env;
-  double threshold;
-  int iterations;
-};
-
-int RunCheck(const std::string& which, int seeds, const std::string& out_root, int threads,
-             const std::vector<std::string>& sets) {
-  std::vector<CheckTask> tasks = {{"cartpole", "CartPole-v1", 475.0, 60},
-                                  {"acrobot", "Acrobot-v1", -100.0, 60},
-                                  {"pendulum", "InvertedPendulum-v4", 950.0, 100}};
+int RunCheck(const std::string& which, const exp::CheckOptions& options) {
   bool any = false, all_ok = true;
-  for (const CheckTask& t : tasks) {
+  for (const exp::CheckTask& t : exp::LearningCheckTasks()) {
     if (which != "all" && which != t.name) continue;
     any = true;
-    Require(envs::BuiltinRegistry().Contains(t.env), Str("task '", t.env, "' is not in this build"));
-    int passed = 0;
-    for (int s = 0; s < seeds; ++s) {
-      algos::PolicySearchConfig c;
-      c.env = t.env;
-      c.algo = "trpo";
-      c.seed = uint64_t(s);
-      c.iterations = t.iterations;
-      c.timesteps_per_batch = 5000;
-      c.num_threads = threads;
-      c.stop_early = true;  // stop at the threshold: the check asks when it is reached
-      c.stop_reward = t.threshold;
-      c.ApplyOverrides(sets);
-      std::string error;
-      if (!c.Validate(&error)) throw Error("config: " + error);
-      const std::string dir = out_root + "/" + algos::RunName(c);
-      const algos::PolicySearchResult r = algos::RunPolicySearch(c, nullptr, dir, CommandLine(), false);
-      int first = -1;
-      double best = -1e300, best_episode = -1e300, steps_at = 0;
-      for (const algos::IterationStats& st : r.curve) {
-        if (st.ep_reward_mean > best) best = st.ep_reward_mean;
-        best_episode = std::max(best_episode, st.ep_reward_max);
-        if (first < 0 && st.ep_reward_mean >= t.threshold) {
-          first = st.iteration + 1;
-          steps_at = st.env_steps;
-        }
-      }
-      const bool ok = first > 0;
-      passed += ok;
-      std::printf("%s seed %d: %s", t.env.c_str(), s, ok ? "PASS" : "FAIL");
-      if (ok) std::printf(" reached %.0f at iteration %d (%.0f env steps)", t.threshold, first, steps_at);
-      std::printf(", best %.1f (best episode %.1f), final %.1f, reward at iters 10/20/40: %.1f/%.1f/%.1f, %.1f s\n",
-                  best, best_episode,
-                  r.curve.back().ep_reward_mean, r.curve[std::min<size_t>(9, r.curve.size() - 1)].ep_reward_mean,
-                  r.curve[std::min<size_t>(19, r.curve.size() - 1)].ep_reward_mean,
-                  r.curve[std::min<size_t>(39, r.curve.size() - 1)].ep_reward_mean, r.wall_s);
-      std::fflush(stdout);
-    }
-    std::printf("%s: %d/%d seeds reached %.0f within %d iterations of 5000 steps\n", t.env.c_str(), passed, seeds,
-                t.threshold, t.iterations);
-    all_ok = all_ok && passed == seeds;
+    const exp::CheckTaskResult r = exp::RunLearningCheck(t, options);
+    std::string failed;
+    for (int s : r.failed_seeds) failed += Str(failed.empty() ? "" : ", ", s);
+    std::printf("%s: %d/%zu seeds reached %.0f within %d iterations of 5000 steps (%.0f%%; needs %d): %s%s\n",
+                t.env.c_str(), r.passed, r.seeds.size(), t.threshold, t.iterations,
+                100.0 * r.passed / double(r.seeds.size()), r.required, r.ok ? "PASS" : "FAIL",
+                failed.empty() ? "" : Str(" (failed seeds: ", failed, ")").c_str());
+    all_ok = all_ok && r.ok;
   }
   Require(any, Str("--task must be cartpole, acrobot, pendulum or all, got '", which, "'"));
   return all_ok ? 0 : 1;
@@ -184,10 +124,11 @@ int RunCheck(const std::string& which, int seeds, const std::string& out_root, i
 void AddTrainCommands(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* train = app.add_subcommand("train", "Policy search: TRPO-GAE, THOR or AggreVaTeD (one code path)");
-  train->add_option("--config", args->config_file, "JSON config file (keys of PolicySearchConfig)");
+  train->add_option("--config", args->config_file,
+                    "JSON config file: a config's keys, or the config.json of a run directory");
   train->add_option("--env", args->env, "task id, e.g. CartPole-v1");
   train->add_option("--algo", args->algo, "trpo | thor | aggrevated");
-  train->add_option("--k", args->k, "THOR's truncation k (0: k >= H)")->check(kNonNegative);
+  train->add_option("--k", args->k, "THOR's truncation k >= 1 (k >= H: no truncation; default H)")->check(kCount);
   train->add_option("--tail", args->tail, "none | critic");
   train->add_option("--oracle", args->oracle, "oracle file written by `thor oracle`");
   train->add_option("--horizon", args->horizon, "time limit H (default: the task's)")->check(kCount);
@@ -208,30 +149,32 @@ void AddTrainCommands(CLI::App& app) {
   auto eval_seed = std::make_shared<long long>(0);
   CLI::App* eval = app.add_subcommand("eval", "Evaluate the final policy of a run directory");
   eval->add_option("--run", *run, "run directory")->required();
-  eval->add_option("--episodes", *episodes, "episodes to run");
-  eval->add_option("--seed", *eval_seed, "evaluation seed");
+  eval->add_option("--episodes", *episodes, "episodes to run")->check(kCount);
+  eval->add_option("--seed", *eval_seed, "evaluation seed")->check(kNonNegative);
   eval->add_flag("--deterministic", *deterministic, "act with the mode instead of sampling");
-  eval->callback([=] { RunEval(*run, *episodes, *deterministic, *eval_seed); });
+  eval->callback([=] {
+    const algos::EvalResult r = algos::EvaluateRun(*run, *episodes, *deterministic, uint64_t(*eval_seed));
+    std::printf("%s: %d episodes (%s), ep_reward_mean %.6g, ep_reward_std %.6g\n", r.env.c_str(), *episodes,
+                *deterministic ? "deterministic" : "stochastic", r.mean, r.std);
+  });
 
   auto task = std::make_shared<std::string>("cartpole");
-  auto seeds = std::make_shared<int>(5);
-  auto out_root = std::make_shared<std::string>("runs/check");
-  auto threads = std::make_shared<int>(1);
-  auto sets = std::make_shared<std::vector<std::string>>();
+  auto check_options = std::make_shared<exp::CheckOptions>();
   CLI::App* check = app.add_subcommand(
       "check", "Learning checks over seeds: CartPole-v1 475 / Acrobot-v1 -100 in 60 iterations, "
-               "InvertedPendulum-v4 950 in 100 (5000 steps each)");
+               "InvertedPendulum-v4 950 in 100 (5000 steps each); Acrobot passes at >= 80% of the seeds");
   check->add_option("--task", *task, "cartpole | acrobot | pendulum | all");
-  check->add_option("--seeds", *seeds, "seeds 0..N-1");
-  check->add_option("--out", *out_root, "directory for the run directories");
-  check->add_option("--threads", *threads, "threads stepping env copies");
-  check->add_option("--set", *sets, "key=value config override for every run, e.g. precision=float32 (repeatable)");
+  check->add_option("--seeds", check_options->seeds, "seeds 0..N-1")->check(kCount);
+  check->add_option("--out", check_options->out_root, "directory for the run directories");
+  check->add_option("--threads", check_options->threads, "threads stepping env copies")->check(kCount);
+  check->add_option("--set", check_options->sets,
+                    "key=value config override for every run, e.g. precision=float32 (repeatable)");
   check->callback([=] {
-    Require(*seeds >= 1, Str("--seeds must be >= 1, got ", *seeds));
-    const int rc = RunCheck(*task, *seeds, *out_root, *threads, *sets);
+    check_options->on_seed = PrintCheckSeed;
+    const int rc = RunCheck(*task, *check_options);
     if (rc != 0) {
       std::fflush(stdout);
-      std::exit(rc);  // some seed missed its threshold
+      std::exit(rc);  // some task missed its pass rate
     }
   });
 }

@@ -7,14 +7,6 @@
 
 namespace thor::algos {
 
-Tail ParseTail(const std::string& name) {
-  if (name == "none") return Tail::kNone;
-  if (name == "critic") return Tail::kCritic;
-  throw Error(Str("tail must be 'none' or 'critic', got '", name, "'"));
-}
-
-const char* TailName(Tail tail) { return tail == Tail::kNone ? "none" : "critic"; }
-
 bool AdvantageConfig::Validate(std::string* error) const {
   if (!(discount >= 0.0 && discount <= 1.0)) {
     *error = Str("discount must be in [0, 1], got ", discount);

@@ -38,8 +38,8 @@ std::string EncodeCheckpoint(const nn::Policy& policy, const nn::ObsFilter& filt
   header["obs_dim"] = policy.obs_dim();
   header["action_size"] = policy.action_size();
   header["hidden"] = policy.net().hidden();
-  header["activation"] = nn::ActivationName(policy.net().activation());
-  header["precision"] = nn::PrecisionName(policy.net().precision());
+  header["activation"] = EnumName(policy.net().activation());
+  header["precision"] = EnumName(policy.net().precision());
   header["init_log_std"] = 0.0;
   header["filter_dim"] = filter.dim();
   header["filter_clip"] = filter.clip();
@@ -105,10 +105,10 @@ PolicyCheckpoint DecodeCheckpoint(const std::string& bytes, const std::string& w
           Str(where, ": inconsistent dimensions in the checkpoint header"));
   PolicyCheckpoint ck;
   ck.policy = nn::Policy(kind == "categorical" ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
-                         action_size, hidden, nn::ParseActivation(activation), init_log_std);
+                         action_size, hidden, ParseEnum<nn::Activation>(activation), init_log_std);
   Require(precision == "float64" || precision == "float32",
           Str(where, ": precision must be 'float64' or 'float32', got '", precision, "'"));
-  ck.policy.set_precision(nn::ParsePrecision(precision));
+  ck.policy.set_precision(ParseEnum<nn::Precision>(precision));
   Require(uint64_t(ck.policy.num_params() + 2 * obs_dim) == payload,
           Str(where, ": checkpoint payload holds ", payload, " numbers, the header's policy needs ",
               ck.policy.num_params() + 2 * obs_dim));

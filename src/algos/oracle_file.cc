@@ -18,6 +18,7 @@
 #include "thor/core/file_io.h"
 #include "thor/core/json_config.h"
 #include "thor/core/rng.h"
+#include "thor/envs/registry.h"
 
 namespace thor::algos {
 namespace {
@@ -130,6 +131,32 @@ OracleFile ReadOracleFile(const std::string& path) {
 
 std::unique_ptr<CostToGoOracle> LoadOracle(const std::string& path) {
   return std::make_unique<MlpOracle>(ReadOracleFile(path).oracle);
+}
+
+namespace {
+
+// Whether an oracle fitted on task `a` may shape task `b`: the same task, or one the other's dense twin.
+bool SameStates(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  const envs::Registry& registry = envs::BuiltinRegistry();
+  return (registry.Contains(a) && registry.Spec(a).dense_twin == b) ||
+         (registry.Contains(b) && registry.Spec(b).dense_twin == a);
+}
+
+}  // namespace
+
+std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const std::string& env_id,
+                                                 double discount, int horizon) {
+  OracleFile file = ReadOracleFile(path);
+  const std::string where = Str("oracle '", path, "'");
+  Require(SameStates(file.env_id, env_id),
+          Str(where, ": fitted for task '", file.env_id, "', the run is on '", env_id, "'"));
+  Require(std::abs(file.discount - discount) <= 1e-12,
+          Str(where, ": fitted with discount ", file.discount, ", the run uses discount ", discount,
+              " (refit it with --gamma ", discount, ")"));
+  Require(file.oracle.horizon() == horizon,
+          Str(where, ": fitted for horizon H = ", file.oracle.horizon(), ", the run has H = ", horizon));
+  return std::make_unique<MlpOracle>(std::move(file.oracle));
 }
 
 }  // namespace thor::algos

@@ -117,97 +117,19 @@ void MlpOracle::Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<co
 // ------------------------------------------------------------------------------------------------
 // config
 
-OracleFitMethod ParseOracleFitMethod(const std::string& name) {
-  if (name == "td-schedule") return OracleFitMethod::kTdSchedule;
-  if (name == "td0") return OracleFitMethod::kTd0;
-  if (name == "mc") return OracleFitMethod::kMonteCarlo;
-  throw Error(Str("unknown oracle fit method '", name, "' (expected td-schedule, td0 or mc)"));
-}
-
-const char* OracleFitMethodName(OracleFitMethod method) {
-  switch (method) {
-    case OracleFitMethod::kTdSchedule: return "td-schedule";
-    case OracleFitMethod::kTd0: return "td0";
-    case OracleFitMethod::kMonteCarlo: return "mc";
-  }
-  return "?";
-}
-
 bool OracleFitConfig::Validate(std::string* error) const {
-  const auto fail = [&](const std::string& what) {
-    *error = what;
+  if (!CheckConfigRanges(*this, error)) return false;
+  if (method == OracleFitMethod::kMonteCarlo && mc_epochs < 1) {
+    *error = "method mc needs mc_epochs >= 1";
     return false;
-  };
-  if (!(discount > 0 && discount <= 1)) return fail(Str("discount must be in (0, 1], got ", discount));
-  if (hidden < 1) return fail(Str("hidden must be >= 1, got ", hidden));
-  if (!(l2 >= 0)) return fail(Str("l2 must be >= 0, got ", l2));
-  if (minibatch < 1) return fail(Str("minibatch must be >= 1, got ", minibatch));
-  if (mc_epochs < 0) return fail(Str("mc_epochs must be >= 0, got ", mc_epochs));
-  if (td_epochs < 1) return fail(Str("td_epochs must be >= 1, got ", td_epochs));
-  if (max_lookahead < 1) return fail(Str("max_lookahead must be >= 1, got ", max_lookahead));
-  if (lookahead_stride < 1) return fail(Str("lookahead_stride must be >= 1, got ", lookahead_stride));
-  if (td0_stages < 1) return fail(Str("td0_stages must be >= 1, got ", td0_stages));
-  if (!(holdout_fraction >= 0 && holdout_fraction < 1))
-    return fail(Str("holdout_fraction must be in [0, 1), got ", holdout_fraction));
-  if (method == OracleFitMethod::kMonteCarlo && mc_epochs < 1)
-    return fail("method mc needs mc_epochs >= 1");
-  std::string adam_error;
-  if (!adam.Validate(&adam_error)) return fail("adam: " + adam_error);
+  }
   return true;
 }
 
-Json OracleFitConfig::ToJson() const {
-  return Json{{"method", OracleFitMethodName(method)},
-              {"discount", discount},
-              {"hidden", hidden},
-              {"l2", l2},
-              {"learning_rate", adam.learning_rate},
-              {"beta1", adam.beta1},
-              {"beta2", adam.beta2},
-              {"epsilon", adam.epsilon},
-              {"minibatch", minibatch},
-              {"mc_epochs", mc_epochs},
-              {"td_epochs", td_epochs},
-              {"max_lookahead", max_lookahead},
-              {"lookahead_stride", lookahead_stride},
-              {"td0_stages", td0_stages},
-              {"standardize_targets", standardize_targets},
-              {"time_input", time_input},
-              {"holdout_fraction", holdout_fraction},
-              {"seed", seed}};
-}
-
 OracleFitConfig OracleFitConfig::FromJson(const Json& j, const std::string& where) {
-  RejectUnknownKeys(j,
-                    {"method", "discount", "hidden", "l2", "learning_rate", "beta1", "beta2",
-                     "epsilon", "minibatch", "mc_epochs", "td_epochs", "max_lookahead",
-                     "lookahead_stride", "td0_stages", "standardize_targets", "time_input",
-                     "holdout_fraction", "seed"},
-                    where);
-  OracleFitConfig c;
-  std::string method = OracleFitMethodName(c.method);
-  ReadKey(j, "method", &method, where);
-  c.method = ParseOracleFitMethod(method);
-  ReadKey(j, "discount", &c.discount, where);
-  ReadKey(j, "hidden", &c.hidden, where);
-  ReadKey(j, "l2", &c.l2, where);
-  ReadKey(j, "learning_rate", &c.adam.learning_rate, where);
-  ReadKey(j, "beta1", &c.adam.beta1, where);
-  ReadKey(j, "beta2", &c.adam.beta2, where);
-  ReadKey(j, "epsilon", &c.adam.epsilon, where);
-  ReadKey(j, "minibatch", &c.minibatch, where);
-  ReadKey(j, "mc_epochs", &c.mc_epochs, where);
-  ReadKey(j, "td_epochs", &c.td_epochs, where);
-  ReadKey(j, "max_lookahead", &c.max_lookahead, where);
-  ReadKey(j, "lookahead_stride", &c.lookahead_stride, where);
-  ReadKey(j, "td0_stages", &c.td0_stages, where);
-  ReadKey(j, "standardize_targets", &c.standardize_targets, where);
-  ReadKey(j, "time_input", &c.time_input, where);
-  ReadKey(j, "holdout_fraction", &c.holdout_fraction, where);
-  ReadKey(j, "seed", &c.seed, where);
+  const OracleFitConfig c = ConfigFromJson<OracleFitConfig>(j, where);
   std::string error;
-  const bool valid = c.Validate(&error);
-  Require(valid, Str(where, ": ", error));
+  Require(c.Validate(&error), Str(where, ": ", error));
   return c;
 }
 

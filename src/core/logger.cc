@@ -1,5 +1,7 @@
 #include "thor/core/logger.h"
 
+#include "thor/core/format.h"
+
 #include <cmath>
 #include <limits>
 
@@ -7,14 +9,6 @@
 #include "thor/core/error.h"
 
 namespace thor {
-
-std::string FormatDouble(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
-}
 
 Logger::Logger(const std::string& csv_path, const std::string& jsonl_path) {
   if (!csv_path.empty()) {

@@ -6,6 +6,7 @@ target_sources(thor PRIVATE
   demonstrations.cc
   experiment_config.cc
   expert_rollout.cc
+  learning_check.cc
   oracle_pipeline.cc
   plot.cc
   sweep.cc

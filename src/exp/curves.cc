@@ -7,6 +7,7 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/run_dir.h"
+#include "thor/core/stats.h"
 #include "thor/exp/sweep.h"
 
 namespace thor::exp {
@@ -30,28 +31,16 @@ int FindColumn(const std::vector<std::string>& header, const std::vector<std::st
 
 }  // namespace
 
-void MeanStd(const std::vector<double>& x, double* mean, double* std) {
-  if (x.empty()) {
-    *mean = *std = std::nan("");
-    return;
-  }
-  double sum = 0;
-  for (double v : x) sum += v;
-  *mean = sum / static_cast<double>(x.size());
-  double sq = 0;
-  for (double v : x) sq += (v - *mean) * (v - *mean);
-  *std = std::sqrt(sq / static_cast<double>(x.size()));
-}
-
 Curve LoadCurve(const std::string& progress_csv) {
   std::stringstream in(ReadFile(progress_csv));
   std::string line;
   if (!std::getline(in, line)) throw Error(Str(progress_csv, ": empty file"));
   const std::vector<std::string> header = SplitCsvLine(line);
-  const int it_col = FindColumn(header, {"iteration"});
-  const int reward_col = FindColumn(header, {"ep_reward_mean", "rollout/ep_reward_mean"});
-  if (it_col < 0) throw Error(Str(progress_csv, ": no 'iteration' column"));
-  if (reward_col < 0) throw Error(Str(progress_csv, ": no 'ep_reward_mean' column"));
+  // the namespaced metric keys, or the plain ones of runs written before them
+  const int it_col = FindColumn(header, {"time/iteration", "iteration"});
+  const int reward_col = FindColumn(header, {"rollout/ep_reward_mean", "ep_reward_mean"});
+  if (it_col < 0) throw Error(Str(progress_csv, ": no 'time/iteration' (or 'iteration') column"));
+  if (reward_col < 0) throw Error(Str(progress_csv, ": no 'rollout/ep_reward_mean' (or 'ep_reward_mean') column"));
   Curve curve;
   int row = 1;
   while (std::getline(in, line)) {

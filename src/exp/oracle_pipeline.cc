@@ -11,7 +11,7 @@
 #include "thor/core/build_info.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
-#include "thor/core/progress.h"
+#include "thor/core/format.h"
 #include "thor/core/run_dir.h"
 #include "thor/envs/registry.h"
 #include "thor/exp/demonstrations.h"
@@ -27,7 +27,7 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
   algos::PolicySearchConfig c;
   c.env = o.env;
   c.horizon = o.horizon;
-  c.algo = "trpo";
+  c.algo = algos::Algo::kTrpo;
   c.discount = 0.99;   // the authors' expert settings (spec §5)
   c.gae_lambda = 1.0;
   c.iterations = o.iterations;
@@ -37,15 +37,18 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
   return c;
 }
 
-algos::PolicySearchResult TrainExpert(const ExpertOptions& o, const std::string& command_line) {
+algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_line, const MessageSink& say) {
   const algos::PolicySearchConfig c = ExpertConfig(o);
-  std::printf("expert: TRPO-GAE on %s (H %s), gamma %g, lambda %g, %d iterations of %d steps -> %s\n",
+  Say(say, Printf("expert: TRPO-GAE on %s (H %s), gamma %g, lambda %g, %d iterations of %d steps -> %s",
               c.env.c_str(), c.horizon ? std::to_string(c.horizon).c_str() : "default", c.discount,
-              c.gae_lambda, c.iterations, c.timesteps_per_batch, o.out.c_str());
-  algos::PolicySearchResult r = algos::RunPolicySearch(c, nullptr, o.out, command_line, ::isatty(STDERR_FILENO) == 1);
+              c.gae_lambda, c.iterations, c.timesteps_per_batch, o.out.c_str()));
+  algos::RunOptions run;
+  run.out_dir = o.out;
+  run.command_line = command_line;
+  algos::RunResult r = algos::RunPolicySearch(c, run);
   if (!r.curve.empty())
-    std::printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s\n",
-                r.curve.back().ep_reward_mean, r.curve.size(), r.wall_s, r.diverged ? " DIVERGED" : "");
+    Say(say, Printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s",
+                r.curve.back().ep_reward_mean, r.curve.size(), r.wall_s, r.diverged ? " DIVERGED" : ""));
   return r;
 }
 
@@ -58,7 +61,7 @@ Json DemosStamp(const DemosOptions& o) {
               {"env", o.env},       {"horizon", o.horizon}, {"deterministic", o.deterministic}};
 }
 
-void RecordDemos(const DemosOptions& o, const std::string& command_line) {
+void RecordDemos(const DemosOptions& o, const std::string& command_line, const MessageSink& say) {
   const std::string policy_path = o.expert + "/policy.bin";
   const algos::PolicyCheckpoint ckpt = algos::LoadCheckpoint(policy_path);
   std::string expert_env;
@@ -75,11 +78,7 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line) {
   rc.min_steps = o.steps;
   rc.seed = o.seed;
   rc.deterministic = o.deterministic;
-  ProgressLine progress(static_cast<long>(o.steps));
-  exp::Demonstrations demos = exp::RollOutExpert(
-      *env, ckpt.policy, ckpt.filter, rc,
-      [&](int64_t steps) { progress.Update(static_cast<long>(steps), "steps"); });
-  progress.Finish();
+  exp::Demonstrations demos = exp::RollOutExpert(*env, ckpt.policy, ckpt.filter, rc);
   Json producer = DemosStamp(o);
   producer["command"] = command_line;
   producer["expert_env"] = expert_env;
@@ -97,11 +96,11 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line) {
   }
   const double n = double(demos.episodes.size());
   const double mean = sum / n;
-  std::printf("demos: %s H=%d: %zu episodes, %lld steps, return %.4g +- %.3g, %d terminated, %d truncated -> %s\n",
+  Say(say, Printf("demos: %s H=%d: %zu episodes, %lld steps, return %.4g +- %.3g, %d terminated, %d truncated -> %s",
               env_id.c_str(), demos.info.horizon, demos.episodes.size(),
               static_cast<long long>(demos.total_steps()), mean,
               std::sqrt(std::max(0.0, sq / n - mean * mean)), terminated,
-              static_cast<int>(n) - terminated, o.out.c_str());
+              static_cast<int>(n) - terminated, o.out.c_str()));
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -110,7 +109,7 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line) {
 
 algos::OracleFitConfig OracleConfig(const OracleOptions& o) {
   algos::OracleFitConfig c;
-  c.method = algos::ParseOracleFitMethod(o.method);
+  c.method = o.method;
   c.discount = o.gamma;
   c.seed = o.seed;
   c.holdout_fraction = o.holdout;
@@ -121,35 +120,34 @@ algos::OracleFitConfig OracleConfig(const OracleOptions& o) {
 
 namespace {
 
-void PrintAccuracy(const char* name, const algos::OracleAccuracy& a) {
-  std::printf("  %-8s %4d episodes %7lld states  RMSE %9.4g  MAE %9.4g  R^2 %7.4f  (MC return %.4g +- %.4g)\n",
+void SayAccuracy(const MessageSink& say, const char* name, const algos::OracleAccuracy& a) {
+  Say(say, Printf("  %-8s %4d episodes %7lld states  RMSE %9.4g  MAE %9.4g  R^2 %7.4f  (MC return %.4g +- %.4g)",
               name, a.episodes, static_cast<long long>(a.states), a.rmse, a.mae, a.r2, a.return_mean,
-              a.return_std);
+              a.return_std));
 }
 
 }  // namespace
 
-algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line) {
+algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line, const MessageSink& say) {
   const algos::OracleFitConfig config = OracleConfig(o);
   const exp::Demonstrations demos = exp::LoadDemonstrations(o.demos);
-  std::printf("oracle: %s on %s (H %d, %zu episodes, %lld steps), gamma %g\n",
-              algos::OracleFitMethodName(config.method), demos.info.env_id.c_str(), demos.info.horizon,
-              demos.episodes.size(), static_cast<long long>(demos.total_steps()), config.discount);
-  const algos::OracleFitResult r = algos::FitOracle(demos, config, [](const algos::OracleStageLog& s) {
-    std::printf("  stage %-5s %2d epochs  train MSE %.4g  held-out RMSE %.4g\n", s.name.c_str(), s.epochs,
-                s.train_loss, s.holdout_rmse);
-    std::fflush(stdout);
-  });
-  std::printf("accuracy against discounted Monte-Carlo returns:\n");
-  PrintAccuracy("train", r.train_accuracy);
+  Say(say, Printf("oracle: %s on %s (H %d, %zu episodes, %lld steps), gamma %g",
+              EnumName(config.method), demos.info.env_id.c_str(), demos.info.horizon,
+              demos.episodes.size(), static_cast<long long>(demos.total_steps()), config.discount));
+  const algos::OracleFitResult r = algos::FitOracle(demos, config, [&say](const algos::OracleStageLog& s) {
+    Say(say, Printf("  stage %-5s %2d epochs  train MSE %.4g  held-out RMSE %.4g", s.name.c_str(), s.epochs,
+                s.train_loss, s.holdout_rmse));
+      });
+  Say(say, "accuracy against discounted Monte-Carlo returns:");
+  SayAccuracy(say, "train", r.train_accuracy);
   if (r.holdout_accuracy.episodes > 0) {
-    PrintAccuracy("held-out", r.holdout_accuracy);
-    std::printf("  held-out RMSE by step index:");
+    SayAccuracy(say, "held-out", r.holdout_accuracy);
+    std::string bins = "  held-out RMSE by step index:";
     for (size_t b = 0; b < r.holdout_accuracy.bin_rmse.size(); ++b)
       if (r.holdout_accuracy.bin_states[b] > 0)
-        std::printf(" [%d,%d) %.3g", r.holdout_accuracy.bin_edges[b], r.holdout_accuracy.bin_edges[b + 1],
-                    r.holdout_accuracy.bin_rmse[b]);
-    std::printf("\n");
+        bins += Printf(" [%d,%d) %.3g", r.holdout_accuracy.bin_edges[b], r.holdout_accuracy.bin_edges[b + 1],
+                       r.holdout_accuracy.bin_rmse[b]);
+    Say(say, bins);
   }
   Json meta{{"demonstrations", o.demos},
             {"fit_config", config.ToJson()},
@@ -157,7 +155,7 @@ algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& 
             {"command", command_line},
             {"commit", GitCommit()}};
   algos::SaveOracle(o.out, r.oracle, demos.info.env_id, config.discount, meta);
-  std::printf("oracle: wrote %s\n", o.out.c_str());
+  Say(say, Printf("oracle: wrote %s", o.out.c_str()));
   return r;
 }
 
@@ -180,10 +178,10 @@ void WriteStamp(const std::string& stamp_path, const Json& stamp) {
 namespace {
 
 // Runs `make` unless the artifact is there and was made with exactly `stamp`; then records the stamp.
-void MakeUnlessStamped(bool artifact_exists, const std::string& stamp_path, const Json& stamp,
+void MakeUnlessStamped(const MessageSink& say, bool artifact_exists, const std::string& stamp_path, const Json& stamp,
                        const std::string& what, const std::function<void()>& make) {
   if (artifact_exists && StampMatches(stamp_path, stamp)) {
-    std::printf("oracle pipeline: reusing %s\n", what.c_str());
+    Say(say, Printf("oracle pipeline: reusing %s", what.c_str()));
     return;
   }
   make();
@@ -193,7 +191,7 @@ void MakeUnlessStamped(bool artifact_exists, const std::string& stamp_path, cons
 }  // namespace
 
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
-                          const std::string& command_line) {
+                          const std::string& command_line, const MessageSink& say) {
   MakeDirs(dir);
   const OracleRecipe& recipe = config.oracle;
   const int horizon = config.EffectiveHorizon();
@@ -209,9 +207,9 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   eo.seed = recipe.expert_seed;
   eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
   const Json expert_stamp = ExpertConfig(eo).ToJson();
-  MakeUnlessStamped(RunDir::IsFinished(eo.out) && FileExists(eo.out + "/policy.bin"),
+  MakeUnlessStamped(say, RunDir::IsFinished(eo.out) && FileExists(eo.out + "/policy.bin"),
                     dir + "/expert.stamp.json", expert_stamp, "expert " + eo.out,
-                    [&] { TrainExpert(eo, command_line); });
+                    [&] { TrainExpert(eo, command_line, say); });
 
   // 2. demonstrations of the stochastic expert on the task itself, with its own rewards
   DemosOptions d;
@@ -222,8 +220,8 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   d.horizon = horizon;
   d.seed = DeriveSeed(recipe.expert_seed, "demos");
   const Json demos_stamp{{"expert", expert_stamp}, {"demos", DemosStamp(d)}};
-  MakeUnlessStamped(FileExists(d.out), dir + "/demos.stamp.json", demos_stamp, "demonstrations " + d.out,
-                    [&] { RecordDemos(d, command_line); });
+  MakeUnlessStamped(say, FileExists(d.out), dir + "/demos.stamp.json", demos_stamp, "demonstrations " + d.out,
+                    [&] { RecordDemos(d, command_line, say); });
 
   // 3. the oracle, with the discount of the policy search it will shape
   OracleOptions oo;
@@ -231,10 +229,10 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   oo.out = dir + "/oracle.json";
   oo.method = recipe.method;
   if (!recipe.time_input) oo.set.push_back("time_input=false");
-  oo.gamma = config.train.value("discount", algos::PolicySearchConfig().discount);
+  oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oo.out).discount;
   const Json oracle_stamp{{"demos", demos_stamp}, {"fit", OracleConfig(oo).ToJson()}};
-  MakeUnlessStamped(FileExists(oo.out), dir + "/oracle.stamp.json", oracle_stamp, "oracle " + oo.out,
-                    [&] { FitOracleFile(oo, command_line); });
+  MakeUnlessStamped(say, FileExists(oo.out), dir + "/oracle.stamp.json", oracle_stamp, "oracle " + oo.out,
+                    [&] { FitOracleFile(oo, command_line, say); });
   return oo.out;
 }
 
@@ -255,13 +253,16 @@ Json OracleAccuracySummary(const std::string& oracle_path) {
 std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOptions& options) {
   const std::string sweep_dir = options.dir + "/sweep";
   std::string oracle;
-  if (!config.k_values.empty()) oracle = PrepareOracle(config, options.dir + "/oracle", options.command_line);
+  if (!config.k_values.empty()) oracle = PrepareOracle(config, options.dir + "/oracle", options.command_line, options.say);
   if (!oracle.empty()) {
     // the report reads the oracle's accuracy from the sweep directory
     MakeDirs(sweep_dir);
     WriteFileAtomic(sweep_dir + "/oracle_accuracy.json", OracleAccuracySummary(oracle).dump(2) + "\n");
   }
-  ExecuteSweep(config, sweep_dir, oracle, options.seeds, options.jobs);
+  SweepOptions sweep;
+  sweep.jobs = options.jobs;
+  sweep.show_progress = options.show_progress;
+  ExecuteSweep(config, sweep_dir, oracle, options.seeds, sweep, options.say);
   return sweep_dir;
 }
 

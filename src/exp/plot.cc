@@ -7,6 +7,7 @@
 
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
+#include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/core/logger.h"
 #include "thor/exp/curves.h"
@@ -26,12 +27,6 @@ std::string QuoteGnuplot(const std::string& s) {
     out += c;
   }
   return out + "\"";
-}
-
-std::string Fixed(double v, int digits = 2) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
-  return buffer;
 }
 
 }  // namespace
@@ -109,8 +104,8 @@ std::string WriteReport(const std::string& sweep_dir) {
       md << "| " << s.legend << " | 0 | – | – |\n";
       continue;
     }
-    md << "| " << s.legend << " | " << s.runs << " | " << Fixed(s.final_mean) << " ± " << Fixed(s.final_std)
-       << " | " << Fixed(s.auc_mean) << " ± " << Fixed(s.auc_std) << " |\n";
+    md << "| " << s.legend << " | " << s.runs << " | " << FormatFixed(s.final_mean, 2) << " ± " << FormatFixed(s.final_std, 2)
+       << " | " << FormatFixed(s.auc_mean, 2) << " ± " << FormatFixed(s.auc_std, 2) << " |\n";
   }
   md << "\nFinal reward: mean of the last 10 iterations' mean episode reward. Area under curve: the mean "
         "over all iterations of the mean episode reward (the area divided by the number of iterations). "

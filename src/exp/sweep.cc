@@ -19,13 +19,13 @@
 namespace thor::exp {
 namespace {
 
-std::string RunName(const std::string& env, const std::string& algo, int k, int seed) {
-  return Str(env, "__", algo, "__k", k, "__s", seed);
-}
-
-// Starts `binary args...` with stdout and stderr sent to <dir>/log.txt; the child dies with us.
+// Writes the run's config into its directory and starts `thor train --config` on it, with stdout and
+// stderr sent to <dir>/log.txt; the child dies with us.
 pid_t Launch(const std::string& binary, const RunSpec& run) {
   MakeDirs(run.dir);
+  const std::string config_file = run.dir + "/run_config.json";
+  WriteFileAtomic(config_file, run.config.ToJson().dump(2) + "\n");
+  const std::vector<std::string> args = {"train", "--config", config_file, "--out", run.dir, "--quiet"};
   const std::string log = run.dir + "/log.txt";
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
@@ -44,7 +44,7 @@ pid_t Launch(const std::string& binary, const RunSpec& run) {
     if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(binary.c_str()));
-    for (const std::string& a : run.args) argv.push_back(const_cast<char*>(a.c_str()));
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     ::execv(binary.c_str(), argv.data());
     ::_exit(127);
@@ -65,36 +65,26 @@ std::vector<RunSpec> PlanSweep(const ExperimentConfig& config, const std::string
   if (!config.k_values.empty() && oracle_path.empty())
     throw Error("the sweep has THOR runs (k_values) but no oracle file");
   const int horizon = config.EffectiveHorizon();
-  std::vector<std::string> common = {"--env", config.env, "--iters", std::to_string(config.iterations),
-                                     "--batch", std::to_string(config.batch)};
-  if (config.horizon > 0) common.insert(common.end(), {"--horizon", std::to_string(config.horizon)});
-  for (auto it = config.train.begin(); it != config.train.end(); ++it)
-    common.insert(common.end(), {"--set", it.key() + "=" + it.value().dump()});
-
   std::vector<RunSpec> runs;
-  auto add = [&](const std::string& label, const std::string& legend, const std::string& algo, int k,
-                 std::vector<std::string> extra) {
+  auto add = [&](const std::string& label, const std::string& legend, algos::Algo algo, int k,
+                 const std::string& oracle) {
     for (int seed = 0; seed < seeds; ++seed) {
       RunSpec run;
       run.label = label;
       run.legend = legend;
       run.seed = seed;
-      run.dir = sweep_dir + "/runs/" + RunName(config.env, algo, k, seed);
-      run.args = {"train", "--algo", algo};
-      run.args.insert(run.args.end(), common.begin(), common.end());
-      run.args.insert(run.args.end(), extra.begin(), extra.end());
-      run.args.insert(run.args.end(), {"--seed", std::to_string(seed), "--out", run.dir});
+      run.config = config.RunConfig(algo, k, seed, oracle);
+      run.dir = sweep_dir + "/runs/" + algos::RunName(run.config);
       runs.push_back(std::move(run));
     }
   };
   for (int k : config.k_values) {
     std::string legend = k >= horizon ? Str("THOR k=H=", horizon, " (shaping only)") : Str("THOR k=", k);
     if (k == 1) legend = "AggreVaTeD (THOR k=1)";
-    add(Str("thor_k", k), legend, "thor", k,
-        {"--k", std::to_string(k), "--oracle", oracle_path});
+    add(Str("thor_k", k), legend, algos::Algo::kThor, k, oracle_path);
   }
   for (const std::string& baseline : config.baselines)
-    if (baseline == "trpo") add("trpo", "TRPO-GAE", "trpo", horizon, {});
+    if (baseline == "trpo") add("trpo", "TRPO-GAE", algos::Algo::kTrpo, 0, "");
   return runs;
 }
 
@@ -103,7 +93,7 @@ void WritePlan(const ExperimentConfig& config, const std::vector<RunSpec>& runs,
   Json plan = {{"config", config.ToJson()}, {"runs", Json::array()}};
   for (const RunSpec& run : runs)
     plan["runs"].push_back(
-        {{"label", run.label}, {"legend", run.legend}, {"seed", run.seed}, {"dir", run.dir}, {"args", run.args}});
+        {{"label", run.label}, {"legend", run.legend}, {"seed", run.seed}, {"dir", run.dir}, {"config", run.config.ToJson()}});
   MakeDirs(sweep_dir);
   WriteFileAtomic(sweep_dir + "/sweep.json", plan.dump(2) + "\n");
 }
@@ -120,7 +110,8 @@ std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config) {
       run.legend = r.at("legend").get<std::string>();
       run.seed = r.at("seed").get<int>();
       run.dir = r.at("dir").get<std::string>();
-      run.args = r.at("args").get<std::vector<std::string>>();
+      // plans written before run configs hold the command line instead
+      if (r.contains("config")) run.config = algos::PolicySearchConfig::FromJson(r["config"], path + ": run config");
       runs.push_back(std::move(run));
     }
     if (config) *config = plan.at("config");
@@ -146,7 +137,7 @@ SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& opti
     todo.push_back(&run);
   }
 
-  ProgressLine progress(static_cast<long>(todo.size()), options.show_progress && ::isatty(STDERR_FILENO));
+  ProgressLine progress(static_cast<long>(todo.size()), options.show_progress && ::isatty(STDERR_FILENO) == 1);
   std::map<pid_t, const RunSpec*> running;
   size_t next = 0;
   long done = 0;
@@ -183,19 +174,16 @@ SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& opti
 }
 
 void ExecuteSweep(const ExperimentConfig& config, const std::string& sweep_dir, const std::string& oracle_path,
-                  int seeds, int jobs) {
+                  int seeds, const SweepOptions& options, const MessageSink& say) {
   const std::vector<RunSpec> runs = PlanSweep(config, sweep_dir, oracle_path, seeds);
   WritePlan(config, runs, sweep_dir);
-  std::printf("%s: %zu runs (%d seeds) in %s, %d at a time\n", config.figure.c_str(), runs.size(), seeds,
-              sweep_dir.c_str(), jobs);
-  std::fflush(stdout);
-  SweepOptions options;
-  options.jobs = jobs;
+  Say(say, Str(config.figure, ": ", runs.size(), " runs (", seeds, " seeds) in ", sweep_dir, ", ", options.jobs,
+               " at a time"));
   const SweepOutcome outcome = RunSweep(runs, options);
-  std::printf("%s: %d runs kept, %d finished now, %d failed\n", config.figure.c_str(), outcome.skipped,
-              outcome.completed, outcome.failed);
+  Say(say, Str(config.figure, ": ", outcome.skipped, " runs kept, ", outcome.completed, " finished now, ",
+               outcome.failed, " failed"));
   for (const std::string& failed : outcome.failed_dirs)
-    std::printf("  failed: %s (see %s/log.txt)\n", failed.c_str(), failed.c_str());
+    Say(say, Str("  failed: ", failed, " (see ", failed, "/log.txt)"));
   if (outcome.failed > 0) throw Error(Str(outcome.failed, " runs failed; run the command again to retry them"));
 }
 

@@ -10,16 +10,6 @@
 
 namespace thor::nn {
 
-Activation ParseActivation(const std::string& name) {
-  if (name == "tanh") return Activation::kTanh;
-  if (name == "relu") return Activation::kRelu;
-  throw Error(Str("activation must be 'tanh' or 'relu', got '", name, "'"));
-}
-
-const char* ActivationName(Activation activation) {
-  return activation == Activation::kTanh ? "tanh" : "relu";
-}
-
 Mlp::Mlp(int in_dim, const std::vector<int>& hidden, int out_dim, Activation activation)
     : activation_(activation) {
   THOR_CHECK_GT(in_dim, 0);
@@ -235,16 +225,6 @@ class Passes {
 
 }  // namespace
 
-Precision ParsePrecision(const std::string& name) {
-  if (name == "float64") return Precision::kFloat64;
-  if (name == "float32") return Precision::kFloat32;
-  throw Error(Str("precision must be 'float64' or 'float32', got '", name, "'"));
-}
-
-const char* PrecisionName(Precision precision) {
-  return precision == Precision::kFloat64 ? "float64" : "float32";
-}
-
 void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
   THOR_CHECK_EQ(x.rows(), in_dim());
   const Index n = x.cols();
@@ -320,8 +300,8 @@ double Mlp::ForwardMacsPerSample() const {
 std::string Mlp::ToJsonString() const {
   Json j;
   j["sizes"] = sizes_;
-  j["activation"] = ActivationName(activation_);
-  j["precision"] = PrecisionName(precision_);
+  j["activation"] = EnumName(activation_);
+  j["precision"] = EnumName(precision_);
   j["params"] = std::vector<double>(params_.data(), params_.data() + params_.size());
   return j.dump();
 }
@@ -344,9 +324,9 @@ Mlp Mlp::FromJsonString(const std::string& text, const std::string& where) {
   Require(sizes.size() >= 2, Str(where, ": 'sizes' needs at least 2 entries, got ", sizes.size()));
   for (int s : sizes) Require(s > 0, Str(where, ": layer sizes must be > 0, got ", s));
   Mlp mlp(sizes.front(), std::vector<int>(sizes.begin() + 1, sizes.end() - 1), sizes.back(),
-          ParseActivation(activation));
+          ParseEnum<Activation>(activation));
   try {
-    mlp.set_precision(ParsePrecision(precision));
+    mlp.set_precision(ParseEnum<Precision>(precision));
   } catch (const Error& e) {
     throw Error(Str(where, ": ", e.what()));
   }

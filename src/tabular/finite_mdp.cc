@@ -7,16 +7,10 @@
 
 #include "thor/core/check.h"
 #include "thor/core/error.h"
+#include "thor/core/format.h"
 
 namespace thor::tabular {
 namespace {
-
-// %.12g: readable in messages (0.6, not 0.59999999999999998).
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.12g", x);
-  return buffer;
-}
 
 }  // namespace
 
@@ -29,7 +23,7 @@ bool FiniteMdp::Validate(std::string* error) const {
   if (s < 1) return fail(Str("MDP: number of states must be >= 1, got ", s));
   if (a < 1) return fail(Str("MDP: number of actions must be >= 1, got ", a));
   if (!(discount >= 0.0 && discount < 1.0))
-    return fail(Str("MDP: discount gamma must be in [0, 1), got ", Num(discount)));
+    return fail(Str("MDP: discount gamma must be in [0, 1), got ", FormatShort(discount)));
   if (!costs.allFinite()) return fail("MDP: costs must be finite");
   if (static_cast<Index>(transitions.size()) != a)
     return fail(Str("MDP: expected one transition matrix per action (", a, "), got ",
@@ -44,12 +38,12 @@ bool FiniteMdp::Validate(std::string* error) const {
         const double v = p(row, col);
         if (!std::isfinite(v) || v < 0.0)
           return fail(Str("MDP: P(", col, " | state ", row, ", action ", act,
-                          ") must be a finite probability >= 0, got ", Num(v)));
+                          ") must be a finite probability >= 0, got ", FormatShort(v)));
       }
       const double sum = p.row(row).sum();
       if (std::abs(sum - 1.0) > kProbabilityTolerance)
         return fail(Str("MDP: transition row of state ", row, ", action ", act,
-                        " sums to ", Num(sum), ", expected 1"));
+                        " sums to ", FormatShort(sum), ", expected 1"));
     }
   }
   if (initial.size() != s)
@@ -57,7 +51,7 @@ bool FiniteMdp::Validate(std::string* error) const {
   if (!initial.allFinite() || initial.minCoeff() < 0.0)
     return fail("MDP: initial distribution must be finite and >= 0");
   if (std::abs(initial.sum() - 1.0) > kProbabilityTolerance)
-    return fail(Str("MDP: initial distribution sums to ", Num(initial.sum()), ", expected 1"));
+    return fail(Str("MDP: initial distribution sums to ", FormatShort(initial.sum()), ", expected 1"));
   return true;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "thor/core/error.h"
+#include "thor/core/format.h"
 #include "thor/core/rng.h"
 #include "thor/tabular/k_step.h"
 
@@ -19,12 +20,6 @@ bool PolicyCountAtMost(int num_actions, int num_states, uint64_t limit) {
     count *= static_cast<uint64_t>(num_actions);
   }
   return true;
-}
-
-std::string Format(const char* format, double a) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, a);
-  return buffer;
 }
 
 }  // namespace
@@ -127,13 +122,13 @@ std::string FormatSweepTable(const SweepResult& result, bool legend) {
   const SweepConfig& c = result.config;
   std::string out = Str("k-sweep on Garnet MDPs: S=", c.garnet.num_states,
                         " A=", c.garnet.num_actions, " B=", c.garnet.branching,
-                        " gamma=", Format("%.10g", c.garnet.discount), " eps=",
-                        Format("%.10g", c.eps), " noise=",
+                        " gamma=", Printf("%.10g", c.garnet.discount), " eps=",
+                        Printf("%.10g", c.eps), " noise=",
                         OracleNoiseName(c.noise), " seeds=", c.num_seeds, "\n");
   out += Str("stationary policy: ",
              result.stationary_exact ? "exhaustive search (exact over deterministic policies)"
                                      : "local search (NOT exact)",
-             "; one-step greedy gap (mean) = ", Format("%.6f", result.gap_greedy_mean), "\n");
+             "; one-step greedy gap (mean) = ", Printf("%.6f", result.gap_greedy_mean), "\n");
   if (legend) out += SweepLegend();
   char line[512];
   std::snprintf(line, sizeof(line), "%4s %10s | %10s %10s %10s %10s | %10s %10s | %5s %5s %5s %5s | %5s %5s\n",
@@ -165,7 +160,7 @@ std::string SweepToCsv(const SweepResult& result) {
       "stationary_optimal\n";
   for (const SweepRow& r : result.rows) {
     out += Str(c.garnet.num_states, ",", c.garnet.num_actions, ",", c.garnet.branching, ",",
-               Format("%.10g", c.garnet.discount), ",", Format("%.10g", c.eps), ",", OracleNoiseName(c.noise), ",", c.num_seeds, ",",
+               Printf("%.10g", c.garnet.discount), ",", Printf("%.10g", c.eps), ",", OracleNoiseName(c.noise), ",", c.num_seeds, ",",
                result.stationary_exact ? 1 : 0, ",", r.horizon_k, ",", r.eps_mean, ",",
                r.gap_lookahead_mean, ",", r.gap_lookahead_max, ",", r.gap_stationary_mean, ",",
                r.gap_stationary_max, ",", r.bound_stationary_mean, ",", r.bound_lookahead_mean,

@@ -60,7 +60,7 @@ TEST(TruncatedAdvantageTest, HandComputedPath) {
     Vec adv(3), ret(3);
     TruncatedAdvantage(r, b, config, adv, ret);
     for (int t = 0; t < 3; ++t) {
-      EXPECT_NEAR(adv[t], c.advantages[t], 1e-12) << "k=" << c.k << " tail=" << TailName(c.tail) << " t=" << t;
+      EXPECT_NEAR(adv[t], c.advantages[t], 1e-12) << "k=" << c.k << " tail=" << EnumName(c.tail) << " t=" << t;
       EXPECT_NEAR(ret[t], c.returns[t], 1e-12) << "k=" << c.k << " t=" << t;
     }
   }
@@ -190,8 +190,8 @@ TEST(AdvantageConfigTest, ValidateRejectsOutOfRange) {
   c = AdvantageConfig();
   c.discount = 1.5;
   EXPECT_FALSE(c.Validate(&error));
-  EXPECT_THROW(ParseTail("both"), Error);
-  EXPECT_EQ(ParseTail("critic"), Tail::kCritic);
+  EXPECT_THROW(ParseEnum<Tail>("both"), Error);
+  EXPECT_EQ(ParseEnum<Tail>("critic"), Tail::kCritic);
 }
 
 }  // namespace

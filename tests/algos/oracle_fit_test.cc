@@ -165,9 +165,9 @@ TEST(OracleFitTest, EveryMethodLearnsTheToyValue) {
     EXPECT_EQ(r.train_episodes.size(), 160u);
     EXPECT_EQ(r.holdout_accuracy.episodes, 40);
     // the MC returns range over ~[0, 7]; their std is ~2
-    EXPECT_GT(r.holdout_accuracy.return_std, 1.0) << OracleFitMethodName(m);
-    EXPECT_GT(r.holdout_accuracy.r2, 0.96) << OracleFitMethodName(m);
-    EXPECT_LT(r.holdout_accuracy.rmse, 0.4) << OracleFitMethodName(m);
+    EXPECT_GT(r.holdout_accuracy.return_std, 1.0) << EnumName(m);
+    EXPECT_GT(r.holdout_accuracy.r2, 0.96) << EnumName(m);
+    EXPECT_LT(r.holdout_accuracy.rmse, 0.4) << EnumName(m);
   }
 }
 
@@ -259,7 +259,7 @@ TEST(OracleFitTest, RejectsBadConfig) {
   } catch (const Error& e) {
     EXPECT_THAT(std::string(e.what()), HasSubstr("minibatch"));
   }
-  EXPECT_THROW(ParseOracleFitMethod("td2"), Error);
+  EXPECT_THROW(ParseEnum<OracleFitMethod>("td2"), Error);
   EXPECT_THROW(FitOracle(Toy(1, 6), OracleFitConfig{}), Error);  // no episode left to hold out
   EXPECT_THROW(OracleFitConfig::FromJson(Json{{"epochs", 3}}, "cfg"), Error);
   EXPECT_EQ(OracleFitConfig::FromJson(SmallConfig(OracleFitMethod::kTd0).ToJson(), "cfg").ToJson(),

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -31,7 +32,7 @@ std::string ProgressWithoutTime(const std::string& dir) {
     while (std::getline(ls, cell, ',')) cells.push_back(cell);
     if (header) {
       for (size_t i = 0; i < cells.size(); ++i)
-        if (cells[i] == "wall_s") wall = int(i);
+        if (cells[i] == "time/wall_s") wall = int(i);
       header = false;
     }
     for (size_t i = 0; i < cells.size(); ++i)
@@ -52,9 +53,10 @@ PolicySearchConfig SmallConfig() {
 }
 
 std::string RunSearch(const PolicySearchConfig& c, const std::string& name, const CostToGoOracle* oracle = nullptr) {
-  const std::string dir = testing::MakeTempDir("thor_ps_") + "/" + name;
-  RunPolicySearch(c, oracle, dir, "test", false);
-  return dir;
+  RunOptions options;
+  options.out_dir = testing::MakeTempDir("thor_ps_") + "/" + name;
+  RunPolicySearch(c, BuiltinEnvFactory(c), oracle, options);
+  return options.out_dir;
 }
 
 TEST(PolicySearchTest, SameSeedSameProgressAndThreadCountDoesNotMatter) {
@@ -68,17 +70,18 @@ TEST(PolicySearchTest, SameSeedSameProgressAndThreadCountDoesNotMatter) {
   c.seed = 12;
   EXPECT_NE(ProgressWithoutTime(RunSearch(c, "d")), a);
   // columns the issue asks for
-  EXPECT_THAT(a, ::testing::StartsWith("iteration,env_steps,ep_reward_mean,ep_reward_std,ep_count,"));
-  EXPECT_THAT(a, ::testing::HasSubstr(",kl,entropy,"));
-  EXPECT_THAT(a, ::testing::HasSubstr(",ep_reward_min,ep_reward_max,"));
+  EXPECT_THAT(a, ::testing::StartsWith("time/iteration,time/env_steps,rollout/ep_reward_mean,rollout/ep_reward_std,"
+                                       "rollout/ep_count,"));
+  EXPECT_THAT(a, ::testing::HasSubstr(",train/kl,train/entropy,"));
+  EXPECT_THAT(a, ::testing::HasSubstr(",rollout/ep_reward_min,rollout/ep_reward_max,"));
 }
 
 // CartPole pays 1 per step and a batch holds whole episodes, so the returns sum to the batch's
 // steps; the worst and best episode bracket the mean (strictly, as episodes differ in length).
 TEST(PolicySearchTest, IterationReportsTheBatchsEpisodeRewards) {
-  PolicySearch search(SmallConfig(), nullptr);
+  PolicySearch search(SmallConfig(), BuiltinEnvFactory(SmallConfig()), nullptr);
   for (int it = 0; it < 2; ++it) {
-    const IterationReport r = search.Iterate(it, nullptr);
+    const IterationStats r = search.Iterate(it);
     EXPECT_DOUBLE_EQ(r.ep_reward_mean * r.ep_count, double(r.steps));
     ASSERT_GT(r.ep_reward_std, 0.0);
     EXPECT_LT(r.ep_reward_min, r.ep_reward_mean);
@@ -94,39 +97,41 @@ TEST(PolicySearchTest, IterationReportsTheBatchsEpisodeRewards) {
 // learning at the same pace (CartPole at 32-32, the benchmark's size, 8 iterations of 2000 steps).
 TEST(PolicySearchTest, Float32NetworksAreDeterministicAndLearn) {
   PolicySearchConfig c = SmallConfig();
-  c.precision = "float32";
+  c.precision = nn::Precision::kFloat32;
   const std::string a = ProgressWithoutTime(RunSearch(c, "f32a"));
   EXPECT_EQ(ProgressWithoutTime(RunSearch(c, "f32b")), a);
-  c.precision = "float64";
+  c.precision = nn::Precision::kFloat64;
   EXPECT_NE(ProgressWithoutTime(RunSearch(c, "f64")), a);
-  for (const char* precision : {"float64", "float32"}) {
+  for (const nn::Precision precision : {nn::Precision::kFloat64, nn::Precision::kFloat32}) {
     PolicySearchConfig l = SmallConfig();
     l.precision = precision;
     l.policy_hidden = l.critic_hidden = {32, 32};
     l.iterations = 8;
     l.timesteps_per_batch = 2000;
-    const PolicySearchResult r = RunPolicySearch(l, nullptr, testing::MakeTempDir("thor_ps_") + "/learn", "test", false);
+    RunOptions options;
+    options.out_dir = testing::MakeTempDir("thor_ps_") + "/learn";
+    const RunResult r = RunPolicySearch(l, BuiltinEnvFactory(l), nullptr, options);
     // a random policy scores about 22; measured 100-200 after 8 iterations for both precisions
-    EXPECT_GT(r.curve.back().ep_reward_mean, 80.0) << precision;
+    EXPECT_GT(r.curve.back().ep_reward_mean, 80.0) << EnumName(precision);
   }
 }
 
 TEST(PolicySearchTest, ThorWithoutTruncationOrOracleIsTrpoForBothTails) {
   PolicySearchConfig trpo = SmallConfig();
   const std::string ref = ProgressWithoutTime(RunSearch(trpo, "trpo"));
-  for (const char* tail : {"none", "critic"}) {
+  for (const Tail tail : {Tail::kNone, Tail::kCritic}) {
     for (int k : {0, 500, 100000}) {
       PolicySearchConfig thor = SmallConfig();
-      thor.algo = "thor";
+      thor.algo = Algo::kThor;
       thor.horizon_k = k;
       thor.tail = tail;
-      EXPECT_EQ(ProgressWithoutTime(RunSearch(thor, std::string("thor_") + tail + std::to_string(k))), ref)
-          << "tail " << tail << " k " << k;
+      EXPECT_EQ(ProgressWithoutTime(RunSearch(thor, Str("thor_", EnumName(tail), k))), ref)
+          << "tail " << EnumName(tail) << " k " << k;
     }
   }
   // an explicit zero oracle gives the same run too (r' = r + gamma 0 - 0)
   PolicySearchConfig thor = SmallConfig();
-  thor.algo = "thor";
+  thor.algo = Algo::kThor;
   ZeroOracle zero(4);
   EXPECT_EQ(ProgressWithoutTime(RunSearch(thor, "thor_zero", &zero)), ref);
   // truncation changes the run
@@ -148,7 +153,7 @@ TEST(PolicySearchTest, OracleShapingChangesTheRunButNotTheReportedReward) {
   PolicySearchConfig c = SmallConfig();
   c.iterations = 1;
   const std::string plain = RunSearch(c, "plain");
-  c.algo = "aggrevated";
+  c.algo = Algo::kAggrevated;
   c.oracle = "hand-made";  // the loop uses the oracle object; the name is recorded only
   HandOracle oracle;
   const std::string shaped = RunSearch(c, "shaped", &oracle);
@@ -166,36 +171,130 @@ TEST(PolicySearchTest, OracleShapingChangesTheRunButNotTheReportedReward) {
   EXPECT_THROW(RunSearch(c, "wrong", &wrong), Error);
 }
 
+// The loop's shaped rewards and advantages on one batch against r + gamma V(s', t+1) - V(s, t) from
+// the hand-written oracle on raw observations (0 after the path's end), and with k = 1 and tail none
+// against A = r' - b.
+TEST(PolicySearchTest, ShapedRewardsAndAdvantagesFollowTheOracle) {
+  PolicySearchConfig c = SmallConfig();
+  c.algo = Algo::kAggrevated;
+  c.oracle = "hand-made";
+  c.obs_clip = 0.5;  // filtered observations differ visibly from raw ones
+  HandOracle oracle;
+  PolicySearch search(c, BuiltinEnvFactory(c), &oracle);
+  Batch batch;
+  search.Collect(0, &batch);
+  AdvantageTerms terms;
+  search.ComputeAdvantages(batch, &terms);
+  ASSERT_GT(batch.num_paths(), 1);
+  const double gamma = c.discount;
+  auto V = [&](Index col) {
+    return 1.0 - 10.0 * std::abs(batch.raw_obs(2, col)) - double(batch.time_steps[col]) / 500.0;
+  };
+  for (int p = 0; p < batch.num_paths(); ++p) {
+    const Index s0 = batch.path_start[p], L = batch.path_length[p];
+    for (Index i = 0; i < L; ++i) {
+      const Index t = s0 + i;
+      const double next = i + 1 < L ? V(t + 1) : 0.0;
+      ASSERT_NEAR(terms.shaped[t], batch.rewards[t] + gamma * next - V(t), 1e-12) << "step " << t;
+      ASSERT_NEAR(terms.advantages[t], terms.shaped[t] - terms.values[t], 1e-12) << "step " << t;
+      ASSERT_NEAR(terms.returns[t], terms.shaped[t], 1e-12) << "step " << t;
+    }
+  }
+  // the oracle saw raw observations, not the filtered ones
+  EXPECT_GT((batch.raw_obs - batch.obs).cwiseAbs().maxCoeff(), 0.1);
+}
+
 TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   PolicySearchConfig c;
   c.policy_hidden = {32, 32};
   c.max_kl = 0.02;
   const PolicySearchConfig back = PolicySearchConfig::FromJson(c.ToJson(), "t");
   EXPECT_EQ(back.ToJson(), c.ToJson());
-  c.ApplyOverrides({"horizon_k=20", "tail=critic", "gae_lambda=1.0"});
+  EXPECT_EQ(c.ToJson()["algo"], "trpo");  // enums travel by name
+  EXPECT_EQ(c.ToJson()["precision"], "float64");
+  c.ApplyOverrides({"horizon_k=20", "tail=critic", "gae_lambda=1.0", "precision=float32"});
   EXPECT_EQ(c.horizon_k, 20);
-  EXPECT_EQ(c.tail, "critic");
+  EXPECT_EQ(c.tail, Tail::kCritic);
   EXPECT_EQ(c.gae_lambda, 1.0);
-  EXPECT_THROW(c.ApplyOverrides({"no_such_key=1"}), Error);
-  EXPECT_THROW(c.ApplyOverrides({"max_kl=\"big\""}), Error);
+  EXPECT_EQ(c.precision, nn::Precision::kFloat32);
+  auto message = [&](const std::vector<std::string>& sets) {
+    try {
+      PolicySearchConfig copy = c;
+      copy.ApplyOverrides(sets);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message({"no_such_key=1"}), ::testing::HasSubstr("unknown key 'no_such_key'"));
+  EXPECT_THAT(message({"max_kl=\"big\""}), ::testing::HasSubstr("'max_kl' has the wrong type"));
+  EXPECT_THAT(message({"max_kl=-1"}), ::testing::HasSubstr("key 'max_kl' must be > 0, got -1"));
+  EXPECT_THAT(message({"precision=float16"}),
+              ::testing::HasSubstr("precision must be 'float64' or 'float32', got 'float16'"));
+  EXPECT_THAT(message({"algo=sarsa"}), ::testing::HasSubstr("'trpo', 'thor' or 'aggrevated'"));
+  EXPECT_THAT(message({"policy_hidden=[64,0]"}), ::testing::HasSubstr("policy_hidden' must be >= 1"));
+  EXPECT_THAT(message({"discount=1.5"}), ::testing::HasSubstr("discount' must be in [0, 1], got 1.5"));
+  EXPECT_THAT(message({"critic_mix=0"}), ::testing::HasSubstr("critic_mix' must be in (0, 1], got 0"));
+  // the key list comes from the same table as ToJson
+  std::vector<std::string> keys;
+  const Json as_json = c.ToJson();
+  for (auto it = as_json.begin(); it != as_json.end(); ++it) keys.push_back(it.key());
+  std::vector<std::string> table = ConfigKeys<PolicySearchConfig>();
+  std::sort(table.begin(), table.end());
+  EXPECT_EQ(keys, table);
+  EXPECT_EQ(table.size(), 31u);
+
   std::string error;
   PolicySearchConfig bad;
   bad.max_kl = -1;
   EXPECT_FALSE(bad.Validate(&error));
-  EXPECT_THAT(error, ::testing::HasSubstr("max_kl"));
+  EXPECT_EQ(error, "max_kl must be > 0, got -1.0");
   bad = PolicySearchConfig();
-  bad.env = "NoSuchEnv-v0";
-  EXPECT_FALSE(bad.Validate(&error));
-  EXPECT_THAT(error, ::testing::HasSubstr("NoSuchEnv-v0"));
-  bad = PolicySearchConfig();
-  bad.precision = "float16";
-  EXPECT_FALSE(bad.Validate(&error));
-  EXPECT_THAT(error, ::testing::HasSubstr("float16"));
-  bad = PolicySearchConfig();
-  bad.algo = "aggrevated";
+  bad.algo = Algo::kAggrevated;
   EXPECT_FALSE(bad.Validate(&error));
   EXPECT_THAT(error, ::testing::HasSubstr("oracle"));
-  EXPECT_EQ(RunName(PolicySearchConfig()), "CartPole-v1__trpo__kH__s0");
+  bad = PolicySearchConfig();
+  bad.oracle = "o.json";
+  EXPECT_FALSE(bad.Validate(&error));
+  EXPECT_THAT(error, ::testing::HasSubstr("'trpo' takes no oracle"));
+}
+
+TEST(PolicySearchConfigTest, ResolveMakesHorizonAndKExplicit) {
+  PolicySearchConfig c;  // CartPole-v1, H = 500
+  PolicySearchConfig r = ResolveBuiltin(c);
+  EXPECT_EQ(r.horizon, 500);
+  EXPECT_EQ(r.horizon_k, 500);
+  EXPECT_EQ(RunName(r), "CartPole-v1__trpo__kH__s0");
+  EXPECT_EQ(ResolveBuiltin(r).ToJson(), r.ToJson());  // resolving twice changes nothing
+  c.algo = Algo::kThor;
+  c.horizon = 200;
+  c.horizon_k = 50;
+  c.seed = 7;
+  r = ResolveBuiltin(c);
+  EXPECT_EQ(r.horizon, 200);
+  EXPECT_EQ(r.horizon_k, 50);
+  EXPECT_EQ(RunName(r), "CartPole-v1__thor__k50__s7");
+  c.horizon_k = 999;  // k >= H: no truncation, spelt H
+  EXPECT_EQ(ResolveBuiltin(c).horizon_k, 200);
+  EXPECT_EQ(RunName(ResolveBuiltin(c)), "CartPole-v1__thor__kH__s7");
+  c.algo = Algo::kAggrevated;
+  c.oracle = "o.json";
+  c.horizon_k = 0;
+  EXPECT_EQ(ResolveBuiltin(c).horizon_k, 1);
+  c.horizon_k = 5;  // AggreVaTeD is k = 1
+  EXPECT_THROW(ResolveBuiltin(c), Error);
+  c.algo = Algo::kTrpo;
+  c.oracle.clear();
+  c.horizon_k = 10;  // TRPO-GAE is k >= H
+  EXPECT_THROW(ResolveBuiltin(c), Error);
+  c.env = "NoSuchEnv-v0";
+  try {
+    ResolveBuiltin(c);
+    ADD_FAILURE() << "an unknown task was accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("NoSuchEnv-v0"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("CartPole-v1"));  // the known ids
+  }
 }
 
 TEST(TrainCliTest, TrainEvalAndBrokenCheckpoint) {
@@ -225,12 +324,34 @@ TEST(TrainCliTest, TrainEvalAndBrokenCheckpoint) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, ::testing::HasSubstr("--hidden"));
   // a value that is not a count is refused, never replaced by the default
-  for (const std::string flag : {"--iters 0", "--batch -5", "--seed -1", "--k -2", "--num-envs 0"}) {
+  for (const std::string flag : {"--iters 0", "--batch -5", "--seed -1", "--k -2", "--k 0", "--num-envs 0"}) {
     r = testing::RunCli("train --env CartPole-v1 " + flag + " --out " + dir + "4");
     EXPECT_NE(r.exit_code, 0) << flag;
     EXPECT_THAT(r.err, ::testing::HasSubstr(flag.substr(0, flag.find(' ')))) << flag;
     EXPECT_FALSE(std::filesystem::exists(dir + "4")) << flag;
   }
+}
+
+// `thor train --config RUN/config.json` takes the config.json a run wrote and repeats the run bit for bit.
+TEST(TrainCliTest, ConfigJsonOfARunReproducesIt) {
+  const std::string root = testing::MakeTempDir("thor_cli_");
+  testing::CliResult r = testing::RunCli("train --env CartPole-v1 --algo thor --k 7 --iters 2 --batch 300 --hidden 8,8 "
+                                         "--seed 5 --out " + root + "/a");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json config = ReadJsonFile(root + "/a/config.json");
+  EXPECT_EQ(config["config"]["horizon"], 500);  // resolved
+  EXPECT_EQ(config["config"]["horizon_k"], 7);
+  EXPECT_EQ(config["config"]["algo"], "thor");
+  EXPECT_TRUE(config.contains("command_line"));
+  r = testing::RunCli("train --config " + root + "/a/config.json --out " + root + "/b");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ProgressWithoutTime(root + "/b"), ProgressWithoutTime(root + "/a"));
+  EXPECT_EQ(ReadJsonFile(root + "/b/config.json")["config"], config["config"]);
+  // a typo in a plain config file is refused, naming the file and the key
+  WriteFileAtomic(root + "/bad.json", R"({"env": "CartPole-v1", "max_kll": 0.01})");
+  r = testing::RunCli("train --config " + root + "/bad.json --out " + root + "/c");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr(root + "/bad.json: unknown key 'max_kll'"));
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "thor/core/logger.h"
+#include "thor/core/format.h"
 
 #include <gtest/gtest.h>
 

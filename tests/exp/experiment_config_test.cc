@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "testing/run_cli.h"
+#include "thor/core/file_io.h"
 
 namespace thor::exp {
 namespace {
@@ -49,7 +50,7 @@ TEST(ExperimentConfigTest, BadConfigsNameTheKey) {
   EXPECT_THAT(ErrorOf(j), HasSubstr("'batch' has the wrong type"));
   j = Valid();
   j["k_values"] = {1, 0};
-  EXPECT_THAT(ErrorOf(j), HasSubstr("every k must be >= 1"));
+  EXPECT_THAT(ErrorOf(j), HasSubstr("cfg.json: key 'k_values' must be >= 1, got [1,0]"));
   j = Valid();
   j["env"] = "Pong-v5";
   EXPECT_THAT(ErrorOf(j), HasSubstr("unknown task 'Pong-v5'"));
@@ -62,6 +63,36 @@ TEST(ExperimentConfigTest, BadConfigsNameTheKey) {
   j = Valid();
   j["baselines"] = {"ppo"};
   EXPECT_THAT(ErrorOf(j), HasSubstr("'ppo'"));
+  // the training settings are read by the run config's own table, at load time
+  j = Valid();
+  j["train"] = {{"discont", 0.99}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("cfg.json: train: unknown key 'discont'"));
+  j = Valid();
+  j["train"] = {{"max_kl", -0.01}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("cfg.json: train: key 'max_kl' must be > 0"));
+  j = Valid();
+  j["train"] = {{"horizon_k", 5}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("cfg.json: train: key 'horizon_k' is set by the experiment itself"));
+  j = Valid();
+  j["quick"] = {{"train", {{"precison", "float32"}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("cfg.json: quick: train: unknown key 'precison'"));
+}
+
+TEST(ExperimentConfigTest, RunConfigIsResolved) {
+  Json j = Valid();
+  j["train"] = {{"discount", 0.99}, {"precision", "float32"}};
+  const ExperimentConfig c = ExperimentConfig::FromJson(j, "cfg.json");
+  const algos::PolicySearchConfig run = c.RunConfig(algos::Algo::kThor, 10, 3, "o.json");
+  EXPECT_EQ(run.env, "Acrobot-v1");
+  EXPECT_EQ(run.horizon, 200);
+  EXPECT_EQ(run.horizon_k, 10);
+  EXPECT_EQ(run.seed, 3u);
+  EXPECT_EQ(run.iterations, 5);
+  EXPECT_EQ(run.timesteps_per_batch, 1000);
+  EXPECT_EQ(run.discount, 0.99);
+  EXPECT_EQ(run.precision, nn::Precision::kFloat32);
+  EXPECT_EQ(run.oracle, "o.json");
+  EXPECT_EQ(c.RunConfig(algos::Algo::kTrpo, 0, 0, "").horizon_k, 200);
 }
 
 TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
@@ -88,9 +119,17 @@ TEST(ExperimentConfigTest, SweepCommandRejectsBadConfigBeforeAnyRun) {
     std::fputs(j.dump().c_str(), f);
     std::fclose(f);
   }
-  const testing::CliResult r = testing::RunCli("sweep " + path + " --out " + dir + "/sweep");
+  testing::CliResult r = testing::RunCli("sweep " + path + " --out " + dir + "/sweep");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("k must be >= 1"));
+  EXPECT_THAT(r.err, HasSubstr("bad.json: key 'k_values' must be >= 1, got [0]"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/sweep"));
+  // a misspelt training key: refused before any run, naming the file and the key
+  j = Valid();
+  j["train"] = {{"gae_lamda", 0.9}};
+  WriteFileAtomic(path, j.dump());
+  r = testing::RunCli("sweep " + path + " --out " + dir + "/sweep");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr(path + ": train: unknown key 'gae_lamda'"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/sweep"));
   std::filesystem::remove_all(dir);
 }

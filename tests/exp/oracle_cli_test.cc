@@ -80,7 +80,7 @@ TEST_F(OracleCliTest, BadInputExitsWithTwo) {
   EXPECT_THAT(r.err, HasSubstr("not an HDF5 file"));
   r = testing::RunCli("oracle --demos " + dir_ + "/junk.h5 --out " + dir_ + "/o.json --method td7");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("unknown oracle fit method 'td7'"));
+  EXPECT_THAT(r.err, HasSubstr("oracle fit method must be 'td-schedule', 'td0' or 'mc', got 'td7'"));
   r = testing::RunCli("demos --expert " + dir_ + "/nowhere --steps 10 --out " + dir_ + "/d.h5");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("nowhere/policy.bin"));

@@ -11,18 +11,23 @@
 
 #include "testing/run_cli.h"
 #include "thor/core/file_io.h"
+#include "thor/core/json_config.h"
 #include "thor/core/run_dir.h"
 
 namespace thor::exp {
 namespace {
+
+// Reads --config and --out of `thor train --config FILE --out DIR`, and the seed from FILE.
+constexpr const char* kParseArgs =
+    "while [ $# -gt 0 ]; do case $1 in --out) out=$2; shift;; --config) config=$2; shift;; esac; shift; done\n"
+    "seed=$(sed -n 's/.*\"seed\": *\\([0-9]*\\).*/\\1/p' \"$config\")\n";
 
 // A stand-in for `thor train`: deterministic output per seed, slow enough to be interrupted, and it
 // writes summary.json last, as the real command does.
 std::string WriteFakeTrainer(const std::string& dir) {
   const std::string path = dir + "/fake_train.sh";
   WriteFileAtomic(path,
-                  "#!/bin/sh\n"
-                  "while [ $# -gt 0 ]; do case $1 in --out) out=$2; shift;; --seed) seed=$2; shift;; esac; shift; done\n"
+                  std::string("#!/bin/sh\n") + kParseArgs +
                   "mkdir -p \"$out\"\n"
                   "printf 'iteration,ep_reward_mean\\n0,%s\\n1,%s\\n' $seed $((seed * 2)) > \"$out/progress.csv\"\n"
                   "sleep 0.4\n"
@@ -39,7 +44,7 @@ std::vector<RunSpec> MakeRuns(const std::string& sweep_dir, int n) {
     run.legend = "cfg";
     run.seed = seed;
     run.dir = sweep_dir + "/runs/r" + std::to_string(seed);
-    run.args = {"train", "--seed", std::to_string(seed), "--out", run.dir};
+    run.config.seed = uint64_t(seed);
     runs.push_back(run);
   }
   return runs;
@@ -88,8 +93,12 @@ TEST(SweepTest, KilledSweepResumesToTheResultsOfAnUninterruptedOne) {
   EXPECT_EQ(resumed.skipped, finished_before);
   EXPECT_EQ(resumed.completed, 6 - finished_before);
   EXPECT_EQ(resumed.failed, 0);
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(ReadFile(runs[i].dir + "/progress.csv"), ReadFile(reference[i].dir + "/progress.csv"));
+    EXPECT_EQ(ReadFile(runs[i].dir + "/progress.csv"), Str("iteration,ep_reward_mean\n0,", i, "\n1,", 2 * i, "\n"));
+    // the run directory holds the config the run was started with
+    EXPECT_EQ(ReadJsonFile(runs[i].dir + "/run_config.json"), runs[i].config.ToJson());
+  }
   std::filesystem::remove_all(root);
 }
 
@@ -97,8 +106,7 @@ TEST(SweepTest, FailingRunIsReportedAndOthersGoOn) {
   const std::string root = testing::MakeTempDir("thor_sweep_fail_");
   const std::string script = root + "/fail.sh";
   WriteFileAtomic(script,
-                  "#!/bin/sh\n"
-                  "while [ $# -gt 0 ]; do case $1 in --out) out=$2; shift;; --seed) seed=$2; shift;; esac; shift; done\n"
+                  std::string("#!/bin/sh\n") + kParseArgs +
                   "[ \"$seed\" = 1 ] && exit 3\n"
                   "mkdir -p \"$out\"; echo '{\"status\": \"complete\"}' > \"$out/summary.json\"\n");
   std::filesystem::permissions(script, std::filesystem::perms::owner_all);
@@ -112,6 +120,30 @@ TEST(SweepTest, FailingRunIsReportedAndOthersGoOn) {
   ASSERT_EQ(outcome.failed_dirs.size(), 1u);
   EXPECT_EQ(outcome.failed_dirs[0], root + "/runs/r1");
   std::filesystem::remove_all(root);
+}
+
+// The plan resolves every run once: one config per (configuration, seed), named as `thor train` names it.
+TEST(SweepTest, PlanHoldsResolvedRunConfigs) {
+  const Json j = {{"figure", "t"}, {"env", "CartPole-v1"}, {"horizon", 200}, {"k_values", {1, 10, 200}},
+                  {"baselines", {"trpo"}}, {"batch", 300}, {"iterations", 2}, {"train", {{"discount", 0.99}}}};
+  const ExperimentConfig config = ExperimentConfig::FromJson(j, "t.json");
+  const std::vector<RunSpec> runs = PlanSweep(config, "/s", "o.json", 2);
+  ASSERT_EQ(runs.size(), 8u);
+  EXPECT_EQ(runs[0].dir, "/s/runs/CartPole-v1__thor__k1__s0");
+  EXPECT_EQ(runs[3].dir, "/s/runs/CartPole-v1__thor__k10__s1");
+  EXPECT_EQ(runs[5].dir, "/s/runs/CartPole-v1__thor__kH__s1");
+  EXPECT_EQ(runs[7].dir, "/s/runs/CartPole-v1__trpo__kH__s1");
+  for (const RunSpec& run : runs) {
+    EXPECT_EQ(run.config.horizon, 200);
+    EXPECT_EQ(run.config.discount, 0.99);
+    EXPECT_EQ(run.config.timesteps_per_batch, 300);
+    EXPECT_EQ(run.config.iterations, 2);
+    EXPECT_EQ(run.config.seed, uint64_t(run.seed));
+    EXPECT_EQ(run.config.oracle, run.label == "trpo" ? "" : "o.json");
+  }
+  EXPECT_EQ(runs[2].config.horizon_k, 10);
+  EXPECT_EQ(runs[4].config.horizon_k, 200);
+  EXPECT_EQ(runs[6].config.algo, algos::Algo::kTrpo);
 }
 
 }  // namespace

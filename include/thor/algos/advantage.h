@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "thor/core/enum_names.h"
 #include "thor/core/types.h"
 
 namespace thor::algos {
@@ -19,9 +20,6 @@ enum class Tail {
   kCritic,  // the ordinary delta_{t+m-1}, bootstrapping from b(s_{t+m}) (the authors' code)
 };
 
-// Parses "none" / "critic"; throws thor::Error otherwise.
-Tail ParseTail(const std::string& name);
-const char* TailName(Tail tail);
 
 struct AdvantageConfig {
   double discount = 0.995;   // gamma
@@ -51,5 +49,14 @@ void TruncatedAdvantage(const Eigen::Ref<const Vec>& rewards, const Eigen::Ref<c
 void Standardize(Eigen::Ref<Vec> x);
 
 }  // namespace thor::algos
+
+namespace thor {
+template <>
+struct EnumTable<algos::Tail> {
+  static constexpr const char* kWhat = "tail";
+  static constexpr std::array<std::pair<algos::Tail, const char*>, 2> kNames{
+      {{algos::Tail::kNone, "none"}, {algos::Tail::kCritic, "critic"}}};
+};
+}  // namespace thor
 
 #endif  // THOR_ALGOS_ADVANTAGE_H_

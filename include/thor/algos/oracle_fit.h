@@ -27,6 +27,8 @@
 #include <vector>
 
 #include "thor/algos/oracle.h"
+#include "thor/core/config_fields.h"
+#include "thor/core/enum_names.h"
 #include "thor/core/json_config.h"
 #include "thor/core/types.h"
 #include "thor/exp/demonstrations.h"
@@ -97,9 +99,21 @@ class MlpOracle final : public CostToGoOracle {
 };
 
 enum class OracleFitMethod { kTdSchedule, kTd0, kMonteCarlo };
-// Parses "td-schedule" / "td0" / "mc"; throws thor::Error otherwise.
-OracleFitMethod ParseOracleFitMethod(const std::string& name);
-const char* OracleFitMethodName(OracleFitMethod method);
+
+}  // namespace thor::algos
+
+namespace thor {
+template <>
+struct EnumTable<algos::OracleFitMethod> {
+  static constexpr const char* kWhat = "oracle fit method";
+  static constexpr std::array<std::pair<algos::OracleFitMethod, const char*>, 3> kNames{
+      {{algos::OracleFitMethod::kTdSchedule, "td-schedule"},
+       {algos::OracleFitMethod::kTd0, "td0"},
+       {algos::OracleFitMethod::kMonteCarlo, "mc"}}};
+};
+}  // namespace thor
+
+namespace thor::algos {
 
 struct OracleFitConfig {
   OracleFitMethod method = OracleFitMethod::kTdSchedule;
@@ -121,9 +135,31 @@ struct OracleFitConfig {
   double holdout_fraction = 0.2;   // share of episodes held out for the accuracy report
   uint64_t seed = 0;               // split, init and minibatch order
 
+  template <class Self, class Field>
+  static void Fields(Self& c, Field&& field) {
+    field("method", c.method);
+    field("discount", c.discount, Range{0, 1, /*lo_open=*/true, /*hi_open=*/false});
+    field("hidden", c.hidden, AtLeast(1));
+    field("l2", c.l2, AtLeast(0));
+    field("learning_rate", c.adam.learning_rate, Positive());
+    field("beta1", c.adam.beta1, Range{0, 1, /*lo_open=*/false, /*hi_open=*/true});
+    field("beta2", c.adam.beta2, Range{0, 1, /*lo_open=*/false, /*hi_open=*/true});
+    field("epsilon", c.adam.epsilon, Positive());
+    field("minibatch", c.minibatch, AtLeast(1));
+    field("mc_epochs", c.mc_epochs, AtLeast(0));
+    field("td_epochs", c.td_epochs, AtLeast(1));
+    field("max_lookahead", c.max_lookahead, AtLeast(1));
+    field("lookahead_stride", c.lookahead_stride, AtLeast(1));
+    field("td0_stages", c.td0_stages, AtLeast(1));
+    field("standardize_targets", c.standardize_targets);
+    field("time_input", c.time_input);
+    field("holdout_fraction", c.holdout_fraction, Range{0, 1, /*lo_open=*/false, /*hi_open=*/true});
+    field("seed", c.seed);
+  }
+
   bool Validate(std::string* error) const;
-  Json ToJson() const;
-  // Reads the keys above from `j` (unknown keys rejected); `where` names the source.
+  Json ToJson() const { return ConfigToJson(*this); }
+  // Reads the keys above from `j` over the defaults and validates; `where` names the source.
   static OracleFitConfig FromJson(const Json& j, const std::string& where);
 };
 

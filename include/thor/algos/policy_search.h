@@ -1,13 +1,16 @@
 // The one policy-search loop of THOR-cpp (paper Alg. 1; spec thor.md §2-4). TRPO-GAE, AggreVaTeD and
 // THOR are settings of it, not separate code:
-//   algo = "thor":       k = horizon_k, oracle V^e from `oracle` (none: V^e = 0), tail none|critic
-//   algo = "aggrevated": THOR with k = 1 (an oracle is required)
-//   algo = "trpo":       THOR with k >= H and no oracle (TRPO-GAE)
-// Per iteration: rollout (whole episodes, >= timesteps_per_batch steps) -> shaped rewards r' (eq. 1)
-// -> old critic on (filtered obs, t/H) -> k-step truncated GAE per path -> standardised advantages
-// -> critic refit on the truncated shaped return G -> one TRPO step.
+//   algo = thor:       k = horizon_k, oracle V^e from `oracle` (none: V^e = 0), tail none|critic
+//   algo = aggrevated: THOR with k = 1 (an oracle is required)
+//   algo = trpo:       THOR with k >= H and no oracle (TRPO-GAE)
+// Per iteration: Collect (whole episodes, >= timesteps_per_batch steps) -> Update: shaped rewards r'
+// (eq. 1) -> old critic on (filtered obs, t/H) -> k-step truncated GAE per path -> standardised
+// advantages -> critic refit on the truncated shaped return G -> one TRPO step.
 //
-// Defaults are the TRPO-GAE code base's (spec §4); every one is a config key.
+// The loop takes any env through a factory; the registry (envs::BuiltinFactory) is one way to make
+// one. A run is described by one resolved PolicySearchConfig (H and k explicit) that travels whole:
+// the CLI, a sweep's child runs and the library hand the same struct (or its JSON file) to
+// RunPolicySearch. Defaults are the TRPO-GAE code base's (spec §4); every one is a config key.
 #ifndef THOR_ALGOS_POLICY_SEARCH_H_
 #define THOR_ALGOS_POLICY_SEARCH_H_
 
@@ -17,9 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "thor/algos/advantage.h"
 #include "thor/algos/oracle.h"
-#include "thor/core/json_config.h"
+#include "thor/algos/rollout.h"
+#include "thor/core/config_fields.h"
+#include "thor/core/enum_names.h"
 #include "thor/core/types.h"
+#include "thor/envs/registry.h"
+#include "thor/nn/mlp.h"
 
 namespace thor {
 class Logger;
@@ -27,12 +35,27 @@ class Logger;
 
 namespace thor::algos {
 
+enum class Algo { kTrpo, kThor, kAggrevated };
+
+}  // namespace thor::algos
+
+namespace thor {
+template <>
+struct EnumTable<algos::Algo> {
+  static constexpr const char* kWhat = "algo";
+  static constexpr std::array<std::pair<algos::Algo, const char*>, 3> kNames{
+      {{algos::Algo::kTrpo, "trpo"}, {algos::Algo::kThor, "thor"}, {algos::Algo::kAggrevated, "aggrevated"}}};
+};
+}  // namespace thor
+
+namespace thor::algos {
+
 struct PolicySearchConfig {
-  std::string env = "CartPole-v1";     // task id
-  int horizon = 0;                     // time limit H; 0 keeps the task's default
-  std::string algo = "trpo";           // trpo | thor | aggrevated
-  int horizon_k = 0;                   // THOR's truncation k (0 means k >= H); forced for trpo/aggrevated
-  std::string tail = "none";           // none | critic (spec §3)
+  std::string env = "CartPole-v1";     // task id (a registered task, or the name of the caller's env)
+  int horizon = 0;                     // time limit H; 0 keeps the env's own (resolved: H)
+  Algo algo = Algo::kTrpo;             // trpo | thor | aggrevated
+  int horizon_k = 0;                   // THOR's truncation k, 0 = not set (k = H); resolved: 1..H
+  Tail tail = Tail::kNone;             // none | critic (spec §3)
   std::string oracle;                  // oracle file for thor/aggrevated ("" = V^e = 0)
   uint64_t seed = 0;                   // run seed
   int iterations = 200;                // policy updates
@@ -44,9 +67,9 @@ struct PolicySearchConfig {
   double gae_lambda = 0.97;            // lambda
   std::vector<int> policy_hidden{64, 64};  // policy MLP hidden sizes
   std::vector<int> critic_hidden{64, 64};  // critic MLP hidden sizes
-  std::string activation = "tanh";     // hidden activation of both networks
-  std::string precision = "float64";   // arithmetic of both networks: float64 | float32
-  double output_scale = 0.1;           // Glorot scale of the output layers
+  nn::Activation activation = nn::Activation::kTanh;    // hidden activation of both networks
+  nn::Precision precision = nn::Precision::kFloat64;    // arithmetic of both networks
+  double output_scale = 0.1;           // Glorot scale of the policy's output layer
   double init_log_std = 0.0;           // Gaussian policies' initial log-std
   double obs_clip = 5.0;               // observation filter clip
   double max_kl = 0.01;                // TRPO KL bound
@@ -61,49 +84,138 @@ struct PolicySearchConfig {
   double stop_reward = 0.0;            // stop early once ep_reward_mean >= stop_reward (if stop_early)
   bool stop_early = false;             // see stop_reward
 
+  template <class Self, class Field>
+  static void Fields(Self& c, Field&& field) {
+    field("env", c.env);
+    field("horizon", c.horizon, AtLeast(0));
+    field("algo", c.algo);
+    field("horizon_k", c.horizon_k, AtLeast(0));
+    field("tail", c.tail);
+    field("oracle", c.oracle);
+    field("seed", c.seed);
+    field("iterations", c.iterations, AtLeast(1));
+    field("timesteps_per_batch", c.timesteps_per_batch, AtLeast(1));
+    field("num_envs", c.num_envs, InRange(1, 4096));
+    field("num_threads", c.num_threads, InRange(1, 256));
+    field("discount", c.discount, InRange(0, 1));
+    field("gae_lambda", c.gae_lambda, InRange(0, 1));
+    field("policy_hidden", c.policy_hidden, AtLeast(1));
+    field("critic_hidden", c.critic_hidden, AtLeast(1));
+    field("activation", c.activation);
+    field("precision", c.precision);
+    field("output_scale", c.output_scale, Positive());
+    field("init_log_std", c.init_log_std, Finite());
+    field("obs_clip", c.obs_clip, Positive());
+    field("max_kl", c.max_kl, Positive());
+    field("cg_iters", c.cg_iters, AtLeast(1));
+    field("cg_damping", c.cg_damping, AtLeast(0));
+    field("max_backtracks", c.max_backtracks, AtLeast(1));
+    field("accept_ratio", c.accept_ratio, AtLeast(0));
+    field("critic_mix", c.critic_mix, Range{0, 1, /*lo_open=*/true, /*hi_open=*/false});
+    field("critic_l2", c.critic_l2, AtLeast(0));
+    field("critic_lbfgs_iters", c.critic_lbfgs_iters, AtLeast(0));
+    field("checkpoint_every", c.checkpoint_every, AtLeast(0));
+    field("stop_reward", c.stop_reward, Finite());
+    field("stop_early", c.stop_early);
+  }
+
+  // Ranges of every key, then the rules between keys (an oracle only where it is used, ...).
   bool Validate(std::string* error) const;
-  Json ToJson() const;
-  // Reads the keys present in `j` over the defaults; unknown keys are rejected.
+  Json ToJson() const { return ConfigToJson(*this); }
+  // Reads the keys present in `j` over the defaults; unknown keys, wrong types and out-of-range
+  // values throw thor::Error naming `where` and the key.
   static PolicySearchConfig FromJson(const Json& j, const std::string& where);
   // Applies "key=value" overrides (thor::ApplyOverride) and re-reads; throws thor::Error.
   void ApplyOverrides(const std::vector<std::string>& assignments);
 };
 
-// Resolved k for a horizon H (trpo: H; aggrevated: 1; thor: horizon_k or H when 0).
-int EffectiveHorizonK(const PolicySearchConfig& config, int horizon);
-// runs/<env>__<algo>__k<k>__s<seed> name component ("kH" when k >= H).
-std::string RunName(const PolicySearchConfig& config);
+// The config with H and k explicit for an env whose own time limit is `env_horizon`: horizon = the
+// config's H (or the env's when 0), horizon_k = H for trpo, 1 for aggrevated, min(k, H) for thor (H
+// when not set). Resolving a resolved config changes nothing. Throws thor::Error for an invalid
+// config and for one that contradicts itself (trpo or aggrevated with another k).
+PolicySearchConfig Resolve(const PolicySearchConfig& config, int env_horizon);
+// Resolve against the registered task `config.env` (throws, listing the known ids, if unknown).
+PolicySearchConfig ResolveBuiltin(const PolicySearchConfig& config);
 
-// What one iteration did: metrics, work counts (for FLOP accounting) and wall time per phase.
-struct IterationReport {
+// runs/<env>__<algo>__k<k>__s<seed> name component of a resolved config ("kH" when k >= H).
+std::string RunName(const PolicySearchConfig& resolved);
+
+// A config file for `thor train --config`: a plain config, or the config.json a run directory holds
+// (its "config" object; the provenance around it is ignored). Throws thor::Error naming the file.
+PolicySearchConfig ReadRunConfigFile(const std::string& path);
+
+// Env copies of the registered task `config.env` with the config's horizon.
+envs::EnvFactory BuiltinEnvFactory(const PolicySearchConfig& config);
+
+// What one iteration did: the metrics of its progress.csv row (RecordMetrics names them), work
+// counts (for FLOP accounting) and wall time per phase.
+struct IterationStats {
+  int iteration = 0;
+  double env_steps = 0;      // steps of all iterations so far, this one included
+  // rollout
   double ep_reward_mean = 0, ep_reward_std = 0;
   // the batch's worst and best episode: on a sparse task the best shows whether any episode
   // reached the reward at all, which the mean hides
   double ep_reward_min = 0, ep_reward_max = 0;
   int ep_count = 0;
-  Index steps = 0;            // steps in the batch
-  Index policy_columns = 0;   // columns the policy's forward pass ran on during the rollout
-  int critic_evals = 0;       // L-BFGS objective evaluations
+  double ep_len_mean = 0;
+  Index steps = 0;           // steps in the batch
+  double shaped_reward_mean = 0;
+  // train
+  double kl = 0, entropy = 0, surrogate_improvement = 0, expected_improvement = 0;
+  double line_search_fraction = 0;
+  bool step_accepted = false;
   int cg_iterations = 0;
+  double cg_residual = 0;
+  double critic_loss_before = 0, critic_loss_after = 0;
+  int critic_evals = 0;      // L-BFGS objective evaluations
+  double explained_variance_before = 0, explained_variance_after = 0;
   int line_search_evals = 0;
+  Index policy_columns = 0;  // columns the policy's forward pass ran on during the rollout
+  // time
   double rollout_s = 0, advantage_s = 0, critic_s = 0, policy_s = 0;
+  double wall_s = 0;         // since the run started (set by RunPolicySearch)
+};
+
+// Records one progress row under the namespaced metric keys (rollout/..., train/..., time/...).
+void RecordMetrics(const IterationStats& stats, Logger* logger);
+
+// The terms of the update computed from one batch with the current critic (spec §2-3).
+struct AdvantageTerms {
+  Vec shaped;      // r' (eq. 1): r + gamma V^e(s', t+1) - V^e(s, t), V^e = 0 after a path's end
+  Vec values;      // b(s, t) of the critic before the refit
+  Vec advantages;  // k-step truncated GAE, not yet standardised
+  Vec returns;     // G: truncated shaped returns, the critic's regression target
 };
 
 class PolicySearchImpl;
 
-// The loop's state, one iteration at a time (RunPolicySearch drives it and logs; benchmarks time it).
+// The loop's state, one step at a time (RunPolicySearch drives it; benchmarks and tests time and
+// inspect the steps).
 class PolicySearch {
  public:
-  PolicySearch(const PolicySearchConfig& config, const CostToGoOracle* oracle);
+  // `make_env` builds each env copy (the config's horizon, when set, overrides the env's own);
+  // `oracle` may be null (V^e = 0) and must outlive the search. Throws thor::Error for an invalid
+  // config or an oracle of another observation dimension.
+  PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle);
   ~PolicySearch();
-  // Runs iteration `it`, recording its row into `logger` when non-null.
-  IterationReport Iterate(int it, Logger* logger);
+
+  // Alg. 1 line 4: whole episodes of the current stochastic policy, >= timesteps_per_batch steps.
+  void Collect(int iteration, Batch* batch);
+  // eq. 1 and the truncated GAE of `batch` with the current critic and oracle.
+  void ComputeAdvantages(const Batch& batch, AdvantageTerms* terms);
+  // Alg. 1 lines 5-8 on `batch`: advantages, critic refit on G, one TRPO step on the policy. Fills the
+  // train/ fields and advantage_s, critic_s, policy_s of `stats`.
+  void Update(const Batch& batch, IterationStats* stats);
+  // Collect then Update, with the rollout/ fields filled.
+  IterationStats Iterate(int iteration);
+
+  const PolicySearchConfig& config() const;  // resolved
   int horizon() const;
   int horizon_k() const;
   int obs_dim() const;
   bool Finite() const;  // policy and critic parameters are finite
   void Save(const std::string& path, const Json& meta) const;
-  // Multiply-adds of one forward pass of one sample through the policy / critic network.
   std::vector<int> policy_sizes() const;
   std::vector<int> critic_sizes() const;
 
@@ -111,25 +223,26 @@ class PolicySearch {
   std::unique_ptr<PolicySearchImpl> impl_;
 };
 
-struct IterationStats {
-  int iteration = 0;
-  double ep_reward_mean = 0;
-  double env_steps = 0;
-  double ep_reward_max = 0;
+struct RunOptions {
+  std::string out_dir;       // run directory (config.json, progress.csv/.jsonl, summary.json, policy.bin)
+  std::string command_line;  // recorded in config.json
+  // Called after each iteration's row is written (the CLI draws its progress line with it).
+  std::function<void(const IterationStats&)> on_iteration;
 };
 
-struct PolicySearchResult {
+struct RunResult {
+  PolicySearchConfig config;  // resolved
   std::vector<IterationStats> curve;
   bool diverged = false;
   double wall_s = 0;
 };
 
-// Runs the loop, writing `out_dir` (config.json, progress.csv, progress.jsonl, summary.json,
-// policy.bin). `oracle` may be null (V^e = 0). `on_iteration` (optional) is called after each row.
-// `show_progress`: the terminal progress line.
-PolicySearchResult RunPolicySearch(const PolicySearchConfig& config, const CostToGoOracle* oracle,
-                                   const std::string& out_dir, const std::string& command_line,
-                                   bool show_progress);
+// Runs the loop on `make_env`'s envs, writing `options.out_dir`. `oracle` may be null (V^e = 0).
+RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env,
+                          const CostToGoOracle* oracle, const RunOptions& options);
+// The same on the registered task `config.env`, with the oracle file `config.oracle` (if any),
+// loaded and checked against the run (thor/algos/oracle_file.h).
+RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOptions& options);
 
 }  // namespace thor::algos
 

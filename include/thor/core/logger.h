@@ -35,8 +35,6 @@ class Logger {
 };
 
 // Formats a double so that it reads back to the same value (17 significant digits, "nan"/"inf").
-std::string FormatDouble(double value);
-
 }  // namespace thor
 
 #endif  // THOR_CORE_LOGGER_H_

@@ -36,9 +36,6 @@ struct GroupSummary {
 // finished summary are left out (and counted in `missing` if given).
 std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* missing = nullptr);
 
-// Mean and population std of `x`.
-void MeanStd(const std::vector<double>& x, double* mean, double* std);
-
 }  // namespace thor::exp
 
 #endif  // THOR_EXP_CURVES_H_

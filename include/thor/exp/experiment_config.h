@@ -1,31 +1,46 @@
 // An experiment of the paper (one figure; spec thor.md §8) as a human-editable JSON file under configs/:
 // the task, horizon, k values, baselines, batch size, iterations, seeds, the training settings passed to
-// every run, and how the oracle is obtained. Every key is validated before any run starts.
+// every run, and how the oracle is obtained. Every key, those of `train` and of the quick variant
+// included, is validated when the file is loaded, before any run starts.
 #ifndef THOR_EXP_EXPERIMENT_CONFIG_H_
 #define THOR_EXP_EXPERIMENT_CONFIG_H_
 
 #include <string>
 #include <vector>
 
+#include "thor/algos/oracle_fit.h"
+#include "thor/algos/policy_search.h"
+#include "thor/core/config_fields.h"
 #include "thor/core/json_config.h"
 
 namespace thor::exp {
 
 // How the oracle of an experiment is made (spec §5-6): expert on the dense twin, demos, TD fit.
 struct OracleRecipe {
-  std::string expert_env;     // task the expert trains on ("" = the task's dense twin, else the task)
-  int expert_horizon = 0;     // horizon the expert trains with (0 = the experiment's)
+  std::string expert_env;      // task the expert trains on ("" = the task's dense twin, else the task)
+  int expert_horizon = 0;      // horizon the expert trains with (0 = the experiment's)
   uint64_t expert_seed = 0;    // run seed of the expert (its demonstrations derive their own)
   int expert_iterations = 50;  // TRPO-GAE iterations of the expert
   int expert_batch = 10000;    // steps per expert iteration
   double expert_discount = 0.99;
   double expert_lambda = 1.0;
   int demo_steps = 25000;      // at least this many demonstration steps
-  std::string method = "td-schedule";  // td-schedule | td0 | mc
-  bool time_input = true;              // V^e(s, t) (spec §1) or V^e(s) (OracleFitConfig::time_input)
+  algos::OracleFitMethod method = algos::OracleFitMethod::kTdSchedule;  // td-schedule | td0 | mc
+  bool time_input = true;      // V^e(s, t) (spec §1) or V^e(s) (OracleFitConfig::time_input)
 
-  Json ToJson() const;
-  static OracleRecipe FromJson(const Json& j, const std::string& where);
+  template <class Self, class Field>
+  static void Fields(Self& r, Field&& field) {
+    field("expert_env", r.expert_env);
+    field("expert_horizon", r.expert_horizon, AtLeast(0));
+    field("expert_seed", r.expert_seed);
+    field("expert_iterations", r.expert_iterations, AtLeast(1));
+    field("expert_batch", r.expert_batch, AtLeast(1));
+    field("expert_discount", r.expert_discount, InRange(0, 1));
+    field("expert_lambda", r.expert_lambda, InRange(0, 1));
+    field("demo_steps", r.demo_steps, AtLeast(1));
+    field("method", r.method);
+    field("time_input", r.time_input);
+  }
 };
 
 struct ExperimentConfig {
@@ -38,17 +53,39 @@ struct ExperimentConfig {
   int batch = 5000;                    // timesteps_per_batch
   int iterations = 200;
   int seeds = 25;
-  Json train = Json::object();         // extra training settings, passed as --set key=value
+  Json train = Json::object();         // policy-search settings of every run (PolicySearchConfig keys)
   OracleRecipe oracle;
   Json quick = Json::object();         // keys overridden by `--quick`
+
+  template <class Self, class Field>
+  static void Fields(Self& c, Field&& field) {
+    field("figure", c.figure);
+    field("title", c.title);
+    field("env", c.env);
+    field("horizon", c.horizon, AtLeast(0));
+    field("k_values", c.k_values, AtLeast(1));
+    field("baselines", c.baselines);
+    field("batch", c.batch, AtLeast(1));
+    field("iterations", c.iterations, AtLeast(1));
+    field("seeds", c.seeds, AtLeast(1));
+    field("train", c.train);
+    field("oracle", c.oracle);
+    field("quick", c.quick);
+  }
 
   // Parses and validates; errors name `where` (the file) and the key. Unknown tasks are rejected.
   static ExperimentConfig FromJson(const Json& j, const std::string& where);
   static ExperimentConfig Load(const std::string& path);
-  Json ToJson() const;
+  Json ToJson() const { return ConfigToJson(*this); }
   // The config with the `quick` overrides applied.
   ExperimentConfig Quick() const;
   int EffectiveHorizon() const;
+  // The resolved config of one run: the experiment's task, H, batch, iterations and `train` settings,
+  // then algo, k, seed and oracle file. Throws thor::Error naming the experiment and the key.
+  algos::PolicySearchConfig RunConfig(algos::Algo algo, int k, int seed, const std::string& oracle_path) const;
+
+ private:
+  std::string where_;  // the file, for errors of RunConfig
 };
 
 }  // namespace thor::exp

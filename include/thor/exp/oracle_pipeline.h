@@ -1,5 +1,5 @@
 // The oracle pipeline of the paper (spec thor.md §5-6) as library functions, each writing a file the
-// next one reads: TrainExpert (TRPO-GAE, gamma 0.99, lambda 1.0) -> RecordDemos (stochastic expert,
+// next one reads and reporting through a MessageSink (the library never prints): TrainExpert (TRPO-GAE, gamma 0.99, lambda 1.0) -> RecordDemos (stochastic expert,
 // HDF5 in Minari's layout) -> FitOracleFile (TD schedule, td0 or mc; held-out accuracy). PrepareOracle
 // chains them for an experiment, reusing every artifact whose stamp (the config it was made with)
 // matches; RunExperiment then sweeps THOR's k values and the baselines over seeds.
@@ -13,6 +13,7 @@
 #include "thor/algos/oracle_fit.h"
 #include "thor/algos/policy_search.h"
 #include "thor/core/json_config.h"
+#include "thor/core/messages.h"
 #include "thor/exp/experiment_config.h"
 #include "thor/exp/sweep.h"
 
@@ -41,7 +42,7 @@ struct DemosOptions {
 struct OracleOptions {
   std::string demos;
   std::string out;
-  std::string method = "td-schedule";
+  algos::OracleFitMethod method = algos::OracleFitMethod::kTdSchedule;
   double gamma = 0.995;
   uint64_t seed = 0;
   double holdout = 0.2;
@@ -50,13 +51,14 @@ struct OracleOptions {
 
 // The policy-search config of an expert run (TRPO-GAE, the authors' expert settings).
 algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o);
-algos::PolicySearchResult TrainExpert(const ExpertOptions& o, const std::string& command_line);
+algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_line, const MessageSink& say);
 
 Json DemosStamp(const DemosOptions& o);
-void RecordDemos(const DemosOptions& o, const std::string& command_line);
+void RecordDemos(const DemosOptions& o, const std::string& command_line, const MessageSink& say);
 
 algos::OracleFitConfig OracleConfig(const OracleOptions& o);
-algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line);
+algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line,
+                                     const MessageSink& say);
 
 // Whether `stamp_path` holds exactly `stamp` (false if it is missing or unreadable).
 bool StampMatches(const std::string& stamp_path, const Json& stamp);
@@ -64,7 +66,7 @@ void WriteStamp(const std::string& stamp_path, const Json& stamp);
 
 // Expert, demonstrations and oracle for `config` under `dir`; returns the oracle file.
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
-                          const std::string& command_line);
+                          const std::string& command_line, const MessageSink& say);
 
 // The held-out and training accuracy recorded in an oracle file, as flat key/value pairs.
 Json OracleAccuracySummary(const std::string& oracle_path);
@@ -74,6 +76,8 @@ struct ExperimentRunOptions {
   int seeds = 1;             // seeds 0..seeds-1 per configuration
   int jobs = 2;              // runs at once
   std::string command_line;  // recorded in the artifacts
+  MessageSink say;           // one line per step of the pipeline and the sweep
+  bool show_progress = false;  // the sweep's progress line on stderr, when it is a terminal
 };
 
 // PrepareOracle (when the config has k values), then the resumable sweep; returns the sweep dir.

@@ -1,4 +1,6 @@
-// A sweep: every (configuration, seed) pair of an experiment as one `thor train` process, J at a time.
+// A sweep: every (configuration, seed) pair of an experiment as one `thor train --config FILE`
+// process, J at a time. Each run's resolved config is written into its run directory
+// (run_config.json) before the run starts, so a run directory holds the config it was started with.
 // Resumable: a run whose directory holds a finished summary.json is kept and skipped; any other run
 // directory (interrupted, crashed) is cleared and started again. The plan is written to
 // <sweep_dir>/sweep.json so that plot and report know the configurations.
@@ -8,17 +10,19 @@
 #include <string>
 #include <vector>
 
+#include "thor/algos/policy_search.h"
 #include "thor/core/json_config.h"
+#include "thor/core/messages.h"
 #include "thor/exp/experiment_config.h"
 
 namespace thor::exp {
 
 struct RunSpec {
-  std::string label;              // configuration, e.g. "thor_k10", "trpo"
-  std::string legend;             // e.g. "THOR k=10", "TRPO-GAE"
+  std::string label;                // configuration, e.g. "thor_k10", "trpo"
+  std::string legend;               // e.g. "THOR k=10", "TRPO-GAE"
   int seed = 0;
-  std::string dir;                // run directory
-  std::vector<std::string> args;  // arguments of `thor` after the program name
+  std::string dir;                  // run directory: <sweep_dir>/runs/<RunName(config)>
+  algos::PolicySearchConfig config; // resolved
 };
 
 // The runs of `config` for seeds 0..seeds-1 under <sweep_dir>/runs/. `oracle_path` is given to every
@@ -33,9 +37,9 @@ void WritePlan(const ExperimentConfig& config, const std::vector<RunSpec>& runs,
 std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config = nullptr);
 
 struct SweepOptions {
-  int jobs = 1;              // processes at once
-  std::string thor_binary;   // path of the `thor` executable ("" = this process's own)
-  bool show_progress = true; // progress line on a terminal
+  int jobs = 1;               // processes at once
+  std::string thor_binary;    // path of the `thor` executable ("" = this process's own)
+  bool show_progress = false; // progress line on stderr, when it is a terminal
 };
 
 struct SweepOutcome {
@@ -47,10 +51,10 @@ struct SweepOutcome {
 
 SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& options);
 
-// PlanSweep, WritePlan and RunSweep of `config` in `sweep_dir`, with a line before and after on stdout;
+// PlanSweep, WritePlan and RunSweep of `config` in `sweep_dir`, with a message before and after;
 // throws thor::Error naming the failed runs' logs if any run failed.
 void ExecuteSweep(const ExperimentConfig& config, const std::string& sweep_dir, const std::string& oracle_path,
-                  int seeds, int jobs);
+                  int seeds, const SweepOptions& options, const MessageSink& say);
 
 }  // namespace thor::exp
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "thor/core/enum_names.h"
 #include "thor/core/rng.h"
 #include "thor/core/types.h"
 
@@ -23,18 +24,10 @@ namespace thor::nn {
 
 enum class Activation { kTanh, kRelu };
 
-// Parses "tanh" / "relu"; throws thor::Error otherwise.
-Activation ParseActivation(const std::string& name);
-const char* ActivationName(Activation activation);
-
 // Arithmetic of the forward and backward passes. Parameters, inputs and outputs are double either
 // way; kFloat32 converts them at the boundary and computes in float (twice the vector lanes), the
 // precision of the PyTorch baselines.
 enum class Precision { kFloat64, kFloat32 };
-
-// Parses "float64" / "float32"; throws thor::Error otherwise.
-Precision ParsePrecision(const std::string& name);
-const char* PrecisionName(Precision precision);
 
 namespace internal {
 // The buffers of one precision: activations a_1..a_L (a_L is the output), each out_l x (at least n:
@@ -127,5 +120,20 @@ class Mlp {
 };
 
 }  // namespace thor::nn
+
+namespace thor {
+template <>
+struct EnumTable<nn::Activation> {
+  static constexpr const char* kWhat = "activation";
+  static constexpr std::array<std::pair<nn::Activation, const char*>, 2> kNames{
+      {{nn::Activation::kTanh, "tanh"}, {nn::Activation::kRelu, "relu"}}};
+};
+template <>
+struct EnumTable<nn::Precision> {
+  static constexpr const char* kWhat = "precision";
+  static constexpr std::array<std::pair<nn::Precision, const char*>, 2> kNames{
+      {{nn::Precision::kFloat64, "float64"}, {nn::Precision::kFloat32, "float32"}}};
+};
+}  // namespace thor
 
 #endif  // THOR_NN_MLP_H_
