@@ -15,6 +15,7 @@ target_compile_definitions(thor_testing PUBLIC
   THOR_CLI_PATH="$<TARGET_FILE:thor_cli>")
 
 add_subdirectory(core)
+add_subdirectory(data)
 add_subdirectory(envs)
 if(THOR_WITH_MUJOCO)
   add_subdirectory(envs/mujoco)

@@ -45,7 +45,7 @@ void DiscountedReturns(const Eigen::Ref<const Vec>& rewards, double discount, do
   }
 }
 
-void EpisodeTargets(const exp::Episode& episode, int horizon, const Eigen::Ref<const Vec>& values,
+void EpisodeTargets(const data::Episode& episode, int horizon, const Eigen::Ref<const Vec>& values,
                     double discount, int lookahead, Eigen::Ref<Vec> targets) {
   const Index T = episode.length();
   THOR_CHECK_EQ(values.size(), T + 1);
@@ -218,13 +218,13 @@ namespace {
 
 Json NumberOrNull(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
-IVec TimeSteps(const exp::Episode& ep, Index count) {
+IVec TimeSteps(const data::Episode& ep, Index count) {
   IVec t(count);
   for (Index j = 0; j < count; ++j) t(j) = static_cast<int>(ep.time_steps[j]);
   return t;
 }
 
-std::vector<int> AllEpisodes(const exp::Demonstrations& demos) {
+std::vector<int> AllEpisodes(const data::Demonstrations& demos) {
   std::vector<int> all(demos.episodes.size());
   std::iota(all.begin(), all.end(), 0);
   return all;
@@ -240,7 +240,7 @@ Json OracleAccuracy::ToJson() const {
               {"bin_rmse", bin_rmse},       {"bin_states", bin_states}};
 }
 
-OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const exp::Demonstrations& demos,
+OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const data::Demonstrations& demos,
                               const std::vector<int>& which_in, double discount, int bins) {
   THOR_CHECK_GE(bins, 1);
   const std::vector<int> which = which_in.empty() ? AllEpisodes(demos) : which_in;
@@ -256,7 +256,7 @@ OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const exp::Demonstra
   std::vector<double> returns, predictions;
   std::vector<int64_t> steps;
   for (int e : which) {
-    const exp::Episode& ep = demos.episodes[e];
+    const data::Episode& ep = demos.episodes[e];
     const Index T = ep.length();
     Vec g(T), v(T);
     DiscountedReturns(ep.rewards, discount, /*end_value=*/0.0, g);
@@ -329,7 +329,7 @@ struct TrainingSet {
 
 class Fitter {
  public:
-  Fitter(const exp::Demonstrations& demos, const OracleFitConfig& config, OracleFitResult* result)
+  Fitter(const data::Demonstrations& demos, const OracleFitConfig& config, OracleFitResult* result)
       : demos_(demos), config_(config), result_(result) {}
 
   void Run(const std::function<void(const OracleStageLog&)>& progress) {
@@ -412,7 +412,7 @@ class Fitter {
     Mat raw(d + 1, cols);
     IVec steps(cols);
     for (size_t k = 0; k < set_.episodes.size(); ++k) {
-      const exp::Episode& ep = demos_.episodes[set_.episodes[k]];
+      const data::Episode& ep = demos_.episodes[set_.episodes[k]];
       const Index T = ep.length();
       raw.block(0, set_.first_col[k], d, T + 1) = ep.observations;
       for (Index j = 0; j <= T; ++j) {
@@ -431,7 +431,7 @@ class Fitter {
     mc_targets_.resize(static_cast<Index>(set_.sample_cols.size()));
     Index offset = 0;
     for (int e : set_.episodes) {
-      const exp::Episode& ep = demos_.episodes[e];
+      const data::Episode& ep = demos_.episodes[e];
       DiscountedReturns(ep.rewards, config_.discount, /*end_value=*/0.0,
                         mc_targets_.segment(offset, ep.length()));
       offset += ep.length();
@@ -460,7 +460,7 @@ class Fitter {
     Vec targets(static_cast<Index>(set_.sample_cols.size()));
     Index offset = 0;
     for (size_t k = 0; k < set_.episodes.size(); ++k) {
-      const exp::Episode& ep = demos_.episodes[set_.episodes[k]];
+      const data::Episode& ep = demos_.episodes[set_.episodes[k]];
       const Index T = ep.length();
       const Vec net_values = out.block(0, set_.first_col[k], 1, T + 1).transpose();
       const Vec values = oracle.target_mean() + oracle.target_scale() * net_values.array();
@@ -509,7 +509,7 @@ class Fitter {
     return batches ? loss_sum / batches : 0.0;
   }
 
-  const exp::Demonstrations& demos_;
+  const data::Demonstrations& demos_;
   const OracleFitConfig& config_;
   OracleFitResult* result_;
   TrainingSet set_;
@@ -521,7 +521,7 @@ class Fitter {
 
 }  // namespace
 
-OracleFitResult FitOracle(const exp::Demonstrations& demos, const OracleFitConfig& config,
+OracleFitResult FitOracle(const data::Demonstrations& demos, const OracleFitConfig& config,
                           const std::function<void(const OracleStageLog&)>& progress) {
   std::string error;
   const bool valid = config.Validate(&error);

@@ -10,9 +10,9 @@
 
 namespace thor::exp {
 
-Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
-                             const ExpertRolloutConfig& config,
-                             const std::function<void(int64_t steps)>& progress) {
+data::Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy,
+                                   const nn::ObsFilter& filter, const ExpertRolloutConfig& config,
+                                   const std::function<void(int64_t steps)>& progress) {
   const envs::Space& action_space = env.action_space();
   const bool discrete = action_space.is_discrete();
   Require(config.min_steps >= 1, Str("demonstrations: min_steps must be >= 1, got ", config.min_steps));
@@ -26,7 +26,7 @@ Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy, const nn:
               policy.kind() == nn::PolicyKind::kCategorical ? " categorical" : " Gaussian",
               ") do not fit ", env.id(), "'s action space ", action_space.ToString()));
 
-  Demonstrations demos;
+  data::Demonstrations demos;
   demos.info.env_id = env.id();
   demos.info.horizon = env.horizon();
   demos.info.obs_dim = env.obs_dim();
@@ -43,7 +43,7 @@ Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy, const nn:
   int64_t total = 0;
   for (int64_t e = 0; total < config.min_steps; ++e) {
     // one whole episode
-    Episode ep;
+    data::Episode ep;
     ep.id = e;
     const uint64_t reset_seed = DeriveSeed(config.seed, Str("demos/reset/", e));
     ep.seed = static_cast<int64_t>(reset_seed >> 1);  // HDF5 int64; the reset uses this value

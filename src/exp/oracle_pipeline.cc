@@ -14,7 +14,7 @@
 #include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
 #include "thor/envs/registry.h"
-#include "thor/exp/demonstrations.h"
+#include "thor/data/demonstrations.h"
 #include "thor/exp/expert_rollout.h"
 
 namespace thor::exp {
@@ -76,7 +76,7 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line) {
   rc.seed = o.seed;
   rc.deterministic = o.deterministic;
   ProgressLine progress(static_cast<long>(o.steps));
-  exp::Demonstrations demos = exp::RollOutExpert(
+  data::Demonstrations demos = exp::RollOutExpert(
       *env, ckpt.policy, ckpt.filter, rc,
       [&](int64_t steps) { progress.Update(static_cast<long>(steps), "steps"); });
   progress.Finish();
@@ -84,12 +84,12 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line) {
   producer["command"] = command_line;
   producer["expert_env"] = expert_env;
   demos.info.producer = producer.dump();
-  exp::SaveDemonstrations(o.out, demos);
+  data::SaveDemonstrations(o.out, demos);
 
   // undiscounted returns and how the episodes ended
   double sum = 0, sq = 0;
   int terminated = 0;
-  for (const exp::Episode& ep : demos.episodes) {
+  for (const data::Episode& ep : demos.episodes) {
     const double g = ep.rewards.sum();
     sum += g;
     sq += g * g;
@@ -131,7 +131,7 @@ void PrintAccuracy(const char* name, const algos::OracleAccuracy& a) {
 
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line) {
   const algos::OracleFitConfig config = OracleConfig(o);
-  const exp::Demonstrations demos = exp::LoadDemonstrations(o.demos);
+  const data::Demonstrations demos = data::LoadDemonstrations(o.demos);
   std::printf("oracle: %s on %s (H %d, %zu episodes, %lld steps), gamma %g\n",
               algos::OracleFitMethodName(config.method), demos.info.env_id.c_str(), demos.info.horizon,
               demos.episodes.size(), static_cast<long long>(demos.total_steps()), config.discount);

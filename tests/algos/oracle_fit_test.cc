@@ -54,8 +54,8 @@ TEST(OracleTargetsTest, LongLookaheadIsTheMonteCarloReturn) {
   EXPECT_EQ(g(0), 2.75 + 0.125 * 8);
 }
 
-exp::Episode ThreeStepEpisode(bool terminated, bool truncated, int t0) {
-  exp::Episode ep;
+data::Episode ThreeStepEpisode(bool terminated, bool truncated, int t0) {
+  data::Episode ep;
   ep.observations = Mat::Zero(1, 4);
   ep.actions = Mat::Zero(1, 3);
   ep.rewards = V({1, 2, 3});
@@ -107,8 +107,8 @@ TEST(OracleTargetsTest, ScheduleLookaheads) {
 // step; horizon 8; an episode terminates (absorbing) when x passes 0.95, else it is truncated at H.
 // Its value is a function of (x, t) that the MC returns give exactly, with a kink at termination.
 
-exp::Demonstrations Toy(int episodes, uint64_t seed) {
-  exp::Demonstrations d;
+data::Demonstrations Toy(int episodes, uint64_t seed) {
+  data::Demonstrations d;
   d.info.env_id = "Toy-v0";
   d.info.horizon = 8;
   d.info.obs_dim = 1;
@@ -116,7 +116,7 @@ exp::Demonstrations Toy(int episodes, uint64_t seed) {
   d.info.action_n = 2;
   Rng rng(seed);
   for (int e = 0; e < episodes; ++e) {
-    exp::Episode ep;
+    data::Episode ep;
     ep.id = e;
     std::vector<double> xs{rng.Uniform(-0.2, 0.5)};
     std::vector<double> rs;
@@ -153,7 +153,7 @@ OracleFitConfig SmallConfig(OracleFitMethod method) {
 }
 
 TEST(OracleFitTest, EveryMethodLearnsTheToyValue) {
-  const exp::Demonstrations d = Toy(200, 1);
+  const data::Demonstrations d = Toy(200, 1);
   for (OracleFitMethod m :
        {OracleFitMethod::kTdSchedule, OracleFitMethod::kTd0, OracleFitMethod::kMonteCarlo}) {
     OracleFitConfig c = SmallConfig(m);
@@ -197,7 +197,7 @@ TEST(OracleFitTest, WithoutTimeInputTheValueIgnoresTheStep) {
 }
 
 TEST(OracleFitTest, StagesFollowTheSchedule) {
-  const exp::Demonstrations d = Toy(20, 2);
+  const data::Demonstrations d = Toy(20, 2);
   const OracleFitResult r = FitOracle(d, SmallConfig(OracleFitMethod::kTdSchedule));
   std::vector<std::string> names;
   for (const OracleStageLog& s : r.stages) names.push_back(s.name);
@@ -210,7 +210,7 @@ TEST(OracleFitTest, StagesFollowTheSchedule) {
 }
 
 TEST(OracleFitTest, SeededAndDeterministic) {
-  const exp::Demonstrations d = Toy(30, 3);
+  const data::Demonstrations d = Toy(30, 3);
   OracleFitConfig c = SmallConfig(OracleFitMethod::kTdSchedule);
   const OracleFitResult a = FitOracle(d, c);
   const OracleFitResult b = FitOracle(d, c);
@@ -223,14 +223,14 @@ TEST(OracleFitTest, SeededAndDeterministic) {
 }
 
 TEST(OracleFitTest, StandardisationUsesTheTrainingEpisodes) {
-  const exp::Demonstrations d = Toy(10, 4);
+  const data::Demonstrations d = Toy(10, 4);
   OracleFitConfig c = SmallConfig(OracleFitMethod::kMonteCarlo);
   c.holdout_fraction = 0;
   c.mc_epochs = 1;
   const OracleFitResult r = FitOracle(d, c);
   // mean and population std of (x, t) over every s_0 .. s_T
   double n = 0, sx = 0, st = 0;
-  for (const exp::Episode& ep : d.episodes)
+  for (const data::Episode& ep : d.episodes)
     for (int j = 0; j <= ep.length(); ++j) {
       n += 1;
       sx += ep.observations(0, j);
@@ -239,7 +239,7 @@ TEST(OracleFitTest, StandardisationUsesTheTrainingEpisodes) {
   EXPECT_NEAR(r.oracle.input_mean()(0), sx / n, 1e-12);
   EXPECT_NEAR(r.oracle.input_mean()(1), st / n, 1e-12);
   double vt = 0;
-  for (const exp::Episode& ep : d.episodes)
+  for (const data::Episode& ep : d.episodes)
     for (int j = 0; j <= ep.length(); ++j) vt += (j - st / n) * (j - st / n);
   EXPECT_NEAR(r.oracle.input_std()(1), std::sqrt(vt / n), 1e-12);
   EXPECT_TRUE(r.holdout_episodes.empty());
@@ -247,7 +247,7 @@ TEST(OracleFitTest, StandardisationUsesTheTrainingEpisodes) {
 }
 
 TEST(OracleFitTest, RejectsBadConfig) {
-  const exp::Demonstrations d = Toy(3, 5);
+  const data::Demonstrations d = Toy(3, 5);
   OracleFitConfig c;
   c.discount = 1.5;
   EXPECT_THROW(FitOracle(d, c), Error);
@@ -270,7 +270,7 @@ TEST(OracleFitTest, RejectsBadConfig) {
 // accuracy by hand, with V^e = 0: rmse = sqrt(mean G^2), r2 = 1 - mean G^2 / var G
 
 TEST(OracleAccuracyTest, ZeroOracleAgainstHandComputedReturns) {
-  exp::Demonstrations d = Toy(2, 9);
+  data::Demonstrations d = Toy(2, 9);
   d.episodes[0] = ThreeStepEpisode(true, false, 0);   // G = (2.75, 3.5, 3) at gamma 0.5
   d.episodes[0].id = 0;
   d.episodes[1] = ThreeStepEpisode(false, false, 0);

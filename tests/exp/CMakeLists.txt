@@ -1,8 +1,6 @@
 thor_add_test(exp_test
-  SOURCES curves_test.cc demonstrations_test.cc experiment_config_test.cc expert_rollout_test.cc sweep_test.cc
+  SOURCES curves_test.cc experiment_config_test.cc expert_rollout_test.cc sweep_test.cc
   LABELS unit)
-target_include_directories(exp_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(exp_test PRIVATE ${HDF5_C_LIBRARIES})
 thor_add_test(oracle_cli_test SOURCES oracle_cli_test.cc LABELS integration)
 add_dependencies(oracle_cli_test thor_cli)
 thor_add_test(reproduce_cli_test SOURCES reproduce_cli_test.cc LABELS integration)

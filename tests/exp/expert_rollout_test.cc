@@ -51,7 +51,7 @@ TEST(ExpertRolloutTest, WholeEpisodesUntilEnoughStepsAndReplayable) {
   Walk env;
   const nn::Policy policy = RightLeaning();
   const nn::ObsFilter filter(1);
-  const Demonstrations d = RollOutExpert(env, policy, filter, {.min_steps = 50, .seed = 5});
+  const data::Demonstrations d = RollOutExpert(env, policy, filter, {.min_steps = 50, .seed = 5});
   d.Validate("test");
   EXPECT_EQ(d.info.env_id, "Walk-v0");
   EXPECT_EQ(d.info.horizon, 6);
@@ -60,7 +60,7 @@ TEST(ExpertRolloutTest, WholeEpisodesUntilEnoughStepsAndReplayable) {
   EXPECT_GE(d.total_steps(), 50);
   EXPECT_LT(d.total_steps() - d.episodes.back().length(), 50);
   bool some_terminated = false, some_truncated = false;
-  for (const Episode& ep : d.episodes) {
+  for (const data::Episode& ep : d.episodes) {
     // each episode ends exactly once, at its last step
     EXPECT_TRUE(ep.terminations.back() || ep.truncations.back());
     some_terminated |= ep.terminations.back() != 0;
@@ -89,9 +89,9 @@ TEST(ExpertRolloutTest, SeededAndStochastic) {
   Walk env;
   const nn::Policy policy = RightLeaning();
   const nn::ObsFilter filter(1);
-  const Demonstrations a = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 1});
-  const Demonstrations b = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 1});
-  const Demonstrations c = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 2});
+  const data::Demonstrations a = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 1});
+  const data::Demonstrations b = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 1});
+  const data::Demonstrations c = RollOutExpert(env, policy, filter, {.min_steps = 40, .seed = 2});
   ASSERT_EQ(a.episodes.size(), b.episodes.size());
   for (size_t e = 0; e < a.episodes.size(); ++e) {
     EXPECT_EQ(a.episodes[e].actions, b.episodes[e].actions);

@@ -10,7 +10,7 @@
 #include "thor/algos/oracle.h"
 #include "thor/algos/oracle_fit.h"
 #include "thor/core/file_io.h"
-#include "thor/exp/demonstrations.h"
+#include "thor/data/demonstrations.h"
 
 namespace thor {
 namespace {
@@ -38,7 +38,7 @@ TEST_F(OracleCliTest, DemosThenOracle) {
                                                    dir_ + "/demos.h5 --seed 3");
   ASSERT_EQ(demos.exit_code, 0) << demos.err;
   EXPECT_THAT(demos.out, HasSubstr("CartPole-v1 H=50"));
-  const exp::Demonstrations d = exp::LoadDemonstrations(dir_ + "/demos.h5");
+  const data::Demonstrations d = data::LoadDemonstrations(dir_ + "/demos.h5");
   EXPECT_EQ(d.info.env_id, "CartPole-v1");
   EXPECT_EQ(d.info.horizon, 50);
   EXPECT_GE(d.total_steps(), 300);
@@ -63,9 +63,9 @@ TEST_F(OracleCliTest, RecordsOnAnotherTaskWithItsOwnRewards) {
   const testing::CliResult r = testing::RunCli("demos --expert " + dir_ + "/expert --env SR-CartPole --horizon 20 "
                                                "--steps 100 --out " + dir_ + "/sr.h5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const exp::Demonstrations d = exp::LoadDemonstrations(dir_ + "/sr.h5");
+  const data::Demonstrations d = data::LoadDemonstrations(dir_ + "/sr.h5");
   EXPECT_EQ(d.info.env_id, "SR-CartPole");
-  for (const exp::Episode& ep : d.episodes)
+  for (const data::Episode& ep : d.episodes)
     for (int t = 0; t < ep.length(); ++t)  // reward only on the step reaching H without failure
       EXPECT_EQ(ep.rewards(t), (t == 19 && !ep.terminations[t]) ? 1.0 : 0.0);
 }

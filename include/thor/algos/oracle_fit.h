@@ -29,7 +29,7 @@
 #include "thor/algos/oracle.h"
 #include "thor/core/json_config.h"
 #include "thor/core/types.h"
-#include "thor/exp/demonstrations.h"
+#include "thor/data/demonstrations.h"
 #include "thor/nn/adam.h"
 #include "thor/nn/mlp.h"
 
@@ -51,7 +51,7 @@ void DiscountedReturns(const Eigen::Ref<const Vec>& rewards, double discount, do
 // replaced by 0 at step indices >= horizon and at s_T when the episode is finished (terminated or at
 // the horizon). lookahead >= 1 gives NStepTargets; lookahead = 0 the Monte-Carlo returns (0 after
 // the path end, whatever `values` holds).
-void EpisodeTargets(const exp::Episode& episode, int horizon, const Eigen::Ref<const Vec>& values,
+void EpisodeTargets(const data::Episode& episode, int horizon, const Eigen::Ref<const Vec>& values,
                     double discount, int lookahead, Eigen::Ref<Vec> targets);
 
 // The lookaheads of the TD schedule: max, max - stride, ..., down to 1 (or the last value >= 1 and
@@ -167,11 +167,11 @@ struct OracleFitResult {
 
 // Accuracy of `oracle` on the episodes `which` of `demos` (all if empty) with `bins` step-index bins
 // over [0, horizon).
-OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const exp::Demonstrations& demos,
+OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const data::Demonstrations& demos,
                               const std::vector<int>& which, double discount, int bins = 10);
 
 // Fits V^e to `demos` (validated) by `config`. `progress`, if set, is called after every stage.
-OracleFitResult FitOracle(const exp::Demonstrations& demos, const OracleFitConfig& config,
+OracleFitResult FitOracle(const data::Demonstrations& demos, const OracleFitConfig& config,
                           const std::function<void(const OracleStageLog&)>& progress = {});
 
 // ------------------------------------------------------------------------------------------------

@@ -12,7 +12,7 @@
 #include <functional>
 
 #include "thor/envs/env.h"
-#include "thor/exp/demonstrations.h"
+#include "thor/data/demonstrations.h"
 #include "thor/nn/obs_filter.h"
 #include "thor/nn/policy.h"
 
@@ -27,9 +27,9 @@ struct ExpertRolloutConfig {
 // Rolls out `policy` on `env` (time limit as set on env). info.producer / commit are left to the
 // caller except commit, which is set to this binary's. Throws thor::Error if the policy does not fit
 // the env's spaces.
-Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
-                             const ExpertRolloutConfig& config,
-                             const std::function<void(int64_t steps)>& progress = {});
+data::Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy,
+                                   const nn::ObsFilter& filter, const ExpertRolloutConfig& config,
+                                   const std::function<void(int64_t steps)>& progress = {});
 
 }  // namespace thor::exp
 

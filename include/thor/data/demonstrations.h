@@ -19,8 +19,8 @@
 // Reading accepts float32 observations and rewards, integer or bool flags, (T, 1) discrete actions,
 // and (T+1,) observations for obs_dim = 1. Unknown groups and datasets (e.g. Minari's `infos`) are
 // ignored. Episodes are ordered by id.
-#ifndef THOR_EXP_DEMONSTRATIONS_H_
-#define THOR_EXP_DEMONSTRATIONS_H_
+#ifndef THOR_DATA_DEMONSTRATIONS_H_
+#define THOR_DATA_DEMONSTRATIONS_H_
 
 #include <cstdint>
 #include <string>
@@ -28,7 +28,7 @@
 
 #include "thor/core/types.h"
 
-namespace thor::exp {
+namespace thor::data {
 
 // One episode s_0, a_0, r_0, ..., s_{T-1}, a_{T-1}, r_{T-1}, s_T. One sample per column.
 struct Episode {
@@ -83,6 +83,6 @@ Demonstrations LoadDemonstrations(const std::string& path);
 void CheckDemonstrationsMatch(const Demonstrations& demos, const std::string& path,
                               const std::string& env_id, int obs_dim);
 
-}  // namespace thor::exp
+}  // namespace thor::data
 
-#endif  // THOR_EXP_DEMONSTRATIONS_H_
+#endif  // THOR_DATA_DEMONSTRATIONS_H_

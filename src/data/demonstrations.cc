@@ -1,4 +1,4 @@
-#include "thor/exp/demonstrations.h"
+#include "thor/data/demonstrations.h"
 
 #include <hdf5.h>
 #include <unistd.h>
@@ -15,7 +15,7 @@
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 
-namespace thor::exp {
+namespace thor::data {
 namespace {
 
 constexpr const char* kFormatName = "thor-demonstrations";
@@ -574,4 +574,4 @@ void CheckDemonstrationsMatch(const Demonstrations& demos, const std::string& pa
                     ", expected ", obs_dim, " for '", env_id, "'"));
 }
 
-}  // namespace thor::exp
+}  // namespace thor::data

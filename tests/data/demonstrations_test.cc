@@ -1,4 +1,4 @@
-#include "thor/exp/demonstrations.h"
+#include "thor/data/demonstrations.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include "testing/run_cli.h"
 #include "thor/core/error.h"
 
-namespace thor::exp {
+namespace thor::data {
 namespace {
 
 using ::testing::AllOf;
@@ -327,4 +327,4 @@ TEST_F(DemonstrationsTest, MismatchedTask) {
 }
 
 }  // namespace
-}  // namespace thor::exp
+}  // namespace thor::data
