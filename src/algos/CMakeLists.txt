@@ -2,6 +2,7 @@ target_sources(thor PRIVATE
   advantage.cc
   checkpoint.cc
   critic.cc
+  mlp_oracle.cc
   oracle.cc
   oracle_file.cc
   oracle_fit.cc

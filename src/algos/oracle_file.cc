@@ -1,10 +1,5 @@
-// The oracle file written by `thor oracle` and read by LoadOracle (thor/algos/oracle.h):
-//   {"format": "thor-oracle", "format_version": 2, "env_id": ..., "horizon": H, "obs_dim": d,
-//    "discount": gamma, "input_mean": [d + 1], "input_std": [d + 1], "target_mean": .., "target_scale": ..,
-//    "time_input": bool (version 2; version 1 files have none and use t),
-//    "network": {"sizes", "activation", "params"}, "meta": {...}, "checksum": "<16 hex digits>"}
-// The checksum is FNV-1a 64 of the compact dump of the object without "checksum" (nlohmann's dump
-// is canonical: sorted keys, shortest round-trip doubles), so an edited or damaged file is refused.
+#include "thor/algos/oracle_file.h"
+
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +8,6 @@
 #include <vector>
 
 #include "thor/algos/oracle.h"
-#include "thor/algos/oracle_fit.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/json_config.h"

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "thor/algos/checkpoint.h"
+#include "thor/algos/oracle_file.h"
 #include "thor/core/build_info.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"

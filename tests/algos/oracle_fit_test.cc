@@ -3,22 +3,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cinttypes>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
 
-#include "testing/run_cli.h"
 #include "thor/core/error.h"
-#include "thor/core/file_io.h"
 #include "thor/core/rng.h"
 
 namespace thor::algos {
 namespace {
 
-using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 Vec V(std::initializer_list<double> x) {
@@ -291,134 +284,6 @@ TEST(OracleAccuracyTest, ZeroOracleAgainstHandComputedReturns) {
   EXPECT_EQ(acc.bin_edges, (std::vector<int>{0, 2, 4, 6, 8}));
   EXPECT_EQ(acc.bin_states, (std::vector<int64_t>{4, 2, 0, 0}));
   EXPECT_NEAR(acc.bin_rmse[1], std::sqrt((3.0 * 3 + 4.0 * 4) / 2), 1e-12);
-}
-
-// ------------------------------------------------------------------------------------------------
-// the network oracle and its file
-
-MlpOracle SomeOracle() {
-  nn::Mlp net(/*in_dim=*/3, {5}, /*out_dim=*/1);
-  Rng rng(11);
-  net.InitGlorot(rng, 1.0);
-  return MlpOracle(net, V({0.5, -1, 10}), V({2, 0.25, 5}), /*target_mean=*/-40, /*target_scale=*/7,
-                   /*horizon=*/20);
-}
-
-TEST(MlpOracleTest, StandardisesInputsAndScalesOutputs) {
-  const MlpOracle oracle = SomeOracle();
-  Mat obs(2, 3);
-  obs << 1, 2, 3, 4, 5, 6;
-  IVec t(3);
-  t << 0, 7, 20;
-  Mat features(3, 3);
-  oracle.Features(obs, t, features);
-  EXPECT_DOUBLE_EQ(features(0, 1), (2 - 0.5) / 2);
-  EXPECT_DOUBLE_EQ(features(1, 1), (5 + 1) / 0.25);
-  EXPECT_DOUBLE_EQ(features(2, 1), (7 - 10) / 5.0);
-  Vec v(3);
-  oracle.Values(obs, t, v);
-  const Mat net_out = oracle.net().Predict(features);
-  EXPECT_DOUBLE_EQ(v(0), -40 + 7 * net_out(0, 0));
-  EXPECT_DOUBLE_EQ(v(1), -40 + 7 * net_out(0, 1));
-  EXPECT_EQ(v(2), 0.0);  // t = H: the value after the horizon is 0
-  // one column at a time gives the same numbers
-  Vec single(1);
-  oracle.Values(obs.col(1), t.segment(1, 1), single);
-  EXPECT_EQ(single(0), v(1));
-}
-
-class OracleFileTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = thor::testing::MakeTempDir("oracle");
-    path_ = dir_ + "/oracle.json";
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string LoadError() const {
-    try {
-      LoadOracle(path_);
-    } catch (const Error& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "no error";
-    return "";
-  }
-  std::string dir_, path_;
-};
-
-TEST_F(OracleFileTest, RoundTripGivesTheSameValues) {
-  const MlpOracle oracle = SomeOracle();
-  SaveOracle(path_, oracle, "Toy-v0", 0.99, Json{{"note", "test"}});
-  const std::unique_ptr<CostToGoOracle> loaded = LoadOracle(path_);
-  ASSERT_EQ(loaded->obs_dim(), 2);
-  Mat obs = Mat::Random(2, 50);
-  IVec t(50);
-  for (int j = 0; j < 50; ++j) t(j) = j % 25;
-  Vec a(50), b(50);
-  oracle.Values(obs, t, a);
-  loaded->Values(obs, t, b);
-  EXPECT_EQ(a, b);
-  const OracleFile file = ReadOracleFile(path_);
-  EXPECT_EQ(file.env_id, "Toy-v0");
-  EXPECT_EQ(file.discount, 0.99);
-  EXPECT_EQ(file.meta["note"], "test");
-  EXPECT_EQ(file.oracle.horizon(), 20);
-  EXPECT_TRUE(file.oracle.time_input());
-}
-
-TEST_F(OracleFileTest, TimeInputIsSavedAndVersionOneFilesUseTheStep) {
-  const MlpOracle base = SomeOracle();
-  const MlpOracle untimed(base.net(), base.input_mean(), base.input_std(), base.target_mean(),
-                          base.target_scale(), base.horizon(), /*time_input=*/false);
-  SaveOracle(path_, untimed, "Toy-v0", 0.99, Json::object());
-  EXPECT_FALSE(ReadOracleFile(path_).oracle.time_input());
-  // rewrites the file with `j` under a valid checksum (FNV-1a 64 of the body, as SaveOracle)
-  const auto reseal = [&](Json j) {
-    j.erase("checksum");
-    char hex[17];
-    std::snprintf(hex, sizeof(hex), "%016" PRIx64, HashName(j.dump()));
-    j["checksum"] = hex;
-    WriteFileAtomic(path_, j.dump());
-  };
-  // a version-1 file (no key) is read as the time-input oracle it was
-  Json j = Json::parse(ReadFile(path_));
-  j.erase("time_input");
-  j["format_version"] = 1;
-  reseal(j);
-  EXPECT_TRUE(ReadOracleFile(path_).oracle.time_input());
-  // version 2 requires the key
-  j["format_version"] = 2;
-  reseal(j);
-  EXPECT_THAT(LoadError(), HasSubstr("missing key 'time_input'"));
-}
-
-TEST_F(OracleFileTest, TruncatedFile) {
-  SaveOracle(path_, SomeOracle(), "Toy-v0", 0.99, Json::object());
-  std::filesystem::resize_file(path_, std::filesystem::file_size(path_) / 2);
-  EXPECT_THAT(LoadError(), AllOf(HasSubstr(path_), HasSubstr("not valid JSON")));
-}
-
-TEST_F(OracleFileTest, ModifiedParameterFailsTheChecksum) {
-  SaveOracle(path_, SomeOracle(), "Toy-v0", 0.99, Json::object());
-  Json j = Json::parse(ReadFile(path_));
-  j["network"]["params"][3] = 0.125;
-  WriteFileAtomic(path_, j.dump());
-  EXPECT_THAT(LoadError(), AllOf(HasSubstr(path_), HasSubstr("checksum mismatch")));
-}
-
-TEST_F(OracleFileTest, WrongVersionMissingKeyAndMissingFile) {
-  EXPECT_THAT(LoadError(), AllOf(HasSubstr(path_), HasSubstr("cannot read")));
-  SaveOracle(path_, SomeOracle(), "Toy-v0", 0.99, Json::object());
-  Json j = Json::parse(ReadFile(path_));
-  j["format_version"] = 7;
-  WriteFileAtomic(path_, j.dump());
-  EXPECT_THAT(LoadError(), HasSubstr("format_version 7 is not supported"));
-  j["format_version"] = 1;
-  j.erase("input_std");
-  WriteFileAtomic(path_, j.dump());
-  EXPECT_THAT(LoadError(), HasSubstr("missing key 'input_std'"));
-  WriteFileAtomic(path_, R"({"format": "thor-policy"})");
-  EXPECT_THAT(LoadError(), HasSubstr("expected 'thor-oracle'"));
 }
 
 }  // namespace

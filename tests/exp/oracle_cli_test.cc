@@ -8,7 +8,7 @@
 #include "testing/run_cli.h"
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/oracle.h"
-#include "thor/algos/oracle_fit.h"
+#include "thor/algos/oracle_file.h"
 #include "thor/core/file_io.h"
 #include "thor/data/demonstrations.h"
 

@@ -40,8 +40,8 @@ class ZeroOracle final : public CostToGoOracle {
 };
 
 // Loads an oracle written by `thor oracle` from `path`. Throws thor::Error naming the path and the
-// problem (missing, truncated, corrupt, wrong version). Defined by the oracle pipeline
-// (src/algos/oracle_file.cc).
+// problem (missing, truncated, corrupt, wrong version). Defined with the oracle file
+// (thor/algos/oracle_file.h).
 std::unique_ptr<CostToGoOracle> LoadOracle(const std::string& path);
 
 }  // namespace thor::algos

@@ -1,5 +1,5 @@
 // Training the oracle V^e from expert demonstrations by TD learning (spec thor.md §6, the authors'
-// procedure), and the network oracle it produces.
+// procedure); the network oracle it produces is algos/mlp_oracle.h, its file algos/oracle_file.h.
 //
 // Network: input (raw observation, step index t) standardised by the training demonstrations' mean and
 // std; one hidden layer of 64 tanh units; linear output; MSE + l2 * sum of squared weights (biases
@@ -26,12 +26,12 @@
 #include <string>
 #include <vector>
 
+#include "thor/algos/mlp_oracle.h"
 #include "thor/algos/oracle.h"
 #include "thor/core/json_config.h"
 #include "thor/core/types.h"
 #include "thor/data/demonstrations.h"
 #include "thor/nn/adam.h"
-#include "thor/nn/mlp.h"
 
 namespace thor::algos {
 
@@ -59,42 +59,6 @@ void EpisodeTargets(const data::Episode& episode, int horizon, const Eigen::Ref<
 std::vector<int> TdScheduleLookaheads(int max_lookahead, int stride);
 
 // ------------------------------------------------------------------------------------------------
-
-// V^e as a network on standardised (raw observation, t); 0 for t >= horizon (spec §1). Without the
-// time input (`time_input` false) the t feature is held at 0, so V^e is a function of the state alone,
-// the stationary V^e of the paper: the network keeps its obs_dim + 1 inputs, the last one unused.
-class MlpOracle final : public CostToGoOracle {
- public:
-  MlpOracle() = default;
-  MlpOracle(nn::Mlp net, Vec input_mean, Vec input_std, double target_mean, double target_scale,
-            int horizon, bool time_input = true);
-
-  void Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
-              Eigen::Ref<Vec> out) const override;
-  int obs_dim() const override { return static_cast<int>(input_mean_.size()) - 1; }
-
-  // Standardised network inputs (obs_dim + 1 rows) for raw observations and step indices.
-  void Features(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
-                Eigen::Ref<Mat> features) const;
-
-  const nn::Mlp& net() const { return net_; }
-  nn::Mlp& mutable_net() { return net_; }
-  const Vec& input_mean() const { return input_mean_; }
-  const Vec& input_std() const { return input_std_; }
-  double target_mean() const { return target_mean_; }
-  double target_scale() const { return target_scale_; }
-  int horizon() const { return horizon_; }
-  bool time_input() const { return time_input_; }
-
- private:
-  nn::Mlp net_;
-  Vec input_mean_;  // obs_dim + 1 (the last entry is for t)
-  Vec input_std_;
-  double target_mean_ = 0.0;   // V = target_mean + target_scale * net output
-  double target_scale_ = 1.0;
-  int horizon_ = 0;
-  bool time_input_ = true;
-};
 
 enum class OracleFitMethod { kTdSchedule, kTd0, kMonteCarlo };
 // Parses "td-schedule" / "td0" / "mc"; throws thor::Error otherwise.
@@ -173,26 +137,6 @@ OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const data::Demonstr
 // Fits V^e to `demos` (validated) by `config`. `progress`, if set, is called after every stage.
 OracleFitResult FitOracle(const data::Demonstrations& demos, const OracleFitConfig& config,
                           const std::function<void(const OracleStageLog&)>& progress = {});
-
-// ------------------------------------------------------------------------------------------------
-// The oracle file (src/algos/oracle_file.cc): JSON, format "thor-oracle" version 1, holding the task,
-// the horizon and discount, the input standardisation, the target scale, the network, the fit report
-// (`meta`), and an FNV-1a checksum of the canonical dump of everything else. LoadOracle (oracle.h)
-// reads it.
-
-// Writes `oracle` atomically to `path`. `meta` (e.g. the fit report and the demonstrations' path) is
-// stored as given; `env_id` and `discount` are checked by readers that care.
-void SaveOracle(const std::string& path, const MlpOracle& oracle, const std::string& env_id,
-                double discount, const Json& meta);
-
-// Reads an oracle file with its header; throws thor::Error naming the path and the problem.
-struct OracleFile {
-  MlpOracle oracle;
-  std::string env_id;
-  double discount = 0.0;
-  Json meta;
-};
-OracleFile ReadOracleFile(const std::string& path);
 
 }  // namespace thor::algos
 
