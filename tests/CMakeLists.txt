@@ -24,3 +24,15 @@ add_subdirectory(nn)
 add_subdirectory(algos)
 add_subdirectory(exp)
 add_subdirectory(tabular)
+
+# The include graph: #include arrows between modules point down only (cmake/CheckIncludeGraph.cmake).
+add_test(NAME include_graph
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckIncludeGraph.cmake)
+set_tests_properties(include_graph PROPERTIES LABELS unit)
+# the check itself fails on a tree with an upward arrow and a same-level arrow, naming both
+add_test(NAME include_graph_rejects_violations
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/include_graph/violations
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckIncludeGraph.cmake)
+set_tests_properties(include_graph_rejects_violations PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "2 forbidden arrow.*algos -> exp points up.*nn -> envs joins two modules of level 1")
