@@ -35,20 +35,20 @@ void BM_TrpoIteration(benchmark::State& state) {
   const int h = int(state.range(0));
   thor::algos::PolicySearchConfig c;
   c.env = "CartPole-v1";
-  c.algo = "trpo";
+  c.algo = thor::algos::Algo::kTrpo;
   c.seed = 1;
   c.policy_hidden = c.critic_hidden = {h, h};
   c.timesteps_per_batch = 5000;
   c.num_envs = int(state.range(1));
-  c.precision = state.range(2) != 0 ? "float32" : "float64";
-  thor::algos::PolicySearch search(c, nullptr);
+  c.precision = state.range(2) != 0 ? thor::nn::Precision::kFloat32 : thor::nn::Precision::kFloat64;
+  thor::algos::PolicySearch search(c, thor::algos::BuiltinEnvFactory(c), nullptr);
   const NetCost pc(search.policy_sizes()), cc(search.critic_sizes());
   // warm up a few iterations so that episodes have a realistic length
   int it = 0;
-  for (; it < 3; ++it) search.Iterate(it, nullptr);
+  for (; it < 3; ++it) search.Iterate(it);
   double rollout = 0, adv = 0, critic = 0, policy = 0, steps = 0, macs = 0, critic_evals = 0;
   for (auto _ : state) {
-    const thor::algos::IterationReport r = search.Iterate(it++, nullptr);
+    const thor::algos::IterationStats r = search.Iterate(it++);
     rollout += r.rollout_s;
     adv += r.advantage_s;
     critic += r.critic_s;

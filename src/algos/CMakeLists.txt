@@ -3,6 +3,7 @@ target_sources(thor PRIVATE
   checkpoint.cc
   critic.cc
   evaluate.cc
+  mlp_oracle.cc
   oracle.cc
   oracle_file.cc
   oracle_fit.cc

@@ -45,7 +45,7 @@ void DiscountedReturns(const Eigen::Ref<const Vec>& rewards, double discount, do
   }
 }
 
-void EpisodeTargets(const exp::Episode& episode, int horizon, const Eigen::Ref<const Vec>& values,
+void EpisodeTargets(const data::Episode& episode, int horizon, const Eigen::Ref<const Vec>& values,
                     double discount, int lookahead, Eigen::Ref<Vec> targets) {
   const Index T = episode.length();
   THOR_CHECK_EQ(values.size(), T + 1);
@@ -69,49 +69,6 @@ std::vector<int> TdScheduleLookaheads(int max_lookahead, int stride) {
   for (int n = max_lookahead; n >= 1; n -= stride) out.push_back(n);
   if (out.back() != 1) out.push_back(1);  // the last stage is TD(0)
   return out;
-}
-
-// ------------------------------------------------------------------------------------------------
-// the network oracle
-
-MlpOracle::MlpOracle(nn::Mlp net, Vec input_mean, Vec input_std, double target_mean,
-                     double target_scale, int horizon, bool time_input)
-    : net_(std::move(net)),
-      input_mean_(std::move(input_mean)),
-      input_std_(std::move(input_std)),
-      target_mean_(target_mean),
-      target_scale_(target_scale),
-      horizon_(horizon),
-      time_input_(time_input) {
-  THOR_CHECK_EQ(input_mean_.size(), input_std_.size());
-  THOR_CHECK_EQ(net_.in_dim(), input_mean_.size());
-  THOR_CHECK_EQ(net_.out_dim(), 1);
-  THOR_CHECK_GT(horizon_, 0);
-  THOR_CHECK((input_std_.array() > 0).all());
-}
-
-void MlpOracle::Features(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
-                         Eigen::Ref<Mat> features) const {
-  const Index d = obs_dim();
-  THOR_CHECK_EQ(raw_obs.rows(), d);
-  THOR_CHECK_EQ(time_steps.size(), raw_obs.cols());
-  THOR_CHECK_EQ(features.rows(), d + 1);
-  THOR_CHECK_EQ(features.cols(), raw_obs.cols());
-  features.topRows(d) = raw_obs;
-  features.row(d) = time_steps.cast<double>().transpose();
-  features = (features.colwise() - input_mean_).array().colwise() / input_std_.array();
-  if (!time_input_) features.row(d).setZero();
-}
-
-void MlpOracle::Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
-                       Eigen::Ref<Vec> out) const {
-  THOR_CHECK_EQ(out.size(), raw_obs.cols());
-  Mat features(obs_dim() + 1, raw_obs.cols());
-  Features(raw_obs, time_steps, features);
-  // columns are independent, so the result does not depend on the batching
-  const Mat net_out = net_.Predict(features);
-  for (Index j = 0; j < out.size(); ++j)
-    out(j) = time_steps(j) >= horizon_ ? 0.0 : target_mean_ + target_scale_ * net_out(0, j);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -140,13 +97,13 @@ namespace {
 
 Json NumberOrNull(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
-IVec TimeSteps(const exp::Episode& ep, Index count) {
+IVec TimeSteps(const data::Episode& ep, Index count) {
   IVec t(count);
   for (Index j = 0; j < count; ++j) t(j) = static_cast<int>(ep.time_steps[j]);
   return t;
 }
 
-std::vector<int> AllEpisodes(const exp::Demonstrations& demos) {
+std::vector<int> AllEpisodes(const data::Demonstrations& demos) {
   std::vector<int> all(demos.episodes.size());
   std::iota(all.begin(), all.end(), 0);
   return all;
@@ -162,7 +119,7 @@ Json OracleAccuracy::ToJson() const {
               {"bin_rmse", bin_rmse},       {"bin_states", bin_states}};
 }
 
-OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const exp::Demonstrations& demos,
+OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const data::Demonstrations& demos,
                               const std::vector<int>& which_in, double discount, int bins) {
   THOR_CHECK_GE(bins, 1);
   const std::vector<int> which = which_in.empty() ? AllEpisodes(demos) : which_in;
@@ -178,7 +135,7 @@ OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const exp::Demonstra
   std::vector<double> returns, predictions;
   std::vector<int64_t> steps;
   for (int e : which) {
-    const exp::Episode& ep = demos.episodes[e];
+    const data::Episode& ep = demos.episodes[e];
     const Index T = ep.length();
     Vec g(T), v(T);
     DiscountedReturns(ep.rewards, discount, /*end_value=*/0.0, g);
@@ -251,7 +208,7 @@ struct TrainingSet {
 
 class Fitter {
  public:
-  Fitter(const exp::Demonstrations& demos, const OracleFitConfig& config, OracleFitResult* result)
+  Fitter(const data::Demonstrations& demos, const OracleFitConfig& config, OracleFitResult* result)
       : demos_(demos), config_(config), result_(result) {}
 
   void Run(const std::function<void(const OracleStageLog&)>& progress) {
@@ -334,7 +291,7 @@ class Fitter {
     Mat raw(d + 1, cols);
     IVec steps(cols);
     for (size_t k = 0; k < set_.episodes.size(); ++k) {
-      const exp::Episode& ep = demos_.episodes[set_.episodes[k]];
+      const data::Episode& ep = demos_.episodes[set_.episodes[k]];
       const Index T = ep.length();
       raw.block(0, set_.first_col[k], d, T + 1) = ep.observations;
       for (Index j = 0; j <= T; ++j) {
@@ -353,7 +310,7 @@ class Fitter {
     mc_targets_.resize(static_cast<Index>(set_.sample_cols.size()));
     Index offset = 0;
     for (int e : set_.episodes) {
-      const exp::Episode& ep = demos_.episodes[e];
+      const data::Episode& ep = demos_.episodes[e];
       DiscountedReturns(ep.rewards, config_.discount, /*end_value=*/0.0,
                         mc_targets_.segment(offset, ep.length()));
       offset += ep.length();
@@ -382,7 +339,7 @@ class Fitter {
     Vec targets(static_cast<Index>(set_.sample_cols.size()));
     Index offset = 0;
     for (size_t k = 0; k < set_.episodes.size(); ++k) {
-      const exp::Episode& ep = demos_.episodes[set_.episodes[k]];
+      const data::Episode& ep = demos_.episodes[set_.episodes[k]];
       const Index T = ep.length();
       const Vec net_values = out.block(0, set_.first_col[k], 1, T + 1).transpose();
       const Vec values = oracle.target_mean() + oracle.target_scale() * net_values.array();
@@ -431,7 +388,7 @@ class Fitter {
     return batches ? loss_sum / batches : 0.0;
   }
 
-  const exp::Demonstrations& demos_;
+  const data::Demonstrations& demos_;
   const OracleFitConfig& config_;
   OracleFitResult* result_;
   TrainingSet set_;
@@ -443,7 +400,7 @@ class Fitter {
 
 }  // namespace
 
-OracleFitResult FitOracle(const exp::Demonstrations& demos, const OracleFitConfig& config,
+OracleFitResult FitOracle(const data::Demonstrations& demos, const OracleFitConfig& config,
                           const std::function<void(const OracleStageLog&)>& progress) {
   std::string error;
   const bool valid = config.Validate(&error);

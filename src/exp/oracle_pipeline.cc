@@ -8,13 +8,14 @@
 #include <functional>
 
 #include "thor/algos/checkpoint.h"
+#include "thor/algos/oracle_file.h"
 #include "thor/core/build_info.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 #include "thor/core/run_dir.h"
 #include "thor/envs/registry.h"
-#include "thor/exp/demonstrations.h"
+#include "thor/data/demonstrations.h"
 #include "thor/exp/expert_rollout.h"
 
 namespace thor::exp {
@@ -78,17 +79,17 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line, const M
   rc.min_steps = o.steps;
   rc.seed = o.seed;
   rc.deterministic = o.deterministic;
-  exp::Demonstrations demos = exp::RollOutExpert(*env, ckpt.policy, ckpt.filter, rc);
+  data::Demonstrations demos = exp::RollOutExpert(*env, ckpt.policy, ckpt.filter, rc);
   Json producer = DemosStamp(o);
   producer["command"] = command_line;
   producer["expert_env"] = expert_env;
   demos.info.producer = producer.dump();
-  exp::SaveDemonstrations(o.out, demos);
+  data::SaveDemonstrations(o.out, demos);
 
   // undiscounted returns and how the episodes ended
   double sum = 0, sq = 0;
   int terminated = 0;
-  for (const exp::Episode& ep : demos.episodes) {
+  for (const data::Episode& ep : demos.episodes) {
     const double g = ep.rewards.sum();
     sum += g;
     sq += g * g;
@@ -130,7 +131,7 @@ void SayAccuracy(const MessageSink& say, const char* name, const algos::OracleAc
 
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line, const MessageSink& say) {
   const algos::OracleFitConfig config = OracleConfig(o);
-  const exp::Demonstrations demos = exp::LoadDemonstrations(o.demos);
+  const data::Demonstrations demos = data::LoadDemonstrations(o.demos);
   Say(say, Printf("oracle: %s on %s (H %d, %zu episodes, %lld steps), gamma %g",
               EnumName(config.method), demos.info.env_id.c_str(), demos.info.horizon,
               demos.episodes.size(), static_cast<long long>(demos.total_steps()), config.discount));

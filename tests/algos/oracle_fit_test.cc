@@ -3,22 +3,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cinttypes>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
 
-#include "testing/run_cli.h"
 #include "thor/core/error.h"
-#include "thor/core/file_io.h"
 #include "thor/core/rng.h"
 
 namespace thor::algos {
 namespace {
 
-using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 Vec V(std::initializer_list<double> x) {
@@ -54,8 +47,8 @@ TEST(OracleTargetsTest, LongLookaheadIsTheMonteCarloReturn) {
   EXPECT_EQ(g(0), 2.75 + 0.125 * 8);
 }
 
-exp::Episode ThreeStepEpisode(bool terminated, bool truncated, int t0) {
-  exp::Episode ep;
+data::Episode ThreeStepEpisode(bool terminated, bool truncated, int t0) {
+  data::Episode ep;
   ep.observations = Mat::Zero(1, 4);
   ep.actions = Mat::Zero(1, 3);
   ep.rewards = V({1, 2, 3});
@@ -107,8 +100,8 @@ TEST(OracleTargetsTest, ScheduleLookaheads) {
 // step; horizon 8; an episode terminates (absorbing) when x passes 0.95, else it is truncated at H.
 // Its value is a function of (x, t) that the MC returns give exactly, with a kink at termination.
 
-exp::Demonstrations Toy(int episodes, uint64_t seed) {
-  exp::Demonstrations d;
+data::Demonstrations Toy(int episodes, uint64_t seed) {
+  data::Demonstrations d;
   d.info.env_id = "Toy-v0";
   d.info.horizon = 8;
   d.info.obs_dim = 1;
@@ -116,7 +109,7 @@ exp::Demonstrations Toy(int episodes, uint64_t seed) {
   d.info.action_n = 2;
   Rng rng(seed);
   for (int e = 0; e < episodes; ++e) {
-    exp::Episode ep;
+    data::Episode ep;
     ep.id = e;
     std::vector<double> xs{rng.Uniform(-0.2, 0.5)};
     std::vector<double> rs;
@@ -153,7 +146,7 @@ OracleFitConfig SmallConfig(OracleFitMethod method) {
 }
 
 TEST(OracleFitTest, EveryMethodLearnsTheToyValue) {
-  const exp::Demonstrations d = Toy(200, 1);
+  const data::Demonstrations d = Toy(200, 1);
   for (OracleFitMethod m :
        {OracleFitMethod::kTdSchedule, OracleFitMethod::kTd0, OracleFitMethod::kMonteCarlo}) {
     OracleFitConfig c = SmallConfig(m);
@@ -197,7 +190,7 @@ TEST(OracleFitTest, WithoutTimeInputTheValueIgnoresTheStep) {
 }
 
 TEST(OracleFitTest, StagesFollowTheSchedule) {
-  const exp::Demonstrations d = Toy(20, 2);
+  const data::Demonstrations d = Toy(20, 2);
   const OracleFitResult r = FitOracle(d, SmallConfig(OracleFitMethod::kTdSchedule));
   std::vector<std::string> names;
   for (const OracleStageLog& s : r.stages) names.push_back(s.name);
@@ -210,7 +203,7 @@ TEST(OracleFitTest, StagesFollowTheSchedule) {
 }
 
 TEST(OracleFitTest, SeededAndDeterministic) {
-  const exp::Demonstrations d = Toy(30, 3);
+  const data::Demonstrations d = Toy(30, 3);
   OracleFitConfig c = SmallConfig(OracleFitMethod::kTdSchedule);
   const OracleFitResult a = FitOracle(d, c);
   const OracleFitResult b = FitOracle(d, c);
@@ -223,14 +216,14 @@ TEST(OracleFitTest, SeededAndDeterministic) {
 }
 
 TEST(OracleFitTest, StandardisationUsesTheTrainingEpisodes) {
-  const exp::Demonstrations d = Toy(10, 4);
+  const data::Demonstrations d = Toy(10, 4);
   OracleFitConfig c = SmallConfig(OracleFitMethod::kMonteCarlo);
   c.holdout_fraction = 0;
   c.mc_epochs = 1;
   const OracleFitResult r = FitOracle(d, c);
   // mean and population std of (x, t) over every s_0 .. s_T
   double n = 0, sx = 0, st = 0;
-  for (const exp::Episode& ep : d.episodes)
+  for (const data::Episode& ep : d.episodes)
     for (int j = 0; j <= ep.length(); ++j) {
       n += 1;
       sx += ep.observations(0, j);
@@ -239,7 +232,7 @@ TEST(OracleFitTest, StandardisationUsesTheTrainingEpisodes) {
   EXPECT_NEAR(r.oracle.input_mean()(0), sx / n, 1e-12);
   EXPECT_NEAR(r.oracle.input_mean()(1), st / n, 1e-12);
   double vt = 0;
-  for (const exp::Episode& ep : d.episodes)
+  for (const data::Episode& ep : d.episodes)
     for (int j = 0; j <= ep.length(); ++j) vt += (j - st / n) * (j - st / n);
   EXPECT_NEAR(r.oracle.input_std()(1), std::sqrt(vt / n), 1e-12);
   EXPECT_TRUE(r.holdout_episodes.empty());
@@ -247,7 +240,7 @@ TEST(OracleFitTest, StandardisationUsesTheTrainingEpisodes) {
 }
 
 TEST(OracleFitTest, RejectsBadConfig) {
-  const exp::Demonstrations d = Toy(3, 5);
+  const data::Demonstrations d = Toy(3, 5);
   OracleFitConfig c;
   c.discount = 1.5;
   EXPECT_THROW(FitOracle(d, c), Error);
@@ -270,7 +263,7 @@ TEST(OracleFitTest, RejectsBadConfig) {
 // accuracy by hand, with V^e = 0: rmse = sqrt(mean G^2), r2 = 1 - mean G^2 / var G
 
 TEST(OracleAccuracyTest, ZeroOracleAgainstHandComputedReturns) {
-  exp::Demonstrations d = Toy(2, 9);
+  data::Demonstrations d = Toy(2, 9);
   d.episodes[0] = ThreeStepEpisode(true, false, 0);   // G = (2.75, 3.5, 3) at gamma 0.5
   d.episodes[0].id = 0;
   d.episodes[1] = ThreeStepEpisode(false, false, 0);
@@ -291,134 +284,6 @@ TEST(OracleAccuracyTest, ZeroOracleAgainstHandComputedReturns) {
   EXPECT_EQ(acc.bin_edges, (std::vector<int>{0, 2, 4, 6, 8}));
   EXPECT_EQ(acc.bin_states, (std::vector<int64_t>{4, 2, 0, 0}));
   EXPECT_NEAR(acc.bin_rmse[1], std::sqrt((3.0 * 3 + 4.0 * 4) / 2), 1e-12);
-}
-
-// ------------------------------------------------------------------------------------------------
-// the network oracle and its file
-
-MlpOracle SomeOracle() {
-  nn::Mlp net(/*in_dim=*/3, {5}, /*out_dim=*/1);
-  Rng rng(11);
-  net.InitGlorot(rng, 1.0);
-  return MlpOracle(net, V({0.5, -1, 10}), V({2, 0.25, 5}), /*target_mean=*/-40, /*target_scale=*/7,
-                   /*horizon=*/20);
-}
-
-TEST(MlpOracleTest, StandardisesInputsAndScalesOutputs) {
-  const MlpOracle oracle = SomeOracle();
-  Mat obs(2, 3);
-  obs << 1, 2, 3, 4, 5, 6;
-  IVec t(3);
-  t << 0, 7, 20;
-  Mat features(3, 3);
-  oracle.Features(obs, t, features);
-  EXPECT_DOUBLE_EQ(features(0, 1), (2 - 0.5) / 2);
-  EXPECT_DOUBLE_EQ(features(1, 1), (5 + 1) / 0.25);
-  EXPECT_DOUBLE_EQ(features(2, 1), (7 - 10) / 5.0);
-  Vec v(3);
-  oracle.Values(obs, t, v);
-  const Mat net_out = oracle.net().Predict(features);
-  EXPECT_DOUBLE_EQ(v(0), -40 + 7 * net_out(0, 0));
-  EXPECT_DOUBLE_EQ(v(1), -40 + 7 * net_out(0, 1));
-  EXPECT_EQ(v(2), 0.0);  // t = H: the value after the horizon is 0
-  // one column at a time gives the same numbers
-  Vec single(1);
-  oracle.Values(obs.col(1), t.segment(1, 1), single);
-  EXPECT_EQ(single(0), v(1));
-}
-
-class OracleFileTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = thor::testing::MakeTempDir("oracle");
-    path_ = dir_ + "/oracle.json";
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string LoadError() const {
-    try {
-      LoadOracle(path_);
-    } catch (const Error& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "no error";
-    return "";
-  }
-  std::string dir_, path_;
-};
-
-TEST_F(OracleFileTest, RoundTripGivesTheSameValues) {
-  const MlpOracle oracle = SomeOracle();
-  SaveOracle(path_, oracle, "Toy-v0", 0.99, Json{{"note", "test"}});
-  const std::unique_ptr<CostToGoOracle> loaded = LoadOracle(path_);
-  ASSERT_EQ(loaded->obs_dim(), 2);
-  Mat obs = Mat::Random(2, 50);
-  IVec t(50);
-  for (int j = 0; j < 50; ++j) t(j) = j % 25;
-  Vec a(50), b(50);
-  oracle.Values(obs, t, a);
-  loaded->Values(obs, t, b);
-  EXPECT_EQ(a, b);
-  const OracleFile file = ReadOracleFile(path_);
-  EXPECT_EQ(file.env_id, "Toy-v0");
-  EXPECT_EQ(file.discount, 0.99);
-  EXPECT_EQ(file.meta["note"], "test");
-  EXPECT_EQ(file.oracle.horizon(), 20);
-  EXPECT_TRUE(file.oracle.time_input());
-}
-
-TEST_F(OracleFileTest, TimeInputIsSavedAndVersionOneFilesUseTheStep) {
-  const MlpOracle base = SomeOracle();
-  const MlpOracle untimed(base.net(), base.input_mean(), base.input_std(), base.target_mean(),
-                          base.target_scale(), base.horizon(), /*time_input=*/false);
-  SaveOracle(path_, untimed, "Toy-v0", 0.99, Json::object());
-  EXPECT_FALSE(ReadOracleFile(path_).oracle.time_input());
-  // rewrites the file with `j` under a valid checksum (FNV-1a 64 of the body, as SaveOracle)
-  const auto reseal = [&](Json j) {
-    j.erase("checksum");
-    char hex[17];
-    std::snprintf(hex, sizeof(hex), "%016" PRIx64, HashName(j.dump()));
-    j["checksum"] = hex;
-    WriteFileAtomic(path_, j.dump());
-  };
-  // a version-1 file (no key) is read as the time-input oracle it was
-  Json j = Json::parse(ReadFile(path_));
-  j.erase("time_input");
-  j["format_version"] = 1;
-  reseal(j);
-  EXPECT_TRUE(ReadOracleFile(path_).oracle.time_input());
-  // version 2 requires the key
-  j["format_version"] = 2;
-  reseal(j);
-  EXPECT_THAT(LoadError(), HasSubstr("missing key 'time_input'"));
-}
-
-TEST_F(OracleFileTest, TruncatedFile) {
-  SaveOracle(path_, SomeOracle(), "Toy-v0", 0.99, Json::object());
-  std::filesystem::resize_file(path_, std::filesystem::file_size(path_) / 2);
-  EXPECT_THAT(LoadError(), AllOf(HasSubstr(path_), HasSubstr("not valid JSON")));
-}
-
-TEST_F(OracleFileTest, ModifiedParameterFailsTheChecksum) {
-  SaveOracle(path_, SomeOracle(), "Toy-v0", 0.99, Json::object());
-  Json j = Json::parse(ReadFile(path_));
-  j["network"]["params"][3] = 0.125;
-  WriteFileAtomic(path_, j.dump());
-  EXPECT_THAT(LoadError(), AllOf(HasSubstr(path_), HasSubstr("checksum mismatch")));
-}
-
-TEST_F(OracleFileTest, WrongVersionMissingKeyAndMissingFile) {
-  EXPECT_THAT(LoadError(), AllOf(HasSubstr(path_), HasSubstr("cannot read")));
-  SaveOracle(path_, SomeOracle(), "Toy-v0", 0.99, Json::object());
-  Json j = Json::parse(ReadFile(path_));
-  j["format_version"] = 7;
-  WriteFileAtomic(path_, j.dump());
-  EXPECT_THAT(LoadError(), HasSubstr("format_version 7 is not supported"));
-  j["format_version"] = 1;
-  j.erase("input_std");
-  WriteFileAtomic(path_, j.dump());
-  EXPECT_THAT(LoadError(), HasSubstr("missing key 'input_std'"));
-  WriteFileAtomic(path_, R"({"format": "thor-policy"})");
-  EXPECT_THAT(LoadError(), HasSubstr("expected 'thor-oracle'"));
 }
 
 }  // namespace
