@@ -10,6 +10,7 @@
 #include "thor/algos/oracle.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
+#include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/core/rng.h"
 #include "thor/envs/registry.h"
@@ -146,8 +147,8 @@ std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const 
   Require(SameStates(file.env_id, env_id),
           Str(where, ": fitted for task '", file.env_id, "', the run is on '", env_id, "'"));
   Require(std::abs(file.discount - discount) <= 1e-12,
-          Str(where, ": fitted with discount ", file.discount, ", the run uses discount ", discount,
-              " (refit it with --gamma ", discount, ")"));
+          Str(where, ": fitted with discount ", FormatShort(file.discount), ", the run uses discount ",
+              FormatShort(discount), " (refit it with --gamma ", FormatShort(discount), ")"));
   Require(file.oracle.horizon() == horizon,
           Str(where, ": fitted for horizon H = ", file.oracle.horizon(), ", the run has H = ", horizon));
   return std::make_unique<MlpOracle>(std::move(file.oracle));

@@ -116,5 +116,25 @@ TEST_F(OracleFileTest, WrongVersionMissingKeyAndMissingFile) {
   EXPECT_THAT(LoadError(), HasSubstr("expected 'thor-oracle'"));
 }
 
+// A run loads only an oracle fitted for its task (or the task's dense twin), discount and horizon.
+TEST_F(OracleFileTest, RunRefusesAnOracleOfAnotherTaskDiscountOrHorizon) {
+  SaveOracle(path_, SomeOracle(), "SR-CartPole", 0.99, Json::object());
+  EXPECT_EQ(LoadOracleForRun(path_, "SR-CartPole", 0.99, 20)->obs_dim(), 2);
+  EXPECT_EQ(LoadOracleForRun(path_, "CartPole-v1", 0.99, 20)->obs_dim(), 2);  // its dense twin
+  auto error = [&](const std::string& env, double discount, int horizon) {
+    try {
+      LoadOracleForRun(path_, env, discount, horizon);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error("Acrobot-v1", 0.99, 20),
+              AllOf(HasSubstr(path_), HasSubstr("fitted for task 'SR-CartPole', the run is on 'Acrobot-v1'")));
+  EXPECT_THAT(error("SR-CartPole", 0.995, 20),
+              HasSubstr("fitted with discount 0.99, the run uses discount 0.995"));
+  EXPECT_THAT(error("SR-CartPole", 0.99, 200), HasSubstr("fitted for horizon H = 20, the run has H = 200"));
+}
+
 }  // namespace
 }  // namespace thor::algos
