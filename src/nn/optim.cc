@@ -1,5 +1,6 @@
 #include "thor/nn/optim.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "thor/core/check.h"
@@ -34,43 +35,65 @@ CgSummary ConjugateGradient(const LinearOperator& apply, const Eigen::Ref<const 
   return summary;
 }
 
+LbfgsMemory::LbfgsMemory(int memory, Index n)
+    : memory_(memory), s_(memory, Vec(n)), y_(memory, Vec(n)), rho_(memory), alpha_(memory) {
+  THOR_CHECK_GT(memory, 0);
+}
+
+bool LbfgsMemory::Push(const Eigen::Ref<const Vec>& s, const Eigen::Ref<const Vec>& y) {
+  const int m = memory_;
+  s_[head_] = s;
+  y_[head_] = y;
+  const double sy = s_[head_].dot(y_[head_]);
+  if (!(sy > 1e-12 * y_[head_].squaredNorm())) return false;
+  rho_[head_] = 1.0 / sy;
+  head_ = (head_ + 1) % m;
+  stored_ = std::min(stored_ + 1, m);
+  return true;
+}
+
+void LbfgsMemory::Direction(const Eigen::Ref<const Vec>& g, Eigen::Ref<Vec> d) {
+  const int m = memory_;
+  d = -g;
+  // first loop, newest pair first
+  for (int k = 0; k < stored_; ++k) {
+    const int i = (head_ - 1 - k + m) % m;
+    alpha_[i] = rho_[i] * s_[i].dot(d);
+    d -= alpha_[i] * y_[i];
+  }
+  // initial Hessian H0 = (s'y / y'y) I from the newest pair
+  if (stored_ > 0) {
+    const int last = (head_ - 1 + m) % m;
+    d *= s_[last].dot(y_[last]) / y_[last].squaredNorm();
+  }
+  // second loop, oldest pair first
+  for (int k = stored_ - 1; k >= 0; --k) {
+    const int i = (head_ - 1 - k + m) % m;
+    const double beta = rho_[i] * y_[i].dot(d);
+    d += (alpha_[i] - beta) * s_[i];
+  }
+}
+
 LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& options) {
   const Index n = x.size();
-  const int m = options.memory;
-  std::vector<Vec> s(m, Vec(n)), y(m, Vec(n));
-  std::vector<double> rho(m), alpha(m);
-  Vec g(n), g_new(n), d(n), x_new(n);
+  LbfgsMemory memory(options.memory, n);
+  Vec g(n), g_new(n), d(n), x_new(n), s(n), y(n);
   LbfgsSummary summary;
   double fx = f(x, g);
   summary.evaluations = 1;
   summary.initial_value = fx;
-  int stored = 0, head = 0;  // ring buffer of correction pairs
   for (int iter = 0; iter < options.max_iters; ++iter) {
     if (g.cwiseAbs().maxCoeff() <= options.grad_tol) break;
     // two-loop recursion: d = -H g
-    d = -g;
-    for (int k = 0; k < stored; ++k) {
-      const int i = (head - 1 - k + m) % m;
-      alpha[i] = rho[i] * s[i].dot(d);
-      d -= alpha[i] * y[i];
-    }
-    if (stored > 0) {
-      const int last = (head - 1 + m) % m;
-      d *= s[last].dot(y[last]) / y[last].squaredNorm();
-    }
-    for (int k = stored - 1; k >= 0; --k) {
-      const int i = (head - 1 - k + m) % m;
-      const double beta = rho[i] * y[i].dot(d);
-      d += (alpha[i] - beta) * s[i];
-    }
+    memory.Direction(g, d);
     double slope = g.dot(d);
     if (!(slope < 0)) {  // not a descent direction: restart from steepest descent
       d = -g;
       slope = -g.squaredNorm();
-      stored = 0;
+      memory.Clear();
     }
     // backtracking Armijo line search; the first step is scaled to length 1
-    double step = (stored == 0) ? std::min(1.0, 1.0 / d.norm()) : 1.0;
+    double step = (memory.size() == 0) ? std::min(1.0, 1.0 / d.norm()) : 1.0;
     double f_new = 0;
     bool ok = false;
     for (int e = 0; e < options.max_evals_per_iter; ++e) {
@@ -85,14 +108,9 @@ LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& op
     }
     if (!ok) break;
     // store the correction pair when the curvature is positive
-    s[head] = x_new - x;
-    y[head] = g_new - g;
-    const double sy = s[head].dot(y[head]);
-    if (sy > 1e-12 * y[head].squaredNorm()) {
-      rho[head] = 1.0 / sy;
-      head = (head + 1) % m;
-      stored = std::min(stored + 1, m);
-    }
+    s = x_new - x;
+    y = g_new - g;
+    memory.Push(s, y);
     const double f_old = fx;
     x = x_new;
     g = g_new;

@@ -47,6 +47,27 @@ struct LbfgsSummary {
   double final_value = 0;
 };
 
+// The correction pairs of L-BFGS and the two-loop recursion (Nocedal & Wright alg. 7.4): a ring buffer
+// of the last `memory` pairs s = x_new - x, y = g_new - g with positive curvature.
+class LbfgsMemory {
+ public:
+  LbfgsMemory(int memory, Index n);
+  // Stores (s, y) when the curvature is positive, s'y > 1e-12 |y|^2, replacing the oldest pair when
+  // full; returns whether it was stored. A rejected pair leaves the memory untouched.
+  bool Push(const Eigen::Ref<const Vec>& s, const Eigen::Ref<const Vec>& y);
+  // d = -H g, with H the L-BFGS inverse-Hessian approximation from H0 = (s'y / y'y) I of the newest
+  // pair; d = -g when the memory is empty.
+  void Direction(const Eigen::Ref<const Vec>& g, Eigen::Ref<Vec> d);
+  void Clear() { stored_ = 0; }
+  int size() const { return stored_; }
+
+ private:
+  int memory_;
+  std::vector<Vec> s_, y_;
+  std::vector<double> rho_, alpha_;
+  int stored_ = 0, head_ = 0;  // number of pairs; slot of the next pair
+};
+
 // Minimises f from x (updated in place) with a backtracking Armijo line search; the first iteration
 // steps 1/|g|; pairs with s'y <= 0 are skipped.
 LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& options);
