@@ -41,11 +41,12 @@ LbfgsMemory::LbfgsMemory(int memory, Index n)
 }
 
 bool LbfgsMemory::Push(const Eigen::Ref<const Vec>& s, const Eigen::Ref<const Vec>& y) {
+  // curvature test first: a refused pair must not overwrite the oldest stored one
+  const double sy = s.dot(y);
+  if (!(sy > 1e-12 * y.squaredNorm())) return false;
   const int m = memory_;
   s_[head_] = s;
   y_[head_] = y;
-  const double sy = s_[head_].dot(y_[head_]);
-  if (!(sy > 1e-12 * y_[head_].squaredNorm())) return false;
   rho_[head_] = 1.0 / sy;
   head_ = (head_ + 1) % m;
   stored_ = std::min(stored_ + 1, m);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "thor/nn/obs_filter.h"
 
@@ -79,6 +81,57 @@ TEST(LbfgsTest, MinimisesRosenbrockAndAQuadratic) {
   options.max_iters = 25;
   Lbfgs(quad, z, options);
   EXPECT_LT((z - Vec::Ones(5)).norm(), 1e-6);
+}
+
+// -H g from the dense BFGS inverse update over `pairs` (oldest first), H0 = (s'y / y'y) I of the newest:
+// H <- (I - rho y s')' H (I - rho y s') + rho s s', the formula the two-loop recursion evaluates.
+Vec DenseLbfgsDirection(const std::vector<std::pair<Vec, Vec>>& pairs, const Vec& g) {
+  const Index n = g.size();
+  const Vec& s_new = pairs.back().first;
+  const Vec& y_new = pairs.back().second;
+  Mat h = Mat::Identity(n, n) * (s_new.dot(y_new) / y_new.squaredNorm());
+  for (const auto& [s, y] : pairs) {
+    const double rho = 1.0 / s.dot(y);
+    const Mat v = Mat::Identity(n, n) - rho * y * s.transpose();
+    h = v.transpose() * h * v + rho * s * s.transpose();
+  }
+  return -h * g;
+}
+
+Vec Vec3(double a, double b, double c) {
+  Vec v(3);
+  v << a, b, c;
+  return v;
+}
+
+TEST(LbfgsMemoryTest, TwoLoopMatchesTheDenseUpdateAndARejectedPairChangesNothing) {
+  const Vec s1 = Vec3(1.0, 0.2, -0.3), y1 = Vec3(2.0, 0.1, -0.5);
+  const Vec s2 = Vec3(-0.4, 1.0, 0.6), y2 = Vec3(-0.3, 3.0, 1.1);
+  const Vec s3 = Vec3(0.5, -0.2, 1.0), y3 = Vec3(0.7, -0.1, 4.0);
+  const Vec bad_s = Vec3(1.0, 1.0, 0.0), bad_y = Vec3(-1.0, 0.5, 0.2);  // s'y = -0.5 < 0
+  const Vec g = Vec3(0.3, -1.2, 0.8);
+  LbfgsMemory memory(/*memory=*/2, /*n=*/3);
+  Vec d(3);
+  // empty: steepest descent
+  memory.Direction(g, d);
+  EXPECT_EQ(d, -g);
+  ASSERT_TRUE(memory.Push(s1, y1));
+  ASSERT_TRUE(memory.Push(s2, y2));
+  EXPECT_EQ(memory.size(), 2);
+  memory.Direction(g, d);
+  const Vec full = DenseLbfgsDirection({{s1, y1}, {s2, y2}}, g);
+  EXPECT_LT((d - full).norm(), 1e-12 * full.norm());
+  EXPECT_GT((d - (-g)).norm(), 0.1);  // the pairs do change the direction
+  // a pair with negative curvature is refused and leaves the full buffer as it was
+  EXPECT_FALSE(memory.Push(bad_s, bad_y));
+  EXPECT_EQ(memory.size(), 2);
+  memory.Direction(g, d);
+  EXPECT_LT((d - full).norm(), 1e-12 * full.norm()) << "rejected pair changed the memory: " << d.transpose();
+  // an accepted pair replaces the oldest
+  ASSERT_TRUE(memory.Push(s3, y3));
+  memory.Direction(g, d);
+  const Vec newest = DenseLbfgsDirection({{s2, y2}, {s3, y3}}, g);
+  EXPECT_LT((d - newest).norm(), 1e-12 * newest.norm());
 }
 
 TEST(ObsFilterTest, RunningMomentsAndClipping) {
