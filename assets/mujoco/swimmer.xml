@@ -10,7 +10,7 @@
     <geom contype="0" conaffinity="0" condim="1" rgba="0.8 0.6 0.4 1"/>
   </default>
   <worldbody>
-    <geom name="floor" type="plane" pos="0 0 -0.1" size="40 40 0.1" conaffinity="1" condim="3" rgba="0.8 0.9 0.8 1"/>
+    <geom name="floor" type="plane" pos="0 0 -0.1" size="40 40 0.1" conaffinity="0" condim="3" rgba="0.8 0.9 0.8 1"/>
     <body name="torso" pos="0 0 0">
       <geom name="torso_geom" type="capsule" fromto="1.5 0 0 0.5 0 0" size="0.1" density="1000"/>
       <joint name="slider1" type="slide" axis="1 0 0" pos="0 0 0"/>
