@@ -6,13 +6,9 @@ namespace thor::algos {
 
 Critic::Critic(int obs_dim, const std::vector<int>& hidden, nn::Activation activation, int horizon,
                const CriticOptions& options)
-    : net_(obs_dim + 1, hidden, 1, activation), horizon_(horizon), options_(options) {
-  weight_mask_ = Vec::Zero(net_.num_params());
-  for (int l = 0; l < net_.num_layers(); ++l)
-    weight_mask_.segment(net_.weight_offset(l), net_.bias_offset(l) - net_.weight_offset(l)).setOnes();
-}
+    : net_(obs_dim + 1, hidden, 1, activation), horizon_(horizon), options_(options) {}
 
-void Critic::Init(Rng& rng, double output_scale) { net_.InitGlorot(rng, output_scale); }
+void Critic::Init(Rng& rng) { net_.InitGlorot(rng, options_.output_scale); }
 
 void Critic::Features(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const IVec>& time_steps,
                       Mat* features) const {
@@ -26,25 +22,30 @@ void Critic::Predict(const Eigen::Ref<const Mat>& features, Eigen::Ref<Vec> out)
   out = ws_.output().row(0).transpose();
 }
 
+double Critic::Loss(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& y,
+                    const Eigen::Ref<const Vec>& p, Eigen::Ref<Vec> grad) {
+  const Index n = features.cols();
+  // MSE and its gradient by backpropagation
+  net_.set_params(p);
+  net_.Forward(features, &ws_);
+  grad_out_.resize(1, n);
+  grad_out_ = ws_.output() - y.transpose();
+  const double mse = grad_out_.squaredNorm() / double(n);
+  grad_out_ *= 2.0 / double(n);
+  net_.Backward(features, &ws_, grad_out_, grad);
+  // l2 * |params|^2, weights and biases
+  grad += 2.0 * options_.l2 * p;
+  return mse + options_.l2 * p.squaredNorm();
+}
+
 CriticFitSummary Critic::Fit(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& targets,
                              const Eigen::Ref<const Vec>& current) {
   const Index n = features.cols();
   THOR_CHECK_EQ(targets.size(), n);
   // mixed target
   const Vec y = options_.mix * targets + (1.0 - options_.mix) * current;
-  grad_out_.resize(1, n);
-  grad_.resize(net_.num_params());
-  // MSE + l2 * |W|^2 and its gradient
   nn::Objective objective = [&](const Eigen::Ref<const Vec>& p, Eigen::Ref<Vec> g) {
-    net_.set_params(p);
-    net_.Forward(features, &ws_);
-    grad_out_ = ws_.output() - y.transpose();
-    const double mse = grad_out_.squaredNorm() / double(n);
-    grad_out_ *= 2.0 / double(n);
-    net_.Backward(features, &ws_, grad_out_, g);
-    const double reg = options_.l2 * (p.array().square() * weight_mask_.array()).sum();
-    g.array() += 2.0 * options_.l2 * p.array() * weight_mask_.array();
-    return mse + reg;
+    return Loss(features, y, p, g);
   };
   Vec p = net_.params();
   nn::LbfgsOptions lo;

@@ -163,7 +163,7 @@ class PolicySearchImpl {
     critic = Critic(obs_dim, config.critic_hidden, act, H,
                     CriticOptions{config.critic_mix, config.critic_l2, config.critic_lbfgs_iters});
     Rng critic_rng(DeriveSeed(config.seed, "critic_init"));
-    critic.Init(critic_rng, config.output_scale);
+    critic.Init(critic_rng);
     critic.set_precision(nn::ParsePrecision(config.precision));
     trpo = std::make_unique<TrpoUpdater>(
         TrpoOptions{config.max_kl, config.cg_iters, config.cg_damping, config.max_backtracks, config.accept_ratio});

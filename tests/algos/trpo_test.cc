@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include "thor/algos/checkpoint.h"
-#include "thor/algos/critic.h"
 #include "thor/core/error.h"
 
 namespace thor::algos {
@@ -78,35 +77,6 @@ TEST_P(TrpoTest, ZeroAdvantagesKeepTheOldParameters) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, TrpoTest, ::testing::Values(nn::PolicyKind::kCategorical, nn::PolicyKind::kGaussian));
-
-TEST(CriticTest, FitMixesTargetsAndLowersTheLoss) {
-  Rng rng(3);
-  Critic critic(2, {16}, nn::Activation::kTanh, /*horizon=*/100, CriticOptions{});
-  critic.Init(rng, 0.1);
-  const Index n = 300;
-  Mat obs(2, n);
-  IVec t(n);
-  for (Index j = 0; j < n; ++j) {
-    obs(0, j) = rng.Normal();
-    obs(1, j) = rng.Normal();
-    t[j] = int(j % 100);
-  }
-  Mat f;
-  critic.Features(obs, t, &f);
-  EXPECT_EQ(f.rows(), 3);
-  EXPECT_EQ(f(2, 50), 0.5);  // t / H
-  const Vec target = (f.row(0).array().sin() + f.row(2).array()).matrix().transpose();
-  Vec current(n);
-  critic.Predict(f, current);
-  // the objective at the warm start: MSE to 0.1 target + 0.9 current, plus l2 |W|^2
-  const Vec mixed = 0.1 * target + 0.9 * current;
-  double w2 = 0;
-  for (int l = 0; l < critic.net().num_layers(); ++l) w2 += critic.net().W(l).squaredNorm();
-  const CriticFitSummary s = critic.Fit(f, target, current);
-  EXPECT_NEAR(s.loss_before, (current - mixed).squaredNorm() / n + 1e-3 * w2, 1e-12);
-  EXPECT_LT(s.loss_after, 0.5 * s.loss_before);
-  EXPECT_EQ(s.iterations, 25);
-}
 
 TEST(CheckpointTest, RoundTripsAndDetectsTruncationAndCorruption) {
   Rng rng(4);

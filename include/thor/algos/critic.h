@@ -1,7 +1,10 @@
 // The critic b(s, t) of TRPO-GAE and THOR (spec thor.md §4): an MLP on (filtered observation, t/H).
+// Init: Glorot-uniform weights and zero biases, without the policy's output scaling (the reference
+// TRPO-GAE code scales only the policy's output layer; `output_scale` keeps the other choice as an option).
 // Fit: the target is mixed as 0.1 * new + 0.9 * the current prediction (`mix` = 0.1), the loss is the
-// mean squared error plus l2 * sum of squared weights (biases excluded), minimised by L-BFGS for
-// `lbfgs_iters` iterations on the full batch, warm-started from the current parameters.
+// mean squared error plus l2 * the sum of squares of all parameters, biases included (as the reference
+// code's weight decay on every trainable variable), minimised by L-BFGS for `lbfgs_iters` iterations on
+// the full batch, warm-started from the current parameters.
 #ifndef THOR_ALGOS_CRITIC_H_
 #define THOR_ALGOS_CRITIC_H_
 
@@ -15,9 +18,10 @@
 namespace thor::algos {
 
 struct CriticOptions {
-  double mix = 0.1;      // weight of the new target
-  double l2 = 1e-3;      // weight decay on the weights
-  int lbfgs_iters = 25;  // L-BFGS iterations per fit
+  double mix = 0.1;           // weight of the new target
+  double l2 = 1e-3;           // weight decay on all parameters, biases included
+  int lbfgs_iters = 25;       // L-BFGS iterations per fit
+  double output_scale = 1.0;  // Glorot scale of the output layer at init (1: plain Glorot, the reference)
 };
 
 struct CriticFitSummary {
@@ -33,7 +37,8 @@ class Critic {
   Critic(int obs_dim, const std::vector<int>& hidden, nn::Activation activation, int horizon,
          const CriticOptions& options);
 
-  void Init(Rng& rng, double output_scale);
+  // Glorot init with the output layer scaled by options.output_scale.
+  void Init(Rng& rng);
   const nn::Mlp& net() const { return net_; }
   void set_params(const Eigen::Ref<const Vec>& p) { net_.set_params(p); }
   void set_precision(nn::Precision precision) { net_.set_precision(precision); }
@@ -44,14 +49,16 @@ class Critic {
   // Fits to `targets` (mixed with the current predictions `current`, which are Predict(features)).
   CriticFitSummary Fit(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& targets,
                        const Eigen::Ref<const Vec>& current);
+  // The fit's objective: MSE to the (already mixed) target y plus l2 * |p|^2, at parameters p, which
+  // it leaves set in the network; writes the gradient to grad.
+  double Loss(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& y, const Eigen::Ref<const Vec>& p,
+              Eigen::Ref<Vec> grad);
 
  private:
   nn::Mlp net_;
   nn::MlpWorkspace ws_;
   int horizon_ = 1;
   CriticOptions options_;
-  Vec weight_mask_;  // 1 on weights, 0 on biases
-  Vec grad_;
   Mat grad_out_;
 };
 

@@ -1,0 +1,152 @@
+#include "thor/algos/critic.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "testing/grad_check.h"
+
+namespace thor::algos {
+namespace {
+
+constexpr int kHorizon = 100;
+
+// Observations N(0, 1) and steps j mod H, as features [obs; t / H].
+Mat MakeFeatures(const Critic& critic, Rng& rng, Index n) {
+  Mat obs(2, n);
+  IVec t(n);
+  for (Index j = 0; j < n; ++j) {
+    obs(0, j) = rng.Normal();
+    obs(1, j) = rng.Normal();
+    t[j] = int(j % kHorizon);
+  }
+  Mat f;
+  critic.Features(obs, t, &f);
+  return f;
+}
+
+// Parameters with every bias non-zero, so that a penalty that skips the biases shows.
+Vec ParamsWithBiases(const Critic& critic, Rng& rng) {
+  Vec p = critic.net().params();
+  for (int l = 0; l < critic.net().num_layers(); ++l)
+    for (Index i = critic.net().bias_offset(l); i < critic.net().bias_offset(l) + critic.net().sizes()[l + 1]; ++i)
+      p[i] = rng.Uniform(0.2, 0.6);
+  return p;
+}
+
+TEST(CriticTest, FeaturesAreTheObservationAndTOverH) {
+  Critic critic(2, {16}, nn::Activation::kTanh, kHorizon, CriticOptions{});
+  Mat obs(2, 3);
+  obs << 1, 2, 3, 4, 5, 6;
+  IVec t(3);
+  t << 0, 50, 99;
+  Mat f;
+  critic.Features(obs, t, &f);
+  ASSERT_EQ(f.rows(), 3);
+  EXPECT_EQ(f.topRows(2), obs);
+  EXPECT_EQ(f(2, 0), 0.0);
+  EXPECT_EQ(f(2, 1), 0.5);
+  EXPECT_EQ(f(2, 2), 0.99);
+}
+
+TEST(CriticTest, InitIsPlainGlorotWithoutThePolicysOutputScaling) {
+  Critic critic(2, {64, 64}, nn::Activation::kTanh, kHorizon, CriticOptions{});
+  Rng rng(7), same(7);
+  critic.Init(rng);
+  // the same draws as an unscaled Glorot init
+  nn::Mlp glorot(3, {64, 64}, 1, nn::Activation::kTanh);
+  glorot.InitGlorot(same, /*output_scale=*/1.0);
+  EXPECT_EQ(critic.net().params(), glorot.params());
+  // output layer 64 -> 1: U(-s, s) with s = sqrt(6 / 65), so the largest of 64 draws is near s, not s / 10
+  const int out = critic.net().num_layers() - 1;
+  const double s = std::sqrt(6.0 / 65.0);
+  const double max_w = critic.net().W(out).cwiseAbs().maxCoeff();
+  EXPECT_LE(max_w, s);
+  EXPECT_GT(max_w, 0.8 * s);
+  EXPECT_EQ(critic.net().b(out)[0], 0.0);
+  // the option keeps the scaled init
+  CriticOptions scaled;
+  scaled.output_scale = 0.1;
+  Critic small(2, {64, 64}, nn::Activation::kTanh, kHorizon, scaled);
+  Rng rng2(7);
+  small.Init(rng2);
+  EXPECT_NEAR(small.net().W(out).cwiseAbs().maxCoeff(), 0.1 * max_w, 1e-15);
+  EXPECT_EQ(small.net().W(0), critic.net().W(0));
+}
+
+TEST(CriticTest, LossPenalisesEveryParameterBiasesIncluded) {
+  CriticOptions options;
+  options.l2 = 1e-3;
+  Critic critic(2, {8}, nn::Activation::kTanh, kHorizon, options);
+  CriticOptions no_l2 = options;
+  no_l2.l2 = 0.0;
+  Critic plain(2, {8}, nn::Activation::kTanh, kHorizon, no_l2);
+  Rng rng(11);
+  critic.Init(rng);
+  const Mat f = MakeFeatures(critic, rng, 40);
+  const Vec p = ParamsWithBiases(critic, rng);
+  Vec y(f.cols());
+  for (Index j = 0; j < y.size(); ++j) y[j] = rng.Normal();
+  // value: MSE + l2 * |p|^2 over all parameters
+  Vec g(p.size()), g_plain(p.size());
+  const double loss = critic.Loss(f, y, p, g);
+  const double mse = plain.Loss(f, y, p, g_plain);
+  Vec pred(f.cols());
+  critic.Predict(f, pred);
+  EXPECT_NEAR(mse, (pred - y).squaredNorm() / double(f.cols()), 1e-14);
+  EXPECT_NEAR(loss, mse + 1e-3 * p.squaredNorm(), 1e-14);
+  // gradient: the penalty adds 2 l2 p on every entry, on the biases too
+  for (int l = 0; l < critic.net().num_layers(); ++l) {
+    const Index b0 = critic.net().bias_offset(l);
+    for (Index i = b0; i < b0 + critic.net().sizes()[l + 1]; ++i)
+      EXPECT_NEAR(g[i] - g_plain[i], 2e-3 * p[i], 1e-15) << "bias entry " << i;
+  }
+  EXPECT_LT((g - g_plain - 2e-3 * p).cwiseAbs().maxCoeff(), 1e-15);
+  // and agrees with central differences of the loss
+  auto f_loss = [&](const Vec& q) {
+    Vec unused(q.size());
+    return critic.Loss(f, y, q, unused);
+  };
+  critic.Loss(f, y, p, g);
+  testing::ExpectGradientsClose(g, testing::FiniteDifferenceGradient(f_loss, p), 1e-6);
+}
+
+TEST(CriticTest, FitMixesTargetsStartsFromTheFullObjectiveAndLowersIt) {
+  Rng rng(3);
+  Critic critic(2, {16}, nn::Activation::kTanh, kHorizon, CriticOptions{});
+  critic.Init(rng);
+  const Mat f = MakeFeatures(critic, rng, 300);
+  critic.set_params(ParamsWithBiases(critic, rng));
+  const Vec p0 = critic.net().params();
+  const Vec target = (f.row(0).array().sin() + f.row(2).array()).matrix().transpose();
+  Vec current(f.cols());
+  critic.Predict(f, current);
+  // the objective at the warm start: MSE to 0.1 target + 0.9 current, plus l2 |params|^2
+  const Vec mixed = 0.1 * target + 0.9 * current;
+  const CriticFitSummary s = critic.Fit(f, target, current);
+  EXPECT_NEAR(s.loss_before, (current - mixed).squaredNorm() / double(f.cols()) + 1e-3 * p0.squaredNorm(), 1e-12);
+  EXPECT_LT(s.loss_after, 0.5 * s.loss_before);
+  EXPECT_EQ(s.iterations, 25);
+  // the network holds the fitted parameters, whose objective is loss_after
+  Vec g(p0.size());
+  const Vec fitted = critic.net().params();
+  EXPECT_NEAR(critic.Loss(f, mixed, fitted, g), s.loss_after, 1e-12);
+}
+
+TEST(CriticTest, FitIsDeterministic) {
+  auto fit = [] {
+    Rng rng(5);
+    Critic critic(2, {16}, nn::Activation::kTanh, kHorizon, CriticOptions{});
+    critic.Init(rng);
+    const Mat f = MakeFeatures(critic, rng, 200);
+    Vec current(f.cols());
+    critic.Predict(f, current);
+    const Vec target = f.row(1).transpose();
+    critic.Fit(f, target, current);
+    return Vec(critic.net().params());
+  };
+  EXPECT_EQ(fit(), fit());
+}
+
+}  // namespace
+}  // namespace thor::algos
