@@ -132,13 +132,23 @@ void ReplayCommand(const ReplayOptions& options) {
                     env->state_dim(), " (", JoinNames(env->state_names()), ")"));
   }
   const std::vector<Vec> actions = ReadActions(options);
+  // every action has the space's length; a discrete action must be one of its values, while a Box action
+  // may be any finite vector (finiteness is checked when parsing), as Gymnasium's MuJoCo tasks accept it:
+  // the physics clamps the control to the actuator range
   const envs::Space& action_space = env->action_space();
   for (size_t i = 0; i < actions.size(); ++i) {
-    if (!action_space.Contains(actions[i])) {
-      std::string given;
-      for (Index j = 0; j < actions[i].size(); ++j) given += (j ? "," : "") + Number(actions[i][j]);
-      throw Error(Str("action ", i + 1, " (", given, ") is not in the action space ",
-                      action_space.ToString(), " of ", env->id()));
+    std::string given;
+    for (Index j = 0; j < actions[i].size(); ++j) {
+      if (j > 0) given += ',';
+      given += Number(actions[i][j]);
+    }
+    if (actions[i].size() != action_space.dim()) {
+      throw Error(Str("action ", i + 1, " (", given, ") has ", actions[i].size(), " components; the action space ",
+                      action_space.ToString(), " of ", env->id(), " needs ", action_space.dim()));
+    }
+    if (action_space.is_discrete() && !action_space.Contains(actions[i])) {
+      throw Error(Str("action ", i + 1, " (", given, ") is not in the action space ", action_space.ToString(),
+                      " of ", env->id()));
     }
   }
 
@@ -191,7 +201,7 @@ void AddEnvCommands(CLI::App& app) {
   replay->add_option("--state", options->state, "Full start state X0,X1,... (see `thor env info`)")
       ->required();
   CLI::Option* inline_actions =
-      replay->add_option("--actions", options->actions, "Actions A1;A2;... (vector components by ',')");
+      replay->add_option("--actions", options->actions, "Actions A1;A2;... (vector components by ','; Box actions may be any finite values)");
   CLI::Option* file_actions =
       replay->add_option("--actions-file", options->actions_file, "File with one action per line");
   inline_actions->excludes(file_actions);

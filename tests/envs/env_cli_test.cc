@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "testing/run_cli.h"
@@ -141,7 +142,9 @@ TEST(EnvCliTest, BadInputExitsWithTwo) {
            {"env replay --env CartPole-v7 --state 0,0,0,0 --actions 1", "unknown env id"},
            {"env replay --env CartPole-v1 --state 0,0,0 --actions 1", "needs 4 (x, x_dot, theta, theta_dot)"},
            {"env replay --env CartPole-v1 --state 0,0,0,0 --actions '1;2'", "action 2 (2) is not in"},
-           {"env replay --env CartPole-v1 --state 0,0,0,0 --actions '1;0.5'", "action 2"},
+           {"env replay --env CartPole-v1 --state 0,0,0,0 --actions '1;0.5'", "action 2 (0.5) is not in"},
+           {"env replay --env CartPole-v1 --state 0,0,0,0 --actions '1;1,0'", "action 2 (1,0) has 2 components"},
+           {"env replay --env CartPole-v1 --state 0,0,0,0 --actions 'nan'", "'nan' is not a finite number"},
            {"env replay --env MountainCar-v0 --state 0,x --actions 1", "'x' is not a finite number"},
            {"env replay --env MountainCar-v0 --state 0,0", "--actions or --actions-file"},
            {"env replay --env MountainCar-v0 --state 0,0 --actions-file /no/such/file", "cannot read"},
@@ -153,6 +156,42 @@ TEST(EnvCliTest, BadInputExitsWithTwo) {
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
 }
+
+#ifdef THOR_WITH_MUJOCO
+TEST(EnvCliTest, ReplayAcceptsAnyFiniteBoxActionAndThePhysicsClampsIt) {
+  // InvertedPendulum's control range is [-3, 3]: MuJoCo clamps 7 to 3 and -12.5 to -3, so the states,
+  // observations and rewards equal those of the in-range actions, while the action columns show the input
+  const testing::CliResult out = testing::RunCli("env replay --env InvertedPendulum-v5 --raw --state 0,0.01,0,0 --actions '7;-12.5'");
+  const testing::CliResult in = testing::RunCli("env replay --env InvertedPendulum-v5 --raw --state 0,0.01,0,0 --actions '3;-3'");
+  ASSERT_EQ(out.exit_code, 0) << out.err;
+  ASSERT_EQ(in.exit_code, 0) << in.err;
+  const std::vector<std::string> out_lines = Lines(out.out), in_lines = Lines(in.out);
+  ASSERT_EQ(out_lines.size(), 4u);
+  ASSERT_EQ(in_lines.size(), 4u);
+  EXPECT_EQ(out_lines[0], "step,a0,s0,s1,s2,s3,o0,o1,o2,o3,reward,terminated,truncated");
+  for (size_t row = 1; row < 4; ++row) {
+    const std::vector<std::string> a = Cells(out_lines[row]), b = Cells(in_lines[row]);
+    ASSERT_EQ(a.size(), 13u);
+    ASSERT_EQ(b.size(), 13u);
+    for (size_t col = 2; col < a.size(); ++col) EXPECT_EQ(a[col], b[col]) << "row " << row << " col " << col;
+  }
+  EXPECT_EQ(Cells(out_lines[1])[1], "");  // the start row
+  EXPECT_EQ(Cells(out_lines[2])[1], "7");
+  EXPECT_EQ(Cells(out_lines[3])[1], "-12.5");
+  EXPECT_NE(Cells(out_lines[2])[2], Cells(out_lines[1])[2]);  // the cart moved
+  // non-finite values and wrong lengths are still refused, naming the action
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--actions '1;inf'", "action 2 component 0: 'inf' is not a finite number"},
+           {"--actions '1;-nan'", "'-nan' is not a finite number"},
+           {"--actions '1;1,2'", "action 2 (1,2) has 2 components; the action space Box(1"}}) {
+    SCOPED_TRACE(args);
+    const testing::CliResult r = testing::RunCli("env replay --env InvertedPendulum-v5 --state 0,0,0,0 " + args);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr(message));
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace thor
