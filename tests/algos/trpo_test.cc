@@ -51,6 +51,16 @@ TEST_P(TrpoTest, FullStepSitsOnTheKlBoundAndImprovesTheSurrogate) {
   Vec fd(delta.size());
   old.FisherVectorProduct(p.obs, &ws, delta, options.cg_damping, fd);
   EXPECT_NEAR(0.5 * delta.dot(fd), s.step_fraction * s.step_fraction * options.max_kl, 1e-9);
+  // the step is the natural direction: (F + damping I) delta is parallel to the surrogate's gradient
+  // g = mean_j A_j grad log pi(a_j | s_j) at the old parameters, and points the same way
+  Vec g(delta.size());
+  old.LogProbGradient(p.obs, &ws, p.actions, p.adv / double(p.obs.cols()), g);
+  EXPECT_GT(g.norm(), 0.0);
+  EXPECT_LT((fd.normalized() - g.normalized()).norm(), 1e-4) << "cos " << fd.normalized().dot(g.normalized());
+  // which a plain gradient step of the same KL would not be (F is not a multiple of I here)
+  Vec fg(delta.size());
+  old.FisherVectorProduct(p.obs, &ws, g, options.cg_damping, fg);
+  EXPECT_GT((fg.normalized() - g.normalized()).norm(), 1e-2);
   // the reported improvement is the surrogate's, recomputed here
   nn::PolicyWorkspace ws_new;
   p.policy.Forward(p.obs, &ws_new);
@@ -60,6 +70,10 @@ TEST_P(TrpoTest, FullStepSitsOnTheKlBoundAndImprovesTheSurrogate) {
   const double surr = ((lp_new - lp_old).array().exp() * p.adv.array()).mean();
   EXPECT_NEAR(surr - p.adv.mean(), s.improvement, 1e-12);
   EXPECT_GT(s.improvement, 0.0);
+  // the reported KL is the mean KL(old, new) over the batch
+  Vec kl(p.obs.cols());
+  p.policy.Kl(p.dist, ws_new.dist, kl);
+  EXPECT_NEAR(s.kl, kl.mean(), 1e-14);
   EXPECT_GT(s.kl, 0.0);
   EXPECT_LT(s.kl, 2.0 * options.max_kl);
 }

@@ -187,6 +187,36 @@ INSTANTIATE_TEST_SUITE_P(Kinds, PolicyGradTest,
                            return param_info.param == PolicyKind::kCategorical ? "Categorical" : "Gaussian";
                          });
 
+TEST(PolicyTest, KlMatchesTheClosedFormsOnOneColumn) {
+  // categorical: KL(p || q) = sum_i p_i log(p_i / q_i), with dists holding log-probabilities
+  Policy cat(PolicyKind::kCategorical, /*obs_dim=*/2, /*action_size=*/3, {4});
+  Mat p(3, 1), q(3, 1);
+  p << std::log(0.2), std::log(0.5), std::log(0.3);
+  q << std::log(0.6), std::log(0.1), std::log(0.3);
+  Vec kl(1);
+  cat.Kl(p, q, kl);
+  EXPECT_NEAR(kl[0], 0.2 * std::log(0.2 / 0.6) + 0.5 * std::log(0.5 / 0.1) + 0.3 * std::log(1.0), 1e-15);
+  EXPECT_NEAR(kl[0], 0.58499649848343, 1e-13);  // 0.2 ln(1/3) + 0.5 ln 5
+  // diagonal Gaussian: per dimension log(sq / sp) + (sp^2 + (mp - mq)^2) / (2 sq^2) - 1/2, summed;
+  // dists hold the means, then the log-stds
+  Policy gauss(PolicyKind::kGaussian, /*obs_dim=*/2, /*action_size=*/2, {4});
+  Mat gp(4, 1), gq(4, 1);
+  const double mp0 = 0.3, mq0 = -0.2, sp0 = 0.5, sq0 = 1.5;
+  const double mp1 = 1.0, mq1 = 1.4, sp1 = 2.0, sq1 = 0.8;
+  gp << mp0, mp1, std::log(sp0), std::log(sp1);
+  gq << mq0, mq1, std::log(sq0), std::log(sq1);
+  auto term = [](double mp, double mq, double sp, double sq) {
+    return std::log(sq / sp) + (sp * sp + (mp - mq) * (mp - mq)) / (2 * sq * sq) - 0.5;
+  };
+  gauss.Kl(gp, gq, kl);
+  EXPECT_NEAR(kl[0], term(mp0, mq0, sp0, sq0) + term(mp1, mq1, sp1, sq1), 1e-14);
+  // by hand: ln 3 + (0.25 + 0.25) / 4.5 - 0.5 = 0.7097...; ln 0.4 + (4 + 0.16) / 1.28 - 0.5 = 1.8337...
+  EXPECT_NEAR(kl[0], 2.5434326679051, 1e-12);
+  // KL is not symmetric
+  gauss.Kl(gq, gp, kl);
+  EXPECT_NEAR(kl[0], term(mq0, mp0, sq0, sp0) + term(mq1, mp1, sq1, sp1), 1e-14);
+}
+
 TEST(PolicyTest, CategoricalSamplingFollowsTheProbabilities) {
   Policy policy(PolicyKind::kCategorical, 1, 3, {});
   Mat dist(3, 1);
