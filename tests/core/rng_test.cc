@@ -38,6 +38,17 @@ TEST(RngTest, DerivedSeedsDoNotCollideForNeighbouringRunsAndStreams) {
   EXPECT_NE(DeriveSeed(3, "env"), DeriveSeed(3, "policy"));
 }
 
+TEST(RngTest, DeriveSeedAndHashNameArePinned) {
+  // FNV-1a 64 test vectors (the empty string is the offset basis)
+  EXPECT_EQ(HashName(""), 0xCBF29CE484222325ULL);
+  EXPECT_EQ(HashName("a"), 0xAF63DC4C8601EC8CULL);
+  // DeriveSeed(parent, stream) = SplitMix64(parent ^ SplitMix64(stream)), values from an independent
+  // Python transcription; a change here changes every run's random streams
+  EXPECT_EQ(DeriveSeed(0, uint64_t{1}), 0x5E41AB087439611EULL);
+  EXPECT_EQ(DeriveSeed(3, "critic_init"), 0x8FDCA0CD8A256015ULL);
+  EXPECT_EQ(DeriveSeed(DeriveSeed(7, "reset"), uint64_t{2}), 0xB1D5E6FD09116362ULL);
+}
+
 TEST(RngTest, ChildDoesNotAdvanceParentAndIsDeterministic) {
   Rng parent(11);
   Rng child1 = parent.Child("rollout");
