@@ -8,7 +8,7 @@ function(thor_add_test name)
 endfunction()
 
 # Shared test harnesses (tests/testing/).
-add_library(thor_testing STATIC testing/run_cli.cc)
+add_library(thor_testing STATIC testing/run_cli.cc testing/identity_env.cc testing/lqr_env.cc)
 target_include_directories(thor_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(thor_testing PUBLIC thor PRIVATE thor_options)
 target_compile_definitions(thor_testing PUBLIC
@@ -23,3 +23,4 @@ add_subdirectory(nn)
 add_subdirectory(algos)
 add_subdirectory(exp)
 add_subdirectory(tabular)
+add_subdirectory(testing)
