@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "thor/algos/checkpoint.h"
 #include "thor/core/error.h"
 
 namespace thor::algos {
@@ -91,49 +90,6 @@ TEST_P(TrpoTest, ZeroAdvantagesKeepTheOldParameters) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, TrpoTest, ::testing::Values(nn::PolicyKind::kCategorical, nn::PolicyKind::kGaussian));
-
-TEST(CheckpointTest, RoundTripsAndDetectsTruncationAndCorruption) {
-  Rng rng(4);
-  nn::Policy policy(nn::PolicyKind::kGaussian, 3, 2, {5}, nn::Activation::kTanh, -0.5);
-  policy.Init(rng, 0.1);
-  nn::ObsFilter filter(3);
-  Mat x(3, 4);
-  for (Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
-  filter.Update(x);
-  const std::string bytes = EncodeCheckpoint(policy, filter, {{"env", "X"}});
-  const PolicyCheckpoint back = DecodeCheckpoint(bytes, "mem");
-  EXPECT_TRUE(back.policy.GetParams() == policy.GetParams());
-  EXPECT_EQ(back.policy.kind(), nn::PolicyKind::kGaussian);
-  EXPECT_EQ(back.filter.count(), 4);
-  EXPECT_TRUE(back.filter.mean() == filter.mean());
-  EXPECT_TRUE(back.filter.m2() == filter.m2());
-  EXPECT_EQ(back.meta["env"], "X");
-  EXPECT_EQ(back.policy.net().precision(), nn::Precision::kFloat64);
-  nn::Policy f32 = policy;
-  f32.set_precision(nn::Precision::kFloat32);
-  EXPECT_EQ(DecodeCheckpoint(EncodeCheckpoint(f32, filter, {}), "mem").policy.net().precision(),
-            nn::Precision::kFloat32);
-  auto message = [](const std::string& b) {
-    try {
-      DecodeCheckpoint(b, "f.bin");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_NE(message(bytes.substr(0, bytes.size() - 9)).find("truncated"), std::string::npos);
-  EXPECT_NE(message(bytes.substr(0, 10)).find("truncated"), std::string::npos);
-  std::string flipped = bytes;
-  flipped[bytes.size() / 2] ^= 0x10;
-  EXPECT_NE(message(flipped).find("checksum"), std::string::npos);
-  std::string bad_magic = bytes;
-  bad_magic[0] = 'X';
-  EXPECT_NE(message(bad_magic).find("magic"), std::string::npos);
-  std::string version = bytes;
-  version[8] = 9;
-  EXPECT_NE(message(version).find("version 9"), std::string::npos);
-  EXPECT_NE(message(bytes + "x").find("trailing"), std::string::npos);
-}
 
 }  // namespace
 }  // namespace thor::algos

@@ -1,5 +1,5 @@
 thor_add_test(envs_test
-  SOURCES acrobot_test.cc cartpole_test.cc env_test.cc golden_test.cc mountain_car_test.cc
+  SOURCES acrobot_test.cc cartpole_test.cc env_test.cc golden_test.cc mountain_car_test.cc registry_test.cc
           sparse_reward_test.cc vector_env_test.cc
   LABELS unit)
 # replaces the global operator new to count allocations, so it gets its own binary

@@ -1,5 +1,6 @@
 thor_add_test(exp_test
-  SOURCES curves_test.cc demonstrations_test.cc experiment_config_test.cc expert_rollout_test.cc sweep_test.cc
+  SOURCES curves_test.cc demonstrations_test.cc experiment_config_test.cc expert_rollout_test.cc plot_test.cc
+          sweep_test.cc
   LABELS unit)
 target_include_directories(exp_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(exp_test PRIVATE ${HDF5_C_LIBRARIES})

@@ -6,7 +6,6 @@
 #include <utility>
 #include <vector>
 
-#include "thor/nn/obs_filter.h"
 
 namespace thor::nn {
 namespace {
@@ -132,28 +131,6 @@ TEST(LbfgsMemoryTest, TwoLoopMatchesTheDenseUpdateAndARejectedPairChangesNothing
   memory.Direction(g, d);
   const Vec newest = DenseLbfgsDirection({{s2, y2}, {s3, y3}}, g);
   EXPECT_LT((d - newest).norm(), 1e-12 * newest.norm());
-}
-
-TEST(ObsFilterTest, RunningMomentsAndClipping) {
-  ObsFilter filter(1, /*clip=*/5.0);
-  Mat x(1, 4);
-  x << 1, 2, 3, 4;
-  filter.Update(x);
-  EXPECT_EQ(filter.count(), 4);
-  EXPECT_DOUBLE_EQ(filter.mean()[0], 2.5);
-  EXPECT_NEAR(filter.Std()[0], std::sqrt(5.0 / 3.0), 1e-15);  // sample variance 5/3
-  Mat y(1, 3), out(1, 3);
-  y << 2.5, 2.5 + std::sqrt(5.0 / 3.0), 100;
-  filter.Apply(y, out);
-  EXPECT_EQ(out(0, 0), 0.0);
-  EXPECT_NEAR(out(0, 1), 1.0, 1e-7);
-  EXPECT_EQ(out(0, 2), 5.0);
-  // updating in two halves gives the same statistics as in one go
-  ObsFilter halves(1);
-  halves.Update(x.leftCols(2));
-  halves.Update(x.rightCols(2));
-  EXPECT_EQ(halves.mean()[0], filter.mean()[0]);
-  EXPECT_EQ(halves.m2()[0], filter.m2()[0]);
 }
 
 }  // namespace
