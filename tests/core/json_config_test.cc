@@ -3,6 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
+
+#include "testing/run_cli.h"
+
 namespace thor {
 namespace {
 
@@ -62,6 +67,16 @@ TEST(JsonConfigTest, ReadJsonFileReportsPathOnMissingOrBrokenFile) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/x.json"));
+  }
+  // a file that is not JSON: the message names the file and the parser's line and column
+  const std::string path = testing::MakeTempDir("thor_json_") + "/broken.json";
+  std::ofstream(path) << "{\"a\": 1,\n \"b\": }\n";
+  try {
+    ReadJsonFile(path);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path + ": invalid JSON"));
+    EXPECT_THAT(e.what(), HasSubstr("line 2, column 7"));
   }
 }
 

@@ -139,17 +139,38 @@ TEST(CartPoleTest, RewardPastTermination) {
   EXPECT_EQ(sb.StepRaw(right, obs).reward, -1.0);
 }
 
-TEST(CartPoleTest, ResetDrawsInsideTheBox) {
+TEST(CartPoleTest, ResetDrawsUniformlyOverTheWholeBox) {
+  // every coordinate U(-0.05, 0.05): 1000 draws stay inside and reach beyond +-0.046, which no box
+  // narrower than that can (all 1000 miss one end's outer 0.004 with chance 0.96^1000 = 2e-18), with
+  // the uniform's mean and variance
   CartPole env(FindSpec("CartPole-v1"));
   Vec obs(4);
-  for (uint64_t seed = 0; seed < 50; ++seed) {
+  const int n = 1000;
+  Vec lo = Vec::Constant(4, 1.0), hi = Vec::Constant(4, -1.0), sum = Vec::Zero(4), sq = Vec::Zero(4);
+  for (uint64_t seed = 0; seed < uint64_t(n); ++seed) {
     env.Reset(seed, obs);
     const Vec s = env.GetState();
     for (int i = 0; i < 4; ++i) {
       EXPECT_GE(s[i], -0.05);
       EXPECT_LT(s[i], 0.05);
+      EXPECT_EQ(obs[i], static_cast<double>(static_cast<float>(s[i])));
     }
+    lo = lo.cwiseMin(s);
+    hi = hi.cwiseMax(s);
+    sum += s;
+    sq += s.cwiseProduct(s);
   }
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(lo[i], -0.046) << i;
+    EXPECT_GT(hi[i], 0.046) << i;
+    // mean 0 (std of the mean 0.1 / sqrt(12 n) = 9e-4), variance 0.01 / 12 = 8.3e-4 (std about 2.4e-5)
+    EXPECT_NEAR(sum[i] / n, 0.0, 4e-3) << i;
+    EXPECT_NEAR(sq[i] / n, 0.01 / 12, 1.2e-4) << i;
+  }
+  // the four coordinates are separate draws
+  env.Reset(3, obs);
+  EXPECT_NE(obs[0], obs[1]);
+  EXPECT_NE(obs[2], obs[3]);
 }
 
 }  // namespace

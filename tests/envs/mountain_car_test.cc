@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "thor/core/error.h"
@@ -105,14 +106,27 @@ TEST(MountainCarTest, ConfigValidates) {
 }
 
 TEST(MountainCarTest, ResetDrawsPositionWithZeroVelocity) {
+  // position U(-0.6, -0.4), velocity 0: 1000 draws stay inside and reach into the outer 0.008 at both
+  // ends, which no box narrower by that much can (all 1000 miss one end's 0.008 with chance
+  // 0.96^1000 = 2e-18), with the uniform's mean
   MountainCar env(FindSpec("MountainCar-v0"));
   Vec obs(2);
-  for (uint64_t seed = 0; seed < 50; ++seed) {
+  const int n = 1000;
+  double lo = 0, hi = -1, sum = 0;
+  for (uint64_t seed = 0; seed < uint64_t(n); ++seed) {
     env.Reset(seed, obs);
-    EXPECT_GE(env.GetState()[0], -0.6);
-    EXPECT_LT(env.GetState()[0], -0.4);
+    const double x = env.GetState()[0];
+    EXPECT_GE(x, -0.6);
+    EXPECT_LT(x, -0.4);
     EXPECT_EQ(env.GetState()[1], 0.0);
+    EXPECT_EQ(obs[0], static_cast<double>(static_cast<float>(x)));
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+    sum += x;
   }
+  EXPECT_LT(lo, -0.592);
+  EXPECT_GT(hi, -0.408);
+  EXPECT_NEAR(sum / n, -0.5, 8e-3);  // std of the mean 0.2 / sqrt(12 n) = 1.8e-3
 }
 
 }  // namespace

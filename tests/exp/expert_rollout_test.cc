@@ -111,5 +111,49 @@ TEST(ExpertRolloutTest, RejectsAPolicyForAnotherTask) {
   EXPECT_THROW(RollOutExpert(env, wide, nn::ObsFilter(2), {.min_steps = 5}), Error);
 }
 
+// A policy whose action is 1 when its (filtered) input is above 0.5 and 0 below -0.5, almost surely:
+// logits (0, 40 tanh(5 input)) through one hidden unit.
+nn::Policy SignPolicy() {
+  nn::Policy policy(nn::PolicyKind::kCategorical, 1, 2, {4});
+  Vec p = Vec::Zero(policy.num_params());
+  const nn::Mlp& net = policy.net();
+  p[net.weight_offset(0)] = 5.0;           // W1(0, 0): hidden unit 0 = tanh(5 input)
+  p[net.weight_offset(1) + 1] = 40.0;      // W2(1, 0) (column-major 2 x 4): logit of action 1
+  policy.SetParams(p);
+  return policy;
+}
+
+TEST(ExpertRolloutTest, TheExpertActsOnFilteredObservationsAndRawOnesAreRecorded) {
+  Walk env;
+  const nn::Policy policy = SignPolicy();
+  for (double mean : {10.0, -10.0}) {
+    SCOPED_TRACE(::testing::Message() << "filter mean " << mean);
+    // a filter with mean +-10 and std 1 maps every reachable x (in [-6, 4]) beyond +-5, clipped to +-5:
+    // the expert always moves left (mean 10) or always right (mean -10), whatever the raw x says
+    nn::ObsFilter filter(1);
+    filter.SetState(/*count=*/10, Vec::Constant(1, mean), Vec::Constant(1, 9.0));
+    const Demonstrations d = RollOutExpert(env, policy, filter, {.min_steps = 30, .seed = 2});
+    const double action = mean > 0 ? 0.0 : 1.0;
+    for (const Episode& ep : d.episodes) {
+      const double x0 = ep.observations(0, 0);
+      EXPECT_TRUE(x0 == 0 || x0 == 1 || x0 == 2) << x0;  // raw, not filtered
+      for (int t = 0; t < ep.length(); ++t) {
+        EXPECT_EQ(ep.actions(0, t), action) << "t " << t;
+        EXPECT_EQ(ep.observations(0, t + 1), x0 + (action == 1 ? t + 1 : -(t + 1)));
+      }
+      // moving right ends at x = 4 (terminated); moving left never terminates (truncated at H = 6)
+      EXPECT_EQ(ep.length(), action == 1 ? 4 - int(x0) : 6);
+      EXPECT_EQ(ep.terminations.back() != 0, action == 1);
+    }
+  }
+  // with the identity filter the same expert follows the raw sign: right from x = 1 and 2
+  const Demonstrations raw = RollOutExpert(env, policy, nn::ObsFilter(1), {.min_steps = 30, .seed = 2});
+  for (const Episode& ep : raw.episodes) {
+    if (ep.observations(0, 0) >= 1) {
+      EXPECT_EQ(ep.actions(0, 0), 1.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace thor::exp

@@ -3,6 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "testing/run_cli.h"
 #include "thor/core/error.h"
 
 namespace thor::tabular {
@@ -65,6 +70,39 @@ TEST(MdpJsonTest, ErrorsNameTheProblem) {
   json = TwoState();
   json["costs"] = "lots";
   EXPECT_THAT(ErrorOf(json), HasSubstr("wrong type"));
+}
+
+TEST(MdpJsonTest, FilesThatCannotBeReadNameThePathAndPosition) {
+  const std::string dir = testing::MakeTempDir("thor_mdp_");
+  // a valid file reads as the JSON does
+  std::ofstream(dir + "/ok.json") << TwoState().dump();
+  EXPECT_EQ(ReadMdpFile(dir + "/ok.json").oracle, MdpFromJson(TwoState(), "x").oracle);
+  // broken JSON: the parser's line and column
+  std::ofstream(dir + "/broken.json") << "{\"discount\": 0.9,\n  \"costs\": [[1, 2], [0 0]]}";
+  try {
+    ReadMdpFile(dir + "/broken.json");
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir + "/broken.json: invalid JSON"));
+    EXPECT_THAT(e.what(), HasSubstr("line 2, column 24"));
+  }
+  // valid JSON, wrong content: the file and the problem
+  std::ofstream(dir + "/bad.json") << R"({"discount": 0.9})";
+  try {
+    ReadMdpFile(dir + "/bad.json");
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir + "/bad.json"));
+    EXPECT_THAT(e.what(), HasSubstr("missing required key"));
+  }
+  // a missing file
+  try {
+    ReadMdpFile(dir + "/none.json");
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir + "/none.json"));
+  }
+  std::system(("rm -rf " + dir).c_str());
 }
 
 }  // namespace

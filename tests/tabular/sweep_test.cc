@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "thor/core/error.h"
 
@@ -56,12 +61,82 @@ TEST(SweepTest, DeterministicAndSeeded) {
   EXPECT_NE(SweepToCsv(RunSweep(other)), SweepToCsv(a));
 }
 
-TEST(SweepTest, CsvAndTableShapes) {
+// The CSV as rows of column name -> cell.
+std::vector<std::map<std::string, std::string>> ParseCsv(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::istringstream head(line);
+  for (std::string cell; std::getline(head, cell, ',');) header.push_back(cell);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    std::map<std::string, std::string> row;
+    size_t i = 0;
+    for (std::string cell; std::getline(cells, cell, ','); ++i) {
+      EXPECT_LT(i, header.size()) << line;
+      if (i < header.size()) row[header[i]] = cell;
+    }
+    EXPECT_EQ(i, header.size()) << line;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double Number(const std::map<std::string, std::string>& row, const std::string& column) {
+  const auto it = row.find(column);
+  if (it == row.end()) {
+    ADD_FAILURE() << "no column " << column;
+    return std::nan("");
+  }
+  return std::stod(it->second);
+}
+
+TEST(SweepTest, CsvValuesAreTheRowsOfTheResult) {
   const SweepResult r = RunSweep(SmallSweep());
   const std::string csv = SweepToCsv(r);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
-  EXPECT_THAT(csv, HasSubstr("k,eps_measured_mean,gap_lookahead_mean"));
   EXPECT_THAT(FormatSweepTable(r), HasSubstr("exhaustive search"));
+  const auto rows = ParseCsv(csv);
+  ASSERT_EQ(rows.size(), 4u);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    const SweepRow& want = r.rows[i];
+    SCOPED_TRACE(::testing::Message() << "k = " << want.horizon_k);
+    // the configuration, repeated on every row
+    EXPECT_EQ(Number(row, "states"), 6);
+    EXPECT_EQ(Number(row, "actions"), 2);
+    EXPECT_EQ(Number(row, "branching"), 2);
+    EXPECT_EQ(Number(row, "gamma"), r.config.garnet.discount);
+    EXPECT_EQ(Number(row, "eps"), 0.5);
+    EXPECT_EQ(row.at("noise"), "sign");
+    EXPECT_EQ(Number(row, "seeds"), 12);
+    EXPECT_EQ(Number(row, "stationary_exact"), 1);
+    // every measured value, exactly (17 significant digits round-trip)
+    EXPECT_EQ(Number(row, "k"), (std::vector<int>{1, 2, 4, 40})[i]);
+    EXPECT_EQ(Number(row, "eps_measured_mean"), want.eps_mean);
+    EXPECT_EQ(Number(row, "gap_lookahead_mean"), want.gap_lookahead_mean);
+    EXPECT_EQ(Number(row, "gap_lookahead_max"), want.gap_lookahead_max);
+    EXPECT_EQ(Number(row, "gap_stationary_mean"), want.gap_stationary_mean);
+    EXPECT_EQ(Number(row, "gap_stationary_max"), want.gap_stationary_max);
+    EXPECT_EQ(Number(row, "bound_stationary_mean"), want.bound_stationary_mean);
+    EXPECT_EQ(Number(row, "bound_lookahead_mean"), want.bound_lookahead_mean);
+    EXPECT_EQ(Number(row, "ratio_lookahead_max"), want.ratio_lookahead_max);
+    EXPECT_EQ(Number(row, "ratio_stationary_max"), want.ratio_stationary_max);
+    EXPECT_EQ(Number(row, "lookahead_over_bound_k"), want.lookahead_over_stationary_bound);
+    EXPECT_EQ(Number(row, "lookahead_over_bound_1"), want.lookahead_over_lookahead_bound);
+    EXPECT_EQ(Number(row, "stationary_over_bound_k"), want.stationary_over_stationary_bound);
+    EXPECT_EQ(Number(row, "stationary_over_bound_1"), want.stationary_over_lookahead_bound);
+    EXPECT_EQ(Number(row, "theorem2_condition"), want.theorem2_condition);
+    EXPECT_EQ(Number(row, "theorem2_violations"), want.theorem2_violations);
+    EXPECT_EQ(Number(row, "lookahead_optimal"), want.lookahead_optimal);
+    EXPECT_EQ(Number(row, "stationary_optimal"), want.stationary_optimal);
+    // and the values themselves are those of the theory checks above: bounds grow as gamma^k shrinks
+    EXPECT_NEAR(Number(row, "eps_measured_mean"), 0.5, 1e-12);
+    EXPECT_GT(Number(row, "bound_lookahead_mean"), Number(row, "bound_stationary_mean") - 1e-15);
+  }
+  EXPECT_GT(Number(rows[0], "bound_stationary_mean"), Number(rows[3], "bound_stationary_mean"));
+  EXPECT_EQ(Number(rows[3], "lookahead_optimal"), 12);
 }
 
 TEST(SweepTest, FallsBackToLocalSearchBeyondTheLimit) {
