@@ -106,8 +106,13 @@ TEST(PolicySearchTest, Float32NetworksAreDeterministicAndLearn) {
     l.iterations = 8;
     l.timesteps_per_batch = 2000;
     const PolicySearchResult r = RunPolicySearch(l, nullptr, testing::MakeTempDir("thor_ps_") + "/learn", "test", false);
-    // a random policy scores about 22; measured 100-200 after 8 iterations for both precisions
-    EXPECT_GT(r.curve.back().ep_reward_mean, 80.0) << precision;
+    // a random policy scores about 22; measured at seed 11 (after the critic fix of issue #12): 119 at
+    // iteration 4 for both precisions, then 313 (float64) and 362 (float32) at iteration 7; seeds 12-14
+    // give 131-147 and 340-452. An update that does not learn stays near 22, one that learns slowly (the
+    // old bar was 80) fails the second check
+    ASSERT_EQ(r.curve.size(), 8u);
+    EXPECT_GT(r.curve[4].ep_reward_mean, 90.0) << precision;
+    EXPECT_GT(r.curve.back().ep_reward_mean, 250.0) << precision;
   }
 }
 

@@ -2,7 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "testing/run_cli.h"
+#include "thor/algos/policy_search.h"
 #include "thor/core/error.h"
+#include "thor/core/file_io.h"
 
 namespace thor::algos {
 namespace {
@@ -90,6 +99,39 @@ TEST_P(TrpoTest, ZeroAdvantagesKeepTheOldParameters) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, TrpoTest, ::testing::Values(nn::PolicyKind::kCategorical, nn::PolicyKind::kGaussian));
+
+// Regression pin: the iteration-0 KL of a short fixed-seed CartPole run (TRPO-GAE, 600-step batch,
+// 16-16 networks, seed 11), read from its progress.csv. It moves with any change to the rollout, the
+// filter, the critic (its initial prediction enters iteration 0's advantages), CG or the line search.
+// Measured after the critic fix of issue #12 (plain Glorot init, L2 on the biases).
+TEST(TrpoRegressionTest, IterationZeroKlOfAShortFixedSeedRunIsPinned) {
+  PolicySearchConfig config;
+  config.env = "CartPole-v1";
+  config.iterations = 1;
+  config.timesteps_per_batch = 600;
+  config.policy_hidden = config.critic_hidden = {16, 16};
+  config.seed = 11;
+  const std::string dir = testing::MakeTempDir("thor_trpo_pin_") + "/run";
+  RunPolicySearch(config, /*oracle=*/nullptr, dir, "test", /*show_progress=*/false);
+  std::istringstream csv(ReadFile(dir + "/progress.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
+    return out;
+  };
+  const std::vector<std::string> names = cells(header), values = cells(row);
+  const auto kl = std::find(names.begin(), names.end(), "kl");
+  ASSERT_NE(kl, names.end()) << header;
+  ASSERT_EQ(values.size(), names.size());
+  EXPECT_EQ(values[0], "0");
+  // 1e-9 relative: the last bits may differ between machines (-march=native), a real change does not
+  EXPECT_NEAR(std::stod(values[size_t(kl - names.begin())]), 0.007796115259644772, 1e-9 * 0.0078);
+  std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
+}
 
 }  // namespace
 }  // namespace thor::algos
