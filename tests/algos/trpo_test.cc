@@ -2,12 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <filesystem>
-#include <sstream>
 #include <string>
-#include <vector>
 
+#include "testing/csv.h"
 #include "testing/run_cli.h"
 #include "thor/algos/policy_search.h"
 #include "thor/core/error.h"
@@ -113,23 +111,12 @@ TEST(TrpoRegressionTest, IterationZeroKlOfAShortFixedSeedRunIsPinned) {
   config.seed = 11;
   const std::string dir = testing::MakeTempDir("thor_trpo_pin_") + "/run";
   RunPolicySearch(config, /*oracle=*/nullptr, dir, "test", /*show_progress=*/false);
-  std::istringstream csv(ReadFile(dir + "/progress.csv"));
-  std::string header, row;
-  std::getline(csv, header);
-  std::getline(csv, row);
-  auto cells = [](const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream in(line);
-    for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
-    return out;
-  };
-  const std::vector<std::string> names = cells(header), values = cells(row);
-  const auto kl = std::find(names.begin(), names.end(), "kl");
-  ASSERT_NE(kl, names.end()) << header;
-  ASSERT_EQ(values.size(), names.size());
-  EXPECT_EQ(values[0], "0");
+  const auto rows = testing::ParseCsv(ReadFile(dir + "/progress.csv"));
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_EQ(rows[0].count("kl"), 1u);
+  EXPECT_EQ(rows[0].at("iteration"), "0");
   // 1e-9 relative: the last bits may differ between machines (-march=native), a real change does not
-  EXPECT_NEAR(std::stod(values[size_t(kl - names.begin())]), 0.007796115259644772, 1e-9 * 0.0078);
+  EXPECT_NEAR(std::stod(rows[0].at("kl")), 0.007796115259644772, 1e-9 * 0.0078);
   std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
 

@@ -72,36 +72,32 @@ TEST(MdpJsonTest, ErrorsNameTheProblem) {
   EXPECT_THAT(ErrorOf(json), HasSubstr("wrong type"));
 }
 
+// ReadMdpFile's error for `path` ("" if it reads).
+std::string FileErrorOf(const std::string& path) {
+  try {
+    ReadMdpFile(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(MdpJsonTest, FilesThatCannotBeReadNameThePathAndPosition) {
   const std::string dir = testing::MakeTempDir("thor_mdp_");
   // a valid file reads as the JSON does
   std::ofstream(dir + "/ok.json") << TwoState().dump();
+  EXPECT_EQ(FileErrorOf(dir + "/ok.json"), "");
   EXPECT_EQ(ReadMdpFile(dir + "/ok.json").oracle, MdpFromJson(TwoState(), "x").oracle);
   // broken JSON: the parser's line and column
   std::ofstream(dir + "/broken.json") << "{\"discount\": 0.9,\n  \"costs\": [[1, 2], [0 0]]}";
-  try {
-    ReadMdpFile(dir + "/broken.json");
-    ADD_FAILURE() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(dir + "/broken.json: invalid JSON"));
-    EXPECT_THAT(e.what(), HasSubstr("line 2, column 24"));
-  }
+  EXPECT_THAT(FileErrorOf(dir + "/broken.json"), HasSubstr(dir + "/broken.json: invalid JSON"));
+  EXPECT_THAT(FileErrorOf(dir + "/broken.json"), HasSubstr("line 2, column 24"));
   // valid JSON, wrong content: the file and the problem
   std::ofstream(dir + "/bad.json") << R"({"discount": 0.9})";
-  try {
-    ReadMdpFile(dir + "/bad.json");
-    ADD_FAILURE() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(dir + "/bad.json"));
-    EXPECT_THAT(e.what(), HasSubstr("missing required key"));
-  }
+  EXPECT_THAT(FileErrorOf(dir + "/bad.json"), HasSubstr(dir + "/bad.json"));
+  EXPECT_THAT(FileErrorOf(dir + "/bad.json"), HasSubstr("missing required key"));
   // a missing file
-  try {
-    ReadMdpFile(dir + "/none.json");
-    ADD_FAILURE() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(dir + "/none.json"));
-  }
+  EXPECT_THAT(FileErrorOf(dir + "/none.json"), HasSubstr(dir + "/none.json"));
   std::system(("rm -rf " + dir).c_str());
 }
 

@@ -6,16 +6,17 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "testing/csv.h"
 #include "thor/core/error.h"
 
 namespace thor::tabular {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::ParseCsv;
 
 SweepConfig SmallSweep() {
   SweepConfig config;
@@ -59,29 +60,6 @@ TEST(SweepTest, DeterministicAndSeeded) {
   SweepConfig other = SmallSweep();
   other.base_seed = 99;
   EXPECT_NE(SweepToCsv(RunSweep(other)), SweepToCsv(a));
-}
-
-// The CSV as rows of column name -> cell.
-std::vector<std::map<std::string, std::string>> ParseCsv(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::istringstream head(line);
-  for (std::string cell; std::getline(head, cell, ',');) header.push_back(cell);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::istringstream cells(line);
-    std::map<std::string, std::string> row;
-    size_t i = 0;
-    for (std::string cell; std::getline(cells, cell, ','); ++i) {
-      EXPECT_LT(i, header.size()) << line;
-      if (i < header.size()) row[header[i]] = cell;
-    }
-    EXPECT_EQ(i, header.size()) << line;
-    rows.push_back(row);
-  }
-  return rows;
 }
 
 double Number(const std::map<std::string, std::string>& row, const std::string& column) {
