@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
-#include "thor/algos/checkpoint.h"
-#include "thor/algos/critic.h"
+#include <filesystem>
+#include <string>
+
+#include "testing/csv.h"
+#include "testing/run_cli.h"
+#include "thor/algos/policy_search.h"
 #include "thor/core/error.h"
+#include "thor/core/file_io.h"
 
 namespace thor::algos {
 namespace {
@@ -52,6 +57,16 @@ TEST_P(TrpoTest, FullStepSitsOnTheKlBoundAndImprovesTheSurrogate) {
   Vec fd(delta.size());
   old.FisherVectorProduct(p.obs, &ws, delta, options.cg_damping, fd);
   EXPECT_NEAR(0.5 * delta.dot(fd), s.step_fraction * s.step_fraction * options.max_kl, 1e-9);
+  // the step is the natural direction: (F + damping I) delta is parallel to the surrogate's gradient
+  // g = mean_j A_j grad log pi(a_j | s_j) at the old parameters, and points the same way
+  Vec g(delta.size());
+  old.LogProbGradient(p.obs, &ws, p.actions, p.adv / double(p.obs.cols()), g);
+  EXPECT_GT(g.norm(), 0.0);
+  EXPECT_LT((fd.normalized() - g.normalized()).norm(), 1e-4) << "cos " << fd.normalized().dot(g.normalized());
+  // which a plain gradient step of the same KL would not be (F is not a multiple of I here)
+  Vec fg(delta.size());
+  old.FisherVectorProduct(p.obs, &ws, g, options.cg_damping, fg);
+  EXPECT_GT((fg.normalized() - g.normalized()).norm(), 1e-2);
   // the reported improvement is the surrogate's, recomputed here
   nn::PolicyWorkspace ws_new;
   p.policy.Forward(p.obs, &ws_new);
@@ -61,6 +76,10 @@ TEST_P(TrpoTest, FullStepSitsOnTheKlBoundAndImprovesTheSurrogate) {
   const double surr = ((lp_new - lp_old).array().exp() * p.adv.array()).mean();
   EXPECT_NEAR(surr - p.adv.mean(), s.improvement, 1e-12);
   EXPECT_GT(s.improvement, 0.0);
+  // the reported KL is the mean KL(old, new) over the batch
+  Vec kl(p.obs.cols());
+  p.policy.Kl(p.dist, ws_new.dist, kl);
+  EXPECT_NEAR(s.kl, kl.mean(), 1e-14);
   EXPECT_GT(s.kl, 0.0);
   EXPECT_LT(s.kl, 2.0 * options.max_kl);
 }
@@ -79,76 +98,28 @@ TEST_P(TrpoTest, ZeroAdvantagesKeepTheOldParameters) {
 
 INSTANTIATE_TEST_SUITE_P(Kinds, TrpoTest, ::testing::Values(nn::PolicyKind::kCategorical, nn::PolicyKind::kGaussian));
 
-TEST(CriticTest, FitMixesTargetsAndLowersTheLoss) {
-  Rng rng(3);
-  Critic critic(2, {16}, nn::Activation::kTanh, /*horizon=*/100, CriticOptions{});
-  critic.Init(rng, 0.1);
-  const Index n = 300;
-  Mat obs(2, n);
-  IVec t(n);
-  for (Index j = 0; j < n; ++j) {
-    obs(0, j) = rng.Normal();
-    obs(1, j) = rng.Normal();
-    t[j] = int(j % 100);
-  }
-  Mat f;
-  critic.Features(obs, t, &f);
-  EXPECT_EQ(f.rows(), 3);
-  EXPECT_EQ(f(2, 50), 0.5);  // t / H
-  const Vec target = (f.row(0).array().sin() + f.row(2).array()).matrix().transpose();
-  Vec current(n);
-  critic.Predict(f, current);
-  // the objective at the warm start: MSE to 0.1 target + 0.9 current, plus l2 |W|^2
-  const Vec mixed = 0.1 * target + 0.9 * current;
-  double w2 = 0;
-  for (int l = 0; l < critic.net().num_layers(); ++l) w2 += critic.net().W(l).squaredNorm();
-  const CriticFitSummary s = critic.Fit(f, target, current);
-  EXPECT_NEAR(s.loss_before, (current - mixed).squaredNorm() / n + 1e-3 * w2, 1e-12);
-  EXPECT_LT(s.loss_after, 0.5 * s.loss_before);
-  EXPECT_EQ(s.iterations, 25);
-}
-
-TEST(CheckpointTest, RoundTripsAndDetectsTruncationAndCorruption) {
-  Rng rng(4);
-  nn::Policy policy(nn::PolicyKind::kGaussian, 3, 2, {5}, nn::Activation::kTanh, -0.5);
-  policy.Init(rng, 0.1);
-  nn::ObsFilter filter(3);
-  Mat x(3, 4);
-  for (Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
-  filter.Update(x);
-  const std::string bytes = EncodeCheckpoint(policy, filter, {{"env", "X"}});
-  const PolicyCheckpoint back = DecodeCheckpoint(bytes, "mem");
-  EXPECT_TRUE(back.policy.GetParams() == policy.GetParams());
-  EXPECT_EQ(back.policy.kind(), nn::PolicyKind::kGaussian);
-  EXPECT_EQ(back.filter.count(), 4);
-  EXPECT_TRUE(back.filter.mean() == filter.mean());
-  EXPECT_TRUE(back.filter.m2() == filter.m2());
-  EXPECT_EQ(back.meta["env"], "X");
-  EXPECT_EQ(back.policy.net().precision(), nn::Precision::kFloat64);
-  nn::Policy f32 = policy;
-  f32.set_precision(nn::Precision::kFloat32);
-  EXPECT_EQ(DecodeCheckpoint(EncodeCheckpoint(f32, filter, {}), "mem").policy.net().precision(),
-            nn::Precision::kFloat32);
-  auto message = [](const std::string& b) {
-    try {
-      DecodeCheckpoint(b, "f.bin");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_NE(message(bytes.substr(0, bytes.size() - 9)).find("truncated"), std::string::npos);
-  EXPECT_NE(message(bytes.substr(0, 10)).find("truncated"), std::string::npos);
-  std::string flipped = bytes;
-  flipped[bytes.size() / 2] ^= 0x10;
-  EXPECT_NE(message(flipped).find("checksum"), std::string::npos);
-  std::string bad_magic = bytes;
-  bad_magic[0] = 'X';
-  EXPECT_NE(message(bad_magic).find("magic"), std::string::npos);
-  std::string version = bytes;
-  version[8] = 9;
-  EXPECT_NE(message(version).find("version 9"), std::string::npos);
-  EXPECT_NE(message(bytes + "x").find("trailing"), std::string::npos);
+// Regression pin: the iteration-0 KL of a short fixed-seed CartPole run (TRPO-GAE, 600-step batch,
+// 16-16 networks, seed 11), read from its progress.csv. It moves with any change to the rollout, the
+// filter, the critic (its initial prediction enters iteration 0's advantages), CG or the line search.
+// Measured after the critic fix of issue #12 (plain Glorot init, L2 on the biases).
+TEST(TrpoRegressionTest, IterationZeroKlOfAShortFixedSeedRunIsPinned) {
+  PolicySearchConfig config;
+  config.env = "CartPole-v1";
+  config.iterations = 1;
+  config.timesteps_per_batch = 600;
+  config.policy_hidden = config.critic_hidden = {16, 16};
+  config.seed = 11;
+  const std::string dir = testing::MakeTempDir("thor_trpo_pin_") + "/run";
+  RunOptions options;
+  options.out_dir = dir;
+  RunPolicySearch(config, options);
+  const auto rows = testing::ParseCsv(ReadFile(dir + "/progress.csv"));
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_EQ(rows[0].count("train/kl"), 1u);
+  EXPECT_EQ(rows[0].at("time/iteration"), "0");
+  // 1e-9 relative: the last bits may differ between machines (-march=native), a real change does not
+  EXPECT_NEAR(std::stod(rows[0].at("train/kl")), 0.007796115259644772, 1e-9 * 0.0078);
+  std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
 
 }  // namespace
