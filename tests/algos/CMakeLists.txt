@@ -7,3 +7,4 @@ set_source_files_properties(trpo_test.cc PROPERTIES COMPILE_OPTIONS -Wno-uniniti
 thor_add_test(oracle_fit_test SOURCES oracle_fit_test.cc LABELS unit)
 thor_add_test(oracle_test SOURCES mlp_oracle_test.cc oracle_file_test.cc oracle_file_format_test.cc LABELS unit)
 thor_add_test(policy_search_test SOURCES policy_search_test.cc LABELS integration)
+thor_add_test(toy_learning_test SOURCES toy_learning_test.cc LABELS integration)
