@@ -8,9 +8,10 @@ function(thor_add_test name)
 endfunction()
 
 # Shared test harnesses (tests/testing/).
-add_library(thor_testing STATIC testing/run_cli.cc envs/identity_env.cc envs/lqr_env.cc)
+add_library(thor_testing STATIC testing/run_cli.cc testing/run_files.cc testing/kill_harness.cc envs/identity_env.cc
+                                envs/lqr_env.cc)
 target_include_directories(thor_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(thor_testing PUBLIC thor PRIVATE thor_options)
+target_link_libraries(thor_testing PUBLIC thor GTest::gtest PRIVATE thor_options)
 target_compile_definitions(thor_testing PUBLIC
   THOR_CLI_PATH="$<TARGET_FILE:thor_cli>")
 

@@ -83,6 +83,10 @@ void RunTrain(const TrainArgs& a) {
     progress.Update(s.iteration + 1, Str("reward ", FormatFixed(s.ep_reward_mean, 1), "  ",
                                          long(s.env_steps / std::max(s.wall_s, 1e-9)), " steps/s"));
   };
+  options.on_resume = [&](int iteration) {
+    std::fprintf(stderr, "resuming the unfinished run in %s at iteration %d (from its state.json)\n",
+                 options.out_dir.c_str(), iteration);
+  };
   const algos::RunResult r = algos::RunPolicySearch(c, options);
   progress.Finish();
   const double final_reward = r.curve.empty() ? std::nan("") : r.curve.back().ep_reward_mean;

@@ -21,12 +21,6 @@ namespace {
 constexpr const char* kOracleFormat = "thor-oracle";
 constexpr int kOracleFormatVersion = 2;
 
-std::string Checksum(const Json& body) {
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016" PRIx64, HashName(body.dump()));
-  return hex;
-}
-
 std::vector<double> ToVector(const Vec& v) { return {v.data(), v.data() + v.size()}; }
 
 }  // namespace
@@ -46,7 +40,7 @@ void SaveOracle(const std::string& path, const MlpOracle& oracle, const std::str
             {"time_input", oracle.time_input()},
             {"network", Json::parse(oracle.net().ToJsonString())},
             {"meta", meta}};
-  body["checksum"] = Checksum(body);
+  body["checksum"] = JsonChecksum(body);
   WriteFileAtomic(path, body.dump(1) + "\n");
 }
 
@@ -82,8 +76,8 @@ OracleFile ReadOracleFile(const std::string& path) {
   ReadKey(j, "checksum", &checksum, where);
   Json body = j;
   body.erase("checksum");
-  Require(checksum == Checksum(body),
-          Str(where, ": checksum mismatch (stored ", checksum, ", computed ", Checksum(body),
+  Require(checksum == JsonChecksum(body),
+          Str(where, ": checksum mismatch (stored ", checksum, ", computed ", JsonChecksum(body),
               "): the file was modified or damaged"));
 
   OracleFile file;

@@ -3,13 +3,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <sstream>
+#include <type_traits>
 
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/critic.h"
 #include "thor/algos/trpo.h"
 #include "thor/core/check.h"
 #include "thor/core/error.h"
+#include "thor/core/file_io.h"
 #include "thor/core/logger.h"
 #include "thor/core/rng.h"
 #include "thor/core/run_dir.h"
@@ -95,29 +100,27 @@ envs::EnvFactory BuiltinEnvFactory(const PolicySearchConfig& config) {
 }
 
 void RecordMetrics(const IterationStats& s, Logger* logger) {
-  logger->Record("time/iteration", s.iteration);
-  logger->Record("time/env_steps", s.env_steps);
-  logger->Record("rollout/ep_reward_mean", s.ep_reward_mean);
-  logger->Record("rollout/ep_reward_std", s.ep_reward_std);
-  logger->Record("rollout/ep_count", s.ep_count);
-  logger->Record("rollout/ep_len_mean", s.ep_len_mean);
-  logger->Record("rollout/ep_reward_min", s.ep_reward_min);
-  logger->Record("rollout/ep_reward_max", s.ep_reward_max);
-  logger->Record("train/kl", s.kl);
-  logger->Record("train/entropy", s.entropy);
-  logger->Record("train/surrogate_improvement", s.surrogate_improvement);
-  logger->Record("train/expected_improvement", s.expected_improvement);
-  logger->Record("train/line_search_fraction", s.line_search_fraction);
-  logger->Record("train/step_accepted", s.step_accepted ? 1 : 0);
-  logger->Record("train/cg_iterations", s.cg_iterations);
-  logger->Record("train/cg_residual", s.cg_residual);
-  logger->Record("train/critic_loss_before", s.critic_loss_before);
-  logger->Record("train/critic_loss_after", s.critic_loss_after);
-  logger->Record("train/critic_evals", s.critic_evals);
-  logger->Record("train/explained_variance_before", s.explained_variance_before);
-  logger->Record("train/explained_variance_after", s.explained_variance_after);
-  logger->Record("rollout/shaped_reward_mean", s.shaped_reward_mean);
-  logger->Record("time/wall_s", s.wall_s);
+  IterationStats::Fields(s, [&](const char* key, const auto& value, Range = {}) { logger->Record(key, double(value)); });
+}
+
+std::vector<IterationStats> ReadProgress(const std::string& progress_csv) {
+  std::istringstream in(ReadFile(progress_csv));
+  std::string line;
+  std::vector<std::string> header;
+  if (std::getline(in, line)) header = SplitCsvLine(line);
+  std::vector<IterationStats> rows;
+  for (int row = 2; std::getline(in, line); ++row) {
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    Require(cells.size() == header.size(),
+            Str(progress_csv, ": row ", row, " has ", cells.size(), " cells, the header ", header.size()));
+    IterationStats s;
+    IterationStats::Fields(s, [&](const char* key, auto& value, Range = {}) {
+      for (size_t i = 0; i < header.size(); ++i)
+        if (header[i] == key) value = static_cast<std::remove_reference_t<decltype(value)>>(std::strtod(cells[i].c_str(), nullptr));
+    });
+    rows.push_back(s);
+  }
+  return rows;
 }
 
 namespace {
@@ -221,24 +224,24 @@ class PolicySearchImpl {
 
   void Update(const Batch& batch, IterationStats* stats) {
     const Clock::time_point t0 = Clock::now();
-    ComputeAdvantages(batch, &terms, &features);
-    stats->explained_variance_before = ExplainedVariance(terms.values, terms.returns);
-    stats->shaped_reward_mean = terms.shaped.mean();
-    Standardize(terms.advantages);
+    ComputeAdvantages(batch, &terms_, &features_);
+    stats->explained_variance_before = ExplainedVariance(terms_.values, terms_.returns);
+    stats->shaped_reward_mean = terms_.shaped.mean();
+    Standardize(terms_.advantages);
     const Clock::time_point t1 = Clock::now();
 
     // refit the critic on the truncated shaped return G
-    const CriticFitSummary fit = critic.Fit(features, terms.returns, terms.values);
+    const CriticFitSummary fit = critic.Fit(features_, terms_.returns, terms_.values);
     const Clock::time_point t2 = Clock::now();
 
     // one TRPO step on the policy
-    const TrpoStepSummary step = trpo->Step(batch.obs, batch.actions, batch.dist, terms.advantages, &policy);
+    const TrpoStepSummary step = trpo->Step(batch.obs, batch.actions, batch.dist, terms_.advantages, &policy);
     const Clock::time_point t3 = Clock::now();
 
     // explained variance after the fit (a diagnostic outside the timed phases)
     pred_after.resize(batch.num_steps());
-    critic.Predict(features, pred_after);
-    stats->explained_variance_after = ExplainedVariance(pred_after, terms.returns);
+    critic.Predict(features_, pred_after);
+    stats->explained_variance_after = ExplainedVariance(pred_after, terms_.returns);
     stats->kl = step.kl;
     stats->entropy = step.entropy;
     stats->surrogate_improvement = step.improvement;
@@ -260,21 +263,52 @@ class PolicySearchImpl {
     IterationStats stats;
     stats.iteration = it;
     const Clock::time_point t0 = Clock::now();
-    Collect(it, &batch);
+    Collect(it, &batch_);
     stats.rollout_s = Seconds(t0, Clock::now());
-    const Vec& ep = batch.episode_returns;
-    env_steps += double(batch.num_steps());
+    const Vec& ep = batch_.episode_returns;
+    env_steps += double(batch_.num_steps());
     stats.env_steps = env_steps;
-    stats.steps = batch.num_steps();
-    stats.ep_count = batch.num_paths();
+    stats.steps = batch_.num_steps();
+    stats.ep_count = batch_.num_paths();
     stats.ep_reward_mean = ep.mean();
     stats.ep_reward_std = std::sqrt((ep.array() - stats.ep_reward_mean).square().mean());
     stats.ep_reward_min = ep.minCoeff();
     stats.ep_reward_max = ep.maxCoeff();
     stats.ep_len_mean = double(stats.steps) / stats.ep_count;
     stats.policy_columns = collector->last_forward_columns();
-    Update(batch, &stats);
+    Update(batch_, &stats);
     return stats;
+  }
+
+  Json SaveState() const {
+    auto list = [](const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    return Json{{"policy", list(policy.GetParams())},
+                {"critic", list(critic.net().params())},
+                {"filter", {{"count", filter.count()}, {"mean", list(filter.mean())}, {"m2", list(filter.m2())}}},
+                {"action_stream", collector->SaveRngState()},
+                {"env_steps", env_steps}};
+  }
+
+  void RestoreState(const Json& state) {
+    const std::string where = "run state";
+    auto vec = [&](const Json& j, const char* key, Index size) {
+      std::vector<double> v;
+      ReadKey(j, key, &v, where);
+      Require(Index(v.size()) == size, Str(where, ": '", key, "' holds ", v.size(), " numbers, this run needs ", size));
+      return Vec(Eigen::Map<const Vec>(v.data(), size));
+    };
+    Require(state.is_object() && state.contains("filter") && state["filter"].is_object() &&
+                state.contains("action_stream") && state.contains("env_steps"),
+            where + ": missing keys");
+    policy.SetParams(vec(state, "policy", policy.num_params()));
+    critic.set_params(vec(state, "critic", critic.net().num_params()));
+    int64_t count = 0;
+    ReadKey(state["filter"], "count", &count, where + " filter");
+    filter.SetState(count, vec(state["filter"], "mean", obs_dim), vec(state["filter"], "m2", obs_dim));
+    std::string stream;
+    ReadKey(state, "action_stream", &stream, where);
+    collector->RestoreRngState(stream);
+    ReadKey(state, "env_steps", &env_steps, where);
   }
 
   PolicySearchConfig config;
@@ -286,10 +320,10 @@ class PolicySearchImpl {
   Critic critic;
   std::unique_ptr<TrpoUpdater> trpo;
   AdvantageConfig adv_config;
-  Batch batch;
-  AdvantageTerms terms;
+  Batch batch_;           // Iterate's batch
+  AdvantageTerms terms_;  // Update's terms
   Vec pred_after;
-  Mat features;
+  Mat features_;          // critic inputs of the batch being updated
   double env_steps = 0;
 };
 
@@ -314,8 +348,51 @@ bool PolicySearch::Finite() const {
 void PolicySearch::Save(const std::string& path, const Json& meta) const {
   SaveCheckpoint(path, impl_->policy, impl_->filter, meta);
 }
+Json PolicySearch::SaveState() const { return impl_->SaveState(); }
+void PolicySearch::RestoreState(const Json& state) { impl_->RestoreState(state); }
 std::vector<int> PolicySearch::policy_sizes() const { return impl_->policy.net().sizes(); }
 std::vector<int> PolicySearch::critic_sizes() const { return impl_->critic.net().sizes(); }
+
+namespace {
+
+constexpr const char* kStateFormat = "thor-run-state";
+constexpr int kStateVersion = 1;
+
+// The first key whose value differs between two configs, as "key 'k' is A there, B here".
+std::string FirstDifference(const Json& there, const Json& here) {
+  for (auto it = here.begin(); it != here.end(); ++it)
+    if (!there.contains(it.key()) || there[it.key()] != it.value())
+      return Str("key '", it.key(), "' is ", there.contains(it.key()) ? there[it.key()].dump() : "missing", " there, ",
+                 it.value().dump(), " here");
+  for (auto it = there.begin(); it != there.end(); ++it)
+    if (!here.contains(it.key())) return Str("key '", it.key(), "' is there only");
+  return "";
+}
+
+// The state.json of an unfinished run in `dir` for `config`, or null when there is none to resume.
+// Throws thor::Error for a state of another config or a damaged file.
+Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config) {
+  const std::string path = dir + "/state.json";
+  if (dir.empty() || !FileExists(path) || RunDir::IsFinished(dir)) return nullptr;
+  Json state;
+  try {
+    state = Json::parse(ReadFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(Str(path, ": not valid JSON (damaged run state): ", e.what()));
+  }
+  Require(state.is_object() && state.value("format", "") == kStateFormat && state.value("format_version", 0) == kStateVersion,
+          Str(path, ": not a run state of this version (format ", kStateFormat, " ", kStateVersion, ")"));
+  std::string checksum = state.value("checksum", "");
+  Json body = state;
+  body.erase("checksum");
+  Require(checksum == JsonChecksum(body), Str(path, ": checksum mismatch: the run state was modified or damaged"));
+  const std::string diff = FirstDifference(state["config"], config.ToJson());
+  Require(diff.empty(), Str(dir, " holds an unfinished run of another config (", diff,
+                            "); remove the directory or choose another --out"));
+  return state;
+}
+
+}  // namespace
 
 RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
                           const RunOptions& options) {
@@ -324,29 +401,64 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   RunResult result;
   result.config = search.config();
   const PolicySearchConfig& c = result.config;
-  RunDir run_dir(options.out_dir, c.ToJson(), c.seed, options.command_line);
-  Logger logger(run_dir.File("progress.csv"), run_dir.File("progress.jsonl"));
-  for (int it = 0; it < c.iterations; ++it) {
+  const Json state = ReadResumableState(options.out_dir, c);
+  std::unique_ptr<RunDir> run_dir;
+  std::unique_ptr<Logger> logger;
+  int first = 0;
+  double wall_before = 0;  // seconds the run had spent before it was interrupted
+  if (state.is_null()) {
+    run_dir = std::make_unique<RunDir>(options.out_dir, c.ToJson(), c.seed, options.command_line);
+    logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"));
+  } else {
+    // an interrupted run of this config: its state, and its rows up to that state
+    run_dir = std::make_unique<RunDir>(RunDir::Open(options.out_dir));
+    search.RestoreState(state["search"]);
+    first = state["next_iteration"].get<int>();
+    wall_before = state["wall_s"].get<double>();
+    logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"),
+                                      Logger::Offsets{state["progress_bytes"][0].get<int64_t>(),
+                                                      state["progress_bytes"][1].get<int64_t>()});
+    result.curve = ReadProgress(run_dir->File("progress.csv"));
+    Require(int(result.curve.size()) == first,
+            Str(run_dir->File("progress.csv"), ": ", result.curve.size(), " rows, the run state is at iteration ", first));
+    result.resumed_at = first;
+    if (options.on_resume) options.on_resume(first);
+  }
+  for (int it = first; it < c.iterations; ++it) {
     IterationStats stats = search.Iterate(it);
-    stats.wall_s = Seconds(start, Clock::now());
-    RecordMetrics(stats, &logger);
-    logger.Dump();
+    stats.wall_s = wall_before + Seconds(start, Clock::now());
+    RecordMetrics(stats, logger.get());
+    logger->Dump();
     result.curve.push_back(stats);
     if (options.on_iteration) options.on_iteration(stats);
     if (c.checkpoint_every > 0 && (it + 1) % c.checkpoint_every == 0) {
       char name[64];
       std::snprintf(name, sizeof(name), "policy_iter%04d.bin", it + 1);
-      search.Save(run_dir.File(name), {{"env", c.env}, {"horizon", c.horizon}, {"iteration", it + 1}});
+      search.Save(run_dir->File(name), {{"env", c.env}, {"horizon", c.horizon}, {"iteration", it + 1}});
     }
     // numerical trouble: stop and mark the run diverged
-    if (!search.Finite() || !std::isfinite(stats.ep_reward_mean)) {
+    if (!search.Finite() || !std::isfinite(stats.ep_reward_mean) || !std::isfinite(stats.kl) ||
+        !std::isfinite(stats.critic_loss_after)) {
       result.diverged = true;
       break;
     }
     if (c.stop_early && stats.ep_reward_mean >= c.stop_reward) break;
+    // the whole state after this iteration, written atomically after its row
+    if (c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations) {
+      const Logger::Offsets at = logger->offsets();
+      Json body = {{"format", kStateFormat},
+                   {"format_version", kStateVersion},
+                   {"config", c.ToJson()},
+                   {"next_iteration", it + 1},
+                   {"wall_s", stats.wall_s},
+                   {"progress_bytes", {at.csv, at.jsonl}},
+                   {"search", search.SaveState()}};
+      body["checksum"] = JsonChecksum(body);
+      WriteFileAtomic(run_dir->File("state.json"), body.dump() + "\n");
+    }
   }
-  result.wall_s = Seconds(start, Clock::now());
-  search.Save(run_dir.File("policy.bin"),
+  result.wall_s = wall_before + Seconds(start, Clock::now());
+  search.Save(run_dir->File("policy.bin"),
               {{"env", c.env}, {"horizon", c.horizon}, {"iteration", int(result.curve.size())}});
   double last10 = 0;
   const size_t n = result.curve.size();
@@ -357,7 +469,10 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
                   {"final_ep_reward_mean", n ? result.curve.back().ep_reward_mean : 0.0},
                   {"last10_ep_reward_mean", last10},
                   {"wall_s", result.wall_s}};
-  run_dir.Finish(summary, result.diverged ? "diverged" : "complete");
+  if (result.resumed_at >= 0) summary["resumed_at"] = result.resumed_at;
+  run_dir->Finish(summary, result.diverged ? "diverged" : "complete");
+  std::error_code ec;
+  std::filesystem::remove(run_dir->File("state.json"), ec);  // a finished run has nothing to resume
   return result;
 }
 

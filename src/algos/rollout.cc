@@ -58,6 +58,8 @@ RolloutCollector::~RolloutCollector() = default;
 int RolloutCollector::obs_dim() const { return impl_->vec.obs_dim(); }
 int RolloutCollector::horizon() const { return impl_->vec.env(0).horizon(); }
 Index RolloutCollector::last_forward_columns() const { return impl_->forward_columns; }
+std::string RolloutCollector::SaveRngState() const { return impl_->action_rng.SaveState(); }
+void RolloutCollector::RestoreRngState(const std::string& state) { impl_->action_rng.RestoreState(state); }
 
 void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, bool filter_update,
                                Index min_steps, uint64_t iteration, bool deterministic, Batch* batch) {

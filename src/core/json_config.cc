@@ -1,8 +1,11 @@
 #include "thor/core/json_config.h"
 
 #include <algorithm>
+#include <cinttypes>
+#include <cstdio>
 
 #include "thor/core/file_io.h"
+#include "thor/core/rng.h"
 
 namespace thor {
 namespace {
@@ -62,6 +65,12 @@ Json ReadJsonFile(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(Str(path, ": invalid JSON: ", e.what()));
   }
+}
+
+std::string JsonChecksum(const Json& body) {
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016" PRIx64, HashName(body.dump()));
+  return hex;
 }
 
 }  // namespace thor

@@ -1,12 +1,14 @@
 #include "thor/core/logger.h"
 
-#include "thor/core/format.h"
-
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "thor/core/check.h"
 #include "thor/core/error.h"
+#include "thor/core/format.h"
 
 namespace thor {
 
@@ -19,6 +21,45 @@ Logger::Logger(const std::string& csv_path, const std::string& jsonl_path) {
     jsonl_ = std::fopen(jsonl_path.c_str(), "w");
     if (!jsonl_) throw Error(Str("cannot open '", jsonl_path, "' for writing"));
   }
+}
+
+namespace {
+
+// `path` cut back to `size` bytes and opened for appending.
+std::FILE* ReopenAt(const std::string& path, int64_t size) {
+  std::error_code ec;
+  const auto have = std::filesystem::file_size(path, ec);
+  if (ec || int64_t(have) < size)
+    throw Error(Str("cannot resume '", path, "': ", ec ? ec.message() : Str("it holds ", have, " bytes, the run state ", size)));
+  std::filesystem::resize_file(path, std::uintmax_t(size), ec);
+  if (ec) throw Error(Str("cannot resume '", path, "': ", ec.message()));
+  std::FILE* f = std::fopen(path.c_str(), "a");
+  if (!f) throw Error(Str("cannot open '", path, "' for appending"));
+  return f;
+}
+
+}  // namespace
+
+Logger::Logger(const std::string& csv_path, const std::string& jsonl_path, const Offsets& resume_at) {
+  if (!csv_path.empty()) {
+    csv_ = ReopenAt(csv_path, resume_at.csv);
+    // the columns of the rows to come are those of the header
+    std::string header;
+    std::ifstream in(csv_path);
+    std::getline(in, header);
+    if (resume_at.csv > 0) {
+      if (header.empty()) throw Error(Str("cannot resume '", csv_path, "': no header line"));
+      columns_ = SplitCsvLine(header);
+    }
+  }
+  if (!jsonl_path.empty()) jsonl_ = ReopenAt(jsonl_path, resume_at.jsonl);
+}
+
+Logger::Offsets Logger::offsets() const {
+  Offsets o;
+  if (csv_) o.csv = std::ftell(csv_);
+  if (jsonl_) o.jsonl = std::ftell(jsonl_);
+  return o;
 }
 
 Logger::~Logger() {
@@ -72,6 +113,15 @@ void Logger::Dump() {
     std::fflush(jsonl_);
   }
   row_.clear();
+}
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
 }
 
 }  // namespace thor

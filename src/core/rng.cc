@@ -1,8 +1,11 @@
 #include "thor/core/rng.h"
 
 #include <cmath>
+#include <cstring>
+#include <sstream>
 
 #include "thor/core/check.h"
+#include "thor/core/error.h"
 
 namespace thor {
 
@@ -81,5 +84,26 @@ int Rng::Categorical(const double* weights, int n) {
   return n - 1;
 }
 
+
+std::string Rng::SaveState() const {
+  uint64_t spare_bits = 0;
+  std::memcpy(&spare_bits, &spare_, sizeof(spare_bits));
+  std::ostringstream out;
+  out << seed_ << ' ' << int(has_spare_) << ' ' << spare_bits << ' ' << engine_;
+  return out.str();
+}
+
+void Rng::RestoreState(const std::string& state) {
+  std::istringstream in(state);
+  uint64_t seed = 0, spare_bits = 0;
+  int has_spare = 0;
+  std::mt19937_64 engine;
+  in >> seed >> has_spare >> spare_bits >> engine;
+  Require(!in.fail() && (has_spare == 0 || has_spare == 1), "random stream state: malformed text");
+  seed_ = seed;
+  has_spare_ = has_spare != 0;
+  std::memcpy(&spare_, &spare_bits, sizeof(spare_bits));
+  engine_ = engine;
+}
 
 }  // namespace thor

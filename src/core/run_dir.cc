@@ -29,6 +29,12 @@ RunDir::RunDir(const std::string& path, const Json& config, uint64_t seed,
   WriteFileAtomic(File("config.json"), record.dump(2) + "\n");
 }
 
+RunDir RunDir::Open(const std::string& path) {
+  RunDir dir;
+  dir.path_ = path;
+  return dir;
+}
+
 void RunDir::Finish(Json summary, const std::string& status) const {
   summary["status"] = status;
   summary["finished_at"] = UtcNow();

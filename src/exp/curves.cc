@@ -6,21 +6,13 @@
 
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
+#include "thor/core/logger.h"
 #include "thor/core/run_dir.h"
 #include "thor/core/stats.h"
 #include "thor/exp/sweep.h"
 
 namespace thor::exp {
 namespace {
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
 
 int FindColumn(const std::vector<std::string>& header, const std::vector<std::string>& names) {
   for (const std::string& name : names)

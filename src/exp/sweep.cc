@@ -34,7 +34,7 @@ pid_t Launch(const std::string& binary, const RunSpec& run) {
     // an orphaned run would keep writing into a directory the next sweep clears
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(127);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);  // a resumed run's log goes on
     if (fd >= 0) {
       ::dup2(fd, STDOUT_FILENO);
       ::dup2(fd, STDERR_FILENO);
@@ -131,9 +131,12 @@ SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& opti
       ++outcome.skipped;
       continue;
     }
-    // whatever an interrupted run left behind is not a result: start it again from scratch
-    std::error_code ec;
-    std::filesystem::remove_all(run.dir, ec);
+    // an interrupted run with a saved state resumes from it (thor train does); anything else an
+    // interrupted run left behind is not a result: start it again from scratch
+    if (!FileExists(run.dir + "/state.json")) {
+      std::error_code ec;
+      std::filesystem::remove_all(run.dir, ec);
+    }
     todo.push_back(&run);
   }
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "testing/run_cli.h"
+#include "testing/run_files.h"
 #include "thor/algos/oracle.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
@@ -19,28 +20,7 @@
 namespace thor::algos {
 namespace {
 
-// progress.csv without the wall-clock column.
-std::string ProgressWithoutTime(const std::string& dir) {
-  std::istringstream in(ReadFile(dir + "/progress.csv"));
-  std::string line, out;
-  int wall = -1;
-  bool header = true;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) cells.push_back(cell);
-    if (header) {
-      for (size_t i = 0; i < cells.size(); ++i)
-        if (cells[i] == "time/wall_s") wall = int(i);
-      header = false;
-    }
-    for (size_t i = 0; i < cells.size(); ++i)
-      if (int(i) != wall) out += cells[i] + ",";
-    out += "\n";
-  }
-  return out;
-}
+using testing::ProgressWithoutTime;
 
 PolicySearchConfig SmallConfig() {
   PolicySearchConfig c;
@@ -247,7 +227,7 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   std::vector<std::string> table = ConfigKeys<PolicySearchConfig>();
   std::sort(table.begin(), table.end());
   EXPECT_EQ(keys, table);
-  EXPECT_EQ(table.size(), 31u);
+  EXPECT_EQ(table.size(), 32u);
 
   std::string error;
   PolicySearchConfig bad;

@@ -81,6 +81,8 @@ struct PolicySearchConfig {
   double critic_l2 = 1e-3;             // critic weight decay
   int critic_lbfgs_iters = 25;         // L-BFGS iterations per critic fit
   int checkpoint_every = 0;            // extra policy_iterNNNN.bin every N iterations (0: final only)
+  int state_every = 1;                 // save the whole run state (state.json) every N iterations, so an
+                                       // interrupted run resumes exactly (0: never)
   double stop_reward = 0.0;            // stop early once ep_reward_mean >= stop_reward (if stop_early)
   bool stop_early = false;             // see stop_reward
 
@@ -115,6 +117,7 @@ struct PolicySearchConfig {
     field("critic_l2", c.critic_l2, AtLeast(0));
     field("critic_lbfgs_iters", c.critic_lbfgs_iters, AtLeast(0));
     field("checkpoint_every", c.checkpoint_every, AtLeast(0));
+    field("state_every", c.state_every, AtLeast(0));
     field("stop_reward", c.stop_reward, Finite());
     field("stop_early", c.stop_early);
   }
@@ -147,8 +150,8 @@ PolicySearchConfig ReadRunConfigFile(const std::string& path);
 // Env copies of the registered task `config.env` with the config's horizon.
 envs::EnvFactory BuiltinEnvFactory(const PolicySearchConfig& config);
 
-// What one iteration did: the metrics of its progress.csv row (RecordMetrics names them), work
-// counts (for FLOP accounting) and wall time per phase.
+// What one iteration did: the metrics of its progress.csv row (the field table names them, in
+// column order), work counts (for FLOP accounting) and wall time per phase.
 struct IterationStats {
   int iteration = 0;
   double env_steps = 0;      // steps of all iterations so far, this one included
@@ -159,7 +162,6 @@ struct IterationStats {
   double ep_reward_min = 0, ep_reward_max = 0;
   int ep_count = 0;
   double ep_len_mean = 0;
-  Index steps = 0;           // steps in the batch
   double shaped_reward_mean = 0;
   // train
   double kl = 0, entropy = 0, surrogate_improvement = 0, expected_improvement = 0;
@@ -170,15 +172,47 @@ struct IterationStats {
   double critic_loss_before = 0, critic_loss_after = 0;
   int critic_evals = 0;      // L-BFGS objective evaluations
   double explained_variance_before = 0, explained_variance_after = 0;
+  double wall_s = 0;         // since the run started, resumed runs included (set by RunPolicySearch)
+  // not recorded: work counts and phase times (they differ between machines)
+  Index steps = 0;           // steps in the batch
   int line_search_evals = 0;
   Index policy_columns = 0;  // columns the policy's forward pass ran on during the rollout
-  // time
   double rollout_s = 0, advantage_s = 0, critic_s = 0, policy_s = 0;
-  double wall_s = 0;         // since the run started (set by RunPolicySearch)
+
+  // The progress.csv columns, namespaced (rollout/, train/, time/), in order.
+  template <class Self, class Field>
+  static void Fields(Self& s, Field&& field) {
+    field("time/iteration", s.iteration);
+    field("time/env_steps", s.env_steps);
+    field("rollout/ep_reward_mean", s.ep_reward_mean);
+    field("rollout/ep_reward_std", s.ep_reward_std);
+    field("rollout/ep_count", s.ep_count);
+    field("rollout/ep_len_mean", s.ep_len_mean);
+    field("rollout/ep_reward_min", s.ep_reward_min);
+    field("rollout/ep_reward_max", s.ep_reward_max);
+    field("train/kl", s.kl);
+    field("train/entropy", s.entropy);
+    field("train/surrogate_improvement", s.surrogate_improvement);
+    field("train/expected_improvement", s.expected_improvement);
+    field("train/line_search_fraction", s.line_search_fraction);
+    field("train/step_accepted", s.step_accepted);
+    field("train/cg_iterations", s.cg_iterations);
+    field("train/cg_residual", s.cg_residual);
+    field("train/critic_loss_before", s.critic_loss_before);
+    field("train/critic_loss_after", s.critic_loss_after);
+    field("train/critic_evals", s.critic_evals);
+    field("train/explained_variance_before", s.explained_variance_before);
+    field("train/explained_variance_after", s.explained_variance_after);
+    field("rollout/shaped_reward_mean", s.shaped_reward_mean);
+    field("time/wall_s", s.wall_s);
+  }
 };
 
 // Records one progress row under the namespaced metric keys (rollout/..., train/..., time/...).
 void RecordMetrics(const IterationStats& stats, Logger* logger);
+// The rows of a progress.csv that RecordMetrics wrote (for a resumed run's curve); throws thor::Error
+// naming the file and row when it does not parse.
+std::vector<IterationStats> ReadProgress(const std::string& progress_csv);
 
 // The terms of the update computed from one batch with the current critic (spec §2-3).
 struct AdvantageTerms {
@@ -211,6 +245,12 @@ class PolicySearch {
   IterationStats Iterate(int iteration);
 
   const PolicySearchConfig& config() const;  // resolved
+
+  // The whole state between two iterations (policy, critic, observation filter, the action stream,
+  // env steps so far): restoring it into a search of the same config continues the run exactly.
+  Json SaveState() const;
+  // Throws thor::Error when `state` does not fit this search (another size or a corrupt entry).
+  void RestoreState(const Json& state);
   int horizon() const;
   int horizon_k() const;
   int obs_dim() const;
@@ -228,16 +268,23 @@ struct RunOptions {
   std::string command_line;  // recorded in config.json
   // Called after each iteration's row is written (the CLI draws its progress line with it).
   std::function<void(const IterationStats&)> on_iteration;
+  // Called once when the run directory holds an unfinished run of the same config and the run
+  // continues from its state.json at `iteration` (0-based, the next one to run).
+  std::function<void(int iteration)> on_resume;
 };
 
 struct RunResult {
   PolicySearchConfig config;  // resolved
-  std::vector<IterationStats> curve;
+  std::vector<IterationStats> curve;  // every iteration, those before a resumption included
+  int resumed_at = -1;                // the iteration the run resumed at (-1: started afresh)
   bool diverged = false;
   double wall_s = 0;
 };
 
 // Runs the loop on `make_env`'s envs, writing `options.out_dir`. `oracle` may be null (V^e = 0).
+// When the directory holds an unfinished run (a state.json and no finished summary.json), the run
+// resumes from it, and its progress.csv ends as that of an uninterrupted run (but for time/wall_s);
+// a state.json of another config is refused, naming the first key that differs.
 RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env,
                           const CostToGoOracle* oracle, const RunOptions& options);
 // The same on the registered task `config.env`, with the oracle file `config.oracle` (if any),

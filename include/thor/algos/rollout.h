@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "thor/core/rng.h"
@@ -51,6 +52,10 @@ class RolloutCollector {
   int horizon() const;  // time limit H of the copies
   // Columns the policy's forward pass ran on in the last Collect (N per step, idle copies included).
   Index last_forward_columns() const;
+  // The action stream's state (the only state that carries over between Collects: every Collect
+  // resets the copies from the seed and the iteration), for resuming a run.
+  std::string SaveRngState() const;
+  void RestoreRngState(const std::string& state);
 
   // Fills `batch`. If `filter_update`, every observation acted on is added to `filter` first (in copy
   // order, at each step). `deterministic` acts with the policy's mode instead of sampling.

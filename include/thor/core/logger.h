@@ -4,6 +4,7 @@
 #ifndef THOR_CORE_LOGGER_H_
 #define THOR_CORE_LOGGER_H_
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -16,6 +17,15 @@ class Logger {
   Logger() = default;
   // Opens `csv_path` and `jsonl_path` for writing (either may be empty to skip). Throws thor::Error.
   Logger(const std::string& csv_path, const std::string& jsonl_path);
+  // Where the files stand after the last Dump (everything before is flushed).
+  struct Offsets {
+    int64_t csv = 0, jsonl = 0;
+  };
+  // Reopens files a Logger wrote, cut back to `resume_at` (Offsets() of that Logger) so that rows
+  // written after it are dropped, to append the next rows; the columns are the CSV's header. Throws
+  // thor::Error naming the file if it is shorter than the offset or has no header.
+  Logger(const std::string& csv_path, const std::string& jsonl_path, const Offsets& resume_at);
+  Offsets offsets() const;
   ~Logger();
   Logger(const Logger&) = delete;
   Logger& operator=(const Logger&) = delete;
@@ -35,6 +45,9 @@ class Logger {
 };
 
 // Formats a double so that it reads back to the same value (17 significant digits, "nan"/"inf").
+// The cells of one line of the CSV a Logger writes (no quoting: its cells are numbers and keys).
+std::vector<std::string> SplitCsvLine(const std::string& line);
+
 }  // namespace thor
 
 #endif  // THOR_CORE_LOGGER_H_

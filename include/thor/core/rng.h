@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <string_view>
 
 namespace thor {
@@ -45,6 +46,11 @@ class Rng {
   Rng Child(std::string_view name) const { return Rng(DeriveSeed(seed_, name)); }
 
   std::mt19937_64& engine() { return engine_; }
+
+  // The whole state (engine, seed, cached normal) as text, and back: a restored stream continues
+  // exactly where the saved one stood. RestoreState throws thor::Error on malformed text.
+  std::string SaveState() const;
+  void RestoreState(const std::string& state);
 
  private:
   std::mt19937_64 engine_;

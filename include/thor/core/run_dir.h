@@ -16,6 +16,9 @@ class RunDir {
   // Creates `path` (and parents), clears a previous summary.json, writes config.json.
   RunDir(const std::string& path, const Json& config, uint64_t seed, const std::string& command_line);
 
+  // An existing run directory, as it is (a run resuming in it).
+  static RunDir Open(const std::string& path);
+
   const std::string& path() const { return path_; }
   std::string File(const std::string& name) const { return path_ + "/" + name; }
 
@@ -26,6 +29,7 @@ class RunDir {
   static bool IsFinished(const std::string& path);
 
  private:
+  RunDir() = default;
   std::string path_;
 };
 

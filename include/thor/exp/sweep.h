@@ -1,8 +1,9 @@
 // A sweep: every (configuration, seed) pair of an experiment as one `thor train --config FILE`
 // process, J at a time. Each run's resolved config is written into its run directory
 // (run_config.json) before the run starts, so a run directory holds the config it was started with.
-// Resumable: a run whose directory holds a finished summary.json is kept and skipped; any other run
-// directory (interrupted, crashed) is cleared and started again. The plan is written to
+// Resumable: a run whose directory holds a finished summary.json is kept and skipped; an interrupted
+// run with a state.json resumes from it (thor train continues it exactly); any other run directory
+// (crashed before its first state) is cleared and started again. The plan is written to
 // <sweep_dir>/sweep.json so that plot and report know the configurations.
 #ifndef THOR_EXP_SWEEP_H_
 #define THOR_EXP_SWEEP_H_

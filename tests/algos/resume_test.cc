@@ -1,0 +1,140 @@
+// Resumable runs: a run interrupted at any instant continues from its state.json and ends with the
+// progress.csv of an uninterrupted run (but for time/wall_s), in process (an exception after a row)
+// and across processes (thor train killed with SIGKILL at random instants, then started again).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "testing/kill_harness.h"
+#include "testing/run_cli.h"
+#include "testing/run_files.h"
+#include "thor/algos/mlp_oracle.h"
+#include "thor/algos/oracle_file.h"
+#include "thor/algos/policy_search.h"
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/rng.h"
+#include "thor/core/run_dir.h"
+
+namespace thor::algos {
+namespace {
+
+using ::testing::HasSubstr;
+
+PolicySearchConfig Small() {
+  PolicySearchConfig c;
+  c.env = "CartPole-v1";
+  c.iterations = 6;
+  c.timesteps_per_batch = 400;
+  c.policy_hidden = c.critic_hidden = {16, 16};
+  c.seed = 3;
+  return c;
+}
+
+struct Interrupted {};
+
+// Runs `c` in `dir`, throwing out of the loop after the row of iteration `stop_after` (-1: never).
+RunResult RunUntil(const PolicySearchConfig& c, const std::string& dir, int stop_after, int* resumed = nullptr) {
+  RunOptions options;
+  options.out_dir = dir;
+  options.on_iteration = [&](const IterationStats& s) {
+    if (s.iteration == stop_after) throw Interrupted{};
+  };
+  options.on_resume = [&](int it) {
+    if (resumed) *resumed = it;
+  };
+  return RunPolicySearch(c, options);
+}
+
+TEST(ResumeTest, InterruptedRunContinuesToTheUninterruptedProgress) {
+  const std::string root = testing::MakeTempDir("thor_resume_");
+  const RunResult ref = RunUntil(Small(), root + "/ref", -1);
+  EXPECT_FALSE(FileExists(root + "/ref/state.json"));  // a finished run keeps no state
+  for (const Tail tail : {Tail::kNone, Tail::kCritic}) {
+    for (const int stop : {0, 2, 4}) {
+      PolicySearchConfig c = Small();
+      c.tail = tail;
+      const std::string dir = Str(root, "/run_", EnumName(tail), stop);
+      const std::string ref_dir = Str(root, "/ref_", EnumName(tail));
+      if (!FileExists(ref_dir + "/summary.json")) RunUntil(c, ref_dir, -1);
+      EXPECT_THROW(RunUntil(c, dir, stop), Interrupted);
+      // the row of `stop` was written after the state of `stop - 1`: the resumed run drops and redoes it
+      EXPECT_FALSE(RunDir::IsFinished(dir));
+      int resumed = -1;
+      const RunResult r = RunUntil(c, dir, -1, &resumed);
+      // stopped before the first state: the run starts afresh (and still ends the same)
+      const int expected = stop == 0 ? -1 : stop;
+      EXPECT_EQ(resumed, expected) << "stop " << stop;
+      EXPECT_EQ(r.resumed_at, expected);
+      ASSERT_EQ(r.curve.size(), 6u);
+      EXPECT_EQ(testing::ProgressWithoutTime(dir), testing::ProgressWithoutTime(ref_dir)) << EnumName(tail) << " stop " << stop;
+      EXPECT_EQ(ReadFile(dir + "/policy.bin").size(), ReadFile(ref_dir + "/policy.bin").size());
+      EXPECT_EQ(ReadJsonFile(dir + "/summary.json")["final_ep_reward_mean"],
+                ReadJsonFile(ref_dir + "/summary.json")["final_ep_reward_mean"]);
+    }
+  }
+  EXPECT_EQ(testing::ProgressWithoutTime(root + "/ref"), testing::ProgressWithoutTime(root + "/ref_none"));
+  std::filesystem::remove_all(root);
+}
+
+TEST(ResumeTest, AStateOfAnotherConfigOrADamagedStateIsRefused) {
+  const std::string dir = testing::MakeTempDir("thor_resume_bad_") + "/run";
+  EXPECT_THROW(RunUntil(Small(), dir, 2), Interrupted);
+  PolicySearchConfig other = Small();
+  other.max_kl = 0.02;
+  try {
+    RunUntil(other, dir, -1);
+    ADD_FAILURE() << "resumed with another config";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("key 'max_kl' is 0.01 there, 0.02 here"));
+    EXPECT_THAT(e.what(), HasSubstr(dir));
+  }
+  std::string state = ReadFile(dir + "/state.json");
+  state[state.find("\"policy\":[") + 12] ^= 1;  // one digit of one parameter
+  WriteFileAtomic(dir + "/state.json", state);
+  try {
+    RunUntil(Small(), dir, -1);
+    ADD_FAILURE() << "resumed from a damaged state";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("checksum mismatch"));
+  }
+}
+
+TEST(ResumeTest, RngStateRoundTrips) {
+  Rng a(5);
+  a.Normal();  // leaves a spare normal cached
+  Rng b(0);
+  b.RestoreState(a.SaveState());
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(a.Normal(), b.Normal());
+  EXPECT_EQ(a.NextU64(), b.NextU64());
+  EXPECT_THROW(b.RestoreState("1 2 three"), Error);
+}
+
+TEST(KillTest, TrpoAndThorRunsSurviveSigkill) {
+  const std::string root = testing::MakeTempDir("thor_kill_");
+  testing::ExpectKillsLeaveTheSameRun("--env CartPole-v1 --algo trpo --iters 12 --batch 1000 --hidden 16,16 --seed 2",
+                             root + "/trpo", 6);
+  // THOR with a fitted-form oracle file of CartPole's shape
+  nn::Mlp net(/*in_dim=*/5, {8}, /*out_dim=*/1);
+  Rng rng(3);
+  net.InitGlorot(rng, 1.0);
+  const MlpOracle oracle(net, Vec::Zero(5), Vec::Ones(5), /*target_mean=*/0.0, /*target_scale=*/1.0, /*horizon=*/500);
+  SaveOracle(root + "/oracle.json", oracle, "CartPole-v1", 0.995, Json::object());
+  testing::ExpectKillsLeaveTheSameRun("--env CartPole-v1 --algo thor --k 10 --oracle " + root + "/oracle.json" +
+                                 " --iters 12 --batch 1000 --hidden 16,16 --seed 2",
+                             root + "/thor", 6);
+  std::filesystem::remove_all(root);
+}
+
+#if THOR_WITH_MUJOCO
+TEST(KillTest, MujocoRunSurvivesSigkill) {
+  const std::string root = testing::MakeTempDir("thor_kill_mj_");
+  testing::ExpectKillsLeaveTheSameRun("--env InvertedPendulum-v4 --algo trpo --iters 8 --batch 1000 --hidden 16,16 --seed 1",
+                             root + "/trpo", 5);
+  std::filesystem::remove_all(root);
+}
+#endif
+
+}  // namespace
+}  // namespace thor::algos

@@ -1,0 +1,26 @@
+#include "testing/run_files.h"
+
+#include <sstream>
+#include <vector>
+
+#include "thor/core/file_io.h"
+#include "thor/core/logger.h"
+
+namespace thor::testing {
+
+std::string ProgressWithoutTime(const std::string& dir) {
+  std::istringstream in(ReadFile(dir + "/progress.csv"));
+  std::string line, out;
+  int wall = -1;
+  for (bool header = true; std::getline(in, line); header = false) {
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    for (size_t i = 0; header && i < cells.size(); ++i)
+      if (cells[i] == "time/wall_s" || cells[i] == "wall_s") wall = int(i);
+    for (size_t i = 0; i < cells.size(); ++i)
+      if (int(i) != wall) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace thor::testing
