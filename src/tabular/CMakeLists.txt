@@ -6,5 +6,6 @@ set(THOR_TABULAR_SOURCES
   lower_bound_chain.cc
   mdp_json.cc
   sweep.cc
+  theory_report.cc
 )
 target_sources(thor PRIVATE ${THOR_TABULAR_SOURCES})
