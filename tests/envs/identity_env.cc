@@ -13,7 +13,7 @@ envs::EnvSpec MakeSpec(const IdentityConfig& config) {
   spec.id = "Identity-toy";
   spec.max_episode_steps = config.horizon;
   spec.reward_threshold = config.horizon;
-  spec.reference = "tests/testing/identity_env.h (toy task)";
+  spec.reference = "tests/envs/identity_env.h (toy task)";
   spec.reward_summary = "1 when the action equals the shown cue, else 0";
   spec.reward_min = 0.0;
   spec.reward_max = 1.0;

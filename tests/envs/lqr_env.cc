@@ -16,7 +16,7 @@ envs::EnvSpec MakeSpec(const LqrConfig& config) {
   spec.id = "LQR-toy";
   spec.max_episode_steps = config.horizon;
   spec.reward_threshold = std::numeric_limits<double>::quiet_NaN();
-  spec.reference = "tests/testing/lqr_env.h (toy task)";
+  spec.reference = "tests/envs/lqr_env.h (toy task)";
   spec.reward_summary = "-(q x^2 + r u^2)";
   spec.reward_max = 0.0;
   return spec;
