@@ -123,6 +123,9 @@ void PrintSummaryTable(const std::string& sweep_dir) {
                 s.final_std, s.auc_mean, s.auc_std);
   }
   if (missing > 0) std::printf("(%d planned runs not finished)\n", missing);
+  int diverged = 0;
+  for (const exp::GroupSummary& s : groups) diverged += s.diverged;
+  if (diverged > 0) std::printf("(%d runs diverged: counted, not averaged)\n", diverged);
 }
 
 void AddExperimentCommands(CLI::App& app) {

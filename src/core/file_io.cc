@@ -16,7 +16,7 @@ namespace thor {
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw Error(Str("cannot write '", tmp, "': ", std::strerror(errno)));
+  if (fd < 0) throw Error(Str("cannot write '", path, "' (its temporary '", tmp, "'): ", std::strerror(errno)));
   size_t written = 0;
   while (written < content.size()) {
     const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
@@ -25,14 +25,15 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
       const std::string reason = std::strerror(errno);
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw Error(Str("cannot write '", tmp, "': ", reason));
+      throw Error(Str("cannot write '", path, "': ", reason, " (the old file, if any, is kept)"));
     }
     written += static_cast<size_t>(n);
   }
   // fsync before rename, so that a crash leaves either the old file or the whole new one
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
     ::unlink(tmp.c_str());
-    throw Error(Str("cannot flush '", tmp, "': ", std::strerror(errno)));
+    throw Error(Str("cannot write '", path, "': ", reason, " when flushing (the old file, if any, is kept)"));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);

@@ -12,7 +12,8 @@
 
 namespace thor {
 
-Logger::Logger(const std::string& csv_path, const std::string& jsonl_path) {
+Logger::Logger(const std::string& csv_path, const std::string& jsonl_path)
+    : csv_path_(csv_path), jsonl_path_(jsonl_path) {
   if (!csv_path.empty()) {
     csv_ = std::fopen(csv_path.c_str(), "w");
     if (!csv_) throw Error(Str("cannot open '", csv_path, "' for writing"));
@@ -40,7 +41,8 @@ std::FILE* ReopenAt(const std::string& path, int64_t size) {
 
 }  // namespace
 
-Logger::Logger(const std::string& csv_path, const std::string& jsonl_path, const Offsets& resume_at) {
+Logger::Logger(const std::string& csv_path, const std::string& jsonl_path, const Offsets& resume_at)
+    : csv_path_(csv_path), jsonl_path_(jsonl_path) {
   if (!csv_path.empty()) {
     csv_ = ReopenAt(csv_path, resume_at.csv);
     // the columns of the rows to come are those of the header
@@ -113,6 +115,12 @@ void Logger::Dump() {
     std::fflush(jsonl_);
   }
   row_.clear();
+  CheckWritten();
+}
+
+void Logger::CheckWritten() const {
+  if (csv_ && std::ferror(csv_)) throw Error(Str("cannot write '", csv_path_, "' (disk full?)"));
+  if (jsonl_ && std::ferror(jsonl_)) throw Error(Str("cannot write '", jsonl_path_, "' (disk full?)"));
 }
 
 std::vector<std::string> SplitCsvLine(const std::string& line) {

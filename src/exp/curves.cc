@@ -80,6 +80,10 @@ std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* miss
       if (missing) ++*missing;
       continue;
     }
+    if (ReadJsonFile(run.dir + "/summary.json").value("status", "") == "diverged") {
+      ++groups[g].diverged;
+      continue;
+    }
     curves[g].push_back(LoadCurve(run.dir + "/progress.csv"));
   }
   for (size_t g = 0; g < groups.size(); ++g) {

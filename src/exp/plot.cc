@@ -97,16 +97,22 @@ std::string WriteReport(const std::string& sweep_dir) {
   md << ".\n\n";
   if (FileExists(sweep_dir + "/figure.png"))
     md << "![learning curves](figure.png)\n\nSolid: mean over seeds; dotted: mean + std.\n\n";
-  md << "| configuration | seeds | final reward (mean ± std) | area under curve (mean ± std) |\n"
-     << "|---|---|---|---|\n";
+  int diverged = 0;
+  for (const GroupSummary& s : groups) diverged += s.diverged;
+  md << "| configuration | seeds | final reward (mean ± std) | area under curve (mean ± std) |"
+     << (diverged > 0 ? " diverged |\n|---|---|---|---|---|\n" : "\n|---|---|---|---|\n");
   for (const GroupSummary& s : groups) {
+    const std::string extra = diverged > 0 ? Str(" ", s.diverged, " |") : "";
     if (s.runs == 0) {
-      md << "| " << s.legend << " | 0 | – | – |\n";
+      md << "| " << s.legend << " | 0 | – | – |" << extra << "\n";
       continue;
     }
     md << "| " << s.legend << " | " << s.runs << " | " << FormatFixed(s.final_mean, 2) << " ± " << FormatFixed(s.final_std, 2)
-       << " | " << FormatFixed(s.auc_mean, 2) << " ± " << FormatFixed(s.auc_std, 2) << " |\n";
+       << " | " << FormatFixed(s.auc_mean, 2) << " ± " << FormatFixed(s.auc_std, 2) << " |" << extra << "\n";
   }
+  if (diverged > 0)
+    md << "\n" << diverged << " runs diverged (non-finite parameters, losses or rewards): they are counted in the last "
+       << "column and left out of the means.\n";
   md << "\nFinal reward: mean of the last 10 iterations' mean episode reward. Area under curve: the mean "
         "over all iterations of the mean episode reward (the area divided by the number of iterations). "
         "Rewards are the task's own, undiscounted.\n";

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "testing/run_cli.h"
@@ -16,6 +17,7 @@
 #include "thor/algos/oracle.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
+#include "thor/core/run_dir.h"
 
 namespace thor::algos {
 namespace {
@@ -187,6 +189,54 @@ TEST(PolicySearchTest, ShapedRewardsAndAdvantagesFollowTheOracle) {
   }
   // the oracle saw raw observations, not the filtered ones
   EXPECT_GT((batch.raw_obs - batch.obs).cwiseAbs().maxCoeff(), 0.1);
+}
+
+// A task whose reward turns NaN after `after` steps over all its copies: the run stops at that
+// iteration, marked diverged, with the rows before it.
+class NanRewardEnv final : public envs::Env {
+ public:
+  NanRewardEnv(std::shared_ptr<int> steps, int after)
+      : Env(Spec(), envs::Space::Box(Vec::Zero(1), Vec::Ones(1)), envs::Space::Discrete(2)),
+        steps_(std::move(steps)), after_(after) {}
+  int state_dim() const override { return 1; }
+  Vec GetState() const override { return Vec::Zero(1); }
+  void SetState(const Eigen::Ref<const Vec>&) override {}
+  void Observe(Eigen::Ref<Vec> obs) const override { obs[0] = 0.5; }
+
+ private:
+  static envs::EnvSpec Spec() {
+    envs::EnvSpec spec;
+    spec.id = "NanReward-v0";
+    spec.max_episode_steps = 10;
+    return spec;
+  }
+  void DoReset(Rng&) override {}
+  envs::StepResult DoStep(const Eigen::Ref<const Vec>&) override {
+    envs::StepResult r;
+    r.reward = ++*steps_ > after_ ? std::nan("") : 1.0;
+    return r;
+  }
+  std::shared_ptr<int> steps_;
+  int after_;
+};
+
+TEST(PolicySearchTest, NonFiniteRewardsStopTheRunMarkedDiverged) {
+  PolicySearchConfig c = SmallConfig();
+  c.env = "NanReward-v0";
+  c.iterations = 10;
+  c.timesteps_per_batch = 100;
+  auto steps = std::make_shared<int>(0);
+  RunOptions options;
+  options.out_dir = testing::MakeTempDir("thor_ps_nan_") + "/run";
+  const RunResult r = RunPolicySearch(c, [steps] { return std::make_unique<NanRewardEnv>(steps, 350); }, nullptr, options);
+  EXPECT_TRUE(r.diverged);
+  ASSERT_EQ(r.curve.size(), 4u);  // iterations 0-2 are finite, iteration 3 holds the NaN
+  EXPECT_TRUE(std::isnan(r.curve.back().ep_reward_mean));
+  const Json summary = ReadJsonFile(options.out_dir + "/summary.json");
+  EXPECT_EQ(summary["status"], "diverged");
+  EXPECT_EQ(summary["iterations"], 4);
+  EXPECT_TRUE(RunDir::IsFinished(options.out_dir));  // a sweep counts it and goes on
+  EXPECT_FALSE(FileExists(options.out_dir + "/state.json"));
 }
 
 TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {

@@ -101,6 +101,28 @@ TEST(ResumeTest, AStateOfAnotherConfigOrADamagedStateIsRefused) {
   }
 }
 
+// A full disk (here: the file size limit of `ulimit -f`, in 512-byte blocks in /bin/sh) while a run
+// writes: a clear error naming the file, exit 2, no temporary file left and no summary, so the run
+// is not taken as finished.
+TEST(WriteFailureTest, FullDiskNamesTheFileAndLeavesNoHalfWrittenResult) {
+  const std::string root = testing::MakeTempDir("thor_full_");
+  struct Case {
+    std::string limit_kb, sets, file;
+  };
+  for (const Case& c : {Case{"16", "", "state.json"}, Case{"3", "--set state_every=0", "progress."}}) {
+    const std::string dir = root + "/run" + c.limit_kb;
+    const testing::CliResult r = testing::RunCli(
+        "--version >/dev/null; trap '' XFSZ; ulimit -f " + c.limit_kb + "; exec " + THOR_CLI_PATH +
+        " train --env CartPole-v1 --iters 60 --batch 500 --hidden 8,8 --quiet " + c.sets + " --out " + dir);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("cannot write '" + dir + "/" + c.file)) << r.err;
+    EXPECT_FALSE(FileExists(dir + "/summary.json"));
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+      EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+  std::filesystem::remove_all(root);
+}
+
 TEST(ResumeTest, RngStateRoundTrips) {
   Rng a(5);
   a.Normal();  // leaves a spare normal cached

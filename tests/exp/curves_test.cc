@@ -9,6 +9,7 @@
 #include "exp/sweep_fixture.h"
 #include "testing/run_cli.h"
 #include "thor/core/file_io.h"
+#include "thor/exp/plot.h"
 #include "thor/exp/sweep.h"
 
 namespace thor::exp {
@@ -41,6 +42,28 @@ TEST(CurvesTest, SummaryPerConfigurationOverSeeds) {
   EXPECT_DOUBLE_EQ(groups[1].auc_mean, 1.0);  // (0 + 2) / 2
   EXPECT_DOUBLE_EQ(groups[1].auc_std, 1.0);
   EXPECT_DOUBLE_EQ(groups[1].std[2], 3.0);
+  std::filesystem::remove_all(dir);
+}
+
+// A diverged run is counted in its configuration and left out of the means; the report says so.
+TEST(CurvesTest, DivergedRunsAreCountedNotAveraged) {
+  const std::string dir = MakeSweep();
+  Json plan = ReadJsonFile(dir + "/sweep.json");
+  const std::string run_dir = dir + "/runs/g0_diverged";
+  MakeDirs(run_dir);
+  WriteFileAtomic(run_dir + "/progress.csv", "iteration,env_steps,ep_reward_mean\n0,10,nan\n");
+  WriteFileAtomic(run_dir + "/summary.json", "{\"status\": \"diverged\"}");
+  plan["runs"].push_back({{"label", "g0"}, {"legend", "G0"}, {"seed", 7}, {"dir", run_dir}});
+  WriteFileAtomic(dir + "/sweep.json", plan.dump());
+  const std::vector<GroupSummary> groups = SummarizeSweep(dir);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].runs, 2);
+  EXPECT_EQ(groups[0].diverged, 1);
+  EXPECT_EQ(groups[1].diverged, 0);
+  EXPECT_EQ(groups[0].mean, (std::vector<double>{2, 3, 4}));  // as without the diverged run
+  const std::string report = ReadFile(WriteReport(dir));
+  EXPECT_THAT(report, ::testing::HasSubstr("| G0 | 2 | 3.00 ± 1.00 | 3.00 ± 1.00 | 1 |"));
+  EXPECT_THAT(report, ::testing::HasSubstr("1 runs diverged"));
   std::filesystem::remove_all(dir);
 }
 

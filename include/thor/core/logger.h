@@ -38,6 +38,10 @@ class Logger {
   double Get(const std::string& key) const;
 
  private:
+  // Throws thor::Error naming the file when a write since the last check failed (a full disk).
+  void CheckWritten() const;
+
+  std::string csv_path_, jsonl_path_;
   std::FILE* csv_ = nullptr;
   std::FILE* jsonl_ = nullptr;
   std::vector<std::string> columns_;

@@ -26,14 +26,16 @@ double AreaUnderCurve(const Curve& curve);
 struct GroupSummary {
   std::string label;
   std::string legend;
-  int runs = 0;                   // finished runs found
+  int runs = 0;                   // finished runs found (diverged ones not counted)
+  int diverged = 0;               // runs that stopped on non-finite numbers: counted, not averaged
   std::vector<double> mean, std;  // per iteration, over the runs (population std)
   double final_mean = 0, final_std = 0;
   double auc_mean = 0, auc_std = 0;
 };
 
 // Summaries of every configuration of the sweep in `sweep_dir`, in plan order; runs without a
-// finished summary are left out (and counted in `missing` if given).
+// finished summary are left out (and counted in `missing` if given); diverged runs are counted in
+// their group and left out of its curves.
 std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* missing = nullptr);
 
 }  // namespace thor::exp
