@@ -13,6 +13,8 @@
 //   ./build-bench/bench/trpo_bench
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
 #include <vector>
 
 #include "thor/algos/policy_search.h"
@@ -76,6 +78,23 @@ void BM_TrpoIteration(benchmark::State& state) {
   state.counters["GFLOP_per_s"] = 2 * macs / total * 1e-9;
   state.counters["frac_of_50GFLOPs"] = 2 * macs / total * 1e-9 / 50.0;
 }
+
+// The run state written after every iteration (state_every = 1) for resuming: SaveState, the JSON
+// dump with its checksum and the atomic write (fsync included), for the default CartPole run.
+void BM_RunStateSave(benchmark::State& state) {
+  const int h = int(state.range(0));
+  thor::algos::PolicySearchConfig c;
+  c.env = "CartPole-v1";
+  c.seed = 1;
+  c.policy_hidden = c.critic_hidden = {h, h};
+  thor::algos::PolicySearch search(c, thor::algos::BuiltinEnvFactory(c), nullptr);
+  search.Iterate(0);
+  const std::string path = std::filesystem::temp_directory_path().string() + "/thor_bench_state.json";
+  for (auto _ : state) thor::algos::SaveRunState(path, search, 1, 0.0, thor::Logger::Offsets{});
+  state.counters["bytes"] = double(std::filesystem::file_size(path));
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_RunStateSave)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_TrpoIteration)
     ->ArgNames({"hidden", "num_envs", "float32"})

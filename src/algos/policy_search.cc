@@ -394,6 +394,19 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
 
 }  // namespace
 
+void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
+                  const Logger::Offsets& progress) {
+  Json body = {{"format", kStateFormat},
+               {"format_version", kStateVersion},
+               {"config", search.config().ToJson()},
+               {"next_iteration", next_iteration},
+               {"wall_s", wall_s},
+               {"progress_bytes", {progress.csv, progress.jsonl}},
+               {"search", search.SaveState()}};
+  body["checksum"] = JsonChecksum(body);
+  WriteFileAtomic(path, body.dump() + "\n");
+}
+
 RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
                           const RunOptions& options) {
   const Clock::time_point start = Clock::now();
@@ -444,18 +457,8 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
     }
     if (c.stop_early && stats.ep_reward_mean >= c.stop_reward) break;
     // the whole state after this iteration, written atomically after its row
-    if (c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations) {
-      const Logger::Offsets at = logger->offsets();
-      Json body = {{"format", kStateFormat},
-                   {"format_version", kStateVersion},
-                   {"config", c.ToJson()},
-                   {"next_iteration", it + 1},
-                   {"wall_s", stats.wall_s},
-                   {"progress_bytes", {at.csv, at.jsonl}},
-                   {"search", search.SaveState()}};
-      body["checksum"] = JsonChecksum(body);
-      WriteFileAtomic(run_dir->File("state.json"), body.dump() + "\n");
-    }
+    if (c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
+      SaveRunState(run_dir->File("state.json"), search, it + 1, stats.wall_s, logger->offsets());
   }
   result.wall_s = wall_before + Seconds(start, Clock::now());
   search.Save(run_dir->File("policy.bin"),

@@ -25,13 +25,11 @@
 #include "thor/algos/rollout.h"
 #include "thor/core/config_fields.h"
 #include "thor/core/enum_names.h"
+#include "thor/core/logger.h"
 #include "thor/core/types.h"
 #include "thor/envs/registry.h"
 #include "thor/nn/mlp.h"
 
-namespace thor {
-class Logger;
-}
 
 namespace thor::algos {
 
@@ -280,6 +278,11 @@ struct RunResult {
   bool diverged = false;
   double wall_s = 0;
 };
+
+// Writes the run state file (state.json) atomically: `search`'s state before iteration
+// `next_iteration`, its config, the wall time so far and where its progress files stood.
+void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
+                  const Logger::Offsets& progress);
 
 // Runs the loop on `make_env`'s envs, writing `options.out_dir`. `oracle` may be null (V^e = 0).
 // When the directory holds an unfinished run (a state.json and no finished summary.json), the run
