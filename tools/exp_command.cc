@@ -153,9 +153,9 @@ void AddExperimentCommands(CLI::App& app) {
   pipeline->add_option("--root", *root, "directory for every artifact")->capture_default_str();
   AddReproduceOptions(pipeline, pipe.get());
   pipeline->callback([pipe, root] {
-    ReproduceArgs args = *pipe;
-    args.out = *root + "/" + args.task;
-    RunReproduce(args);
+    ReproduceArgs task_args = *pipe;
+    task_args.out = *root + "/" + task_args.task;
+    RunReproduce(task_args);
   });
 
   auto dir = std::make_shared<std::string>();

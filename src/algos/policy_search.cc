@@ -221,24 +221,24 @@ class PolicySearchImpl {
 
   void Update(const Batch& batch, IterationStats* stats) {
     const Clock::time_point t0 = Clock::now();
-    ComputeAdvantages(batch, &terms, &features);
-    stats->explained_variance_before = ExplainedVariance(terms.values, terms.returns);
-    stats->shaped_reward_mean = terms.shaped.mean();
-    Standardize(terms.advantages);
+    ComputeAdvantages(batch, &terms_, &features_);
+    stats->explained_variance_before = ExplainedVariance(terms_.values, terms_.returns);
+    stats->shaped_reward_mean = terms_.shaped.mean();
+    Standardize(terms_.advantages);
     const Clock::time_point t1 = Clock::now();
 
     // refit the critic on the truncated shaped return G
-    const CriticFitSummary fit = critic.Fit(features, terms.returns, terms.values);
+    const CriticFitSummary fit = critic.Fit(features_, terms_.returns, terms_.values);
     const Clock::time_point t2 = Clock::now();
 
     // one TRPO step on the policy
-    const TrpoStepSummary step = trpo->Step(batch.obs, batch.actions, batch.dist, terms.advantages, &policy);
+    const TrpoStepSummary step = trpo->Step(batch.obs, batch.actions, batch.dist, terms_.advantages, &policy);
     const Clock::time_point t3 = Clock::now();
 
     // explained variance after the fit (a diagnostic outside the timed phases)
     pred_after.resize(batch.num_steps());
-    critic.Predict(features, pred_after);
-    stats->explained_variance_after = ExplainedVariance(pred_after, terms.returns);
+    critic.Predict(features_, pred_after);
+    stats->explained_variance_after = ExplainedVariance(pred_after, terms_.returns);
     stats->kl = step.kl;
     stats->entropy = step.entropy;
     stats->surrogate_improvement = step.improvement;
@@ -260,20 +260,20 @@ class PolicySearchImpl {
     IterationStats stats;
     stats.iteration = it;
     const Clock::time_point t0 = Clock::now();
-    Collect(it, &batch);
+    Collect(it, &batch_);
     stats.rollout_s = Seconds(t0, Clock::now());
-    const Vec& ep = batch.episode_returns;
-    env_steps += double(batch.num_steps());
+    const Vec& ep = batch_.episode_returns;
+    env_steps += double(batch_.num_steps());
     stats.env_steps = env_steps;
-    stats.steps = batch.num_steps();
-    stats.ep_count = batch.num_paths();
+    stats.steps = batch_.num_steps();
+    stats.ep_count = batch_.num_paths();
     stats.ep_reward_mean = ep.mean();
     stats.ep_reward_std = std::sqrt((ep.array() - stats.ep_reward_mean).square().mean());
     stats.ep_reward_min = ep.minCoeff();
     stats.ep_reward_max = ep.maxCoeff();
     stats.ep_len_mean = double(stats.steps) / stats.ep_count;
     stats.policy_columns = collector->last_forward_columns();
-    Update(batch, &stats);
+    Update(batch_, &stats);
     return stats;
   }
 
@@ -286,10 +286,10 @@ class PolicySearchImpl {
   Critic critic;
   std::unique_ptr<TrpoUpdater> trpo;
   AdvantageConfig adv_config;
-  Batch batch;
-  AdvantageTerms terms;
+  Batch batch_;
+  AdvantageTerms terms_;
   Vec pred_after;
-  Mat features;
+  Mat features_;
   double env_steps = 0;
 };
 
