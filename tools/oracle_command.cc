@@ -34,7 +34,10 @@ void AddOracleCommands(CLI::App& app) {
   CLI::App* d = app.add_subcommand("demos", "Roll out the stochastic expert and save demonstrations (HDF5)");
   d->add_option("--expert", demos->expert, "Expert run directory (holding policy.bin)")->required();
   d->add_option("--steps", demos->steps, "At least this many steps, in whole episodes")->capture_default_str();
-  d->add_option("--out", demos->out, "Demonstrations file to write (.h5)")->required();
+  d->add_option("--out", demos->out, "Demonstrations file to write (.h5); with --minari-dataset-id, the datasets root")
+      ->required();
+  d->add_option("--minari-dataset-id", demos->minari_dataset_id,
+                "Write a Minari dataset ROOT/ID/data/ (load it with MINARI_DATASETS_PATH=ROOT), e.g. thor/acrobot/expert-v0");
   d->add_option("--seed", demos->seed, "Seed of the reset and action streams")->capture_default_str();
   d->add_option("--env", demos->env, "Task to record on (default: the expert's), e.g. SR-CartPole");
   d->add_option("--horizon", demos->horizon, "Time limit H (0: default)");
@@ -47,7 +50,7 @@ void AddOracleCommands(CLI::App& app) {
   // thor oracle
   auto oracle = std::make_shared<exp::OracleOptions>();
   CLI::App* o = app.add_subcommand("oracle", "Fit the oracle V^e to demonstrations by TD learning (spec §6)");
-  o->add_option("--demos", oracle->demos, "Demonstrations file (.h5)")->required();
+  o->add_option("--demos", oracle->demos, "Demonstrations file (.h5) or Minari dataset directory")->required();
   o->add_option("--out", oracle->out, "Oracle file to write (.json)")->required();
   auto method = std::make_shared<std::string>(EnumName(oracle->method));
   o->add_option("--method", *method, "td-schedule | td0 | mc")->capture_default_str();

@@ -3,6 +3,7 @@ if(NOT HDF5_FOUND)
 endif()
 target_sources(thor PRIVATE
   demonstrations.cc
+  minari.cc
 )
 target_include_directories(thor PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(thor PRIVATE ${HDF5_C_LIBRARIES})

@@ -167,7 +167,8 @@ void WriteFile(const std::string& tmp, const Demonstrations& demos) {
 
     // column-major obs_dim x (T+1) is the row-major (T+1, obs_dim) layout of the dataset
     const hsize_t obs_dims[2] = {steps + 1, static_cast<hsize_t>(info.obs_dim)};
-    w.Dataset(group.get(), name, "observations", 2, obs_dims, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+    w.Dataset(group.get(), name, "observations", 2, obs_dims,
+              info.float32_observations ? H5T_IEEE_F32LE : H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
               ep.observations.data());
     if (info.action_n > 0) {
       std::vector<int64_t> actions(steps);
@@ -513,15 +514,52 @@ void SaveDemonstrations(const std::string& path, const Demonstrations& demos) {
   }
 }
 
-Demonstrations LoadDemonstrations(const std::string& path) {
-  const QuietHdf5 quiet;
-  const Reader r(path);
+namespace {
+
+Handle OpenForReading(const Reader& r, const std::string& path) {
   if (::access(path.c_str(), R_OK) != 0)
     r.Fail("", Str("cannot read the file: ", std::strerror(errno)));
   if (H5Fis_hdf5(path.c_str()) <= 0)
     r.Fail("", Str("not an HDF5 file (or its header is corrupt)", Hdf5Reason()));
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) r.Fail("", Str("cannot open the HDF5 file; it may be truncated or corrupt", Hdf5Reason()));
+  return file;
+}
+
+// The episode groups of `file` for the task `demos->info`, checked against the stated totals.
+void ReadEpisodes(const Reader& r, hid_t file, const std::string& path, Demonstrations* demos) {
+  const auto names = EpisodeNames(r, file);
+  if (names.empty()) r.Fail("", "no 'episode_<id>' groups");
+  for (const auto& [id, name] : names) demos->episodes.push_back(ReadEpisode(r, file, demos->info, id, name));
+
+  // the stated totals guard against a file that lost episodes
+  const int64_t total_episodes = r.IntAttributeOr(file, "", "total_episodes", -1);
+  if (total_episodes >= 0 && total_episodes != static_cast<int64_t>(names.size()))
+    r.Fail("", Str("attribute total_episodes is ", total_episodes, " but the file holds ",
+                   names.size(), " episode groups"));
+  const int64_t total_steps = r.IntAttributeOr(file, "", "total_steps", -1);
+  if (total_steps >= 0 && total_steps != demos->total_steps())
+    r.Fail("", Str("attribute total_steps is ", total_steps, " but the episodes hold ",
+                   demos->total_steps(), " steps"));
+  demos->Validate(path);
+}
+
+}  // namespace
+
+Demonstrations LoadEpisodes(const std::string& path, const DemoInfo& info) {
+  const QuietHdf5 quiet;
+  const Reader r(path);
+  const Handle file = OpenForReading(r, path);
+  Demonstrations demos;
+  demos.info = info;
+  ReadEpisodes(r, file.get(), path, &demos);
+  return demos;
+}
+
+Demonstrations LoadDemonstrations(const std::string& path) {
+  const QuietHdf5 quiet;
+  const Reader r(path);
+  const Handle file = OpenForReading(r, path);
 
   Demonstrations demos;
   DemoInfo& info = demos.info;
@@ -547,20 +585,7 @@ Demonstrations LoadDemonstrations(const std::string& path) {
                    ", horizon = ", info.horizon, ", action_n = ", info.action_n,
                    " must be >= 1, >= 1, >= 1, >= 0"));
 
-  const auto names = EpisodeNames(r, file.get());
-  if (names.empty()) r.Fail("", "no 'episode_<id>' groups");
-  for (const auto& [id, name] : names) demos.episodes.push_back(ReadEpisode(r, file.get(), info, id, name));
-
-  // the stated totals guard against a file that lost episodes
-  const int64_t total_episodes = r.IntAttributeOr(file.get(), "", "total_episodes", -1);
-  if (total_episodes >= 0 && total_episodes != static_cast<int64_t>(names.size()))
-    r.Fail("", Str("attribute total_episodes is ", total_episodes, " but the file holds ",
-                   names.size(), " episode groups"));
-  const int64_t total_steps = r.IntAttributeOr(file.get(), "", "total_steps", -1);
-  if (total_steps >= 0 && total_steps != demos.total_steps())
-    r.Fail("", Str("attribute total_steps is ", total_steps, " but the episodes hold ",
-                   demos.total_steps(), " steps"));
-  demos.Validate(path);
+  ReadEpisodes(r, file.get(), path, &demos);
   return demos;
 }
 

@@ -84,7 +84,13 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line, const M
   producer["command"] = command_line;
   producer["expert_env"] = expert_env;
   demos.info.producer = producer.dump();
-  data::SaveDemonstrations(o.out, demos);
+  std::string written = o.out;
+  if (o.minari_dataset_id.empty()) {
+    data::SaveDemonstrations(o.out, demos);
+  } else {
+    data::SaveMinariDataset(o.out, demos, MinariSpecForEnv(*env, o.minari_dataset_id));
+    written = data::MinariDataPath(o.out, o.minari_dataset_id);
+  }
 
   // undiscounted returns and how the episodes ended
   double sum = 0, sq = 0;
@@ -101,7 +107,23 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line, const M
               env_id.c_str(), demos.info.horizon, demos.episodes.size(),
               static_cast<long long>(demos.total_steps()), mean,
               std::sqrt(std::max(0.0, sq / n - mean * mean)), terminated,
-              static_cast<int>(n) - terminated, o.out.c_str()));
+              static_cast<int>(n) - terminated, written.c_str()));
+}
+
+data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string& dataset_id) {
+  data::MinariDatasetSpec spec;
+  spec.dataset_id = dataset_id;
+  spec.observation_space.dtype = env.spec().float32_observations ? "float32" : "float64";
+  spec.observation_space.low = env.observation_space().low;
+  spec.observation_space.high = env.observation_space().high;
+  if (!env.action_space().is_discrete()) {
+    spec.action_space.dtype = "float32";
+    spec.action_space.low = env.action_space().low;
+    spec.action_space.high = env.action_space().high;
+  }
+  spec.reward_threshold = env.spec().reward_threshold;
+  spec.algorithm_name = "THOR-cpp expert (TRPO-GAE)";
+  return spec;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -131,7 +153,7 @@ void SayAccuracy(const MessageSink& say, const char* name, const algos::OracleAc
 
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line, const MessageSink& say) {
   const algos::OracleFitConfig config = OracleConfig(o);
-  const data::Demonstrations demos = data::LoadDemonstrations(o.demos);
+  const data::Demonstrations demos = data::ReadDemonstrations(o.demos);
   Say(say, Printf("oracle: %s on %s (H %d, %zu episodes, %lld steps), gamma %g",
               EnumName(config.method), demos.info.env_id.c_str(), demos.info.horizon,
               demos.episodes.size(), static_cast<long long>(demos.total_steps()), config.discount));

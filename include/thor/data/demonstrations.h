@@ -55,6 +55,9 @@ struct DemoInfo {
   int action_n = 0;  // number of discrete actions; 0 for a Box action space
   std::string producer = "{}";  // JSON config of the command that wrote the file
   std::string commit;           // git commit of the producer
+  // Store observations as float32 (exact for tasks whose Gymnasium observation is float32, and what
+  // Minari's loader expects of a float32 observation space); reading accepts either.
+  bool float32_observations = false;
 };
 
 struct Demonstrations {
@@ -77,6 +80,11 @@ void SaveDemonstrations(const std::string& path, const Demonstrations& demos);
 // missing or unreadable file, a missing group/dataset/attribute, wrong shapes or types, or
 // inconsistent content.
 Demonstrations LoadDemonstrations(const std::string& path);
+
+// Reads the episodes of a file that holds no task attributes, such as the main_data.hdf5 of a Minari
+// dataset (Minari keeps the task in metadata.json): the task is `info`; root attributes, when present,
+// are not read, except that stated totals must match. Throws as LoadDemonstrations.
+Demonstrations LoadEpisodes(const std::string& path, const DemoInfo& info);
 
 // Throws thor::Error naming `path` if `demos` were not recorded on `env_id` with this observation
 // size (obs_dim < 0 skips that check).

@@ -60,6 +60,8 @@ struct EnvSpec {
   // for every task; these are tighter where the task allows it).
   double reward_min = -std::numeric_limits<double>::infinity();
   double reward_max = std::numeric_limits<double>::infinity();
+  // Gymnasium's observation dtype is float32 (the observations are float32 values); else float64.
+  bool float32_observations = false;
 };
 
 // Named extra values of the last step (Gymnasium's info dict), e.g. reward components.

@@ -14,6 +14,8 @@
 #include "thor/algos/policy_search.h"
 #include "thor/core/json_config.h"
 #include "thor/core/messages.h"
+#include "thor/data/minari.h"
+#include "thor/envs/env.h"
 #include "thor/exp/experiment_config.h"
 #include "thor/exp/sweep.h"
 
@@ -37,6 +39,7 @@ struct DemosOptions {
   std::string env;     // task to record on; default the expert's
   int horizon = 0;     // 0: the task's default (or the expert's, when recording on its own task)
   bool deterministic = false;
+  std::string minari_dataset_id;  // set: write the Minari dataset <out>/<id>/data/ (data/minari.h)
 };
 
 struct OracleOptions {
@@ -54,6 +57,9 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o);
 algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_line, const MessageSink& say);
 
 Json DemosStamp(const DemosOptions& o);
+// The Minari description of `env`'s spaces for the dataset `dataset_id` (float32 observations where
+// Gymnasium's task has them; Gymnasium's MuJoCo actions are float32 Boxes).
+data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string& dataset_id);
 void RecordDemos(const DemosOptions& o, const std::string& command_line, const MessageSink& say);
 
 algos::OracleFitConfig OracleConfig(const OracleOptions& o);
