@@ -27,6 +27,20 @@ else()
 endif()
 find_package(HDF5 COMPONENTS C)
 find_package(Threads REQUIRED)
+# The Python package (python/): pybind11 and Python's headers from Debian, for Debian's /usr/bin/python3
+# (a python3 earlier on PATH may lack Debian's numpy and pytest). -DPython_EXECUTABLE=... picks another.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(Python_FOUND AND pybind11_FOUND)
+  option(THOR_BUILD_PYTHON "Build the Python package thor (python/)" ON)
+else()
+  option(THOR_BUILD_PYTHON "Build the Python package thor (python/)" OFF)
+endif()
 
 # Warnings and code generation shared by every target of the project.
 add_library(thor_options INTERFACE)
@@ -62,6 +76,9 @@ target_link_libraries(thor PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Thr
                            PRIVATE thor_options)
 
 add_subdirectory(src)
+if(THOR_BUILD_PYTHON)
+  set_target_properties(thor PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the extension
+endif()
 
 add_executable(thor_cli)
 set_target_properties(thor_cli PROPERTIES OUTPUT_NAME thor RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -84,6 +101,10 @@ endif()
 if(THOR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(THOR_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(THOR_BUILD_EXAMPLES)

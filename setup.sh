@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libhdf5-dev
   gnuplot-nox
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-h5py
 )
 
 missing=()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the test suite (unit and integration; the `slow` label is left out). Builds first.
+# Runs the test suite (unit and integration, the pytest suite of python/tests among them as the ctest
+# python_tests; the `slow` label is left out). Builds first.
 #   ./test.sh              CI suite
 #   ./test.sh -L slow      only the long learning runs
 set -euo pipefail

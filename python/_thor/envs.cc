@@ -1,0 +1,294 @@
+// Registered tasks and their vectorised copies for Python (Gymnasium's reset/step shapes; the package
+// python/thor builds the spaces and the gymnasium.Env classes on top).
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "thor/core/error.h"
+#include "thor/core/format.h"
+#include "thor/core/rng.h"
+#include "thor/envs/registry.h"
+#include "thor/envs/vector_env.h"
+
+namespace thor::python {
+namespace {
+
+std::string Describe(const py::handle& action) { return py::repr(action).cast<std::string>(); }
+
+// A space as a dict the Python package turns into a Box or Discrete.
+py::dict SpaceDict(const envs::Space& space, const char* dtype) {
+  py::dict d;
+  if (space.is_discrete()) {
+    d["type"] = "Discrete";
+    d["n"] = space.n;
+    d["dtype"] = "int64";
+  } else {
+    d["type"] = "Box";
+    d["low"] = VectorToArray(space.low.data(), space.low.size(), false);
+    d["high"] = VectorToArray(space.high.data(), space.high.size(), false);
+    d["dtype"] = dtype;
+  }
+  return d;
+}
+
+py::dict InfoDict(const envs::Info& info) {
+  py::dict d;
+  for (const auto& [key, value] : info) d[py::str(key)] = value;
+  return d;
+}
+
+// A registered task, stepped one action at a time.
+class EnvHandle {
+ public:
+  EnvHandle(const std::string& id, std::optional<int> horizon)
+      : env_(envs::MakeEnv(id, envs::EnvOptions{horizon.value_or(0)})),
+        obs_(env_->obs_dim()),
+        action_(env_->act_dim()),
+        float32_(env_->spec().float32_observations) {
+    if (horizon.has_value() && *horizon <= 0)
+      throw Error(Str(id, ": horizon must be > 0, got ", *horizon));
+  }
+
+  py::tuple Reset(std::optional<uint64_t> seed) {
+    if (seed.has_value()) {
+      env_->Reset(*seed, obs_);
+    } else {
+      env_->Reset(obs_);
+    }
+    started_ = true;
+    return py::make_tuple(VectorToArray(obs_.data(), obs_.size(), float32_), InfoDict(env_->info()));
+  }
+
+  py::tuple Step(const py::handle& action) {
+    if (!started_) throw Error(Str(env_->id(), ": call reset() before step()"));
+    ActionFromPython(env_->action_space(), env_->id(), action, action_);
+    const envs::StepResult r = env_->Step(action_, obs_);
+    return py::make_tuple(VectorToArray(obs_.data(), obs_.size(), float32_), r.reward, r.terminated,
+                          r.truncated, InfoDict(env_->info()));
+  }
+
+  py::array GetState() const {
+    const Vec s = env_->GetState();
+    return VectorToArray(s.data(), s.size(), false);
+  }
+
+  void SetState(const py::array_t<double, py::array::c_style | py::array::forcecast>& state) {
+    if (state.ndim() != 1 || state.shape(0) != env_->state_dim())
+      throw Error(Str(env_->id(), ": set_state needs ", env_->state_dim(), " values, got an array of ",
+                      state.size()));
+    const Eigen::Map<const Vec> s(state.data(), state.shape(0));
+    for (Index i = 0; i < s.size(); ++i)
+      if (!std::isfinite(s[i])) throw Error(Str(env_->id(), ": set_state: component ", i, " is not finite"));
+    env_->SetState(s);
+    env_->Observe(obs_);
+  }
+
+  py::array Observe() const { return VectorToArray(obs_.data(), obs_.size(), float32_); }
+  const envs::Env& env() const { return *env_; }
+  bool float32() const { return float32_; }
+
+ private:
+  std::unique_ptr<envs::Env> env_;
+  Vec obs_;
+  Vec action_;
+  bool float32_;
+  bool started_ = false;
+};
+
+// Copies of a registered task stepped together in C++ (same-step autoreset), the GIL released.
+class VectorEnvHandle {
+ public:
+  VectorEnvHandle(const std::string& id, int num_envs, int threads, std::optional<int> horizon) {
+    if (num_envs < 1 || num_envs > 4096) throw Error(Str("num_envs must be in [1, 4096], got ", num_envs));
+    if (threads < 1 || threads > 256) throw Error(Str("threads must be in [1, 256], got ", threads));
+    if (horizon.has_value() && *horizon <= 0) throw Error(Str(id, ": horizon must be > 0, got ", *horizon));
+    const envs::EnvOptions options{horizon.value_or(0)};
+    envs::MakeEnv(id, options);  // an unknown id throws here, in this thread
+    venv_ = std::make_unique<envs::VectorEnv>([id, options] { return envs::MakeEnv(id, options); }, num_envs,
+                                              threads);
+    const envs::Env& env = venv_->env(0);
+    space_ = env.action_space();
+    id_ = env.id();
+    float32_ = env.spec().float32_observations;
+    actions_.resize(env.act_dim(), num_envs);
+  }
+
+  py::tuple Reset(uint64_t seed) {
+    {
+      py::gil_scoped_release release;
+      venv_->Reset(seed);
+    }
+    started_ = true;
+    return py::make_tuple(SamplesToArray(venv_->observations(), float32_), py::dict());
+  }
+
+  py::tuple Step(const py::handle& actions) {
+    if (!started_) throw Error(Str(id_, ": call reset() before step()"));
+    ReadActions(actions);
+    {
+      py::gil_scoped_release release;
+      venv_->Step(actions_);
+    }
+    const int n = venv_->num_envs();
+    py::array_t<double> rewards(n);
+    std::copy(venv_->rewards().data(), venv_->rewards().data() + n, rewards.mutable_data());
+    py::array_t<bool> terminated(n), truncated(n);
+    bool any_ended = false;
+    for (int i = 0; i < n; ++i) {
+      terminated.mutable_data()[i] = venv_->terminated()[i] != 0;
+      truncated.mutable_data()[i] = venv_->truncated()[i] != 0;
+      any_ended = any_ended || venv_->terminated()[i] || venv_->truncated()[i];
+    }
+    py::dict info;
+    if (any_ended) {
+      // Gymnasium's same-step autoreset: the last observation of the copies that ended, and the mask
+      py::array_t<bool> mask(n);
+      for (int i = 0; i < n; ++i) mask.mutable_data()[i] = venv_->terminated()[i] || venv_->truncated()[i];
+      info["final_obs"] = SamplesToArray(venv_->final_observations(), float32_);
+      info["_final_obs"] = mask;
+    }
+    return py::make_tuple(SamplesToArray(venv_->observations(), float32_), rewards, terminated, truncated, info);
+  }
+
+  int num_envs() const { return venv_->num_envs(); }
+  const envs::Env& env() const { return venv_->env(0); }
+  bool float32() const { return float32_; }
+  py::array time_steps() const {
+    py::array_t<int64_t> out(venv_->num_envs());
+    for (int i = 0; i < venv_->num_envs(); ++i) out.mutable_data()[i] = venv_->time_steps()[i];
+    return out;
+  }
+
+ private:
+  // actions: (N,) integers for a Discrete space, (N, act_dim) reals for a Box
+  void ReadActions(const py::handle& obj) {
+    const int n = venv_->num_envs();
+    const py::array a = py::array::ensure(obj);
+    if (!a) throw py::type_error(Str(id_, ": actions must be an array, got ", Describe(obj)));
+    const char kind = a.dtype().kind();
+    if (space_.is_discrete()) {
+      if (kind != 'i' && kind != 'u')
+        throw py::type_error(Str(id_, ": actions of the action space ", space_.ToString(),
+                                 " must be integers, got dtype ", py::str(a.dtype()).cast<std::string>()));
+      if (a.ndim() != 1 || a.shape(0) != n)
+        throw Error(Str(id_, ": actions must have shape (", n, ",), got ", py::str(a.attr("shape")).cast<std::string>()));
+      const auto ints = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+      const int64_t* p = ints.data();
+      for (int i = 0; i < n; ++i) {
+        if (p[i] < 0 || p[i] >= space_.n)
+          throw Error(Str(id_, ": action ", p[i], " of copy ", i, " is not in the action space ", space_.ToString()));
+        actions_(0, i) = static_cast<double>(p[i]);
+      }
+      return;
+    }
+    if (kind != 'f' && kind != 'i' && kind != 'u')
+      throw py::type_error(Str(id_, ": actions must be real numbers, got dtype ", py::str(a.dtype()).cast<std::string>()));
+    const int d = static_cast<int>(actions_.rows());
+    if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != d)
+      throw Error(Str(id_, ": actions must have shape (", n, ", ", d, "), got ",
+                      py::str(a.attr("shape")).cast<std::string>()));
+    const auto reals = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    std::copy(reals.data(), reals.data() + actions_.size(), actions_.data());
+    if (!actions_.allFinite()) throw Error(Str(id_, ": actions must be finite"));
+  }
+
+  std::unique_ptr<envs::VectorEnv> venv_;
+  envs::Space space_;
+  std::string id_;
+  bool float32_ = false;
+  bool started_ = false;
+  Mat actions_;
+};
+
+template <class Handle>
+py::dict SpecDict(const Handle& h) {
+  const envs::Env& env = h.env();
+  const envs::EnvSpec& spec = env.spec();
+  py::dict d;
+  d["id"] = spec.id;
+  d["max_episode_steps"] = env.horizon();
+  d["reward_threshold"] = std::isnan(spec.reward_threshold) ? py::object(py::none()) : py::float_(spec.reward_threshold);
+  d["observation_space"] = SpaceDict(env.observation_space(), ObsDtype(h.float32()));
+  d["action_space"] = SpaceDict(env.action_space(), "float32");
+  d["state_dim"] = env.state_dim();
+  d["state_names"] = env.state_names();
+  d["reference"] = spec.reference;
+  d["reward_summary"] = spec.reward_summary;
+  return d;
+}
+
+}  // namespace
+
+void ActionFromPython(const envs::Space& space, const std::string& id, const py::handle& action,
+                      Eigen::Ref<Vec> out) {
+  if (space.is_discrete()) {
+    // Python int or NumPy integer (scalar or one-element array); bool and floats are refused
+    py::object value = py::reinterpret_borrow<py::object>(action);
+    if (py::isinstance<py::array>(value)) {
+      const py::array a = value.cast<py::array>();
+      if (a.size() != 1)
+        throw Error(Str(id, ": a ", space.ToString(), " action is one integer, got an array of shape ",
+                        py::str(a.attr("shape")).cast<std::string>()));
+      const char kind = a.dtype().kind();
+      if (kind != 'i' && kind != 'u')
+        throw py::type_error(Str(id, ": a ", space.ToString(), " action must be an integer, got dtype ",
+                                 py::str(a.dtype()).cast<std::string>()));
+      value = a.attr("item")();
+    } else if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value)) {
+      const py::object numbers = py::module_::import("numbers");
+      if (py::isinstance<py::bool_>(value) || !py::isinstance(value, numbers.attr("Integral")))
+        throw py::type_error(Str(id, ": a ", space.ToString(), " action must be an integer, got ", Describe(value)));
+    }
+    const long long a = value.cast<long long>();
+    if (a < 0 || a >= space.n)
+      throw Error(Str(id, ": action ", a, " is not in the action space ", space.ToString()));
+    out[0] = static_cast<double>(a);
+    return;
+  }
+  const py::array arr = py::array::ensure(action);
+  if (!arr) throw py::type_error(Str(id, ": a Box action must be an array of numbers, got ", Describe(action)));
+  const char kind = arr.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw py::type_error(Str(id, ": a Box action must hold real numbers, got dtype ",
+                             py::str(arr.dtype()).cast<std::string>()));
+  if (arr.ndim() != 1 || arr.shape(0) != space.dim())
+    throw Error(Str(id, ": action of shape ", py::str(arr.attr("shape")).cast<std::string>(),
+                    "; the action space ", space.ToString(), " needs shape (", space.dim(), ",)"));
+  const auto reals = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(arr);
+  for (Index i = 0; i < out.size(); ++i) {
+    out[i] = reals.data()[i];
+    if (!std::isfinite(out[i])) throw Error(Str(id, ": action component ", i, " is not finite"));
+  }
+}
+
+void BindEnvs(py::module_& m) {
+  m.def("env_ids", [] { return envs::BuiltinRegistry().Ids(); }, "Ids of the registered tasks.");
+  m.def("derive_seed", [](uint64_t parent, uint64_t stream) { return DeriveSeed(parent, stream); },
+        py::arg("parent"), py::arg("stream"), "SplitMix64-derived child seed (copy i of make_vec uses derive_seed(seed, i)).");
+
+  py::class_<EnvHandle>(m, "Env", "A registered task (thor.make wraps it in Gymnasium's API).")
+      .def(py::init<const std::string&, std::optional<int>>(), py::arg("id"), py::arg("horizon") = py::none())
+      .def("reset", &EnvHandle::Reset, py::arg("seed") = py::none())
+      .def("step", &EnvHandle::Step, py::arg("action"))
+      .def("get_state", &EnvHandle::GetState)
+      .def("set_state", &EnvHandle::SetState, py::arg("state"))
+      .def("observe", &EnvHandle::Observe)
+      .def_property_readonly("spec", [](const EnvHandle& h) { return SpecDict(h); })
+      .def_property_readonly("elapsed_steps", [](const EnvHandle& h) { return h.env().elapsed_steps(); });
+
+  py::class_<VectorEnvHandle>(m, "VectorEnv", "Copies of a registered task stepped together in C++.")
+      .def(py::init<const std::string&, int, int, std::optional<int>>(), py::arg("id"), py::arg("num_envs"),
+           py::arg("threads") = 1, py::arg("horizon") = py::none())
+      .def("reset", &VectorEnvHandle::Reset, py::arg("seed"))
+      .def("step", &VectorEnvHandle::Step, py::arg("actions"))
+      .def_property_readonly("num_envs", &VectorEnvHandle::num_envs)
+      .def_property_readonly("time_steps", &VectorEnvHandle::time_steps)
+      .def_property_readonly("spec", [](const VectorEnvHandle& h) { return SpecDict(h); });
+}
+
+}  // namespace thor::python

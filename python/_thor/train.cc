@@ -1,0 +1,122 @@
+// thor.train: the policy search of `thor train` (same config, same validation) on a registered task
+// or on a Python env stepped through callbacks, with a per-iteration progress callback and Ctrl-C.
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "oracle_handle.h"
+#include "python_env.h"
+#include "thor/algos/oracle.h"
+#include "thor/algos/policy_search.h"
+#include "thor/core/error.h"
+#include "thor/core/logger.h"
+
+namespace thor::python {
+namespace {
+
+// The column names of a progress.csv (its header).
+std::vector<std::string> ProgressColumns(const std::string& path) {
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> columns;
+  size_t start = 0;
+  while (!header.empty()) {
+    const size_t comma = header.find(',', start);
+    columns.push_back(header.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return columns;
+}
+
+// settings: the config's keys (validated by PolicySearchConfig::FromJson, as `thor train` does);
+// env: a registered id (str) or a Python env (instance, or `make_env` callable making copies).
+py::dict Train(const py::dict& settings, const py::object& env, const py::object& make_env,
+               const py::object& oracle, const std::string& out_dir, const py::object& progress) {
+  algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train");
+  const bool python_env = !py::isinstance<py::str>(env) || !make_env.is_none();
+
+  // the env factory and the resolved config
+  envs::EnvFactory factory;
+  if (python_env) {
+    const py::object sample = make_env.is_none() ? env : make_env();
+    const PythonEnvInfo info = DescribePythonEnv(sample, config.horizon);
+    if (!settings.contains("env")) config.env = info.spec.id;
+    if (make_env.is_none() && config.num_envs > 1)
+      throw Error(Str("num_envs = ", config.num_envs, " needs a class or function making env copies, not one env instance"));
+    if (config.num_threads > 1) throw Error("a Python env is stepped under the GIL: num_threads must be 1");
+    factory = PythonEnvFactory(make_env.is_none() ? env : py::object(py::none()), make_env, info);
+    config = algos::Resolve(config, info.spec.max_episode_steps);
+  } else {
+    config.env = env.cast<std::string>();
+    config = algos::ResolveBuiltin(config);
+    factory = algos::BuiltinEnvFactory(config);
+  }
+
+  // V^e: an Oracle object, or a file (checked against the run's task, discount and H)
+  std::unique_ptr<algos::CostToGoOracle> loaded;
+  const algos::CostToGoOracle* ve = nullptr;
+  if (!oracle.is_none()) {
+    if (py::isinstance<py::str>(oracle)) {
+      config.oracle = oracle.cast<std::string>();
+    } else {
+      ve = &oracle.cast<const OracleHandle&>().oracle();
+      config.oracle = "<python>";
+    }
+  }
+  if (!config.oracle.empty() && ve == nullptr) {
+    loaded = python_env ? algos::LoadOracle(config.oracle)
+                        : algos::LoadOracleForRun(config.oracle, config.env, config.discount, config.horizon);
+    ve = loaded.get();
+  }
+  std::string error;
+  if (!config.Validate(&error)) throw Error("thor.train: " + error);
+
+  algos::RunOptions options;
+  options.out_dir = out_dir.empty() ? "runs/" + algos::RunName(config) : out_dir;
+  options.command_line = "thor.train (Python)";
+  std::vector<std::string> columns;
+  options.on_iteration = [&](const algos::IterationStats& stats) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C
+    if (progress.is_none()) return;
+    if (columns.empty()) columns = ProgressColumns(options.out_dir + "/progress.csv");
+    Logger row;
+    algos::RecordMetrics(stats, &row);
+    py::dict d;
+    for (const std::string& key : columns) d[py::str(key)] = row.Get(key);
+    progress(d);
+  };
+  algos::RunResult result;
+  {
+    py::gil_scoped_release release;
+    result = algos::RunPolicySearch(config, factory, ve, options);
+  }
+  py::dict out;
+  out["run_dir"] = options.out_dir;
+  out["config"] = FromJson(result.config.ToJson());
+  out["diverged"] = result.diverged;
+  out["wall_s"] = result.wall_s;
+  return out;
+}
+
+}  // namespace
+
+void BindTrain(py::module_& m) {
+  m.def("train", &Train, py::arg("settings"), py::arg("env"), py::arg("make_env") = py::none(),
+        py::arg("oracle") = py::none(), py::arg("out_dir") = "", py::arg("progress") = py::none(),
+        "Runs the policy search; returns run_dir, the resolved config, diverged and wall_s.");
+  m.def("resolve_config",
+        [](const py::dict& settings) {
+          return FromJson(algos::ResolveBuiltin(algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train")).ToJson());
+        },
+        py::arg("settings"), "The resolved config of a run on a registered task (H and k explicit).");
+}
+
+}  // namespace thor::python

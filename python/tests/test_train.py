@@ -1,0 +1,74 @@
+"""thor.train on a registered task and on pure-Python envs; its settings validated as `thor train`'s."""
+
+import numpy as np
+import pytest
+
+import thor
+from toy_envs import GoRight
+
+
+def test_registered_task_curve_and_progress(tmp_path):
+    seen = []
+    run = thor.train("CartPole-v1", algo="trpo", seed=1, iterations=3, timesteps_per_batch=600,
+                     out_dir=tmp_path / "run", progress=seen.append)
+    r = run.curve["rollout/ep_reward_mean"]
+    assert r.shape == (3,) and np.all(np.isfinite(r))
+    assert run.config["horizon_k"] == 500 and run.config["env"] == "CartPole-v1"
+    assert [s["time/iteration"] for s in seen] == [0, 1, 2]
+    assert [s["rollout/ep_reward_mean"] for s in seen] == list(r)
+    assert (tmp_path / "run" / "policy.bin").exists()
+    # the same run again gives the same curve (determinism through the bindings)
+    again = thor.train("CartPole-v1", algo="trpo", seed=1, iterations=3, timesteps_per_batch=600,
+                       out_dir=tmp_path / "again")
+    np.testing.assert_array_equal(again.curve["rollout/ep_reward_mean"], r)
+
+
+def test_python_env_learns_with_trpo(tmp_path):
+    run = thor.train(GoRight, algo="trpo", seed=0, iterations=8, timesteps_per_batch=800, num_envs=2,
+                     out_dir=tmp_path / "run")
+    r = run.curve["rollout/ep_reward_mean"]
+    assert r[0] < 0.3 and r[-1] >= 0.9, r
+    assert run.config["env"] == "GoRight-v0" and run.config["horizon"] == 40
+
+
+def test_python_env_with_thor_and_an_oracle_fitted_from_its_demonstrations(tmp_path):
+    demos = thor.record_demos(GoRight(), lambda obs: 1, episodes=20, seed=100)
+    oracle, report = thor.fit_oracle(demos, discount=0.995)
+    assert report["train_accuracy"]["r2"] > 0.5
+    run = thor.train(GoRight(), algo="thor", k=5, oracle=oracle, seed=0, iterations=8,
+                     timesteps_per_batch=800, out_dir=tmp_path / "run")
+    r = run.curve["rollout/ep_reward_mean"]
+    assert r[-1] >= 0.8, r
+    assert run.config["horizon_k"] == 5
+
+
+def test_bad_settings_raise_value_error_with_the_config_message(tmp_path):
+    with pytest.raises(ValueError, match="key 'iterations' must be >= 1, got 0"):
+        thor.train("CartPole-v1", iterations=0)
+    with pytest.raises(ValueError, match="unknown key 'iteratons'"):
+        thor.train("CartPole-v1", iteratons=3)
+    with pytest.raises(ValueError, match="unknown env id"):
+        thor.train("CartPole-v9", iterations=1)
+    with pytest.raises(ValueError, match="aggrevated"):
+        thor.train("CartPole-v1", algo="aggrevated", iterations=1)
+    with pytest.raises(ValueError, match="num_envs = 2 needs a class"):
+        thor.train(GoRight(), num_envs=2, iterations=1)
+    with pytest.raises(TypeError, match="has no 'reset'"):
+        thor.train(object(), iterations=1)
+
+
+class BrokenObs(GoRight):
+    def step(self, action):
+        return np.zeros(3), 0.0, False, False, {}
+
+
+def test_errors_inside_the_loop_reach_python(tmp_path):
+    with pytest.raises(ValueError, match="returned an observation of 3 values; the observation space has 1"):
+        thor.train(BrokenObs(), algo="trpo", iterations=1, timesteps_per_batch=100, out_dir=tmp_path / "a")
+
+    def stop(stats):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        thor.train("CartPole-v1", algo="trpo", iterations=5, timesteps_per_batch=200, out_dir=tmp_path / "b",
+                   progress=stop)

@@ -1,0 +1,162 @@
+"""THOR-cpp for Python: Truncated Horizon Policy Search (Sun, Bagnell, Boots, ICLR 2018).
+
+    env = thor.make("Acrobot-v1")                    # Gymnasium's reset/step/spaces
+    venv = thor.make_vec("CartPole-v1", 64, seed=0)   # copies stepped in C++
+    run = thor.train("CartPole-v1", algo="trpo", iterations=5, timesteps_per_batch=2000)
+    run.curve["rollout/ep_reward_mean"]              # the progress.csv columns as NumPy arrays
+
+thor.train takes the settings of `thor train` (PolicySearchConfig's keys, validated the same way) and
+any Python env with Gymnasium's API as well as a registered id. Bad input raises ValueError or
+TypeError with the library's message.
+"""
+
+import csv
+import os
+
+import numpy as np
+
+from . import _thor
+from .gymnasium_env import GYMNASIUM, ThorEnv, ThorVectorEnv, register_gymnasium_envs
+
+__all__ = ["make", "make_vec", "train", "TrainResult", "load_oracle", "fit_oracle", "Oracle", "load_demos",
+           "save_demos", "save_minari", "record_demos", "env_ids", "derive_seed", "ThorEnv", "ThorVectorEnv",
+           "GYMNASIUM"]
+
+Oracle = _thor.Oracle
+derive_seed = _thor.derive_seed
+
+
+def env_ids():
+    """Ids of the registered tasks."""
+    return list(_thor.env_ids())
+
+
+def make(env_id, horizon=None):
+    """A registered task with Gymnasium's API; `horizon` overrides its time limit H."""
+    return ThorEnv(env_id, horizon)
+
+
+def make_vec(env_id, num_envs, threads=1, seed=None, horizon=None):
+    """`num_envs` copies of a registered task stepped together in C++ over `threads` threads."""
+    return ThorVectorEnv(env_id, num_envs, threads, seed, horizon)
+
+
+class TrainResult:
+    """A finished run: run_dir, the resolved config (dict), curve (progress.csv column -> array)."""
+
+    def __init__(self, run_dir, config, curve, diverged, wall_s):
+        self.run_dir = run_dir
+        self.config = config
+        self.curve = curve
+        self.diverged = diverged
+        self.wall_s = wall_s
+
+    def __repr__(self):
+        r = self.curve.get("rollout/ep_reward_mean", np.array([]))
+        return (f"TrainResult({self.run_dir!r}, {len(r)} iterations, final ep_reward_mean "
+                f"{r[-1] if len(r) else float('nan'):.4g})")
+
+
+def read_progress(path):
+    """A progress.csv as {column: float64 array}."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        return {}
+    header, body = rows[0], rows[1:]
+    return {key: np.array([float(r[i]) for r in body]) for i, key in enumerate(header)}
+
+
+def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=None, **settings):
+    """Policy search: THOR (k, oracle), AggreVaTeD (algo="aggrevated") or TRPO-GAE (algo="trpo").
+
+    env: a registered id, a thor.make env, a Python env with Gymnasium's API (one copy), or a class /
+    function making such envs (num_envs copies). oracle: an Oracle, an oracle file, or None (V^e = 0).
+    settings: any key of `thor train`'s config (iterations, timesteps_per_batch, horizon, discount,
+    policy_hidden, ...). progress(stats) is called after each iteration with the progress.csv row as a
+    dict. Ctrl-C raises KeyboardInterrupt after the current iteration (or Python env step batch).
+    """
+    s = dict(settings)
+    s["algo"] = algo
+    s["seed"] = int(seed)
+    if k is not None:
+        s["horizon_k"] = k
+    make_env = None
+    if isinstance(env, ThorEnv):
+        s.setdefault("horizon", env.horizon)
+        env = env.env_id
+    elif not isinstance(env, str) and callable(env) and not hasattr(env, "step"):
+        make_env, env = env, None
+    elif isinstance(env, type):
+        make_env, env = env, None
+    if isinstance(oracle, os.PathLike):
+        oracle = os.fspath(oracle)
+    r = _thor.train(s, env, make_env, oracle, "" if out_dir is None else os.fspath(out_dir), progress)
+    curve = read_progress(os.path.join(r["run_dir"], "progress.csv"))
+    return TrainResult(r["run_dir"], r["config"], curve, r["diverged"], r["wall_s"])
+
+
+def load_oracle(path):
+    """An oracle file written by `thor oracle` (or Oracle.save): .values(obs, t) on NumPy batches."""
+    return _thor.load_oracle(os.fspath(path))
+
+
+def fit_oracle(demos, **settings):
+    """Fits V^e to demonstrations (a dict as load_demos gives, or a path) by TD learning; settings are
+    `thor oracle --set` keys (method, discount, hidden, l2, ...). Returns (Oracle, report dict)."""
+    if not isinstance(demos, dict):
+        demos = load_demos(demos)
+    return _thor.fit_oracle(demos, settings)
+
+
+def load_demos(path):
+    """Demonstrations from a file (`thor demos`) or a Minari dataset directory, as a dict:
+    env_id, horizon, obs_dim, act_dim, action_n and episodes (dicts of NumPy arrays: observations
+    (T+1, d), actions, rewards, terminations, truncations, time_steps)."""
+    return _thor.load_demos(os.fspath(path))
+
+
+def save_demos(path, demos):
+    """Writes demonstrations (the dict of load_demos) to an HDF5 file in Minari's episode layout."""
+    _thor.save_demos(os.fspath(path), demos)
+
+
+def save_minari(root, dataset_id, demos, observation_space=None, action_space=None):
+    """Writes a Minari dataset <root>/<dataset_id>/data/ (main_data.hdf5, metadata.json), which
+    minari.load_dataset(dataset_id) reads with MINARI_DATASETS_PATH=root. A registered task's spaces
+    are its own; pass a Python env's spaces for its demonstrations. Returns the data directory."""
+    return _thor.save_minari(os.fspath(root), dataset_id, demos, observation_space, action_space)
+
+
+def record_demos(env, policy, episodes, seed=0, env_id=None, horizon=None):
+    """Rolls out policy(obs) -> action on a Gymnasium-style env for whole episodes (reset seeds
+    seed, seed + 1, ...) and returns the demonstrations dict save_demos and fit_oracle take."""
+    spec = getattr(env, "spec", None)
+    horizon = horizon or getattr(env, "horizon", None) or getattr(spec, "max_episode_steps", None)
+    if not horizon:
+        raise ValueError("record_demos: the env has no time limit; pass horizon=H")
+    env_id = env_id or getattr(env, "env_id", None) or getattr(spec, "id", None) or type(env).__name__
+    action_n = int(env.action_space.n) if hasattr(env.action_space, "n") else 0
+    out = []
+    for e in range(episodes):
+        obs, _ = env.reset(seed=seed + e)
+        obs_list, acts, rews, terms, truncs = [np.asarray(obs, dtype=np.float64)], [], [], [], []
+        for t in range(horizon):
+            a = policy(obs)
+            obs, r, term, trunc, _ = env.step(a)
+            trunc = bool(trunc) or t + 1 == horizon
+            obs_list.append(np.asarray(obs, dtype=np.float64))
+            acts.append(a)
+            rews.append(float(r))
+            terms.append(bool(term))
+            truncs.append(trunc)
+            if term or trunc:
+                break
+        actions = np.asarray(acts, dtype=np.int64 if action_n else np.float64)
+        out.append({"id": e, "seed": seed + e, "observations": np.stack(obs_list), "actions": actions,
+                    "rewards": np.asarray(rews), "terminations": np.asarray(terms),
+                    "truncations": np.asarray(truncs)})
+    return {"env_id": env_id, "horizon": int(horizon), "action_n": action_n, "episodes": out}
+
+
+register_gymnasium_envs()
