@@ -1,58 +1,20 @@
 // `thor env list | info ID | replay`: the registered tasks, their description, and a replay of the
 // dynamics from a given full state, generic over the Env API (any task with GetState/SetState).
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.h"
 #include "thor/core/error.h"
+#include "thor/core/number_text.h"
 #include "thor/envs/registry.h"
 
 namespace thor::cli {
 namespace {
-
-std::string Trim(const std::string& s) {
-  const size_t begin = s.find_first_not_of(" \t\r\n");
-  if (begin == std::string::npos) return "";
-  const size_t end = s.find_last_not_of(" \t\r\n");
-  return s.substr(begin, end - begin + 1);
-}
-
-std::vector<std::string> Split(const std::string& s, char separator) {
-  std::vector<std::string> parts;
-  size_t start = 0;
-  while (true) {
-    const size_t at = s.find(separator, start);
-    parts.push_back(s.substr(start, at == std::string::npos ? std::string::npos : at - start));
-    if (at == std::string::npos) return parts;
-    start = at + 1;
-  }
-}
-
-// A finite double from `text`; `what` names the value in the error.
-double ParseNumber(const std::string& text, const std::string& what) {
-  const std::string t = Trim(text);
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(t.c_str(), &end);
-  if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(value))
-    throw Error(Str(what, ": '", t, "' is not a finite number"));
-  return value;
-}
-
-// Comma-separated numbers.
-Vec ParseVector(const std::string& text, const std::string& what) {
-  const std::vector<std::string> parts = Split(text, ',');
-  Vec v(static_cast<Index>(parts.size()));
-  for (size_t i = 0; i < parts.size(); ++i)
-    v[static_cast<Index>(i)] = ParseNumber(parts[i], Str(what, " component ", i));
-  return v;
-}
 
 std::string Number(double x) {
   char buffer[32];
@@ -103,30 +65,19 @@ struct ReplayOptions {
   bool raw = false;
 };
 
-// Actions from `--actions A1;A2;...` or from a file with one action per line.
+// Actions from `--actions A1;A2;...` or from a file with one action per line (thor/core/number_text.h).
 std::vector<Vec> ReadActions(const ReplayOptions& options) {
-  std::vector<std::string> items;
-  if (!options.actions_file.empty()) {
-    std::ifstream in(options.actions_file);
-    if (!in) throw Error(Str("--actions-file: cannot read '", options.actions_file, "'"));
-    std::string line;
-    while (std::getline(in, line)) {
-      const std::string t = Trim(line);
-      if (!t.empty() && t[0] != '#') items.push_back(t);
-    }
-  } else {
-    items = Split(options.actions, ';');
-    if (!items.empty() && Trim(items.back()).empty()) items.pop_back();  // a trailing ';'
-  }
-  std::vector<Vec> actions;
-  for (size_t i = 0; i < items.size(); ++i)
-    actions.push_back(ParseVector(items[i], Str("action ", i + 1)));
-  return actions;
+  if (options.actions_file.empty()) return ParseNumberListSequence(options.actions, "action");
+  std::ifstream in(options.actions_file, std::ios::binary);
+  if (!in) throw Error(Str("--actions-file: cannot read '", options.actions_file, "'"));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseNumberListLines(text.str(), "action");
 }
 
 void ReplayCommand(const ReplayOptions& options) {
   std::unique_ptr<envs::Env> env = envs::MakeEnv(options.env_id, envs::EnvOptions{options.horizon});
-  const Vec state = ParseVector(options.state, "--state");
+  const Vec state = ParseNumberList(options.state, "--state");
   if (state.size() != env->state_dim()) {
     throw Error(Str("--state has ", state.size(), " values; ", env->id(), " needs ",
                     env->state_dim(), " (", JoinNames(env->state_names()), ")"));

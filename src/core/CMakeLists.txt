@@ -4,6 +4,7 @@ target_sources(thor PRIVATE
   file_io.cc
   json_config.cc
   logger.cc
+  number_text.cc
   progress.cc
   rng.cc
   run_dir.cc

@@ -1,5 +1,5 @@
 thor_add_test(core_test
-  SOURCES rng_test.cc json_config_test.cc logger_test.cc file_io_test.cc run_dir_test.cc
+  SOURCES rng_test.cc json_config_test.cc logger_test.cc file_io_test.cc number_text_test.cc run_dir_test.cc
   LABELS unit)
 thor_add_test(cli_test SOURCES cli_test.cc LABELS integration)
 add_dependencies(cli_test thor_cli)
