@@ -1,12 +1,16 @@
 // Checkpoint format: see include/thor/algos/checkpoint.h.
 #include "thor/algos/checkpoint.h"
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <vector>
 
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/rng.h"
+#include "thor/nn/mlp.h"
 
 namespace thor::algos {
 namespace {
@@ -103,20 +107,34 @@ PolicyCheckpoint DecodeCheckpoint(const std::string& bytes, const std::string& w
   Require(kind == "categorical" || kind == "gaussian", Str(where, ": unknown policy kind '", kind, "'"));
   Require(obs_dim > 0 && action_size > 0 && filter_dim == obs_dim,
           Str(where, ": inconsistent dimensions in the checkpoint header"));
+  for (int h_size : hidden) Require(h_size > 0, Str(where, ": hidden sizes must be > 0, got ", h_size));
+  Require(std::isfinite(init_log_std) && std::isfinite(clip) && clip > 0 && count >= 0,
+          Str(where, ": init_log_std, filter_clip (> 0) and filter_count (>= 0) are out of range"));
+  // the payload holds the policy's parameters and the filter's moments: check the count the header
+  // implies before the policy is allocated (the payload is bounded by the file's size)
+  std::vector<int> sizes{obs_dim};
+  sizes.insert(sizes.end(), hidden.begin(), hidden.end());
+  sizes.push_back(action_size);
+  const int64_t net_params = nn::MlpParamCount(sizes, static_cast<int64_t>(payload));
+  const int64_t needed =
+      net_params < 0 ? -1 : net_params + (kind == "gaussian" ? action_size : 0) + 2 * int64_t(obs_dim);
+  Require(needed >= 0 && uint64_t(needed) == payload,
+          Str(where, ": checkpoint payload holds ", payload, " numbers, the header's policy needs ",
+              needed < 0 ? "more" : std::to_string(needed)));
   PolicyCheckpoint ck;
   ck.policy = nn::Policy(kind == "categorical" ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
                          action_size, hidden, nn::ParseActivation(activation), init_log_std);
   Require(precision == "float64" || precision == "float32",
           Str(where, ": precision must be 'float64' or 'float32', got '", precision, "'"));
   ck.policy.set_precision(nn::ParsePrecision(precision));
-  Require(uint64_t(ck.policy.num_params() + 2 * obs_dim) == payload,
-          Str(where, ": checkpoint payload holds ", payload, " numbers, the header's policy needs ",
-              ck.policy.num_params() + 2 * obs_dim));
+  THOR_CHECK_EQ(ck.policy.num_params() + 2 * obs_dim, needed);  // the count above is the policy's
   size_t at = kFixedHeader + header_len;
   Vec params(ck.policy.num_params()), mean(obs_dim), m2(obs_dim);
   for (Index i = 0; i < params.size(); ++i, at += 8) params[i] = Get<double>(bytes, at);
   for (Index i = 0; i < obs_dim; ++i, at += 8) mean[i] = Get<double>(bytes, at);
   for (Index i = 0; i < obs_dim; ++i, at += 8) m2[i] = Get<double>(bytes, at);
+  Require(params.allFinite() && mean.allFinite() && m2.allFinite() && (m2.array() >= 0).all(),
+          Str(where, ": corrupt checkpoint (non-finite parameters or negative filter moments)"));
   ck.policy.SetParams(params);
   ck.filter = nn::ObsFilter(obs_dim, clip);
   ck.filter.SetState(count, mean, m2);

@@ -33,7 +33,26 @@ void RejectUnknownKeys(const Json& obj, const std::vector<std::string>& allowed,
   RejectUnknown(obj, allowed, where);
 }
 
+bool IsValidUtf8(const std::string& text) {
+  // nlohmann's serializer checks the encoding of every string it writes
+  try {
+    (void)Json(text).dump();
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
+  return true;
+}
+
+std::string DumpForMessage(const Json& j) {
+  constexpr size_t kMaxLength = 200;
+  std::string text = j.dump(/*indent=*/-1, ' ', /*ensure_ascii=*/false, Json::error_handler_t::replace);
+  if (text.size() > kMaxLength) text = text.substr(0, kMaxLength) + "...";
+  return text;
+}
+
 void ApplyOverride(Json* obj, const std::string& assignment) {
+  // a JSON string must be valid UTF-8, or every later dump of the config throws
+  if (!IsValidUtf8(assignment)) throw Error("--set: the assignment is not valid UTF-8 text");
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw Error(Str("--set expects key=value, got '", assignment, "'"));
@@ -46,6 +65,10 @@ void ApplyOverride(Json* obj, const std::string& assignment) {
   while (true) {
     const size_t dot = path.find('.', start);
     const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty()) throw Error(Str("--set: empty key part in '", path, "'"));
+    if (!node->is_object() && !node->is_null())
+      throw Error(Str("--set ", path, ": '", path.substr(0, start == 0 ? 0 : start - 1),
+                      "' is not an object"));
     if (dot == std::string::npos) {
       (*node)[part] = value;
       return;

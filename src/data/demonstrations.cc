@@ -4,22 +4,32 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 #include "thor/core/check.h"
 #include "thor/core/error.h"
+#include "thor/core/json_config.h"
 
 namespace thor::data {
 namespace {
 
 constexpr const char* kFormatName = "thor-demonstrations";
 constexpr const char* kEpisodePrefix = "episode_";
+// fixed-length string attributes longer than this are refused as corrupt (the producer's config,
+// the longest, is a few kB)
+constexpr size_t kMaxStringAttribute = size_t(1) << 24;
+// a dataset may hold more bytes than the file stores for it by this factor (gzip reaches about
+// 1000 on constant data), or by up to kMinUnstoredBytes of fill values
+constexpr uint64_t kMaxExpansion = 4096;
+constexpr uint64_t kMinUnstoredBytes = uint64_t(1) << 20;
 
 // Owns an HDF5 identifier and closes it with the matching H5*close.
 class Handle {
@@ -207,11 +217,22 @@ class Reader {
     return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
   }
 
+  // The type of an opened attribute that holds one value (a scalar or a 1-element array): reading
+  // a larger dataspace into one value would overrun it.
+  Handle OpenSingle(const Handle& attr, const std::string& where, const char* name) const {
+    Handle type(attr.ok() ? H5Aget_type(attr.get()) : -1, H5Tclose);
+    Handle space(attr.ok() ? H5Aget_space(attr.get()) : -1, H5Sclose);
+    if (!type.ok() || !space.ok()) Fail(where, Str("cannot open attribute '", name, "'", Hdf5Reason()));
+    const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+    if (points != 1)
+      Fail(where, Str("attribute '", name, "' must hold one value, not ", points < 0 ? 0 : points));
+    return type;
+  }
+
   int64_t IntAttribute(hid_t loc, const std::string& where, const char* name) const {
     if (H5Aexists(loc, name) <= 0) Fail(where, Str("missing attribute '", name, "'"));
     Handle attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
-    Handle type(attr.ok() ? H5Aget_type(attr.get()) : -1, H5Tclose);
-    if (!type.ok()) Fail(where, Str("cannot open attribute '", name, "'", Hdf5Reason()));
+    Handle type = OpenSingle(attr, where, name);
     if (H5Tget_class(type.get()) != H5T_INTEGER)
       Fail(where, Str("attribute '", name, "' must be an integer"));
     int64_t value = 0;
@@ -228,8 +249,7 @@ class Reader {
   std::string StringAttribute(hid_t loc, const std::string& where, const char* name) const {
     if (H5Aexists(loc, name) <= 0) Fail(where, Str("missing attribute '", name, "'"));
     Handle attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
-    Handle type(attr.ok() ? H5Aget_type(attr.get()) : -1, H5Tclose);
-    if (!type.ok()) Fail(where, Str("cannot open attribute '", name, "'", Hdf5Reason()));
+    Handle type = OpenSingle(attr, where, name);
     if (H5Tget_class(type.get()) != H5T_STRING)
       Fail(where, Str("attribute '", name, "' must be a string"));
     std::string value;
@@ -246,11 +266,15 @@ class Reader {
       }
     } else {
       const size_t size = H5Tget_size(type.get());
+      if (size == 0 || size > kMaxStringAttribute)
+        Fail(where, Str("attribute '", name, "' has an implausible size of ", size, " bytes"));
       std::vector<char> buffer(size + 1, '\0');
       if (H5Aread(attr.get(), type.get(), buffer.data()) < 0)
         Fail(where, Str("cannot read attribute '", name, "'", Hdf5Reason()));
       value = buffer.data();
     }
+    // the strings end up in JSON (reports, the oracle file), which must be UTF-8
+    if (!IsValidUtf8(value)) Fail(where, Str("attribute '", name, "' is not valid UTF-8 text"));
     return value;
   }
 
@@ -277,6 +301,19 @@ class Reader {
     data.dims.resize(rank);
     H5Sget_simple_extent_dims(space.get(), data.dims.data(), nullptr);
     data.type_class = H5Tget_class(data.type.get());
+    // a corrupt or hostile extent (e.g. 2^40 rows, never written, read back as fill values) must
+    // not make the reader allocate it: the data read (as 8-byte numbers) may exceed what the file
+    // stores only by what compression can explain
+    uint64_t points = 1;
+    for (hsize_t d : data.dims)
+      if (__builtin_mul_overflow(points, uint64_t(d), &points)) points = UINT64_MAX;
+    const uint64_t stored = H5Dget_storage_size(data.set.get());
+    const uint64_t allowed = std::max<uint64_t>(kMinUnstoredBytes, stored > UINT64_MAX / kMaxExpansion
+                                                                       ? UINT64_MAX
+                                                                       : stored * kMaxExpansion);
+    if (points > allowed / 8)
+      Fail(data.where, Str("declares ", points, " values in shape ", Shape(data.dims), " but the file stores ",
+                           stored, " bytes of them (corrupt extent?)"));
     return data;
   }
 
@@ -485,6 +522,9 @@ void Demonstrations::Validate(const std::string& where) const {
       }
     }
     if (ep.time_steps[0] < 0) bad(Str("time_steps: starts at ", ep.time_steps[0], " < 0"));
+    // checked before the steps, so that time_steps[j - 1] + 1 below cannot overflow
+    if (ep.time_steps[0] > info.horizon)
+      bad(Str("time_steps: starts at ", ep.time_steps[0], " beyond the horizon ", info.horizon));
     for (Index j = 1; j <= steps; ++j)
       if (ep.time_steps[j] != ep.time_steps[j - 1] + 1)
         bad(Str("time_steps: entry ", j, " is ", ep.time_steps[j], " after ", ep.time_steps[j - 1],
@@ -535,10 +575,17 @@ Demonstrations LoadDemonstrations(const std::string& path) {
                      kDemoFormatVersion, ")"));
   }
   info.env_id = r.StringAttribute(file.get(), "", "env_id");
-  info.horizon = static_cast<int>(r.IntAttribute(file.get(), "", "horizon"));
-  info.obs_dim = static_cast<int>(r.IntAttribute(file.get(), "", "obs_dim"));
-  info.act_dim = static_cast<int>(r.IntAttribute(file.get(), "", "act_dim"));
-  info.action_n = static_cast<int>(r.IntAttribute(file.get(), "", "action_n"));
+  // the sizes are ints everywhere after this
+  const auto int_attribute = [&](const char* name) {
+    const int64_t value = r.IntAttribute(file.get(), "", name);
+    if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+      r.Fail("", Str("attribute ", name, " = ", value, " is out of range"));
+    return static_cast<int>(value);
+  };
+  info.horizon = int_attribute("horizon");
+  info.obs_dim = int_attribute("obs_dim");
+  info.act_dim = int_attribute("act_dim");
+  info.action_n = int_attribute("action_n");
   if (H5Aexists(file.get(), "producer") > 0)
     info.producer = r.StringAttribute(file.get(), "", "producer");
   if (H5Aexists(file.get(), "commit") > 0) info.commit = r.StringAttribute(file.get(), "", "commit");

@@ -16,6 +16,18 @@ Activation ParseActivation(const std::string& name) {
   throw Error(Str("activation must be 'tanh' or 'relu', got '", name, "'"));
 }
 
+int64_t MlpParamCount(const std::vector<int>& sizes, int64_t limit) {
+  int64_t total = 0;
+  for (size_t l = 0; l + 1 < sizes.size(); ++l) {
+    THOR_CHECK_GT(sizes[l], 0);
+    THOR_CHECK_GT(sizes[l + 1], 0);
+    // each term is below 2^62, and the sum stays below 2^63 while it is <= limit
+    total += int64_t(sizes[l + 1]) * (int64_t(sizes[l]) + 1);
+    if (total > limit) return -1;
+  }
+  return total;
+}
+
 const char* ActivationName(Activation activation) {
   return activation == Activation::kTanh ? "tanh" : "relu";
 }
@@ -343,6 +355,11 @@ Mlp Mlp::FromJsonString(const std::string& text, const std::string& where) {
   ReadKey(j, "params", &params, where);
   Require(sizes.size() >= 2, Str(where, ": 'sizes' needs at least 2 entries, got ", sizes.size()));
   for (int s : sizes) Require(s > 0, Str(where, ": layer sizes must be > 0, got ", s));
+  // before the network is allocated: the sizes must fit the parameters given
+  const int64_t needed = MlpParamCount(sizes, static_cast<int64_t>(params.size()));
+  Require(needed == static_cast<int64_t>(params.size()),
+          Str(where, ": expected ", needed < 0 ? "more than the given" : std::to_string(needed),
+              " parameters for sizes, got ", params.size()));
   Mlp mlp(sizes.front(), std::vector<int>(sizes.begin() + 1, sizes.end() - 1), sizes.back(),
           ParseActivation(activation));
   try {
@@ -350,8 +367,6 @@ Mlp Mlp::FromJsonString(const std::string& text, const std::string& where) {
   } catch (const Error& e) {
     throw Error(Str(where, ": ", e.what()));
   }
-  Require(Index(params.size()) == mlp.num_params(),
-          Str(where, ": expected ", mlp.num_params(), " parameters for sizes, got ", params.size()));
   mlp.params_ = Eigen::Map<const Vec>(params.data(), Index(params.size()));
   return mlp;
 }

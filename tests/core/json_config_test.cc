@@ -3,6 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
 namespace thor {
 namespace {
 
@@ -63,6 +68,55 @@ TEST(JsonConfigTest, ReadJsonFileReportsPathOnMissingOrBrokenFile) {
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/x.json"));
   }
+}
+
+// Found by the fuzz harnesses (fuzz/regressions/) or while writing them.
+
+TEST(JsonConfigTest, IntegerKeysRefuseWhatDoesNotFit) {
+  // a float out of int's range converted by nlohmann's plain cast is undefined behaviour
+  int n = 7;
+  for (const char* text : {R"({"n": 1e300})", R"({"n": 2147483648})", R"({"n": -2147483649})", R"({"n": 2.5})"}) {
+    try {
+      ReadKey(Json::parse(text), "n", &n, "cfg.json");
+      ADD_FAILURE() << text << " was read as " << n;
+    } catch (const Error& e) {
+      EXPECT_THAT(std::string(e.what()), HasSubstr("cfg.json: key 'n' is not an integer in range")) << text;
+    }
+  }
+  ReadKey(Json::parse(R"({"n": 3.0})"), "n", &n, "cfg.json");
+  EXPECT_EQ(n, 3);
+  ReadKey(Json::parse(R"({"n": -2147483648})"), "n", &n, "cfg.json");
+  EXPECT_EQ(n, std::numeric_limits<int>::min());
+  std::vector<int> sizes;
+  EXPECT_THROW(ReadKey(Json::parse(R"({"s": [64, 1e20]})"), "s", &sizes, "cfg.json"), Error);
+  uint64_t seed = 0;
+  EXPECT_THROW(ReadKey(Json::parse(R"({"s": -1})"), "s", &seed, "cfg.json"), Error);
+  ReadKey(Json::parse(R"({"s": 18446744073709551615})"), "s", &seed, "cfg.json");
+  EXPECT_EQ(seed, std::numeric_limits<uint64_t>::max());
+  double x = 0;
+  ReadKey(Json::parse(R"({"x": 1e300})"), "x", &x, "cfg.json");
+  EXPECT_EQ(x, 1e300);
+}
+
+TEST(JsonConfigTest, OverrideRefusesTextThatIsNotUtf8) {
+  // the error message of the wrong type used to dump the value, which threw from inside ReadKey
+  Json j{{"algo", "trpo"}};
+  EXPECT_THAT([&] { ApplyOverride(&j, "algo=\xcd"); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("not valid UTF-8")));
+  EXPECT_EQ(j["algo"], "trpo");
+  const Json k{{"n", "\xcd"}};  // e.g. built in code; the error message must not throw
+  int n = 0;
+  EXPECT_THROW(ReadKey(k, "n", &n, "cfg"), Error);
+}
+
+TEST(JsonConfigTest, OverrideIntoAValueThatIsNotAnObject) {
+  Json j{{"a", 1}};
+  EXPECT_THAT([&] { ApplyOverride(&j, "a.b=2"); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("'a' is not an object")));
+  EXPECT_THROW(ApplyOverride(&j, "a..b=2"), Error);
+  EXPECT_THROW(ApplyOverride(&j, ".a=2"), Error);
+  Json array = Json::array();
+  EXPECT_THROW(ApplyOverride(&array, "a=2"), Error);
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -268,6 +270,77 @@ TEST_F(DemonstrationsTest, MissingAttribute) {
   ASSERT_GE(H5Adelete(file, "env_id"), 0);
   H5Fclose(file);
   EXPECT_THAT(LoadError(), AllOf(HasSubstr(path_), HasSubstr("missing attribute 'env_id'")));
+}
+
+// The fuzz harnesses' findings (fuzz/regressions/demonstrations_struct_fuzz/ keeps the files).
+
+// Reading an attribute of three integers into one overran the reader's stack variable.
+TEST_F(DemonstrationsTest, AttributeWithMoreThanOneValue) {
+  SaveDemonstrations(path_, MakeDiscrete());
+  const hid_t file = OpenRw();
+  ASSERT_GE(H5Adelete(file, "horizon"), 0);
+  const hsize_t three = 3;
+  const hid_t space = H5Screate_simple(1, &three, nullptr);
+  const hid_t attr = H5Acreate2(file, "horizon", H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+  const int64_t values[3] = {4, 4, 4};
+  ASSERT_GE(H5Awrite(attr, H5T_NATIVE_INT64, values), 0);
+  H5Aclose(attr);
+  H5Sclose(space);
+  H5Fclose(file);
+  EXPECT_THAT(LoadError(), HasSubstr("attribute 'horizon' must hold one value, not 3"));
+}
+
+// A dataset declaring 2^40 rewards without storing them: reading it would allocate 8 TiB.
+TEST_F(DemonstrationsTest, HugeUnstoredExtent) {
+  SaveDemonstrations(path_, MakeDiscrete());
+  const hid_t file = OpenRw();
+  ASSERT_GE(H5Ldelete(file, "episode_0/rewards", H5P_DEFAULT), 0);
+  const hsize_t dims = hsize_t(1) << 40, chunk = 1;
+  const hid_t space = H5Screate_simple(1, &dims, nullptr);
+  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(plist, 1, &chunk);
+  const hid_t set =
+      H5Dcreate2(file, "episode_0/rewards", H5T_IEEE_F64LE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+  ASSERT_GE(set, 0);
+  H5Dclose(set);
+  H5Pclose(plist);
+  H5Sclose(space);
+  H5Fclose(file);
+  EXPECT_THAT(LoadError(), AllOf(HasSubstr("episode_0/rewards"), HasSubstr("declares 1099511627776 values"),
+                                 HasSubstr("corrupt extent")));
+}
+
+// Sizes beyond int were cast silently (2^32 + 4 became 4).
+TEST_F(DemonstrationsTest, AttributeOutOfIntRange) {
+  SaveDemonstrations(path_, MakeDiscrete());
+  const hid_t file = OpenRw();
+  const hid_t attr = H5Aopen(file, "horizon", H5P_DEFAULT);
+  const int64_t value = (int64_t(1) << 32) + 4;
+  ASSERT_GE(H5Awrite(attr, H5T_NATIVE_INT64, &value), 0);
+  H5Aclose(attr);
+  H5Fclose(file);
+  EXPECT_THAT(LoadError(), HasSubstr("attribute horizon = 4294967300 is out of range"));
+}
+
+// A first time step of INT64_MAX overflowed the consecutive-steps check (undefined behaviour).
+TEST_F(DemonstrationsTest, TimeStepsStartingAtTheInt64Maximum) {
+  Demonstrations d = MakeDiscrete();
+  SaveDemonstrations(path_, d);
+  const hid_t file = OpenRw();
+  const hid_t set = H5Dopen2(file, "episode_0/time_steps", H5P_DEFAULT);
+  std::vector<int64_t> t(4, std::numeric_limits<int64_t>::max());
+  ASSERT_GE(H5Dwrite(set, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data()), 0);
+  H5Dclose(set);
+  H5Fclose(file);
+  EXPECT_THAT(LoadError(), HasSubstr("beyond the horizon 4"));
+}
+
+// A string attribute that is not UTF-8 made every later JSON dump of it throw (the oracle file).
+TEST_F(DemonstrationsTest, StringAttributeThatIsNotUtf8) {
+  Demonstrations d = MakeDiscrete();
+  d.info.env_id = "Toy\xff-v0";
+  SaveDemonstrations(path_, d);
+  EXPECT_THAT(LoadError(), HasSubstr("attribute 'env_id' is not valid UTF-8"));
 }
 
 TEST_F(DemonstrationsTest, TimeStepsAreOptionalWhenReading) {

@@ -1,8 +1,11 @@
 #include "thor/nn/mlp.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -208,6 +211,22 @@ TEST(MlpTest, Float32AgreesWithFloat64ToFloatAccuracy) {
     f32.Jvp(x, &w32, v, j32);
     EXPECT_LT(close(j32, j64), 1e-5);
     EXPECT_DEATH(f64.Backward(x, &w32, w, g64), "precision");
+  }
+}
+
+// An oracle file's network with huge layer sizes used to be allocated before its parameter count
+// was checked (found while writing fuzz/oracle_file_fuzz.cc).
+TEST(MlpTest, FromJsonStringChecksTheSizesBeforeAllocating) {
+  EXPECT_EQ(MlpParamCount({4, 8, 2}, 1000), 8 * 5 + 2 * 9);
+  EXPECT_EQ(MlpParamCount({4, 8, 2}, 57), -1);
+  // (2^31 - 1) * 2^31 + 1 * 2^31 = 2^62 parameters, with no overflow on the way
+  EXPECT_EQ(MlpParamCount({2147483647, 2147483647, 1}, int64_t(1) << 62), int64_t(1) << 62);
+  EXPECT_EQ(MlpParamCount({2147483647, 2147483647, 1}, (int64_t(1) << 62) - 1), -1);
+  try {
+    Mlp::FromJsonString(R"({"sizes":[2147483647,2147483647,1],"params":[1]})", "oracle.json network");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("expected more than the given parameters"));
   }
 }
 

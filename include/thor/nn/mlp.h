@@ -13,6 +13,7 @@
 #ifndef THOR_NN_MLP_H_
 #define THOR_NN_MLP_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,11 @@ struct MlpWorkspace {
     return (precision == Precision::kFloat64 ? f64.act.back() : output32).leftCols(cols);
   }
 };
+
+// The number of parameters of an Mlp with layer sizes `sizes` (input, hidden..., output; each >= 1),
+// or -1 when it exceeds `limit`: a loader checks the sizes a file states against the parameters the
+// file holds before anything is allocated.
+int64_t MlpParamCount(const std::vector<int>& sizes, int64_t limit);
 
 class Mlp {
  public:
