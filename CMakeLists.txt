@@ -12,6 +12,7 @@ endif()
 option(THOR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(THOR_BUILD_BENCH "Build the Google Benchmark benchmarks" OFF)
 option(THOR_WERROR "Treat warnings as errors" OFF)
+option(THOR_BUILD_FUZZ "Build the libFuzzer harnesses of fuzz/ (needs clang)" OFF)
 option(THOR_NATIVE "Compile for this machine's vector units (-march=native)" ON)
 set(THOR_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 
@@ -31,7 +32,8 @@ find_package(Threads REQUIRED)
 add_library(thor_options INTERFACE)
 # -Wno-maybe-uninitialized: GCC 12 reports false positives inside its own AVX-512 intrinsics when
 # inlining Eigen's kernels (GCC bug 105593), which would break -Werror builds on AVX-512 machines.
-target_compile_options(thor_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-maybe-uninitialized)
+target_compile_options(thor_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 if(THOR_WERROR)
   target_compile_options(thor_options INTERFACE -Werror)
 endif()
@@ -42,6 +44,13 @@ endif()
 if(THOR_SANITIZE)
   target_compile_options(thor_options INTERFACE -fsanitize=${THOR_SANITIZE} -fno-omit-frame-pointer)
   target_link_options(thor_options INTERFACE -fsanitize=${THOR_SANITIZE})
+endif()
+if(THOR_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "THOR_BUILD_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  # coverage instrumentation for the whole library; the harnesses link libFuzzer's main
+  target_compile_options(thor_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 target_compile_definitions(thor_options INTERFACE THOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -78,6 +87,10 @@ if(THOR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(THOR_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(THOR_BUILD_BENCH)

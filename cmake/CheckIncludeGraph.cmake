@@ -5,11 +5,12 @@
 # the check. Prints the module graph with the number of #include lines per arrow.
 #   cmake -DSOURCE_DIR=<tree> -P cmake/CheckIncludeGraph.cmake
 #
-# Which module a file belongs to: include/thor/<m>/, src/<m>/ and tests/<m>/ belong to <m>;
-# tests/testing/ (the shared test harnesses) to core; tools/, python/, examples/, fuzz/, bench/ are
-# their own top-level modules. Other folders under tests/ (e.g. this check's own fixtures) are not
-# scanned. Which module an include names: "thor/<m>/..." is <m>; "<m>/..." (a private header under
-# src/ or tests/) is <m>; "testing/..." is core; anything else (a header next to the file) is ignored.
+# Which module a file belongs to: include/thor/<m>/, src/<m>/ and tests/<m>/ belong to <m> (so
+# tests/fuzz/ to fuzz); tests/testing/ (the shared test harnesses) to core; tools/, python/,
+# examples/, fuzz/, bench/ are their own top-level modules. Other folders under tests/ (e.g. this
+# check's own fixtures) are not scanned. Which module an include names: "thor/<m>/..." is <m>;
+# "<m>/..." (a private header under src/ or tests/) is <m>; "testing/..." is core; anything else (a
+# header next to the file) is ignored.
 cmake_minimum_required(VERSION 3.20)
 if(NOT SOURCE_DIR)
   message(FATAL_ERROR "usage: cmake -DSOURCE_DIR=<tree> -P CheckIncludeGraph.cmake")
@@ -22,7 +23,8 @@ set(level_nn 1)
 set(level_tabular 1)
 set(level_algos 2)
 set(level_exp 3)
-foreach(top tools python examples fuzz bench)
+set(top_modules tools python examples fuzz bench)
+foreach(top IN LISTS top_modules)
   set(level_${top} 4)
 endforeach()
 set(library_modules core data envs nn tabular algos exp)
@@ -41,7 +43,7 @@ function(file_module rel out)
   elseif(rel MATCHES "^tests/testing/")
     set(m core)
   elseif(rel MATCHES "^tests/([^/]+)/")
-    if(CMAKE_MATCH_1 IN_LIST library_modules)
+    if(CMAKE_MATCH_1 IN_LIST library_modules OR CMAKE_MATCH_1 IN_LIST top_modules)
       set(m ${CMAKE_MATCH_1})
     endif()
   elseif(rel MATCHES "^(tools|python|examples|fuzz|bench)/")

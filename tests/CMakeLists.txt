@@ -24,6 +24,7 @@ add_subdirectory(nn)
 add_subdirectory(algos)
 add_subdirectory(exp)
 add_subdirectory(tabular)
+add_subdirectory(fuzz)
 
 # The include graph: #include arrows between modules point down only (cmake/CheckIncludeGraph.cmake).
 add_test(NAME include_graph
