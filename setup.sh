@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every dependency from Debian packages (idempotent: skips apt when all are present), then
-# configures and builds THOR-cpp in Release into ./build.
+# Installs every dependency from Debian packages, clang and libFuzzer for the fuzz harnesses included
+# (idempotent: skips apt when all are present), then configures and builds THOR-cpp in Release into
+# ./build.
 #   ./setup.sh            install + build
 #   THOR_BUILD_DIR=dir    build elsewhere;  THOR_CMAKE_ARGS="..." extra CMake arguments
 set -euo pipefail
@@ -12,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libhdf5-dev
   gnuplot-nox
+  clang libfuzzer-14-dev
 )
 
 missing=()

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Builds the test suite with AddressSanitizer and UndefinedBehaviorSanitizer into build-asan and runs
+# the unit tests (label unit). Any sanitizer report fails the run: ASan aborts on its first error,
+# UBSan is made to (halt_on_error), and leaks are reported at exit.
+#   scripts/sanitize.sh            build + unit tests
+#   scripts/sanitize.sh -R Foo     extra ctest arguments
+#   THOR_ASAN_BUILD_DIR=dir        build elsewhere
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir="${THOR_ASAN_BUILD_DIR:-build-asan}"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+if [ ! -f "$build_dir/build.ninja" ]; then
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTHOR_SANITIZE=address,undefined \
+    -DTHOR_WERROR=ON "${launcher[@]}" >/dev/null
+fi
+cmake --build "$build_dir" -j"$(nproc)"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" -L unit "$@"
