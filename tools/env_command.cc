@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "thor/core/format.h"
 #include "thor/core/error.h"
 #include "thor/core/number_text.h"
 #include "thor/envs/registry.h"
@@ -16,10 +17,6 @@
 namespace thor::cli {
 namespace {
 
-std::string Number(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", x);
-  return buffer;
 }
 
 std::string JoinNames(const std::vector<std::string>& names) {
@@ -45,10 +42,10 @@ void InfoCommand(const std::string& id) {
   std::printf("horizon:           %d (time limit H; EnvOptions::horizon or replay --horizon override it)\n",
               spec.max_episode_steps);
   std::printf("reward:            %s\n", spec.reward_summary.c_str());
-  std::printf("reward range:      [%s, %s] per step\n", Number(spec.reward_min).c_str(),
-              Number(spec.reward_max).c_str());
+  std::printf("reward range:      [%s, %s] per step\n", FormatDouble(spec.reward_min).c_str(),
+              FormatDouble(spec.reward_max).c_str());
   std::printf("reward threshold:  %s\n",
-              std::isnan(spec.reward_threshold) ? "none" : Number(spec.reward_threshold).c_str());
+              std::isnan(spec.reward_threshold) ? "none" : FormatDouble(spec.reward_threshold).c_str());
   std::printf("reference:         %s\n", spec.reference.c_str());
   if (!spec.dense_twin.empty()) {
     std::printf("dense twin:        %s (the expert trains on it with this task's horizon, %d)\n",
@@ -83,13 +80,23 @@ void ReplayCommand(const ReplayOptions& options) {
                     env->state_dim(), " (", JoinNames(env->state_names()), ")"));
   }
   const std::vector<Vec> actions = ReadActions(options);
+  // every action has the space's length; a discrete action must be one of its values, while a Box action
+  // may be any finite vector (finiteness is checked when parsing), as Gymnasium's MuJoCo tasks accept it:
+  // the physics clamps the control to the actuator range
   const envs::Space& action_space = env->action_space();
   for (size_t i = 0; i < actions.size(); ++i) {
-    if (!action_space.Contains(actions[i])) {
-      std::string given;
-      for (Index j = 0; j < actions[i].size(); ++j) given += (j ? "," : "") + Number(actions[i][j]);
-      throw Error(Str("action ", i + 1, " (", given, ") is not in the action space ",
-                      action_space.ToString(), " of ", env->id()));
+    std::string given;
+    for (Index j = 0; j < actions[i].size(); ++j) {
+      if (j > 0) given += ',';
+      given += FormatDouble(actions[i][j]);
+    }
+    if (actions[i].size() != action_space.dim()) {
+      throw Error(Str("action ", i + 1, " (", given, ") has ", actions[i].size(), " components; the action space ",
+                      action_space.ToString(), " of ", env->id(), " needs ", action_space.dim()));
+    }
+    if (action_space.is_discrete() && !action_space.Contains(actions[i])) {
+      throw Error(Str("action ", i + 1, " (", given, ") is not in the action space ", action_space.ToString(),
+                      " of ", env->id()));
     }
   }
 
@@ -107,11 +114,11 @@ void ReplayCommand(const ReplayOptions& options) {
   out += ",reward,terminated,truncated\n";
   auto row = [&](size_t step, const Vec* action, const envs::StepResult& r) {
     out += std::to_string(step);
-    for (int i = 0; i < act_dim; ++i) out += "," + (action ? Number((*action)[i]) : std::string());
+    for (int i = 0; i < act_dim; ++i) out += "," + (action ? FormatDouble((*action)[i]) : std::string());
     const Vec s = env->GetState();
-    for (Index i = 0; i < s.size(); ++i) out += "," + Number(s[i]);
-    for (Index i = 0; i < obs.size(); ++i) out += "," + Number(obs[i]);
-    out += "," + Number(r.reward) + (r.terminated ? ",1" : ",0") + (r.truncated ? ",1\n" : ",0\n");
+    for (Index i = 0; i < s.size(); ++i) out += "," + FormatDouble(s[i]);
+    for (Index i = 0; i < obs.size(); ++i) out += "," + FormatDouble(obs[i]);
+    out += "," + FormatDouble(r.reward) + (r.terminated ? ",1" : ",0") + (r.truncated ? ",1\n" : ",0\n");
   };
   row(0, nullptr, envs::StepResult{});
   for (size_t t = 0; t < actions.size(); ++t) {
@@ -142,7 +149,7 @@ void AddEnvCommands(CLI::App& app) {
   replay->add_option("--state", options->state, "Full start state X0,X1,... (see `thor env info`)")
       ->required();
   CLI::Option* inline_actions =
-      replay->add_option("--actions", options->actions, "Actions A1;A2;... (vector components by ',')");
+      replay->add_option("--actions", options->actions, "Actions A1;A2;... (vector components by ','; Box actions may be any finite values)");
   CLI::Option* file_actions =
       replay->add_option("--actions-file", options->actions_file, "File with one action per line");
   inline_actions->excludes(file_actions);

@@ -42,8 +42,8 @@ std::string EncodeCheckpoint(const nn::Policy& policy, const nn::ObsFilter& filt
   header["obs_dim"] = policy.obs_dim();
   header["action_size"] = policy.action_size();
   header["hidden"] = policy.net().hidden();
-  header["activation"] = nn::ActivationName(policy.net().activation());
-  header["precision"] = nn::PrecisionName(policy.net().precision());
+  header["activation"] = EnumName(policy.net().activation());
+  header["precision"] = EnumName(policy.net().precision());
   header["init_log_std"] = 0.0;
   header["filter_dim"] = filter.dim();
   header["filter_clip"] = filter.clip();
@@ -123,10 +123,10 @@ PolicyCheckpoint DecodeCheckpoint(const std::string& bytes, const std::string& w
               needed < 0 ? "more" : std::to_string(needed)));
   PolicyCheckpoint ck;
   ck.policy = nn::Policy(kind == "categorical" ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
-                         action_size, hidden, nn::ParseActivation(activation), init_log_std);
+                         action_size, hidden, ParseEnum<nn::Activation>(activation), init_log_std);
   Require(precision == "float64" || precision == "float32",
           Str(where, ": precision must be 'float64' or 'float32', got '", precision, "'"));
-  ck.policy.set_precision(nn::ParsePrecision(precision));
+  ck.policy.set_precision(ParseEnum<nn::Precision>(precision));
   THOR_CHECK_EQ(ck.policy.num_params() + 2 * obs_dim, needed);  // the count above is the policy's
   size_t at = kFixedHeader + header_len;
   Vec params(ck.policy.num_params()), mean(obs_dim), m2(obs_dim);

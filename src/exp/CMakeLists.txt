@@ -2,6 +2,7 @@ target_sources(thor PRIVATE
   curves.cc
   experiment_config.cc
   expert_rollout.cc
+  learning_check.cc
   oracle_pipeline.cc
   plot.cc
   sweep.cc

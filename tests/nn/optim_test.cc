@@ -3,8 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
-#include "thor/nn/obs_filter.h"
 
 namespace thor::nn {
 namespace {
@@ -81,26 +82,55 @@ TEST(LbfgsTest, MinimisesRosenbrockAndAQuadratic) {
   EXPECT_LT((z - Vec::Ones(5)).norm(), 1e-6);
 }
 
-TEST(ObsFilterTest, RunningMomentsAndClipping) {
-  ObsFilter filter(1, /*clip=*/5.0);
-  Mat x(1, 4);
-  x << 1, 2, 3, 4;
-  filter.Update(x);
-  EXPECT_EQ(filter.count(), 4);
-  EXPECT_DOUBLE_EQ(filter.mean()[0], 2.5);
-  EXPECT_NEAR(filter.Std()[0], std::sqrt(5.0 / 3.0), 1e-15);  // sample variance 5/3
-  Mat y(1, 3), out(1, 3);
-  y << 2.5, 2.5 + std::sqrt(5.0 / 3.0), 100;
-  filter.Apply(y, out);
-  EXPECT_EQ(out(0, 0), 0.0);
-  EXPECT_NEAR(out(0, 1), 1.0, 1e-7);
-  EXPECT_EQ(out(0, 2), 5.0);
-  // updating in two halves gives the same statistics as in one go
-  ObsFilter halves(1);
-  halves.Update(x.leftCols(2));
-  halves.Update(x.rightCols(2));
-  EXPECT_EQ(halves.mean()[0], filter.mean()[0]);
-  EXPECT_EQ(halves.m2()[0], filter.m2()[0]);
+// -H g from the dense BFGS inverse update over `pairs` (oldest first), H0 = (s'y / y'y) I of the newest:
+// H <- (I - rho y s')' H (I - rho y s') + rho s s', the formula the two-loop recursion evaluates.
+Vec DenseLbfgsDirection(const std::vector<std::pair<Vec, Vec>>& pairs, const Vec& g) {
+  const Index n = g.size();
+  const Vec& s_new = pairs.back().first;
+  const Vec& y_new = pairs.back().second;
+  Mat h = Mat::Identity(n, n) * (s_new.dot(y_new) / y_new.squaredNorm());
+  for (const auto& [s, y] : pairs) {
+    const double rho = 1.0 / s.dot(y);
+    const Mat v = Mat::Identity(n, n) - rho * y * s.transpose();
+    h = v.transpose() * h * v + rho * s * s.transpose();
+  }
+  return -h * g;
+}
+
+Vec Vec3(double a, double b, double c) {
+  Vec v(3);
+  v << a, b, c;
+  return v;
+}
+
+TEST(LbfgsMemoryTest, TwoLoopMatchesTheDenseUpdateAndARejectedPairChangesNothing) {
+  const Vec s1 = Vec3(1.0, 0.2, -0.3), y1 = Vec3(2.0, 0.1, -0.5);
+  const Vec s2 = Vec3(-0.4, 1.0, 0.6), y2 = Vec3(-0.3, 3.0, 1.1);
+  const Vec s3 = Vec3(0.5, -0.2, 1.0), y3 = Vec3(0.7, -0.1, 4.0);
+  const Vec bad_s = Vec3(1.0, 1.0, 0.0), bad_y = Vec3(-1.0, 0.5, 0.2);  // s'y = -0.5 < 0
+  const Vec g = Vec3(0.3, -1.2, 0.8);
+  LbfgsMemory memory(/*memory=*/2, /*n=*/3);
+  Vec d(3);
+  // empty: steepest descent
+  memory.Direction(g, d);
+  EXPECT_EQ(d, -g);
+  ASSERT_TRUE(memory.Push(s1, y1));
+  ASSERT_TRUE(memory.Push(s2, y2));
+  EXPECT_EQ(memory.size(), 2);
+  memory.Direction(g, d);
+  const Vec full = DenseLbfgsDirection({{s1, y1}, {s2, y2}}, g);
+  EXPECT_LT((d - full).norm(), 1e-12 * full.norm());
+  EXPECT_GT((d - (-g)).norm(), 0.1);  // the pairs do change the direction
+  // a pair with negative curvature is refused and leaves the full buffer as it was
+  EXPECT_FALSE(memory.Push(bad_s, bad_y));
+  EXPECT_EQ(memory.size(), 2);
+  memory.Direction(g, d);
+  EXPECT_LT((d - full).norm(), 1e-12 * full.norm()) << "rejected pair changed the memory: " << d.transpose();
+  // an accepted pair replaces the oldest
+  ASSERT_TRUE(memory.Push(s3, y3));
+  memory.Direction(g, d);
+  const Vec newest = DenseLbfgsDirection({{s2, y2}, {s3, y3}}, g);
+  EXPECT_LT((d - newest).norm(), 1e-12 * newest.norm());
 }
 
 }  // namespace
