@@ -176,19 +176,35 @@ TEST(CheckpointTest, FilesRoundTripAndErrorsNameThePath) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(CheckpointTest, InconsistentHeadersAreRefused) {
-  Rng rng(8);
-  nn::Policy policy(nn::PolicyKind::kGaussian, 2, 2, {3});
-  policy.Init(rng, 0.1);
-  const std::string bytes = EncodeCheckpoint(policy, SomeFilter(2, rng), {});
-  const Json header = Json::parse(bytes.substr(32, ReadU64(bytes, 16)));
-  // the rewritten file itself is valid, so each refusal below is the header's
-  EXPECT_EQ(DecodeError(WithHeader(bytes, header)), "no error");
-  auto with = [&](const char* key, const Json& value) {
-    Json h = header;
+// A small Gaussian policy's checkpoint, and the message for it with one header key changed.
+class HeaderEdit {
+ public:
+  HeaderEdit() {
+    Rng rng(8);
+    nn::Policy policy(nn::PolicyKind::kGaussian, 2, 2, {3});
+    policy.Init(rng, 0.1);
+    bytes_ = EncodeCheckpoint(policy, SomeFilter(2, rng), {});
+    header_ = Json::parse(bytes_.substr(32, ReadU64(bytes_, 16)));
+  }
+  std::string With(const char* key, const Json& value) const {
+    Json h = header_;
     h[key] = value;
-    return DecodeError(WithHeader(bytes, h));
-  };
+    return DecodeError(WithHeader(bytes_, h));
+  }
+  const std::string& bytes() const { return bytes_; }
+  const Json& header() const { return header_; }
+
+ private:
+  std::string bytes_;
+  Json header_;
+};
+
+TEST(CheckpointTest, InconsistentHeadersAreRefused) {
+  const HeaderEdit edit;
+  const std::string& bytes = edit.bytes();
+  // the rewritten file itself is valid, so each refusal below is the header's
+  EXPECT_EQ(DecodeError(WithHeader(bytes, edit.header())), "no error");
+  auto with = [&](const char* key, const Json& value) { return edit.With(key, value); };
   EXPECT_NE(with("kind", "beta").find("f.bin: unknown policy kind 'beta'"), std::string::npos);
   EXPECT_NE(with("filter_dim", 3).find("inconsistent dimensions"), std::string::npos);
   EXPECT_NE(with("precision", "float16").find("precision must be 'float64' or 'float32', got 'float16'"),
@@ -205,16 +221,8 @@ TEST(CheckpointTest, InconsistentHeadersAreRefused) {
 
 // Found while writing fuzz/checkpoint_fuzz.cc (fuzz/regressions/checkpoint_fuzz/ keeps the files).
 TEST(CheckpointTest, HostileHeadersAreRefusedBeforeAllocating) {
-  Rng rng(8);
-  nn::Policy policy(nn::PolicyKind::kGaussian, 2, 2, {3});
-  policy.Init(rng, 0.1);
-  const std::string bytes = EncodeCheckpoint(policy, SomeFilter(2, rng), {});
-  const Json header = Json::parse(bytes.substr(32, ReadU64(bytes, 16)));
-  auto with = [&](const char* key, const Json& value) {
-    Json h = header;
-    h[key] = value;
-    return DecodeError(WithHeader(bytes, h));
-  };
+  const HeaderEdit edit;
+  auto with = [&](const char* key, const Json& value) { return edit.With(key, value); };
   // a hidden size 0 aborted in the network's constructor
   EXPECT_NE(with("hidden", Json::array({0})).find("hidden sizes must be > 0"), std::string::npos);
   // huge sizes allocated the network (2^60 parameters) before the payload check
