@@ -82,7 +82,7 @@ Json ReadJsonFile(const std::string& path) {
   const std::string text = ReadFile(path);
   try {
     return Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e99999
     throw Error(Str(path, ": invalid JSON: ", e.what()));
   }
 }

@@ -119,5 +119,12 @@ TEST(JsonConfigTest, OverrideIntoAValueThatIsNotAnObject) {
   EXPECT_THROW(ApplyOverride(&array, "a=2"), Error);
 }
 
+// A number too large for a double threw nlohmann's out_of_range past ReadJsonFile (fuzz_regression).
+TEST(JsonConfigTest, ReadJsonFileRefusesANumberThatOverflows) {
+  const std::string path = Str(THOR_SOURCE_DIR, "/fuzz/regressions/mdp_json_fuzz/number_overflow.json");
+  EXPECT_THAT([&] { ReadJsonFile(path); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("invalid JSON: [json.exception.out_of_range.406]")));
+}
+
 }  // namespace
 }  // namespace thor
