@@ -6,6 +6,7 @@ target_sources(thor PRIVATE
   format.cc
   json_config.cc
   logger.cc
+  number_text.cc
   progress.cc
   rng.cc
   run_dir.cc
