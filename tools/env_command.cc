@@ -17,8 +17,6 @@
 namespace thor::cli {
 namespace {
 
-}
-
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;

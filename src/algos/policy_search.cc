@@ -281,7 +281,7 @@ class PolicySearchImpl {
   }
 
   Json SaveState() const {
-    auto list = [](const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    auto list = [](const Vec& v) { return EncodeDoubles(v.data(), size_t(v.size())); };
     return Json{{"policy", list(policy.GetParams())},
                 {"critic", list(critic.net().params())},
                 {"filter", {{"count", filter.count()}, {"mean", list(filter.mean())}, {"m2", list(filter.m2())}}},
@@ -292,9 +292,9 @@ class PolicySearchImpl {
   void RestoreState(const Json& state) {
     const std::string where = "run state";
     auto vec = [&](const Json& j, const char* key, Index size) {
-      std::vector<double> v;
-      ReadKey(j, key, &v, where);
-      Require(Index(v.size()) == size, Str(where, ": '", key, "' holds ", v.size(), " numbers, this run needs ", size));
+      std::string hex;
+      ReadKey(j, key, &hex, where);
+      const std::vector<double> v = DecodeDoubles(hex, size_t(size), Str(where, ": '", key, "'"));
       return Vec(Eigen::Map<const Vec>(v.data(), size));
     };
     Require(state.is_object() && state.contains("filter") && state["filter"].is_object() &&

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cinttypes>
 #include <cstdio>
+#include <cstring>
 
 #include "thor/core/file_io.h"
 #include "thor/core/rng.h"
@@ -94,6 +95,31 @@ std::string JsonChecksum(const Json& body) {
   char hex[17];
   std::snprintf(hex, sizeof(hex), "%016" PRIx64, HashName(body.dump()));
   return hex;
+}
+
+std::string EncodeDoubles(const double* data, size_t n) {
+  static const char kDigits[] = "0123456789abcdef";
+  std::string out(16 * n, '0');
+  const unsigned char* bytes = reinterpret_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < 8 * n; ++i) {
+    out[2 * i] = kDigits[bytes[i] >> 4];
+    out[2 * i + 1] = kDigits[bytes[i] & 15];
+  }
+  return out;
+}
+
+std::vector<double> DecodeDoubles(const std::string& hex, size_t expected_n, const std::string& where) {
+  if (hex.size() != 16 * expected_n)
+    throw Error(Str(where, ": ", hex.size(), " hex digits, expected ", 16 * expected_n, " (", expected_n, " doubles)"));
+  auto nibble = [&](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    throw Error(Str(where, ": '", c, "' is not a lowercase hex digit"));
+  };
+  std::vector<double> out(expected_n);
+  unsigned char* bytes = reinterpret_cast<unsigned char*>(out.data());
+  for (size_t i = 0; i < 8 * expected_n; ++i) bytes[i] = static_cast<unsigned char>(nibble(hex[2 * i]) << 4 | nibble(hex[2 * i + 1]));
+  return out;
 }
 
 }  // namespace thor

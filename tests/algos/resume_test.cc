@@ -91,7 +91,8 @@ TEST(ResumeTest, AStateOfAnotherConfigOrADamagedStateIsRefused) {
     EXPECT_THAT(e.what(), HasSubstr(dir));
   }
   std::string state = ReadFile(dir + "/state.json");
-  state[state.find("\"policy\":[") + 12] ^= 1;  // one digit of one parameter
+  char& digit = state[state.find("\"policy\":\"") + 12];  // one hex digit of one parameter
+  digit = digit == '0' ? '1' : '0';
   WriteFileAtomic(dir + "/state.json", state);
   try {
     RunUntil(Small(), dir, -1);

@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <limits>
+
 #include <cstdint>
 #include <fstream>
 #include <limits>
@@ -137,6 +140,33 @@ TEST(JsonConfigTest, ReadJsonFileRefusesANumberThatOverflows) {
   const std::string path = Str(THOR_SOURCE_DIR, "/fuzz/regressions/mdp_json_fuzz/number_overflow.json");
   EXPECT_THAT([&] { ReadJsonFile(path); },
               ::testing::ThrowsMessage<Error>(HasSubstr("invalid JSON: [json.exception.out_of_range.406]")));
+}
+
+}  // namespace
+}  // namespace thor
+
+namespace thor {
+namespace {
+
+TEST(EncodeDoublesTest, RoundTripsEveryBitAndRefusesBadText) {
+  const std::vector<double> values = {0.0, -0.0, 1.0 / 3.0, -1e-308, std::numeric_limits<double>::infinity(),
+                                      std::numeric_limits<double>::quiet_NaN(), 5e-324};
+  const std::string hex = EncodeDoubles(values.data(), values.size());
+  ASSERT_EQ(hex.size(), 16 * values.size());
+  EXPECT_EQ(hex.substr(0, 16), "0000000000000000");
+  EXPECT_EQ(hex.substr(16, 16), "0000000000000080");  // -0.0: only the sign bit
+  EXPECT_EQ(hex.substr(32, 16), "555555555555d53f");  // 1/3 = 0x3FD5555555555555, little-endian bytes
+  const std::vector<double> back = DecodeDoubles(hex, values.size(), "t");
+  EXPECT_EQ(std::memcmp(back.data(), values.data(), 8 * values.size()), 0);
+  EXPECT_THROW(DecodeDoubles(hex, values.size() + 1, "t"), Error);
+  std::string bad = hex;
+  bad[3] = 'g';
+  try {
+    DecodeDoubles(bad, values.size(), "state 'policy'");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "state 'policy': 'g' is not a lowercase hex digit");
+  }
 }
 
 }  // namespace

@@ -97,6 +97,13 @@ Json ReadJsonFile(const std::string& path);
 // keys, shortest round-trip doubles), the checksum of the project's JSON files.
 std::string JsonChecksum(const Json& body);
 
+// Doubles bit for bit as one string of 16 hex digits each (the bytes of each double, in memory
+// order): exact for every value, NaN included, and several times faster to write and read than
+// decimal text, for the state files written after every iteration.
+std::string EncodeDoubles(const double* data, size_t n);
+// Throws thor::Error naming `where` when `hex` is not 16 * expected_n hex digits.
+std::vector<double> DecodeDoubles(const std::string& hex, size_t expected_n, const std::string& where);
+
 }  // namespace thor
 
 #endif  // THOR_CORE_JSON_CONFIG_H_
