@@ -11,4 +11,7 @@ target_sources(thor PRIVATE
   rollout.cc
   trpo.cc
 )
-set_source_files_properties(trpo.cc critic.cc policy_search.cc rollout.cc PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
+# GCC 12 false positives inside its AVX-512 intrinsics (bug 105593) at -O2 with the sanitizers;
+# TARGET_DIRECTORY: the thor target is declared in the top-level directory
+set_source_files_properties(trpo.cc critic.cc policy_search.cc rollout.cc TARGET_DIRECTORY thor
+                            PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
