@@ -3,7 +3,6 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,26 +13,9 @@
 #include "thor/algos/oracle.h"
 #include "thor/algos/policy_search.h"
 #include "thor/core/error.h"
-#include "thor/core/logger.h"
 
 namespace thor::python {
 namespace {
-
-// The column names of a progress.csv (its header).
-std::vector<std::string> ProgressColumns(const std::string& path) {
-  std::ifstream in(path);
-  std::string header;
-  std::getline(in, header);
-  std::vector<std::string> columns;
-  size_t start = 0;
-  while (!header.empty()) {
-    const size_t comma = header.find(',', start);
-    columns.push_back(header.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return columns;
-}
 
 // settings: the config's keys (validated by PolicySearchConfig::FromJson, as `thor train` does);
 // env: a registered id (str) or a Python env (instance, or `make_env` callable making copies).
@@ -81,16 +63,15 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
   algos::RunOptions options;
   options.out_dir = out_dir.empty() ? "runs/" + algos::RunName(config) : out_dir;
   options.command_line = "thor.train (Python)";
-  std::vector<std::string> columns;
   options.on_iteration = [&](const algos::IterationStats& stats) {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C
     if (progress.is_none()) return;
-    if (columns.empty()) columns = ProgressColumns(options.out_dir + "/progress.csv");
-    Logger row;
-    algos::RecordMetrics(stats, &row);
+    // the row's progress.csv columns, named by the same field table RecordMetrics writes
     py::dict d;
-    for (const std::string& key : columns) d[py::str(key)] = row.Get(key);
+    algos::IterationStats::Fields(stats, [&](const char* key, const auto& value, Range = {}) {
+      d[py::str(key)] = double(value);
+    });
     progress(d);
   };
   algos::RunResult result;
