@@ -5,7 +5,9 @@
 #include "commands.h"
 #include "thor/core/data_files.h"
 #include "thor/core/error.h"
+#include "thor/core/file_io.h"
 #include "thor/core/json_config.h"
+#include "thor/exp/claims.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/experiment_config.h"
 #include "thor/exp/oracle_pipeline.h"
@@ -49,6 +51,7 @@ struct ReproduceArgs {
   int batch = 0;              // 0: the config's
   int expert_iterations = 0;  // 0: the config's
   std::string method;         // "": the config's
+  int seed_offset = 0;        // moves every seed (expert and runs)
   std::vector<std::string> set;
 };
 
@@ -79,8 +82,11 @@ void RunReproduce(const ReproduceArgs& args) {
     for (const std::string& assignment : args.set) ApplyOverride(&j["train"], assignment);
     config = exp::ExperimentConfig::FromJson(j, path + " (with the command's overrides)");
   }
+  config = config.WithSeedOffset(args.seed_offset);
   exp::ExperimentRunOptions run;
-  run.dir = !args.out.empty() ? args.out : Str("results/", config.figure, args.quick ? "-quick" : "");
+  run.dir = !args.out.empty() ? args.out
+                              : Str("results/", config.figure, args.quick ? "-quick" : "",
+                                    args.seed_offset > 0 ? Str("-offset", args.seed_offset) : "");
   run.seeds = args.seeds > 0 ? args.seeds : config.seeds;
   run.jobs = args.jobs;
   run.command_line = CommandLine();
@@ -105,7 +111,38 @@ void AddReproduceOptions(CLI::App* app, ReproduceArgs* args) {
       ->check(kCount);
   app->add_option("--method", args->method, "oracle fit: td-schedule | td0 | mc (default: the config's)");
   app->add_option("--set", args->set, "training setting of every run, key=value (repeatable)");
+  app->add_option("--seed-offset", args->seed_offset, "add this to every seed: the expert's and the runs'")
+      ->check(CLI::NonNegativeNumber);
   app->add_flag("--quick", args->quick, "the config's small version");
+}
+
+// A reproduce output directory holds its sweep under sweep/; a sweep directory holds sweep.json.
+std::string SweepDirOf(const std::string& dir) {
+  if (FileExists(dir + "/sweep.json")) return dir;
+  if (FileExists(dir + "/sweep/sweep.json")) return dir + "/sweep";
+  throw Error(Str("'", dir, "' is neither a sweep directory nor a `thor reproduce` output (no sweep.json in it or in its sweep/)"));
+}
+
+// `thor claims DIR...`: the paper's claims decided on each sweep, and how many sweeps each holds on.
+void RunClaims(const std::vector<std::string>& dirs) {
+  std::vector<int> holds;
+  std::vector<std::string> ids;
+  for (const std::string& dir : dirs) {
+    const std::vector<exp::Claim> claims = exp::EvaluateClaims(exp::SummarizeSweep(SweepDirOf(dir)));
+    std::printf("%s\n", dir.c_str());
+    if (holds.empty()) {
+      holds.assign(claims.size(), 0);
+      for (const exp::Claim& c : claims) ids.push_back(c.statement);
+    }
+    for (size_t i = 0; i < claims.size(); ++i) {
+      if (!claims[i].applicable) continue;
+      holds[i] += claims[i].holds ? 1 : 0;
+      std::printf("  %-34s %s\n      %s\n", exp::Verdict(claims[i]).c_str(), claims[i].statement.c_str(),
+                  claims[i].evidence.c_str());
+    }
+  }
+  std::printf("\nover %zu sweeps:\n", dirs.size());
+  for (size_t i = 0; i < holds.size(); ++i) std::printf("  holds in %d of %zu: %s\n", holds[i], dirs.size(), ids[i].c_str());
 }
 
 }  // namespace
@@ -168,6 +205,11 @@ void AddExperimentCommands(CLI::App& app) {
     const exp::FigurePaths paths = exp::PlotSweep(*dir);
     std::printf("wrote %s and %s\n", paths.png.c_str(), paths.svg.c_str());
   });
+
+  auto claim_dirs = std::make_shared<std::vector<std::string>>();
+  CLI::App* claims = app.add_subcommand("claims", "Decide the paper's claims on one or more sweeps (e.g. one figure at several seed offsets)");
+  claims->add_option("dirs", *claim_dirs, "sweep directories or `thor reproduce` output directories")->required();
+  claims->callback([claim_dirs] { RunClaims(*claim_dirs); });
 
   auto report_dir = std::make_shared<std::string>();
   CLI::App* report = app.add_subcommand("report", "Write a sweep's Markdown report (figure and table)");

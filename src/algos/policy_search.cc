@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <type_traits>
@@ -101,6 +102,20 @@ envs::EnvFactory BuiltinEnvFactory(const PolicySearchConfig& config) {
 
 void RecordMetrics(const IterationStats& s, Logger* logger) {
   IterationStats::Fields(s, [&](const char* key, const auto& value, Range = {}) { logger->Record(key, double(value)); });
+}
+
+void ShapedRewardByWindow(const Eigen::Ref<const IVec>& time_steps, const Eigen::Ref<const Vec>& shaped,
+                          int window_start, double* before_mean, double* last_mean) {
+  double sum[2] = {0, 0};
+  Index count[2] = {0, 0};
+  for (Index i = 0; i < time_steps.size(); ++i) {
+    const int in_window = time_steps[i] >= window_start ? 1 : 0;
+    sum[in_window] += shaped[i];
+    ++count[in_window];
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  *before_mean = count[0] ? sum[0] / double(count[0]) : nan;
+  *last_mean = count[1] ? sum[1] / double(count[1]) : nan;
 }
 
 std::vector<IterationStats> ReadProgress(const std::string& progress_csv) {
@@ -227,6 +242,8 @@ class PolicySearchImpl {
     ComputeAdvantages(batch, &terms_, &features_);
     stats->explained_variance_before = ExplainedVariance(terms_.values, terms_.returns);
     stats->shaped_reward_mean = terms_.shaped.mean();
+    ShapedRewardByWindow(batch.time_steps, terms_.shaped, config.horizon - config.horizon_k,
+                         &stats->shaped_reward_before_last_k_mean, &stats->shaped_reward_last_k_mean);
     Standardize(terms_.advantages);
     const Clock::time_point t1 = Clock::now();
 

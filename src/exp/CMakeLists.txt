@@ -1,4 +1,5 @@
 target_sources(thor PRIVATE
+  claims.cc
   curves.cc
   experiment_config.cc
   expert_rollout.cc

@@ -6,6 +6,7 @@
 
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
+#include "thor/core/format.h"
 #include "thor/core/logger.h"
 #include "thor/core/run_dir.h"
 #include "thor/core/stats.h"
@@ -73,6 +74,9 @@ std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* miss
       GroupSummary fresh;
       fresh.label = run.label;
       fresh.legend = run.legend;
+      fresh.thor = run.config.algo != algos::Algo::kTrpo;
+      fresh.k = run.config.horizon_k;
+      fresh.horizon = run.config.horizon;
       groups.push_back(std::move(fresh));
       curves.emplace_back();
     }
@@ -85,6 +89,7 @@ std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* miss
       continue;
     }
     curves[g].push_back(LoadCurve(run.dir + "/progress.csv"));
+    groups[g].seeds.push_back(run.seed);
   }
   for (size_t g = 0; g < groups.size(); ++g) {
     GroupSummary& s = groups[g];
@@ -100,15 +105,27 @@ std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* miss
       s.mean.push_back(m);
       s.std.push_back(sd);
     }
-    std::vector<double> finals, aucs;
     for (const Curve& c : curves[g]) {
-      finals.push_back(FinalReward(c));
-      aucs.push_back(AreaUnderCurve(c));
+      s.finals.push_back(FinalReward(c));
+      s.aucs.push_back(AreaUnderCurve(c));
     }
-    MeanStd(finals, &s.final_mean, &s.final_std);
-    MeanStd(aucs, &s.auc_mean, &s.auc_std);
+    MeanStd(s.finals, &s.final_mean, &s.final_std);
+    MeanStd(s.aucs, &s.auc_mean, &s.auc_std);
+    s.curves = std::move(curves[g]);
   }
   return groups;
+}
+
+std::string WriteCurvesCsv(const std::string& sweep_dir, const std::vector<GroupSummary>& groups) {
+  std::string csv = "configuration,seed,iteration,ep_reward_mean\n";
+  for (const GroupSummary& s : groups)
+    for (size_t r = 0; r < s.curves.size(); ++r)
+      for (size_t i = 0; i < s.curves[r].reward.size(); ++i)
+        csv += Str(s.label, ",", s.seeds[r], ",", FormatDouble(s.curves[r].iteration[i]), ",",
+                   FormatDouble(s.curves[r].reward[i]), "\n");
+  const std::string path = sweep_dir + "/curves.csv";
+  WriteFileAtomic(path, csv);
+  return path;
 }
 
 }  // namespace thor::exp

@@ -64,6 +64,14 @@ ExperimentConfig ExperimentConfig::Quick() const {
   return FromJson(ApplyQuick(ToJson(), quick, figure), where_ + " (quick)");
 }
 
+ExperimentConfig ExperimentConfig::WithSeedOffset(int offset) const {
+  if (offset < 0) throw Error(Str(where_, ": the seed offset must be >= 0, got ", offset));
+  ExperimentConfig shifted = *this;
+  shifted.first_seed += offset;
+  shifted.oracle.expert_seed += uint64_t(offset);
+  return shifted;
+}
+
 int ExperimentConfig::EffectiveHorizon() const {
   return horizon > 0 ? horizon : envs::FindSpec(env).max_episode_steps;
 }

@@ -10,6 +10,7 @@
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/core/logger.h"
+#include "thor/exp/claims.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/sweep.h"
 
@@ -116,6 +117,16 @@ std::string WriteReport(const std::string& sweep_dir) {
   md << "\nFinal reward: mean of the last 10 iterations' mean episode reward. Area under curve: the mean "
         "over all iterations of the mean episode reward (the area divided by the number of iterations). "
         "Rewards are the task's own, undiscounted.\n";
+  const std::vector<Claim> claims = EvaluateClaims(groups);
+  md << "\n## Claims\n\nEach claim of the paper that this sweep can decide, from the table above (SE: standard "
+        "error of the difference of the means over seeds; significant when the difference exceeds 2 SE).\n\n";
+  for (const Claim& c : claims) {
+    if (!c.applicable) continue;
+    md << "- **" << Verdict(c) << "**: " << c.statement << ". " << c.evidence << ".\n";
+  }
+  WriteFileAtomic(sweep_dir + "/claims.json", ClaimsToJson(claims).dump(2) + "\n");
+  WriteCurvesCsv(sweep_dir, groups);
+  md << "\nPer-seed curves: [curves.csv](curves.csv) (configuration, seed, iteration, reward).\n";
   const std::string oracle_file = sweep_dir + "/oracle_accuracy.json";
   if (FileExists(oracle_file)) {
     const Json accuracy = ReadJsonFile(oracle_file);

@@ -68,7 +68,7 @@ std::vector<RunSpec> PlanSweep(const ExperimentConfig& config, const std::string
   std::vector<RunSpec> runs;
   auto add = [&](const std::string& label, const std::string& legend, algos::Algo algo, int k,
                  const std::string& oracle) {
-    for (int seed = 0; seed < seeds; ++seed) {
+    for (int seed = config.first_seed; seed < config.first_seed + seeds; ++seed) {
       RunSpec run;
       run.label = label;
       run.legend = legend;

@@ -191,6 +191,21 @@ TEST(PolicySearchTest, ShapedRewardsAndAdvantagesFollowTheOracle) {
   EXPECT_GT((batch.raw_obs - batch.obs).cwiseAbs().maxCoeff(), 0.1);
 }
 
+// The shaped reward's means inside and before the last window, on hand values.
+TEST(PolicySearchTest, ShapedRewardByWindowSplitsAtTheWindowStart) {
+  IVec t(5);
+  t << 0, 1, 7, 8, 9;
+  Vec r(5);
+  r << 1, 3, 10, 20, 60;
+  double before = 0, last = 0;
+  ShapedRewardByWindow(t, r, /*window_start=*/8, &before, &last);  // H = 10, k = 2
+  EXPECT_DOUBLE_EQ(before, (1 + 3 + 10) / 3.0);
+  EXPECT_DOUBLE_EQ(last, 40.0);
+  ShapedRewardByWindow(t, r, /*window_start=*/0, &before, &last);  // k = H: every step is in the window
+  EXPECT_TRUE(std::isnan(before));
+  EXPECT_DOUBLE_EQ(last, 94.0 / 5);
+}
+
 // A task whose reward turns NaN after `after` steps over all its copies: the run stops at that
 // iteration, marked diverged, with the rows before it.
 class NanRewardEnv final : public envs::Env {

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -42,6 +43,20 @@ TEST(CurvesTest, SummaryPerConfigurationOverSeeds) {
   EXPECT_DOUBLE_EQ(groups[1].auc_mean, 1.0);  // (0 + 2) / 2
   EXPECT_DOUBLE_EQ(groups[1].auc_std, 1.0);
   EXPECT_DOUBLE_EQ(groups[1].std[2], 3.0);
+  std::filesystem::remove_all(dir);
+}
+
+// The per-seed curves file holds every finished run's rows, so the table can be recomputed from it.
+TEST(CurvesTest, CurvesCsvHoldsEveryFinishedRun) {
+  const std::string dir = MakeSweep();
+  const std::vector<GroupSummary> groups = SummarizeSweep(dir);
+  EXPECT_EQ(groups[1].seeds, (std::vector<int>{0, 1}));
+  EXPECT_EQ(groups[1].finals, (std::vector<double>{0, 2}));
+  const std::string csv = ReadFile(WriteCurvesCsv(dir, groups));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "configuration,seed,iteration,ep_reward_mean");
+  EXPECT_NE(csv.find("\ng0,1,2,5\n"), std::string::npos);
+  EXPECT_NE(csv.find("\ng1,1,2,6\n"), std::string::npos);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4 * 3);  // header, 4 runs of 3 rows
   std::filesystem::remove_all(dir);
 }
 

@@ -146,5 +146,19 @@ TEST(SweepTest, PlanHoldsResolvedRunConfigs) {
   EXPECT_EQ(runs[6].config.algo, algos::Algo::kTrpo);
 }
 
+// A seed offset moves the expert's seed and every run's, and names the runs by their seeds.
+TEST(SweepTest, SeedOffsetMovesExpertAndRunSeeds) {
+  const Json j = {{"figure", "t"}, {"env", "CartPole-v1"}, {"horizon", 200}, {"k_values", {10}},
+                  {"batch", 300}, {"iterations", 2}, {"oracle", {{"expert_seed", 4}}}};
+  const ExperimentConfig config = ExperimentConfig::FromJson(j, "t.json").WithSeedOffset(100);
+  EXPECT_EQ(config.oracle.expert_seed, 104u);
+  const std::vector<RunSpec> runs = PlanSweep(config, "/s", "o.json", 2);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].seed, 100);
+  EXPECT_EQ(runs[1].config.seed, 101u);
+  EXPECT_EQ(runs[1].dir, "/s/runs/CartPole-v1__thor__k10__s101");
+  EXPECT_THROW(config.WithSeedOffset(-1), Error);
+}
+
 }  // namespace
 }  // namespace thor::exp

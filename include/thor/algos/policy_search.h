@@ -161,6 +161,9 @@ struct IterationStats {
   int ep_count = 0;
   double ep_len_mean = 0;
   double shaped_reward_mean = 0;
+  // the shaped reward's mean over the steps t >= H - k (the last window before the time limit, where
+  // the oracle's value at the horizon matters) and over t < H - k; NaN where the batch has no such step
+  double shaped_reward_last_k_mean = 0, shaped_reward_before_last_k_mean = 0;
   // train
   double kl = 0, entropy = 0, surrogate_improvement = 0, expected_improvement = 0;
   double line_search_fraction = 0;
@@ -202,9 +205,16 @@ struct IterationStats {
     field("train/explained_variance_before", s.explained_variance_before);
     field("train/explained_variance_after", s.explained_variance_after);
     field("rollout/shaped_reward_mean", s.shaped_reward_mean);
+    field("rollout/shaped_reward_last_k_mean", s.shaped_reward_last_k_mean);
+    field("rollout/shaped_reward_before_last_k_mean", s.shaped_reward_before_last_k_mean);
     field("time/wall_s", s.wall_s);
   }
 };
+
+// Means of the shaped rewards of the steps with t >= window_start (the last k steps before the time
+// limit: window_start = H - k) and of the others; NaN for a side without steps.
+void ShapedRewardByWindow(const Eigen::Ref<const IVec>& time_steps, const Eigen::Ref<const Vec>& shaped,
+                          int window_start, double* before_mean, double* last_mean);
 
 // Records one progress row under the namespaced metric keys (rollout/..., train/..., time/...).
 void RecordMetrics(const IterationStats& stats, Logger* logger);

@@ -26,17 +26,28 @@ double AreaUnderCurve(const Curve& curve);
 struct GroupSummary {
   std::string label;
   std::string legend;
+  bool thor = false;              // a THOR run (AggreVaTeD at k = 1), else a baseline (TRPO-GAE)
+  int k = 0;                      // resolved truncation length (H when not truncated)
+  int horizon = 0;                // resolved H
   int runs = 0;                   // finished runs found (diverged ones not counted)
   int diverged = 0;               // runs that stopped on non-finite numbers: counted, not averaged
   std::vector<double> mean, std;  // per iteration, over the runs (population std)
   double final_mean = 0, final_std = 0;
   double auc_mean = 0, auc_std = 0;
+  // per finished, not diverged run, in plan order
+  std::vector<int> seeds;
+  std::vector<Curve> curves;
+  std::vector<double> finals, aucs;
 };
 
 // Summaries of every configuration of the sweep in `sweep_dir`, in plan order; runs without a
 // finished summary are left out (and counted in `missing` if given); diverged runs are counted in
 // their group and left out of its curves.
 std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* missing = nullptr);
+
+// Writes <sweep_dir>/curves.csv: every finished run's reward per iteration (columns configuration,
+// seed, iteration, ep_reward_mean), so that the report's table can be recomputed from one small file.
+std::string WriteCurvesCsv(const std::string& sweep_dir, const std::vector<GroupSummary>& groups);
 
 }  // namespace thor::exp
 

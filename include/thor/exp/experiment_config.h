@@ -53,6 +53,7 @@ struct ExperimentConfig {
   int batch = 5000;                    // timesteps_per_batch
   int iterations = 200;
   int seeds = 25;
+  int first_seed = 0;                  // runs use seeds first_seed .. first_seed + seeds - 1
   Json train = Json::object();         // policy-search settings of every run (PolicySearchConfig keys)
   OracleRecipe oracle;
   Json quick = Json::object();         // keys overridden by `--quick`
@@ -68,6 +69,7 @@ struct ExperimentConfig {
     field("batch", c.batch, AtLeast(1));
     field("iterations", c.iterations, AtLeast(1));
     field("seeds", c.seeds, AtLeast(1));
+    field("first_seed", c.first_seed, AtLeast(0));
     field("train", c.train);
     field("oracle", c.oracle);
     field("quick", c.quick);
@@ -79,6 +81,10 @@ struct ExperimentConfig {
   Json ToJson() const { return ConfigToJson(*this); }
   // The config with the `quick` overrides applied.
   ExperimentConfig Quick() const;
+  // The same experiment with every seed moved by `offset`: the expert's (so its demonstrations and
+  // the oracle change too) and the runs'. Repeating a figure at several offsets shows how much of its
+  // ordering is luck of the seeds.
+  ExperimentConfig WithSeedOffset(int offset) const;
   int EffectiveHorizon() const;
   // The resolved config of one run: the experiment's task, H, batch, iterations and `train` settings,
   // then algo, k, seed and oracle file. Throws thor::Error naming the experiment and the key.

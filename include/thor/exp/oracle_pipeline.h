@@ -79,7 +79,7 @@ Json OracleAccuracySummary(const std::string& oracle_path);
 
 struct ExperimentRunOptions {
   std::string dir;           // everything goes under it: oracle/, sweep/
-  int seeds = 1;             // seeds 0..seeds-1 per configuration
+  int seeds = 1;             // seeds per configuration, from the config's first_seed
   int jobs = 2;              // runs at once
   std::string command_line;  // recorded in the artifacts
   MessageSink say;           // one line per step of the pipeline and the sweep

@@ -1,0 +1,35 @@
+// The paper's claims about a sweep, each decided from its numbers (final reward and area under the
+// curve over seeds): truncated THOR (1 < k < H) against TRPO-GAE and AggreVaTeD, shaping alone (k = H)
+// against TRPO-GAE, and the spread over seeds. A claim holds when the means are ordered as claimed;
+// it is also marked significant when the difference exceeds twice its standard error (Welch's SE of
+// the difference of two means), so that a 3-seed ordering is not read as more than it is.
+#ifndef THOR_EXP_CLAIMS_H_
+#define THOR_EXP_CLAIMS_H_
+
+#include <string>
+#include <vector>
+
+#include "thor/core/json_config.h"
+#include "thor/exp/curves.h"
+
+namespace thor::exp {
+
+struct Claim {
+  std::string id;         // "truncated_auc_over_trpo", ...
+  std::string statement;  // what the paper claims, in words
+  bool applicable = false;  // the sweep has the configurations the claim compares
+  bool holds = false;
+  bool significant = false;  // |difference| > 2 standard errors
+  std::string evidence;      // the numbers that decided it
+};
+
+// The claims of the paper that `groups` (one sweep's SummarizeSweep) can decide, in a fixed order.
+std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups);
+
+// "holds" / "does not hold" / "not applicable", with " (significant)" or " (within seed noise)".
+std::string Verdict(const Claim& claim);
+Json ClaimsToJson(const std::vector<Claim>& claims);
+
+}  // namespace thor::exp
+
+#endif  // THOR_EXP_CLAIMS_H_

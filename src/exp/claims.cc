@@ -1,0 +1,118 @@
+#include "thor/exp/claims.h"
+
+#include <cmath>
+
+#include "thor/core/error.h"
+#include "thor/core/format.h"
+
+namespace thor::exp {
+namespace {
+
+// Standard error of a group's mean from its population std over `n` runs (sample variance inside).
+double StandardError(double population_std, int n) {
+  return n > 1 ? population_std / std::sqrt(double(n - 1)) : std::nan("");
+}
+
+// Welch's standard error of mean(a) - mean(b).
+double DifferenceSe(double std_a, int n_a, double std_b, int n_b) {
+  return std::hypot(StandardError(std_a, n_a), StandardError(std_b, n_b));
+}
+
+std::string Describe(const GroupSummary& g, double mean, double std) {
+  return Str(g.legend, " ", FormatFixed(mean, 2), " ± ", FormatFixed(std, 2), " (n = ", g.runs, ")");
+}
+
+// The claim that `a`'s area (or final reward) exceeds `b`'s.
+Claim Compare(std::string id, std::string statement, const GroupSummary* a, const GroupSummary* b, bool auc) {
+  Claim c;
+  c.id = std::move(id);
+  c.statement = std::move(statement);
+  if (a == nullptr || b == nullptr || a->runs == 0 || b->runs == 0) return c;
+  c.applicable = true;
+  const double ma = auc ? a->auc_mean : a->final_mean, sa = auc ? a->auc_std : a->final_std;
+  const double mb = auc ? b->auc_mean : b->final_mean, sb = auc ? b->auc_std : b->final_std;
+  const double diff = ma - mb, se = DifferenceSe(sa, a->runs, sb, b->runs);
+  c.holds = diff > 0;
+  c.significant = std::isfinite(se) && std::abs(diff) > 2 * se;
+  c.evidence = Str(auc ? "area under curve: " : "final reward: ", Describe(*a, ma, sa), " against ",
+                   Describe(*b, mb, sb), "; difference ", FormatFixed(diff, 2), " ± ", FormatFixed(se, 2), " (SE)");
+  return c;
+}
+
+}  // namespace
+
+std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
+  const GroupSummary *trpo = nullptr, *aggrevated = nullptr, *shaping = nullptr;
+  const GroupSummary *best_auc = nullptr, *best_final = nullptr, *both = nullptr;
+  for (const GroupSummary& g : groups) {
+    if (g.runs == 0) continue;
+    if (!g.thor) trpo = &g;
+    else if (g.k == 1) aggrevated = &g;
+    else if (g.k >= g.horizon) shaping = &g;
+  }
+  for (const GroupSummary& g : groups) {
+    if (g.runs == 0 || !g.thor || g.k <= 1 || g.k >= g.horizon) continue;
+    if (best_auc == nullptr || g.auc_mean > best_auc->auc_mean) best_auc = &g;
+    if (best_final == nullptr || g.final_mean > best_final->final_mean) best_final = &g;
+    // one k that does both, preferring the larger area when several do
+    if (trpo && aggrevated && g.auc_mean > trpo->auc_mean && g.final_mean > aggrevated->final_mean &&
+        (both == nullptr || g.auc_mean > both->auc_mean))
+      both = &g;
+  }
+  std::vector<Claim> claims;
+  claims.push_back(Compare("truncated_auc_over_trpo",
+                           "THOR with some 1 < k < H learns faster than TRPO-GAE (area under the curve)",
+                           best_auc, trpo, /*auc=*/true));
+  claims.push_back(Compare("truncated_final_over_aggrevated",
+                           "THOR with some 1 < k < H ends better than AggreVaTeD (k = 1; final reward)",
+                           best_final, aggrevated, /*auc=*/false));
+  Claim one;
+  one.id = "one_k_does_both";
+  one.statement = "one truncated k does both: larger area than TRPO-GAE and better final reward than AggreVaTeD";
+  one.applicable = best_auc && trpo && aggrevated;
+  if (one.applicable) {
+    one.holds = both != nullptr;
+    const GroupSummary& g = both ? *both : *best_auc;
+    const Claim auc = Compare("", "", &g, trpo, true), fin = Compare("", "", &g, aggrevated, false);
+    one.significant = one.holds && auc.significant && fin.significant;
+    one.evidence = Str(both ? "" : "no k does both; the best area: ", auc.evidence, "; ", fin.evidence);
+  }
+  claims.push_back(one);
+  claims.push_back(Compare("shaping_final_over_trpo", "shaping alone (THOR k = H) ends better than TRPO-GAE",
+                           shaping, trpo, /*auc=*/false));
+  // spread: the claim is that truncation lowers it, so the comparison is reversed
+  Claim spread;
+  spread.id = "truncation_lowers_spread";
+  spread.statement = "truncated THOR (the k with the largest area) varies less over seeds than TRPO-GAE (std of the final reward)";
+  spread.applicable = best_auc && trpo;
+  if (spread.applicable) {
+    spread.holds = best_auc->final_std < trpo->final_std;
+    spread.evidence = Str("std of the final reward: ", best_auc->legend, " ", FormatFixed(best_auc->final_std, 3),
+                          " against ", trpo->legend, " ", FormatFixed(trpo->final_std, 3));
+    // a ratio of variances: no SE reported; significance is not claimed
+  }
+  claims.push_back(spread);
+  return claims;
+}
+
+std::string Verdict(const Claim& claim) {
+  if (!claim.applicable) return "not applicable";
+  std::string v = claim.holds ? "holds" : "does not hold";
+  if (claim.id != "truncation_lowers_spread") v += claim.significant ? " (significant)" : " (within seed noise)";
+  return v;
+}
+
+Json ClaimsToJson(const std::vector<Claim>& claims) {
+  Json out = Json::array();
+  for (const Claim& c : claims)
+    out.push_back({{"id", c.id},
+                   {"statement", c.statement},
+                   {"applicable", c.applicable},
+                   {"holds", c.holds},
+                   {"significant", c.significant},
+                   {"verdict", Verdict(c)},
+                   {"evidence", c.evidence}});
+  return out;
+}
+
+}  // namespace thor::exp
