@@ -230,9 +230,6 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   eo.seed = recipe.expert_seed;
   eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
   const Json expert_stamp = ExpertConfig(eo).ToJson();
-  MakeUnlessStamped(say, RunDir::IsFinished(eo.out) && FileExists(eo.out + "/policy.bin"),
-                    dir + "/expert.stamp.json", expert_stamp, "expert " + eo.out,
-                    [&] { TrainExpert(eo, command_line, say); });
 
   // 2. demonstrations of the stochastic expert on the task itself, with its own rewards
   DemosOptions d;
@@ -243,8 +240,6 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   d.horizon = horizon;
   d.seed = DeriveSeed(recipe.expert_seed, "demos");
   const Json demos_stamp{{"expert", expert_stamp}, {"demos", DemosStamp(d)}};
-  MakeUnlessStamped(say, FileExists(d.out), dir + "/demos.stamp.json", demos_stamp, "demonstrations " + d.out,
-                    [&] { RecordDemos(d, command_line, say); });
 
   // 3. the oracle, with the discount of the policy search it will shape
   OracleOptions oo;
@@ -254,7 +249,20 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   if (!recipe.time_input) oo.set.push_back("time_input=false");
   oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oo.out).discount;
   const Json oracle_stamp{{"demos", demos_stamp}, {"fit", OracleConfig(oo).ToJson()}};
-  MakeUnlessStamped(say, FileExists(oo.out), dir + "/oracle.stamp.json", oracle_stamp, "oracle " + oo.out,
+
+  // an oracle made by this very recipe needs neither its expert nor its demonstrations again (a results
+  // directory from the repository holds the oracle and its stamps, not the expert's checkpoint)
+  const std::string oracle_stamp_path = dir + "/oracle.stamp.json";
+  if (FileExists(oo.out) && StampMatches(oracle_stamp_path, oracle_stamp)) {
+    Say(say, Printf("oracle pipeline: reusing oracle %s", oo.out.c_str()));
+    return oo.out;
+  }
+  MakeUnlessStamped(say, RunDir::IsFinished(eo.out) && FileExists(eo.out + "/policy.bin"),
+                    dir + "/expert.stamp.json", expert_stamp, "expert " + eo.out,
+                    [&] { TrainExpert(eo, command_line, say); });
+  MakeUnlessStamped(say, FileExists(d.out), dir + "/demos.stamp.json", demos_stamp, "demonstrations " + d.out,
+                    [&] { RecordDemos(d, command_line, say); });
+  MakeUnlessStamped(say, FileExists(oo.out), oracle_stamp_path, oracle_stamp, "oracle " + oo.out,
                     [&] { FitOracleFile(oo, command_line, say); });
   return oo.out;
 }

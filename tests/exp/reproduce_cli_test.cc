@@ -14,6 +14,7 @@ namespace thor::exp {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   const std::string dir = testing::MakeTempDir("thor_repro_");
@@ -54,9 +55,20 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
 
   const testing::CliResult second = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out --jobs 2");
   ASSERT_EQ(second.exit_code, 0) << second.err;
-  EXPECT_THAT(second.out, HasSubstr("reusing expert"));
   EXPECT_THAT(second.out, HasSubstr("reusing oracle"));
+  EXPECT_THAT(second.out, Not(HasSubstr("expert")));  // a current oracle needs no expert
   EXPECT_THAT(second.out, HasSubstr("6 runs kept, 0 finished now"));
+  // as in a results directory from the repository: no checkpoints, no demonstrations
+  std::filesystem::remove(dir + "/out/oracle/expert/policy.bin");
+  std::filesystem::remove(dir + "/out/oracle/demos.h5");
+  for (const Json& run : plan["runs"]) std::filesystem::remove(run["dir"].get<std::string>() + "/policy.bin");
+  const std::string oracle_before = ReadFile(dir + "/out/oracle/oracle.json");
+  const testing::CliResult third = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out --jobs 2");
+  ASSERT_EQ(third.exit_code, 0) << third.err;
+  EXPECT_THAT(third.out, HasSubstr("reusing oracle"));
+  EXPECT_THAT(third.out, HasSubstr("6 runs kept, 0 finished now"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/oracle/demos.h5"));
+  EXPECT_EQ(ReadFile(dir + "/out/oracle/oracle.json"), oracle_before);
   const std::vector<GroupSummary> after = SummarizeSweep(sweep);
   ASSERT_EQ(before.size(), after.size());
   for (size_t g = 0; g < before.size(); ++g) EXPECT_EQ(before[g].mean, after[g].mean);
