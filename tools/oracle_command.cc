@@ -57,7 +57,7 @@ void AddOracleCommands(CLI::App& app) {
   o->add_option("--gamma", oracle->gamma, "Discount of V^e (use the policy search's)")->capture_default_str();
   o->add_option("--seed", oracle->seed, "Seed of the split, init and minibatches")->capture_default_str();
   o->add_option("--holdout", oracle->holdout, "Share of episodes held out for the report")->capture_default_str();
-  o->add_option("--set", oracle->set, "Fit config override key=value (repeatable), e.g. hidden=32");
+  o->add_option("--set", oracle->set, "Fit config override key=value (repeatable), e.g. hidden=32 or time_input=true (default: V^e(s, t) on the sparse-reward tasks, whose value depends on t, else the stationary V^e(s))");
   o->callback([oracle, method] {
     oracle->method = ParseEnum<algos::OracleFitMethod>(*method);
     exp::FitOracleFile(*oracle, CommandLine(), PrintLines());

@@ -212,7 +212,10 @@ void BindData(py::module_& m) {
 
   m.def("fit_oracle", [](const py::dict& demos_dict, const py::dict& settings) {
     const data::Demonstrations demos = DemosFromDict(demos_dict);
-    const algos::OracleFitConfig config = algos::OracleFitConfig::FromJson(ToJson(settings), "thor.fit_oracle");
+    Json j = ToJson(settings);
+    // the task's default oracle form unless the caller chose one
+    if (!j.contains("time_input")) j["time_input"] = algos::DefaultTimeInput(demos.info.env_id);
+    const algos::OracleFitConfig config = algos::OracleFitConfig::FromJson(j, "thor.fit_oracle");
     algos::OracleFitResult r;
     {
       py::gil_scoped_release release;

@@ -8,9 +8,15 @@
 
 #include "thor/core/check.h"
 #include "thor/core/error.h"
+#include "thor/envs/registry.h"
 #include "thor/core/rng.h"
 
 namespace thor::algos {
+
+bool DefaultTimeInput(const std::string& env_id) {
+  const envs::Registry& registry = envs::BuiltinRegistry();
+  return registry.Contains(env_id) && !registry.Spec(env_id).dense_twin.empty();
+}
 
 // ------------------------------------------------------------------------------------------------
 // targets

@@ -130,8 +130,9 @@ data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string
 // oracle
 
 
-algos::OracleFitConfig OracleConfig(const OracleOptions& o) {
+algos::OracleFitConfig OracleConfig(const OracleOptions& o, const std::string& env_id) {
   algos::OracleFitConfig c;
+  c.time_input = algos::DefaultTimeInput(env_id);
   c.method = o.method;
   c.discount = o.gamma;
   c.seed = o.seed;
@@ -152,11 +153,12 @@ void SayAccuracy(const MessageSink& say, const char* name, const algos::OracleAc
 }  // namespace
 
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line, const MessageSink& say) {
-  const algos::OracleFitConfig config = OracleConfig(o);
   const data::Demonstrations demos = data::ReadDemonstrations(o.demos);
-  Say(say, Printf("oracle: %s on %s (H %d, %zu episodes, %lld steps), gamma %g",
-              EnumName(config.method), demos.info.env_id.c_str(), demos.info.horizon,
-              demos.episodes.size(), static_cast<long long>(demos.total_steps()), config.discount));
+  const algos::OracleFitConfig config = OracleConfig(o, demos.info.env_id);
+  Say(say, Printf("oracle: %s on %s (H %d, %zu episodes, %lld steps), gamma %g, %s", EnumName(config.method),
+                  demos.info.env_id.c_str(), demos.info.horizon, demos.episodes.size(),
+                  static_cast<long long>(demos.total_steps()), config.discount,
+                  config.time_input ? "time-input V^e(s, t)" : "stationary V^e(s)"));
   const algos::OracleFitResult r = algos::FitOracle(demos, config, [&say](const algos::OracleStageLog& s) {
     Say(say, Printf("  stage %-5s %2d epochs  train MSE %.4g  held-out RMSE %.4g", s.name.c_str(), s.epochs,
                 s.train_loss, s.holdout_rmse));
@@ -246,9 +248,9 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   oo.demos = d.out;
   oo.out = dir + "/oracle.json";
   oo.method = recipe.method;
-  if (!recipe.time_input) oo.set.push_back("time_input=false");
+  oo.set.push_back(recipe.time_input ? "time_input=true" : "time_input=false");
   oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oo.out).discount;
-  const Json oracle_stamp{{"demos", demos_stamp}, {"fit", OracleConfig(oo).ToJson()}};
+  const Json oracle_stamp{{"demos", demos_stamp}, {"fit", OracleConfig(oo, config.env).ToJson()}};
 
   // an oracle made by this very recipe needs neither its expert nor its demonstrations again (a results
   // directory from the repository holds the oracle and its stamps, not the expert's checkpoint)

@@ -105,8 +105,12 @@ TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
     const ExperimentConfig c = ExperimentConfig::Load(entry.path().string());
     EXPECT_EQ(c.figure, name);
     EXPECT_NO_THROW(c.Quick());
+    // Figure 1's oracle form is a per-task decision: each config states it rather than inheriting it
+    if (name.rfind("fig1", 0) == 0) {
+      EXPECT_TRUE(ReadJsonFile(entry.path().string())["oracle"].contains("time_input")) << name;
+    }
   }
-  EXPECT_EQ(found, 10);
+  EXPECT_EQ(found, 12);  // fig1a..fig1d with their other oracle form, fig2a..fig2d
 }
 
 TEST(ExperimentConfigTest, SweepCommandRejectsBadConfigBeforeAnyRun) {

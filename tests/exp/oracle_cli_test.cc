@@ -51,7 +51,9 @@ TEST_F(OracleCliTest, DemosThenOracle) {
   EXPECT_THAT(oracle.out, HasSubstr("stage mc"));
   EXPECT_THAT(oracle.out, HasSubstr("stage td1"));
   EXPECT_THAT(oracle.out, HasSubstr("held-out"));
+  EXPECT_THAT(oracle.out, HasSubstr("stationary V^e(s)"));  // CartPole's reward does not depend on t
   const algos::OracleFile file = algos::ReadOracleFile(dir_ + "/oracle.json");
+  EXPECT_FALSE(file.oracle.time_input());
   EXPECT_EQ(file.env_id, "CartPole-v1");
   EXPECT_EQ(file.discount, 0.99);
   EXPECT_EQ(file.oracle.horizon(), 50);
@@ -68,6 +70,16 @@ TEST_F(OracleCliTest, RecordsOnAnotherTaskWithItsOwnRewards) {
   for (const data::Episode& ep : d.episodes)
     for (int t = 0; t < ep.length(); ++t)  // reward only on the step reaching H without failure
       EXPECT_EQ(ep.rewards(t), (t == 19 && !ep.terminations[t]) ? 1.0 : 0.0);
+  // the sparse task's value depends on t: its oracle takes t unless told otherwise
+  const testing::CliResult fit = testing::RunCli("oracle --demos " + dir_ + "/sr.h5 --out " + dir_ +
+                                                 "/sr.json --method mc --set mc_epochs=1");
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  EXPECT_THAT(fit.out, HasSubstr("time-input V^e(s, t)"));
+  EXPECT_TRUE(algos::ReadOracleFile(dir_ + "/sr.json").oracle.time_input());
+  const testing::CliResult forced = testing::RunCli("oracle --demos " + dir_ + "/sr.h5 --out " + dir_ +
+                                                    "/sr0.json --method mc --set mc_epochs=1 --set time_input=false");
+  ASSERT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_FALSE(algos::ReadOracleFile(dir_ + "/sr0.json").oracle.time_input());
 }
 
 TEST_F(OracleCliTest, BadInputExitsWithTwo) {

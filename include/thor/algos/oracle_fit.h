@@ -37,6 +37,13 @@
 
 namespace thor::algos {
 
+// The oracle form of a task when the user does not choose one: V^e(s, t) where the task's reward
+// depends on t (the sparse-reward tasks: +1 only on reaching H, so the value is a function of t), and
+// the stationary V^e(s) everywhere else, the form the Figure 1 measurements favour (on Acrobot the
+// time-input form extrapolates in t to values no return reaches and THOR with k < H fails; see
+// docs/results/fig1c and fig1d). Tasks outside the built-in registry count as not depending on t.
+bool DefaultTimeInput(const std::string& env_id);
+
 // ------------------------------------------------------------------------------------------------
 // Targets over one path (pure functions). `values` has T + 1 entries: f at s_0 .. s_T, where the last
 // entry is the value after the path end (0 for a finished path).

@@ -62,7 +62,8 @@ Json DemosStamp(const DemosOptions& o);
 data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string& dataset_id);
 void RecordDemos(const DemosOptions& o, const std::string& command_line, const MessageSink& say);
 
-algos::OracleFitConfig OracleConfig(const OracleOptions& o);
+// The fit's settings: the defaults, the oracle form of `env_id` (algos::DefaultTimeInput), then `o.set`.
+algos::OracleFitConfig OracleConfig(const OracleOptions& o, const std::string& env_id);
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line,
                                      const MessageSink& say);
 
