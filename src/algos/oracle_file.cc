@@ -134,9 +134,8 @@ bool SameStates(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const std::string& env_id,
-                                                 double discount, int horizon) {
-  OracleFile file = ReadOracleFile(path);
+void RequireOracleFits(const OracleFile& file, const std::string& path, const std::string& env_id,
+                       double discount, int horizon) {
   const std::string where = Str("oracle '", path, "'");
   Require(SameStates(file.env_id, env_id),
           Str(where, ": fitted for task '", file.env_id, "', the run is on '", env_id, "'"));
@@ -145,6 +144,12 @@ std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const 
               FormatShort(discount), " (refit it with --gamma ", FormatShort(discount), ")"));
   Require(file.oracle.horizon() == horizon,
           Str(where, ": fitted for horizon H = ", file.oracle.horizon(), ", the run has H = ", horizon));
+}
+
+std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const std::string& env_id,
+                                                 double discount, int horizon) {
+  OracleFile file = ReadOracleFile(path);
+  RequireOracleFits(file, path, env_id, discount, horizon);
   return std::make_unique<MlpOracle>(std::move(file.oracle));
 }
 

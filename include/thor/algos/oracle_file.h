@@ -31,6 +31,12 @@ struct OracleFile {
 };
 OracleFile ReadOracleFile(const std::string& path);
 
+// Refuses `file` (read from `path`) for use on task `env_id` with `discount` and horizon H, naming the
+// file and both values: an oracle fitted for another task (its dense twin, or the sparse task of a
+// dense one, is accepted: their states are the same), another discount or another horizon.
+void RequireOracleFits(const OracleFile& file, const std::string& path, const std::string& env_id,
+                       double discount, int horizon);
+
 }  // namespace thor::algos
 
 #endif  // THOR_ALGOS_ORACLE_FILE_H_
