@@ -10,28 +10,34 @@
 
 namespace thor::exp {
 
-data::Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy,
-                                   const nn::ObsFilter& filter, const ExpertRolloutConfig& config,
-                                   const std::function<void(int64_t steps)>& progress) {
+void RequirePolicyFits(const envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
+                       const std::string& who) {
   const envs::Space& action_space = env.action_space();
   const bool discrete = action_space.is_discrete();
-  Require(config.min_steps >= 1, Str("demonstrations: min_steps must be >= 1, got ", config.min_steps));
   Require(policy.obs_dim() == env.obs_dim() && filter.dim() == env.obs_dim(),
-          Str("expert policy takes ", policy.obs_dim(), " observations (filter ", filter.dim(), "), ",
-              env.id(), " gives ", env.obs_dim()));
+          Str(who, " takes ", policy.obs_dim(), " observations (filter ", filter.dim(), "), ", env.id(),
+              " gives ", env.obs_dim()));
   Require(discrete == (policy.kind() == nn::PolicyKind::kCategorical) &&
               (discrete ? policy.action_size() == action_space.n
                         : policy.action_size() == action_space.dim()),
-          Str("expert policy's actions (", policy.action_size(),
+          Str(who, "'s actions (", policy.action_size(),
               policy.kind() == nn::PolicyKind::kCategorical ? " categorical" : " Gaussian",
               ") do not fit ", env.id(), "'s action space ", action_space.ToString()));
+}
+
+data::Demonstrations RollOutExpert(envs::Env& env, const nn::Policy& policy,
+                                   const nn::ObsFilter& filter, const ExpertRolloutConfig& config,
+                                   const std::function<void(int64_t steps)>& progress) {
+  const bool discrete = env.action_space().is_discrete();
+  Require(config.min_steps >= 1, Str("demonstrations: min_steps must be >= 1, got ", config.min_steps));
+  RequirePolicyFits(env, policy, filter, "expert policy");
 
   data::Demonstrations demos;
   demos.info.env_id = env.id();
   demos.info.horizon = env.horizon();
   demos.info.obs_dim = env.obs_dim();
   demos.info.act_dim = env.act_dim();
-  demos.info.action_n = discrete ? action_space.n : 0;
+  demos.info.action_n = discrete ? env.action_space().n : 0;
   demos.info.commit = GitCommit();
 
   Rng action_rng(DeriveSeed(config.seed, "demos/actions"));

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include "thor/envs/env.h"
 #include "thor/data/demonstrations.h"
@@ -23,6 +24,11 @@ struct ExpertRolloutConfig {
   uint64_t seed = 0;           // reset and action streams
   bool deterministic = false;  // act with the policy's mode instead of sampling (not the paper's)
 };
+
+// Refuses (thor::Error naming `who`, the policy's and the env's sizes) a policy or filter that does not
+// fit `env`'s observations and action space.
+void RequirePolicyFits(const envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
+                       const std::string& who);
 
 // Rolls out `policy` on `env` (time limit as set on env). info.producer / commit are left to the
 // caller except commit, which is set to this binary's. Throws thor::Error if the policy does not fit
