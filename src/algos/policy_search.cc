@@ -350,6 +350,8 @@ void PolicySearch::Save(const std::string& path, const Json& meta) const {
 }
 Json PolicySearch::SaveState() const { return impl_->SaveState(); }
 void PolicySearch::RestoreState(const Json& state) { impl_->RestoreState(state); }
+const nn::Policy& PolicySearch::policy() const { return impl_->policy; }
+const nn::ObsFilter& PolicySearch::filter() const { return impl_->filter; }
 std::vector<int> PolicySearch::policy_sizes() const { return impl_->policy.net().sizes(); }
 std::vector<int> PolicySearch::critic_sizes() const { return impl_->critic.net().sizes(); }
 

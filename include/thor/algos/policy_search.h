@@ -29,6 +29,8 @@
 #include "thor/core/types.h"
 #include "thor/envs/registry.h"
 #include "thor/nn/mlp.h"
+#include "thor/nn/obs_filter.h"
+#include "thor/nn/policy.h"
 
 
 namespace thor::algos {
@@ -254,6 +256,9 @@ class PolicySearch {
   int obs_dim() const;
   bool Finite() const;  // policy and critic parameters are finite
   void Save(const std::string& path, const Json& meta) const;
+  // The current policy and its observation filter (before the first iteration: the run's initial ones).
+  const nn::Policy& policy() const;
+  const nn::ObsFilter& filter() const;
   std::vector<int> policy_sizes() const;
   std::vector<int> critic_sizes() const;
 
