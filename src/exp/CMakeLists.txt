@@ -3,6 +3,7 @@ target_sources(thor PRIVATE
   experiment_config.cc
   expert_rollout.cc
   learning_check.cc
+  oracle_check.cc
   oracle_pipeline.cc
   plot.cc
   sweep.cc

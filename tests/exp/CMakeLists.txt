@@ -1,7 +1,10 @@
 thor_add_test(exp_test
-  SOURCES curves_test.cc experiment_config_test.cc expert_rollout_test.cc plot_test.cc sweep_test.cc
+  SOURCES curves_test.cc experiment_config_test.cc expert_rollout_test.cc oracle_check_test.cc plot_test.cc
+          sweep_test.cc
   LABELS unit)
 thor_add_test(oracle_cli_test SOURCES oracle_cli_test.cc LABELS integration)
 add_dependencies(oracle_cli_test thor_cli)
+thor_add_test(oracle_check_cli_test SOURCES oracle_check_cli_test.cc LABELS integration)
+add_dependencies(oracle_check_cli_test thor_cli)
 thor_add_test(reproduce_cli_test SOURCES reproduce_cli_test.cc LABELS integration)
 add_dependencies(reproduce_cli_test thor_cli)
