@@ -2,8 +2,11 @@
 //   thor expert    train an expert with TRPO-GAE (gamma 0.99, lambda 1.0) on a task or its dense twin
 //   thor demos     roll out the stochastic expert, save the demonstrations (HDF5, Minari's layout)
 //   thor oracle    fit V^e to the demonstrations (TD schedule, td0 or mc), report held-out accuracy
+//   thor oracle check   the oracle's error against the expert's Monte-Carlo value on the states a
+//                  random policy, a learner's initial policy or a saved policy visits (Theorem 2's eps)
 // (`thor reproduce` and its alias `thor pipeline` chain them for a figure: tools/exp_command.cc.)
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,10 +14,58 @@
 #include "commands.h"
 #include "thor/core/data_files.h"
 #include "thor/core/error.h"
+#include "thor/core/file_io.h"
 #include "thor/exp/experiment_config.h"
+#include "thor/exp/oracle_check.h"
 #include "thor/exp/oracle_pipeline.h"
 
 namespace thor::cli {
+namespace {
+
+// thor oracle check
+CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
+  auto c = std::make_shared<exp::OracleCheckConfig>();
+  auto json_out = std::make_shared<std::string>();
+  CLI::App* k = oracle.add_subcommand(
+      "check", "The oracle's error on the states a policy visits, against the expert's Monte-Carlo value there "
+               "(Theorem 2's eps)");
+  k->add_option("--oracle", c->oracle, "Oracle file (written by thor oracle)")->required();
+  k->add_option("--expert", c->expert, "The expert's policy file, or its run directory (policy.bin)")->required();
+  k->add_option("--env", c->env, "Task whose states are sampled (default: the oracle's)");
+  k->add_option("--horizon", c->horizon, "Time limit H (default: the oracle's; another value is refused)");
+  k->add_option("--policy", c->policy,
+                "What samples the states: random (uniform actions), initial (a run's initial policy), or a policy "
+                "file / run directory (policy.bin, policies/policy_<iter>.bin)")
+      ->capture_default_str();
+  k->add_option("--config", c->run_config, "With --policy initial: the run's config file (default: the defaults)");
+  k->add_option("--set", c->set, "With --policy initial: run config override key=value (repeatable), e.g. seed=3");
+  k->add_option("--states", c->states, "N states drawn from the policy's steps")->capture_default_str()->check(kCount);
+  k->add_option("--rollouts", c->rollouts, "M expert rollouts per state (>= 2)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, std::numeric_limits<int>::max()));
+  k->add_option("--episodes", c->episodes, "Episodes of the policy whose steps the states are drawn from")
+      ->capture_default_str()
+      ->check(kCount);
+  k->add_option("--k", c->k_values, "Comma-separated k of Theorem 2's bound (default: 1,10,50,100,H up to H)")
+      ->delimiter(',');
+  k->add_option("--bins", c->bins, "Equal step-index bins of [0, H)")->capture_default_str()->check(kCount);
+  k->add_option("--seed", c->seed, "Seed of the check")->capture_default_str();
+  k->add_option("--threads", c->num_threads, "Threads stepping the env copies (the result does not change)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  k->add_option("--json", *json_out, "Also write the report, per-state values included, to this JSON file");
+  k->callback([c, json_out] {
+    const exp::OracleCheckReport report = exp::CheckOracle(*c, PrintLines());
+    std::printf("%s", exp::FormatOracleCheck(report).c_str());
+    if (!json_out->empty()) {
+      WriteFileAtomic(*json_out, report.ToJson().dump(1) + "\n");
+      std::printf("wrote %s\n", json_out->c_str());
+    }
+  });
+  return k;
+}
+
+}  // namespace
 
 void AddOracleCommands(CLI::App& app) {
   // thor expert
@@ -50,15 +101,21 @@ void AddOracleCommands(CLI::App& app) {
   // thor oracle
   auto oracle = std::make_shared<exp::OracleOptions>();
   CLI::App* o = app.add_subcommand("oracle", "Fit the oracle V^e to demonstrations by TD learning (spec §6)");
-  o->add_option("--demos", oracle->demos, "Demonstrations file (.h5) or Minari dataset directory")->required();
-  o->add_option("--out", oracle->out, "Oracle file to write (.json)")->required();
+  // (not CLI11-required, so that `thor oracle check` needs neither)
+  o->add_option("--demos", oracle->demos, "Demonstrations file (.h5) or Minari dataset directory (required)");
+  o->add_option("--out", oracle->out, "Oracle file to write (.json) (required)");
   auto method = std::make_shared<std::string>(EnumName(oracle->method));
   o->add_option("--method", *method, "td-schedule | td0 | mc")->capture_default_str();
   o->add_option("--gamma", oracle->gamma, "Discount of V^e (use the policy search's)")->capture_default_str();
   o->add_option("--seed", oracle->seed, "Seed of the split, init and minibatches")->capture_default_str();
   o->add_option("--holdout", oracle->holdout, "Share of episodes held out for the report")->capture_default_str();
   o->add_option("--set", oracle->set, "Fit config override key=value (repeatable), e.g. hidden=32");
-  o->callback([oracle, method] {
+  CLI::App* check = AddOracleCheckCommand(*o);
+  o->require_subcommand(0, 1);
+  o->callback([oracle, method, check] {
+    if (check->parsed()) return;
+    Require(!oracle->demos.empty(), "thor oracle: --demos is required (or run `thor oracle check`)");
+    Require(!oracle->out.empty(), "thor oracle: --out is required");
     oracle->method = ParseEnum<algos::OracleFitMethod>(*method);
     exp::FitOracleFile(*oracle, CommandLine(), PrintLines());
   });
