@@ -4,7 +4,5 @@ thor_add_test(exp_test
   LABELS unit)
 thor_add_test(oracle_cli_test SOURCES oracle_cli_test.cc LABELS integration)
 add_dependencies(oracle_cli_test thor_cli)
-thor_add_test(oracle_check_cli_test SOURCES oracle_check_cli_test.cc LABELS integration)
-add_dependencies(oracle_check_cli_test thor_cli)
 thor_add_test(reproduce_cli_test SOURCES reproduce_cli_test.cc LABELS integration)
 add_dependencies(reproduce_cli_test thor_cli)

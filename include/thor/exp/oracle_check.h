@@ -19,7 +19,8 @@
 //
 // Seeds (all from `seed`): the sampling episodes' resets DeriveSeed(seed, "check/sample_reset"), their
 // actions "check/sample_actions", the draw of the states "check/sample_pick", the expert's actions
-// "check/expert_actions". Results do not depend on `num_threads`.
+// "check/expert_actions" (one stream, in copy order) and the resets of its copies, chunk c,
+// DeriveSeed(DeriveSeed(seed, "check/expert_reset"), c). Results do not depend on `num_threads`.
 #ifndef THOR_EXP_ORACLE_CHECK_H_
 #define THOR_EXP_ORACLE_CHECK_H_
 
