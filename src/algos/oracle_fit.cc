@@ -92,7 +92,8 @@ bool OracleFitConfig::Validate(std::string* error) const {
 OracleFitConfig OracleFitConfig::FromJson(const Json& j, const std::string& where) {
   const OracleFitConfig c = ConfigFromJson<OracleFitConfig>(j, where);
   std::string error;
-  Require(c.Validate(&error), Str(where, ": ", error));
+  // not Require(c.Validate(&error), Str(..., error)): the message could be built before Validate runs
+  if (!c.Validate(&error)) throw Error(Str(where, ": ", error));
   return c;
 }
 

@@ -255,6 +255,12 @@ TEST(OracleFitTest, RejectsBadConfig) {
   EXPECT_THROW(ParseEnum<OracleFitMethod>("td2"), Error);
   EXPECT_THROW(FitOracle(Toy(1, 6), OracleFitConfig{}), Error);  // no episode left to hold out
   EXPECT_THROW(OracleFitConfig::FromJson(Json{{"epochs", 3}}, "cfg"), Error);
+  try {  // a rule between keys: the message names the file and the rule
+    OracleFitConfig::FromJson(Json{{"method", "mc"}, {"mc_epochs", 0}}, "cfg.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "cfg.json: method mc needs mc_epochs >= 1");
+  }
   EXPECT_EQ(OracleFitConfig::FromJson(SmallConfig(OracleFitMethod::kTd0).ToJson(), "cfg").ToJson(),
             SmallConfig(OracleFitMethod::kTd0).ToJson());
 }
