@@ -35,7 +35,7 @@ CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
   k->add_option("--horizon", c->horizon, "Time limit H (default: the oracle's; another value is refused)");
   k->add_option("--policy", c->policy,
                 "What samples the states: random (uniform actions), initial (a run's initial policy), or a policy "
-                "file / run directory (policy.bin, policies/policy_<iter>.bin)")
+                "file / run directory (policy.bin, policy_iterNNNN.bin of checkpoint_every)")
       ->capture_default_str();
   k->add_option("--config", c->run_config, "With --policy initial: the run's config file (default: the defaults)");
   k->add_option("--set", c->set, "With --policy initial: run config override key=value (repeatable), e.g. seed=3");

@@ -34,6 +34,8 @@ Curve LoadCurve(const std::string& progress_csv) {
   const int reward_col = FindColumn(header, {"rollout/ep_reward_mean", "ep_reward_mean"});
   if (it_col < 0) throw Error(Str(progress_csv, ": no 'time/iteration' (or 'iteration') column"));
   if (reward_col < 0) throw Error(Str(progress_csv, ": no 'rollout/ep_reward_mean' (or 'ep_reward_mean') column"));
+  const int last_k_col = FindColumn(header, {"rollout/shaped_reward_last_k_mean"});
+  const int before_col = FindColumn(header, {"rollout/shaped_reward_before_last_k_mean"});
   Curve curve;
   int row = 1;
   while (std::getline(in, line)) {
@@ -44,8 +46,21 @@ Curve LoadCurve(const std::string& progress_csv) {
       throw Error(Str(progress_csv, ": row ", row, " has ", cells.size(), " cells, header has ", header.size()));
     curve.iteration.push_back(std::strtod(cells[it_col].c_str(), nullptr));
     curve.reward.push_back(std::strtod(cells[reward_col].c_str(), nullptr));
+    if (last_k_col >= 0) curve.shaped_last_k.push_back(std::strtod(cells[last_k_col].c_str(), nullptr));
+    if (before_col >= 0) curve.shaped_before_last_k.push_back(std::strtod(cells[before_col].c_str(), nullptr));
   }
   return curve;
+}
+
+double FiniteMean(const std::vector<double>& values) {
+  double sum = 0;
+  int n = 0;
+  for (double v : values)
+    if (std::isfinite(v)) {
+      sum += v;
+      ++n;
+    }
+  return n > 0 ? sum / n : std::nan("");
 }
 
 double FinalReward(const Curve& curve, int last) {

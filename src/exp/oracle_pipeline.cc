@@ -17,6 +17,7 @@
 #include "thor/envs/registry.h"
 #include "thor/data/demonstrations.h"
 #include "thor/exp/expert_rollout.h"
+#include "thor/exp/sweep_oracle_check.h"
 
 namespace thor::exp {
 
@@ -296,6 +297,7 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   sweep.jobs = options.jobs;
   sweep.show_progress = options.show_progress;
   ExecuteSweep(config, sweep_dir, oracle, options.seeds, sweep, options.say);
+  if (!oracle.empty()) CheckOracleOnSweep(sweep_dir, oracle, options.dir + "/oracle/expert", {}, options.say);
   return sweep_dir;
 }
 

@@ -1,5 +1,6 @@
 #include "thor/exp/plot.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
@@ -13,6 +14,7 @@
 #include "thor/exp/claims.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/sweep.h"
+#include "thor/exp/sweep_oracle_check.h"
 
 namespace thor::exp {
 namespace {
@@ -81,6 +83,34 @@ FigurePaths PlotSweep(const std::string& sweep_dir) {
   return paths;
 }
 
+namespace {
+
+// Where the shaped reward goes: its mean in the last k steps before the time limit against the steps
+// before them, per THOR configuration (the oracle's weak point at the horizon, issue 13).
+std::string ShapedRewardSection(const std::vector<GroupSummary>& groups) {
+  std::ostringstream md;
+  bool any = false;
+  for (const GroupSummary& s : groups) {
+    if (!s.thor || s.curves.empty() || s.curves[0].shaped_last_k.empty()) continue;
+    if (!any)
+      md << "\n## Shaped reward near the time limit\n\nMean shaped reward r + gamma V^e(s') - V^e(s) per "
+            "step over every iteration's batch, averaged over seeds: in the last k steps before H (t >= H - k) "
+            "and before them; – where no step got there.\n\n| configuration | last k steps | before |\n"
+            "|---|---|---|\n";
+    any = true;
+    std::vector<double> last, before;
+    for (const Curve& c : s.curves) {
+      last.push_back(FiniteMean(c.shaped_last_k));
+      before.push_back(FiniteMean(c.shaped_before_last_k));
+    }
+    auto cell = [](double v) { return std::isfinite(v) ? FormatShort(v, 3) : std::string("–"); };
+    md << "| " << s.legend << " | " << cell(FiniteMean(last)) << " | " << cell(FiniteMean(before)) << " |\n";
+  }
+  return md.str();
+}
+
+}  // namespace
+
 std::string WriteReport(const std::string& sweep_dir) {
   Json config;
   // the plan, not the config, knows the seeds: `--seeds N` overrides the config's count
@@ -127,6 +157,8 @@ std::string WriteReport(const std::string& sweep_dir) {
   WriteFileAtomic(sweep_dir + "/claims.json", ClaimsToJson(claims).dump(2) + "\n");
   WriteCurvesCsv(sweep_dir, groups);
   md << "\nPer-seed curves: [curves.csv](curves.csv) (configuration, seed, iteration, reward).\n";
+  md << ShapedRewardSection(groups);
+  md << OracleCheckSection(sweep_dir);
   const std::string oracle_file = sweep_dir + "/oracle_accuracy.json";
   if (FileExists(oracle_file)) {
     const Json accuracy = ReadJsonFile(oracle_file);

@@ -44,6 +44,16 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_THAT(report, HasSubstr("held-out rmse"));
   EXPECT_THAT(report, HasSubstr("| time input | true |"));
   EXPECT_THAT(report, HasSubstr("Sparse-reward task"));
+  EXPECT_THAT(report, HasSubstr("## Claims"));
+  EXPECT_THAT(report, HasSubstr("## Shaped reward near the time limit"));
+  // the oracle's error on the random policy's states and on each configuration's learner
+  EXPECT_THAT(report, HasSubstr("## Oracle error where the learner goes"));
+  const Json check = ReadJsonFile(sweep + "/oracle_check.json");
+  ASSERT_EQ(check["rows"].size(), 1 + 3u);  // random, then the learners of k = 1, k = 5 and TRPO-GAE
+  EXPECT_EQ(check["rows"][0]["source"], "random");
+  EXPECT_EQ(check["rows"][3]["source"], "trpo");
+  EXPECT_EQ(check["rows"][1]["oracle_form"], "time-input");
+  EXPECT_FALSE(check["rows"][1].contains("per_state"));
   // every THOR run was given the oracle, the baseline was not
   const Json plan = ReadJsonFile(sweep + "/sweep.json");
   for (const Json& run : plan["runs"]) {
@@ -68,6 +78,8 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_THAT(third.out, HasSubstr("reusing oracle"));
   EXPECT_THAT(third.out, HasSubstr("6 runs kept, 0 finished now"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/oracle/demos.h5"));
+  EXPECT_THAT(third.out, HasSubstr("oracle check: skipped"));  // no expert policy: the committed check stays
+  EXPECT_EQ(ReadJsonFile(sweep + "/oracle_check.json"), check);
   EXPECT_EQ(ReadFile(dir + "/out/oracle/oracle.json"), oracle_before);
   const std::vector<GroupSummary> after = SummarizeSweep(sweep);
   ASSERT_EQ(before.size(), after.size());

@@ -13,10 +13,16 @@ namespace thor::exp {
 struct Curve {
   std::vector<double> iteration;
   std::vector<double> reward;  // ep_reward_mean of each iteration
+  // the shaped reward's mean in the last k steps before the time limit and before them (empty for
+  // runs written before those columns; NaN in an iteration without such steps)
+  std::vector<double> shaped_last_k, shaped_before_last_k;
 };
 
 // Reads the iteration and ep_reward_mean columns of a progress.csv; errors name file and column.
 Curve LoadCurve(const std::string& progress_csv);
+
+// Mean of the finite values (NaN when there is none).
+double FiniteMean(const std::vector<double>& values);
 
 // Mean of the last `last` rewards (of all, if fewer).
 double FinalReward(const Curve& curve, int last = 10);

@@ -3,7 +3,7 @@
 // accuracy of the fit measures. The check
 //   1. samples states with their step index t from a chosen policy's own rollouts in the task: uniformly
 //      random actions, the learner's initial policy (the one a run with a given config starts from),
-//      or a saved policy (policy.bin, policies/policy_<iter>.bin); `episodes` whole episodes are run
+//      or a saved policy (policy.bin, policy_iterNNNN.bin of checkpoint_every); `episodes` whole episodes are run
 //      and `states` of their steps drawn uniformly without replacement (so a state is drawn with the
 //      weight it has in a policy-search batch);
 //   2. restores each (s, t) in the simulator (Env::SetState, with the time limit H - t from there, so

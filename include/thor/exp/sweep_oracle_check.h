@@ -1,0 +1,33 @@
+// The oracle check of a figure (issue 13 part 1): the oracle's error against the expert's Monte-Carlo
+// value on the states of a uniformly random policy and of each configuration's learner (the final
+// policy of its first finished seed), so that a figure's report shows Theorem 2's epsilon where the
+// learners went, beside the held-out accuracy on the expert's own states.
+#ifndef THOR_EXP_SWEEP_ORACLE_CHECK_H_
+#define THOR_EXP_SWEEP_ORACLE_CHECK_H_
+
+#include <string>
+
+#include "thor/core/messages.h"
+
+namespace thor::exp {
+
+struct SweepOracleCheckOptions {
+  int states = 200;    // per policy
+  int rollouts = 8;    // expert rollouts per state
+  int episodes = 50;   // sampling episodes per policy
+  uint64_t seed = 0;
+};
+
+// Checks `oracle_file` (whose expert run is `expert_dir`) on the random policy and on the learners of
+// the sweep in `sweep_dir`; writes <sweep_dir>/oracle_check.json (the per-policy tables, no per-state
+// values). Returns false, writing nothing, when the expert's policy is not on this machine (a
+// results directory from the repository holds no checkpoints): a committed oracle_check.json stays.
+bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_file, const std::string& expert_dir,
+                        const SweepOracleCheckOptions& options, const MessageSink& say);
+
+// The report's Markdown section from <sweep_dir>/oracle_check.json ("" when there is none).
+std::string OracleCheckSection(const std::string& sweep_dir);
+
+}  // namespace thor::exp
+
+#endif  // THOR_EXP_SWEEP_ORACLE_CHECK_H_

@@ -1,0 +1,114 @@
+#include "thor/exp/sweep_oracle_check.h"
+
+#include <set>
+
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/format.h"
+#include "thor/core/json_config.h"
+#include "thor/core/run_dir.h"
+#include "thor/exp/oracle_check.h"
+#include "thor/exp/sweep.h"
+
+namespace thor::exp {
+namespace {
+
+// The part of a check's report that a figure's report shows: everything but the per-state values.
+Json Summary(const OracleCheckReport& report, const std::string& source, const std::string& legend, int seed) {
+  Json j = report.ToJson();
+  j.erase("per_state");
+  j.erase("config");
+  j.erase("wall_s");  // so that a rerun on the same runs writes the same file
+  j["source"] = source;
+  j["legend"] = legend;
+  if (seed >= 0) j["seed"] = seed;
+  return j;
+}
+
+std::string Bins(const Json& row, const char* key, int digits) {
+  std::string out;
+  for (const Json& b : row.at("bins")) {
+    if (!out.empty()) out += " / ";
+    out += b.at("states").get<int>() > 0 ? FormatFixed(b.at(key).get<double>(), digits) : "–";
+  }
+  return out;
+}
+
+}  // namespace
+
+bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_file, const std::string& expert_dir,
+                        const SweepOracleCheckOptions& options, const MessageSink& say) {
+  if (!FileExists(expert_dir + "/policy.bin")) {
+    Say(say, Str("oracle check: skipped, the expert's policy ", expert_dir, "/policy.bin is not on this machine"));
+    return false;
+  }
+  OracleCheckConfig base;
+  base.oracle = oracle_file;
+  base.expert = expert_dir;
+  base.states = options.states;
+  base.rollouts = options.rollouts;
+  base.episodes = options.episodes;
+  base.seed = options.seed;
+  Json rows = Json::array();
+  rows.push_back(Summary(CheckOracle(base), "random", "uniformly random actions", -1));
+  std::set<std::string> done;
+  for (const RunSpec& run : ReadPlan(sweep_dir)) {
+    if (done.count(run.label) || !RunDir::IsFinished(run.dir) || !FileExists(run.dir + "/policy.bin")) continue;
+    if (ReadJsonFile(run.dir + "/summary.json").value("status", "") == "diverged") continue;
+    done.insert(run.label);
+    OracleCheckConfig c = base;
+    c.policy = run.dir;
+    rows.push_back(Summary(CheckOracle(c), run.label, run.legend, run.seed));
+  }
+  WriteFileAtomic(sweep_dir + "/oracle_check.json",
+                  Json{{"oracle", oracle_file}, {"options", {{"states", options.states}, {"rollouts", options.rollouts},
+                                                             {"episodes", options.episodes}, {"seed", options.seed}}},
+                       {"rows", rows}}
+                          .dump(2) + "\n");
+  Say(say, Str("oracle check: ", rows.size(), " policies, wrote ", sweep_dir, "/oracle_check.json"));
+  return true;
+}
+
+std::string OracleCheckSection(const std::string& sweep_dir) {
+  const std::string path = sweep_dir + "/oracle_check.json";
+  if (!FileExists(path)) return "";
+  const Json check = ReadJsonFile(path);
+  try {
+    const Json& rows = check.at("rows");
+    if (rows.empty()) return "";
+    const Json& first = rows[0];
+    std::string bins;
+    for (const Json& b : first.at("bins"))
+      bins += Str(bins.empty() ? "" : ", ", "[", b.at("t_begin").get<int>(), ", ", b.at("t_end").get<int>(), ")");
+    std::string md = Str(
+        "\n## Oracle error where the learner goes\n\n"
+        "Theorem 2's epsilon is the oracle's error on the states the learner visits. `thor oracle check` drew ",
+        check.at("options").at("states").get<int>(), " states (with their step t) from each policy's rollouts, "
+        "restored each in the simulator and estimated the expert's true value there from ",
+        check.at("options").at("rollouts").get<int>(), " rollouts of the expert to H. Error = oracle - expert; "
+        "the oracle is ", first.at("oracle_form").get<std::string>(), ". Learners: the final policy of each "
+        "configuration's first seed. Step bins: ", bins, ".\n\n"
+        "| states from | seed | episode return | mean abs error | max abs error | bias | mean SE | "
+        "mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");
+    for (const Json& r : rows) {
+      const Json& o = r.at("overall");
+      md += Str("| ", r.at("legend").get<std::string>(), " | ", r.contains("seed") ? Str(r["seed"].get<int>()) : "–",
+                " | ", FormatFixed(r.at("episode_return_mean").get<double>(), 2), " | ",
+                FormatShort(o.at("mean_abs_error").get<double>(), 3), " | ",
+                FormatShort(o.at("max_abs_error").get<double>(), 3), " | ",
+                FormatShort(o.at("bias").get<double>(), 3), " | ", FormatShort(o.at("mean_se").get<double>(), 2),
+                " | ", Bins(r, "mean_abs_error", 3), " | ", Bins(r, "bias", 3), " |\n");
+    }
+    md += "\nTheorem 2's bound 2 gamma^k eps / (1 - gamma^k) with eps = the mean abs error on the random policy's "
+          "states: ";
+    std::string bounds;
+    for (const Json& b : first.at("theorem2_bound"))
+      bounds += Str(bounds.empty() ? "" : ", ", "k = ", b.at("k").get<int>(), ": ",
+                    FormatShort(b.at("eps_mean_abs").get<double>(), 3));
+    return md + bounds + ".\n";
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(Str(path, ": malformed oracle check: ", e.what()));
+  }
+}
+
+}  // namespace thor::exp
