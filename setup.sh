@@ -32,5 +32,6 @@ fi
 build_dir="${THOR_BUILD_DIR:-build}"
 # shellcheck disable=SC2086
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release ${THOR_CMAKE_ARGS:-} >/dev/null
-cmake --build "$build_dir" -j"$(nproc)"
-echo "setup: built $build_dir/thor"
+# only what the README's first command and the Python package need; ./test.sh builds the tests
+cmake --build "$build_dir" -j"$(nproc)" --target thor_cli thor_python
+echo "setup: built $build_dir/thor and $build_dir/python/thor"
