@@ -12,6 +12,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libhdf5-dev
+  libopenmpi-dev openmpi-bin
   gnuplot-nox
   pybind11-dev python3-dev python3-numpy python3-pytest python3-h5py
   clang libfuzzer-14-dev

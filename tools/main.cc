@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "thor/core/build_info.h"
+#include "thor/core/comm.h"
 #include "thor/core/error.h"
 
 namespace thor::cli {
@@ -44,6 +45,11 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const thor::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    // one of several ranks: the others may be waiting for this one, so the whole job ends
+    if (thor::LaunchedRanks() > 1 && thor::MpiBuilt()) {
+      std::fflush(stderr);
+      thor::WorldComm().Abort(2);
+    }
     return 2;
   }
   return 0;

@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "thor/algos/evaluate.h"
 #include "thor/algos/policy_search.h"
+#include "thor/core/comm.h"
 #include "thor/core/format.h"
 #include "thor/core/error.h"
 #include "thor/core/json_config.h"
@@ -48,6 +49,7 @@ struct TrainArgs {
   long long seed = -1;
   std::vector<std::string> sets;
   bool quiet = false;
+  bool profile = false;
 };
 
 // The config file's keys, the flags given over them, then the --set assignments; read once.
@@ -74,21 +76,33 @@ algos::PolicySearchConfig BuildConfig(const TrainArgs& a) {
 }
 
 void RunTrain(const TrainArgs& a) {
+  // under mpirun or srun the run is split over the ranks; rank 0 writes and prints
+  Comm& comm = WorldComm();
+  const bool lead = comm.rank() == 0;
   const algos::PolicySearchConfig c = BuildConfig(a);
   algos::RunOptions options;
   options.out_dir = a.out.empty() ? "runs/" + algos::RunName(c) : a.out;
   options.command_line = CommandLine();
-  ProgressLine progress(c.iterations, !a.quiet && isatty(2));
+  options.comm = &comm;
+  ProgressLine progress(c.iterations, lead && !a.quiet && !a.profile && isatty(2));
   options.on_iteration = [&](const algos::IterationStats& s) {
     progress.Update(s.iteration + 1, Str("reward ", FormatFixed(s.ep_reward_mean, 1), "  ",
                                          long(s.env_steps / std::max(s.wall_s, 1e-9)), " steps/s"));
+    if (a.profile && lead)
+      std::fprintf(stderr,
+                   "profile: iteration %d, %d rank(s), %lld steps: rollout %.4f s (env stepping %.4f s), advantages "
+                   "%.4f s, critic %.4f s, policy %.4f s, of which exchanges and reductions %.4f s\n",
+                   s.iteration, comm.size(), static_cast<long long>(s.steps), s.rollout_s, s.env_s, s.advantage_s,
+                   s.critic_s, s.policy_s, s.comm_s);
   };
   options.on_resume = [&](int iteration) {
-    std::fprintf(stderr, "resuming the unfinished run in %s at iteration %d (from its state.json)\n",
-                 options.out_dir.c_str(), iteration);
+    if (lead)
+      std::fprintf(stderr, "resuming the unfinished run in %s at iteration %d (from its state.json)\n",
+                   options.out_dir.c_str(), iteration);
   };
   const algos::RunResult r = algos::RunPolicySearch(c, options);
   progress.Finish();
+  if (!lead) return;
   const double final_reward = r.curve.empty() ? std::nan("") : r.curve.back().ep_reward_mean;
   std::printf("%s: %zu iterations, %.0f env steps, final ep_reward_mean %.4g, %.1f s%s\n", options.out_dir.c_str(),
               r.curve.size(), r.curve.empty() ? 0.0 : r.curve.back().env_steps, final_reward, r.wall_s,
@@ -145,6 +159,7 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--out", args->out, "run directory (default runs/<env>__<algo>__k<k>__s<seed>)");
   train->add_option("--set", args->sets, "key=value config override (repeatable)");
   train->add_flag("--quiet", args->quiet, "no progress line");
+  train->add_flag("--profile", args->profile, "seconds per phase of every iteration on stderr (rank 0's)");
   train->callback([args] { RunTrain(*args); });
 
   auto run = std::make_shared<std::string>();

@@ -1,6 +1,7 @@
 target_sources(thor PRIVATE
   advantage.cc
   checkpoint.cc
+  copy_sum.cc
   critic.cc
   evaluate.cc
   mlp_oracle.cc

@@ -72,10 +72,27 @@ void TruncatedAdvantage(const Eigen::Ref<const Vec>& rewards, const Eigen::Ref<c
 
 void Standardize(Eigen::Ref<Vec> x) {
   if (x.size() == 0) return;
-  const double mean = x.mean();
-  x.array() -= mean;
-  const double std = std::sqrt(x.squaredNorm() / static_cast<double>(x.size()));
-  if (std > 1e-8) x /= std;
+  std::vector<Vec> one{Vec(x)};
+  CopySum serial(&SerialComm(), 1);
+  Standardize(&one, &serial);
+  x = one[0];
+}
+
+void Standardize(std::vector<Vec>* pieces, CopySum* sum) {
+  const Index count = Index(pieces->size());
+  Vec partial(count);
+  for (Index c = 0; c < count; ++c) partial[c] = double((*pieces)[size_t(c)].size());
+  const double n = sum->Sum(partial);
+  if (n == 0) return;
+  for (Index c = 0; c < count; ++c) partial[c] = (*pieces)[size_t(c)].sum();
+  const double mean = sum->Sum(partial) / n;
+  for (Index c = 0; c < count; ++c) {
+    (*pieces)[size_t(c)].array() -= mean;
+    partial[c] = (*pieces)[size_t(c)].squaredNorm();
+  }
+  const double std = std::sqrt(sum->Sum(partial) / n);
+  if (std > 1e-8)
+    for (Vec& x : *pieces) x /= std;
 }
 
 }  // namespace thor::algos

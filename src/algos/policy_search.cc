@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <sstream>
+#include <string_view>
 #include <type_traits>
 
 #include "thor/algos/checkpoint.h"
@@ -125,10 +126,26 @@ std::vector<IterationStats> ReadProgress(const std::string& progress_csv) {
 
 namespace {
 
-double ExplainedVariance(const Vec& pred, const Vec& target) {
-  const double var = (target.array() - target.mean()).square().mean();
-  const Vec diff = target - pred;
-  const double var_res = (diff.array() - diff.mean()).square().mean();
+// 1 - Var(target - pred) / Var(target) over the pieces of a batch of n samples (two passes: the
+// means, then the squared deviations, each a per-copy sum)
+double ExplainedVariance(const std::vector<Vec>& pred, const std::vector<Vec>& target, CopySum* sum, double n) {
+  const Index pieces = Index(target.size());
+  std::vector<Vec> diff(target.size());
+  Mat partials(2, pieces);
+  Vec totals(2);
+  for (Index c = 0; c < pieces; ++c) {
+    diff[size_t(c)] = target[size_t(c)] - pred[size_t(c)];
+    partials(0, c) = target[size_t(c)].sum();
+    partials(1, c) = diff[size_t(c)].sum();
+  }
+  sum->Sum(partials, totals);
+  const double target_mean = totals[0] / n, diff_mean = totals[1] / n;
+  for (Index c = 0; c < pieces; ++c) {
+    partials(0, c) = (target[size_t(c)].array() - target_mean).square().sum();
+    partials(1, c) = (diff[size_t(c)].array() - diff_mean).square().sum();
+  }
+  sum->Sum(partials, totals);
+  const double var = totals[0] / n, var_res = totals[1] / n;
   return var > 0 ? 1.0 - var_res / var : std::nan("");
 }
 
@@ -149,7 +166,8 @@ envs::EnvFactory WithHorizon(envs::EnvFactory make_env, int horizon) {
 
 class PolicySearchImpl {
  public:
-  PolicySearchImpl(const PolicySearchConfig& c, envs::EnvFactory make_env, const CostToGoOracle* o) : oracle(o) {
+  PolicySearchImpl(const PolicySearchConfig& c, envs::EnvFactory make_env, const CostToGoOracle* o, Comm* comm)
+      : oracle(o) {
     Require(make_env != nullptr, "PolicySearch needs an env factory");
     // the task and its copies
     const std::unique_ptr<envs::Env> probe = make_env();
@@ -159,9 +177,11 @@ class PolicySearchImpl {
     if (oracle != nullptr)
       Require(oracle->obs_dim() == obs_dim, Str("oracle expects observations of dimension ", oracle->obs_dim(),
                                                 ", task '", config.env, "' has ", obs_dim));
+    if (comm == nullptr) comm = &SerialComm();
+    sum = std::make_unique<CopySum>(comm, config.num_envs);
     collector = std::make_unique<RolloutCollector>(WithHorizon(std::move(make_env), config.horizon),
                                                    config.num_envs, config.num_threads,
-                                                   DeriveSeed(config.seed, "rollout"));
+                                                   DeriveSeed(config.seed, "rollout"), comm);
     // policy, filter and critic, each initialised from its own stream
     const envs::Space& aspace = probe->action_space();
     policy = nn::Policy(aspace.is_discrete() ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
@@ -184,12 +204,12 @@ class PolicySearchImpl {
     adv_config.tail = config.tail;
   }
 
-  void Collect(int it, Batch* out) {
+  void Collect(int it, Rollout* out) {
     collector->Collect(policy, &filter, /*filter_update=*/true, config.timesteps_per_batch, uint64_t(it),
                        /*deterministic=*/false, out);
   }
 
-  // `features` receives the critic's inputs of the batch (the refit reuses them)
+  // `features` receives the critic's inputs of the copy (the refit reuses them)
   void ComputeAdvantages(const Batch& batch, AdvantageTerms* terms, Mat* features) {
     const Index T = batch.num_steps();
     // eq. 1: shaped rewards r' = r + gamma Ve(s', t+1) - Ve(s, t), Ve = 0 after a path's end
@@ -222,26 +242,45 @@ class PolicySearchImpl {
     }
   }
 
-  void Update(const Batch& batch, IterationStats* stats) {
+  void Update(const Rollout& rollout, IterationStats* stats) {
     const Clock::time_point t0 = Clock::now();
-    ComputeAdvantages(batch, &terms_, &features_);
-    stats->explained_variance_before = ExplainedVariance(terms_.values, terms_.returns);
-    stats->shaped_reward_mean = terms_.shaped.mean();
-    Standardize(terms_.advantages);
+    const size_t pieces = rollout.copies.size();
+    const double n = double(rollout.num_steps);
+    features_.resize(pieces);
+    shaped_.resize(pieces);
+    values_.resize(pieces);
+    advantages_.resize(pieces);
+    returns_.resize(pieces);
+    pred_after_.resize(pieces);
+    // per copy: eq. 1 and the truncated GAE; then the batch's moments over all copies
+    Vec shaped_sums = Vec::Zero(Index(pieces));
+    for (size_t c = 0; c < pieces; ++c) {
+      ComputeAdvantages(rollout.copies[c], &terms_, &features_[c]);
+      shaped_[c] = terms_.shaped;
+      values_[c] = terms_.values;
+      advantages_[c] = terms_.advantages;
+      returns_[c] = terms_.returns;
+      shaped_sums[Index(c)] = shaped_[c].sum();
+    }
+    stats->explained_variance_before = ExplainedVariance(values_, returns_, sum.get(), n);
+    stats->shaped_reward_mean = sum->Sum(shaped_sums) / n;
+    Standardize(&advantages_, sum.get());
     const Clock::time_point t1 = Clock::now();
 
     // refit the critic on the truncated shaped return G
-    const CriticFitSummary fit = critic.Fit(features_, terms_.returns, terms_.values);
+    const CriticFitSummary fit = critic.Fit(features_, returns_, values_, sum.get());
     const Clock::time_point t2 = Clock::now();
 
     // one TRPO step on the policy
-    const TrpoStepSummary step = trpo->Step(batch.obs, batch.actions, batch.dist, terms_.advantages, &policy);
+    const TrpoStepSummary step = trpo->Step(rollout.copies, advantages_, sum.get(), &policy);
     const Clock::time_point t3 = Clock::now();
 
     // explained variance after the fit (a diagnostic outside the timed phases)
-    pred_after.resize(batch.num_steps());
-    critic.Predict(features_, pred_after);
-    stats->explained_variance_after = ExplainedVariance(pred_after, terms_.returns);
+    for (size_t c = 0; c < pieces; ++c) {
+      pred_after_[c].resize(features_[c].cols());
+      critic.Predict(features_[c], pred_after_[c]);
+    }
+    stats->explained_variance_after = ExplainedVariance(pred_after_, returns_, sum.get(), n);
     stats->kl = step.kl;
     stats->entropy = step.entropy;
     stats->surrogate_improvement = step.improvement;
@@ -262,21 +301,24 @@ class PolicySearchImpl {
   IterationStats Iterate(int it) {
     IterationStats stats;
     stats.iteration = it;
+    const double comm_before = sum->comm_seconds();
     const Clock::time_point t0 = Clock::now();
-    Collect(it, &batch_);
+    Collect(it, &rollout_);
     stats.rollout_s = Seconds(t0, Clock::now());
-    const Vec& ep = batch_.episode_returns;
-    env_steps += double(batch_.num_steps());
+    stats.env_s = collector->last_env_seconds();
+    const Vec& ep = rollout_.episode_returns;
+    env_steps += double(rollout_.num_steps);
     stats.env_steps = env_steps;
-    stats.steps = batch_.num_steps();
-    stats.ep_count = batch_.num_paths();
+    stats.steps = rollout_.num_steps;
+    stats.ep_count = rollout_.num_paths();
     stats.ep_reward_mean = ep.mean();
     stats.ep_reward_std = std::sqrt((ep.array() - stats.ep_reward_mean).square().mean());
     stats.ep_reward_min = ep.minCoeff();
     stats.ep_reward_max = ep.maxCoeff();
     stats.ep_len_mean = double(stats.steps) / stats.ep_count;
     stats.policy_columns = collector->last_forward_columns();
-    Update(batch_, &stats);
+    Update(rollout_, &stats);
+    stats.comm_s = sum->comm_seconds() - comm_before;
     return stats;
   }
 
@@ -314,29 +356,32 @@ class PolicySearchImpl {
   PolicySearchConfig config;
   const CostToGoOracle* oracle;
   int obs_dim = 0;
+  std::unique_ptr<CopySum> sum;  // the copies' split over the ranks, and the sums over them
   std::unique_ptr<RolloutCollector> collector;
   nn::Policy policy;
   nn::ObsFilter filter;
   Critic critic;
   std::unique_ptr<TrpoUpdater> trpo;
   AdvantageConfig adv_config;
-  Batch batch_;           // Iterate's batch
-  AdvantageTerms terms_;  // Update's terms
-  Vec pred_after;
-  Mat features_;          // critic inputs of the batch being updated
+  Rollout rollout_;       // Iterate's batch
+  AdvantageTerms terms_;  // one copy's terms
+  // per copy of this rank: critic inputs, shaped rewards, old values, advantages, returns G, and the
+  // values after the refit
+  std::vector<Mat> features_;
+  std::vector<Vec> shaped_, values_, advantages_, returns_, pred_after_;
   double env_steps = 0;
 };
 
 PolicySearch::PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env,
-                           const CostToGoOracle* oracle)
-    : impl_(std::make_unique<PolicySearchImpl>(config, std::move(make_env), oracle)) {}
+                           const CostToGoOracle* oracle, Comm* comm)
+    : impl_(std::make_unique<PolicySearchImpl>(config, std::move(make_env), oracle, comm)) {}
 PolicySearch::~PolicySearch() = default;
-void PolicySearch::Collect(int iteration, Batch* batch) { impl_->Collect(iteration, batch); }
-void PolicySearch::ComputeAdvantages(const Batch& batch, AdvantageTerms* terms) {
+void PolicySearch::Collect(int iteration, Rollout* rollout) { impl_->Collect(iteration, rollout); }
+void PolicySearch::ComputeAdvantages(const Batch& copy, AdvantageTerms* terms) {
   Mat features;
-  impl_->ComputeAdvantages(batch, terms, &features);
+  impl_->ComputeAdvantages(copy, terms, &features);
 }
-void PolicySearch::Update(const Batch& batch, IterationStats* stats) { impl_->Update(batch, stats); }
+void PolicySearch::Update(const Rollout& rollout, IterationStats* stats) { impl_->Update(rollout, stats); }
 IterationStats PolicySearch::Iterate(int iteration) { return impl_->Iterate(iteration); }
 const PolicySearchConfig& PolicySearch::config() const { return impl_->config; }
 int PolicySearch::horizon() const { return impl_->config.horizon; }
@@ -410,46 +455,68 @@ void SaveRunState(const std::string& path, const PolicySearch& search, int next_
 RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
                           const RunOptions& options) {
   const Clock::time_point start = Clock::now();
-  PolicySearch search(config, std::move(make_env), oracle);
+  Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
+  const bool lead = comm.rank() == 0;  // reads and writes the run directory
+  PolicySearch search(config, std::move(make_env), oracle, &comm);
   RunResult result;
   result.config = search.config();
   const PolicySearchConfig& c = result.config;
-  const Json state = ReadResumableState(options.out_dir, c);
   std::unique_ptr<RunDir> run_dir;
   std::unique_ptr<Logger> logger;
   int first = 0;
   double wall_before = 0;  // seconds the run had spent before it was interrupted
-  if (state.is_null()) {
-    run_dir = std::make_unique<RunDir>(options.out_dir, c.ToJson(), c.seed, options.command_line);
-    logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"));
-  } else {
-    // an interrupted run of this config: its state, and its rows up to that state
-    run_dir = std::make_unique<RunDir>(RunDir::Open(options.out_dir));
+  // rank 0 opens the run directory (a fresh run, or an interrupted one to resume) and hands the
+  // outcome to the others: "N" fresh, "S<state>" resumed, "E<message>" an error on every rank
+  Json state;
+  std::string outcome = "N";
+  if (lead) {
+    try {
+      state = ReadResumableState(options.out_dir, c);
+      if (state.is_null()) {
+        run_dir = std::make_unique<RunDir>(options.out_dir, c.ToJson(), c.seed, options.command_line);
+        logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"));
+      } else {
+        // an interrupted run of this config: its state, and its rows up to that state
+        run_dir = std::make_unique<RunDir>(RunDir::Open(options.out_dir));
+        logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"),
+                                          Logger::Offsets{state["progress_bytes"][0].get<int64_t>(),
+                                                          state["progress_bytes"][1].get<int64_t>()});
+        result.curve = ReadProgress(run_dir->File("progress.csv"));
+        Require(int(result.curve.size()) == state["next_iteration"].get<int>(),
+                Str(run_dir->File("progress.csv"), ": ", result.curve.size(), " rows, the run state is at iteration ",
+                    state["next_iteration"].get<int>()));
+        outcome = Str('S', state.dump());
+      }
+    } catch (const Error& e) {
+      outcome = Str('E', e.what());
+    }
+  }
+  comm.Broadcast(&outcome);
+  const std::string_view body = std::string_view(outcome).substr(1);
+  if (outcome[0] == 'E') throw Error(std::string(body));
+  if (!lead && outcome[0] == 'S') state = Json::parse(body);
+  if (!state.is_null()) {
     search.RestoreState(state["search"]);
     first = state["next_iteration"].get<int>();
     wall_before = state["wall_s"].get<double>();
-    logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"),
-                                      Logger::Offsets{state["progress_bytes"][0].get<int64_t>(),
-                                                      state["progress_bytes"][1].get<int64_t>()});
-    result.curve = ReadProgress(run_dir->File("progress.csv"));
-    Require(int(result.curve.size()) == first,
-            Str(run_dir->File("progress.csv"), ": ", result.curve.size(), " rows, the run state is at iteration ", first));
     result.resumed_at = first;
     if (options.on_resume) options.on_resume(first);
   }
   for (int it = first; it < c.iterations; ++it) {
     IterationStats stats = search.Iterate(it);
     stats.wall_s = wall_before + Seconds(start, Clock::now());
-    RecordMetrics(stats, logger.get());
-    logger->Dump();
+    if (lead) {
+      RecordMetrics(stats, logger.get());
+      logger->Dump();
+    }
     result.curve.push_back(stats);
     if (options.on_iteration) options.on_iteration(stats);
-    if (c.checkpoint_every > 0 && (it + 1) % c.checkpoint_every == 0) {
+    if (lead && c.checkpoint_every > 0 && (it + 1) % c.checkpoint_every == 0) {
       char name[64];
       std::snprintf(name, sizeof(name), "policy_iter%04d.bin", it + 1);
       search.Save(run_dir->File(name), {{"env", c.env}, {"horizon", c.horizon}, {"iteration", it + 1}});
     }
-    // numerical trouble: stop and mark the run diverged
+    // numerical trouble: stop and mark the run diverged (every rank sees the same numbers)
     if (!search.Finite() || !std::isfinite(stats.ep_reward_mean) || !std::isfinite(stats.kl) ||
         !std::isfinite(stats.critic_loss_after)) {
       result.diverged = true;
@@ -457,10 +524,11 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
     }
     if (c.stop_early && stats.ep_reward_mean >= c.stop_reward) break;
     // the whole state after this iteration, written atomically after its row
-    if (c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
+    if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
       SaveRunState(run_dir->File("state.json"), search, it + 1, stats.wall_s, logger->offsets());
   }
   result.wall_s = wall_before + Seconds(start, Clock::now());
+  if (!lead) return result;
   search.Save(run_dir->File("policy.bin"),
               {{"env", c.env}, {"horizon", c.horizon}, {"iteration", int(result.curve.size())}});
   double last10 = 0;

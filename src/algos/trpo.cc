@@ -6,28 +6,68 @@
 
 namespace thor::algos {
 
-TrpoStepSummary TrpoUpdater::Step(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const Mat>& actions,
-                                  const Eigen::Ref<const Mat>& old_dist, const Eigen::Ref<const Vec>& advantages,
+template <class PerSample>
+double TrpoUpdater::Mean(PerSample&& f) {
+  const size_t pieces = ws_.size();
+  piece_sums_.resize(Index(pieces));
+  for (size_t c = 0; c < pieces; ++c) {
+    f(c, scratch_[c]);
+    piece_sums_[Index(c)] = scratch_[c].sum();
+  }
+  return sum_->Sum(piece_sums_) / n_;
+}
+
+TrpoStepSummary TrpoUpdater::Step(const std::vector<Batch>& copies, const std::vector<Vec>& advantages, CopySum* sum,
                                   nn::Policy* policy) {
-  const Index n = obs.cols();
+  const size_t pieces = copies.size();
+  THOR_CHECK_EQ(int(pieces), sum->count());
+  THOR_CHECK_EQ(advantages.size(), pieces);
+  sum_ = sum;
+  ws_.resize(pieces);
+  trial_ws_.resize(pieces);
+  logp_old_.resize(pieces);
+  logp_.resize(pieces);
+  weights_.resize(pieces);
+  scratch_.resize(pieces);
   TrpoStepSummary summary;
   theta_ = policy->GetParams();
   const Index np = theta_.size();
-  logp_old_.resize(n);
-  logp_.resize(n);
-  policy->LogProb(old_dist, actions, logp_old_);
+  // the batch's size, and log pi_old per piece
+  piece_sums_.resize(Index(pieces));
+  for (size_t c = 0; c < pieces; ++c) {
+    const Index n = copies[c].num_steps();
+    piece_sums_[Index(c)] = double(n);
+    logp_old_[c].resize(n);
+    logp_[c].resize(n);
+    scratch_[c].resize(n);
+    policy->LogProb(copies[c].dist, copies[c].actions, logp_old_[c]);
+  }
+  n_ = sum->Sum(piece_sums_);
 
   // surrogate gradient at theta_old: g = mean_j A_j grad log pi(a_j|s_j) (the ratio is 1 there)
-  policy->Forward(obs, &ws_);
-  weights_ = advantages / double(n);
+  partials_.resize(np, Index(pieces));
+  for (size_t c = 0; c < pieces; ++c) {
+    policy->Forward(copies[c].obs, &ws_[c]);
+    weights_[c] = advantages[c] / n_;
+    // into an own buffer first: Eigen's vectorised sums round by the output's alignment, and a
+    // copy's column of partials_ sits elsewhere for another number of ranks
+    piece_.resize(np);
+    policy->LogProbGradient(copies[c].obs, &ws_[c], copies[c].actions, weights_[c], piece_);
+    partials_.col(Index(c)) = piece_;
+  }
   g_.resize(np);
-  policy->LogProbGradient(obs, &ws_, actions, weights_, g_);
-  summary.surrogate_before = advantages.mean();
+  sum->Sum(partials_, g_);
+  summary.surrogate_before = Mean([&](size_t c, Vec& out) { out = advantages[c]; });
 
   // natural direction by CG on (F + damping I) s = g
   stepdir_.resize(np);
   nn::LinearOperator fvp = [&](const Eigen::Ref<const Vec>& v, Eigen::Ref<Vec> y) {
-    policy->FisherVectorProduct(obs, &ws_, v, options_.cg_damping, y);
+    for (size_t c = 0; c < pieces; ++c) {
+      policy->FisherDataTerm(copies[c].obs, &ws_[c], v, n_, piece_);
+      partials_.col(Index(c)) = piece_;
+    }
+    sum->Sum(partials_, y);
+    policy->FinishFisherVectorProduct(v, options_.cg_damping, y);
   };
   summary.cg = nn::ConjugateGradient(fvp, g_, options_.cg_iters, /*residual_tol=*/1e-10, stepdir_, &cg_ws_);
 
@@ -46,9 +86,11 @@ TrpoStepSummary TrpoUpdater::Step(const Eigen::Ref<const Mat>& obs, const Eigen:
     trial_ = *policy;
     auto neg_surrogate = [&](const Eigen::Ref<const Vec>& theta) {
       trial_.SetParams(theta);
-      trial_.Forward(obs, &trial_ws_);
-      trial_.LogProb(trial_ws_.dist, actions, logp_);
-      return -((logp_ - logp_old_).array().exp() * advantages.array()).mean();
+      return -Mean([&](size_t c, Vec& out) {
+        trial_.Forward(copies[c].obs, &trial_ws_[c]);
+        trial_.LogProb(trial_ws_[c].dist, copies[c].actions, logp_[c]);
+        out = (logp_[c] - logp_old_[c]).array().exp() * advantages[c].array();
+      });
     };
     const double f0 = -summary.surrogate_before;
     const nn::LineSearchResult ls = nn::BacktrackingLineSearch(
@@ -64,13 +106,22 @@ TrpoStepSummary TrpoUpdater::Step(const Eigen::Ref<const Mat>& obs, const Eigen:
 
   // diagnostics of the new policy: mean KL(old, new) and entropy, on the forward pass already done at
   // its parameters: the accepted trial of the line search, or the old policy's when no step was taken
-  const Mat& new_dist = summary.accepted ? trial_ws_.dist : ws_.dist;
-  scratch_.resize(n);
-  policy->Kl(old_dist, new_dist, scratch_);
-  summary.kl = scratch_.mean();
-  policy->Entropy(new_dist, scratch_);
-  summary.entropy = scratch_.mean();
+  auto new_dist = [&](size_t c) -> const Mat& { return summary.accepted ? trial_ws_[c].dist : ws_[c].dist; };
+  summary.kl = Mean([&](size_t c, Vec& out) { policy->Kl(copies[c].dist, new_dist(c), out); });
+  summary.entropy = Mean([&](size_t c, Vec& out) { policy->Entropy(new_dist(c), out); });
   return summary;
+}
+
+TrpoStepSummary TrpoUpdater::Step(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const Mat>& actions,
+                                  const Eigen::Ref<const Mat>& old_dist, const Eigen::Ref<const Vec>& advantages,
+                                  nn::Policy* policy) {
+  std::vector<Batch> one(1);
+  one[0].obs = obs;
+  one[0].actions = actions;
+  one[0].dist = old_dist;
+  one[0].rewards = Vec::Zero(obs.cols());  // sizes the piece
+  CopySum serial(&SerialComm(), 1);
+  return Step(one, {Vec(advantages)}, &serial, policy);
 }
 
 }  // namespace thor::algos

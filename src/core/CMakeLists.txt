@@ -1,5 +1,6 @@
 target_sources(thor PRIVATE
   check.cc
+  comm.cc
   config_fields.cc
   data_files.cc
   file_io.cc
@@ -12,3 +13,11 @@ target_sources(thor PRIVATE
   run_dir.cc
   stats.cc
 )
+# the MPI communicator only when the build has MPI; nothing above core/comm.cc sees mpi.h
+if(THOR_HAVE_MPI)
+  target_sources(thor PRIVATE comm_mpi.cc)
+  target_link_libraries(thor PRIVATE MPI::MPI_C)
+  set_source_files_properties(comm.cc TARGET_DIRECTORY thor PROPERTIES COMPILE_DEFINITIONS THOR_HAVE_MPI=1)
+else()
+  set_source_files_properties(comm.cc TARGET_DIRECTORY thor PROPERTIES COMPILE_DEFINITIONS THOR_HAVE_MPI=0)
+endif()

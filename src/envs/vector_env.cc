@@ -21,6 +21,7 @@ struct VectorEnv::Impl {
   std::vector<uint8_t> terminated, truncated;
   std::vector<int> time_steps;
   bool was_reset = false;
+  int first_copy = 0;
 
   // the job of the current round, read by the workers
   Job job = Job::kNone;
@@ -46,7 +47,7 @@ struct VectorEnv::Impl {
   }
 
   void ResetCopy(int i) {
-    envs[i]->Reset(DeriveSeed(reset_seed, static_cast<uint64_t>(i)), observations.col(i));
+    envs[i]->Reset(DeriveSeed(reset_seed, static_cast<uint64_t>(first_copy + i)), observations.col(i));
     final_observations.col(i) = observations.col(i);
     rewards[i] = 0.0;
     terminated[i] = 0;
@@ -104,10 +105,12 @@ struct VectorEnv::Impl {
   }
 };
 
-VectorEnv::VectorEnv(const Factory& factory, int num_envs, int num_threads)
+VectorEnv::VectorEnv(const Factory& factory, int num_envs, int num_threads, int first_copy)
     : impl_(std::make_unique<Impl>()) {
   THOR_CHECK_GT(num_envs, 0);
+  THOR_CHECK_GE(first_copy, 0);
   Impl& m = *impl_;
+  m.first_copy = first_copy;
   for (int i = 0; i < num_envs; ++i) {
     m.envs.push_back(factory());
     THOR_CHECK(m.envs.back() != nullptr);

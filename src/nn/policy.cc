@@ -186,6 +186,12 @@ void Policy::KlGradient(const Eigen::Ref<const Mat>& obs, PolicyWorkspace* ws, c
 
 void Policy::FisherVectorProduct(const Eigen::Ref<const Mat>& obs, PolicyWorkspace* ws,
                                  const Eigen::Ref<const Vec>& v, double damping, Eigen::Ref<Vec> out) const {
+  FisherDataTerm(obs, ws, v, double(obs.cols()), out);
+  FinishFisherVectorProduct(v, damping, out);
+}
+
+void Policy::FisherDataTerm(const Eigen::Ref<const Mat>& obs, PolicyWorkspace* ws, const Eigen::Ref<const Vec>& v,
+                            double count, Eigen::Ref<Vec> out) const {
   const Index n = obs.cols();
   const Index d = action_size();
   const Index np = net_.num_params();
@@ -202,15 +208,19 @@ void Policy::FisherVectorProduct(const Eigen::Ref<const Mat>& obs, PolicyWorkspa
     }
     for (Index j = 0; j < n; ++j) {
       const double pt = (ws->prob.col(j).array() * ws->tangent.col(j).array()).sum();
-      ws->grad_out.col(j).array() = ws->prob.col(j).array() * (ws->tangent.col(j).array() - pt) / double(n);
+      ws->grad_out.col(j).array() = ws->prob.col(j).array() * (ws->tangent.col(j).array() - pt) / count;
     }
   } else {
-    // M = diag(1 / sigma^2) in the mean; 2 per log-std entry
-    for (Index i = 0; i < d; ++i) ws->grad_out.row(i) = ws->tangent.row(i) * (std::exp(-2 * log_std_[i]) / double(n));
+    // M = diag(1 / sigma^2) in the mean; 2 per log-std entry (FinishFisherVectorProduct)
+    for (Index i = 0; i < d; ++i) ws->grad_out.row(i) = ws->tangent.row(i) * (std::exp(-2 * log_std_[i]) / count);
   }
-  // J^T (M J v) + damping v
+  // J^T (M J v)
   net_.Backward(obs, &ws->net, ws->grad_out, out.head(np));
-  if (kind_ == PolicyKind::kGaussian) out.tail(d) = 2.0 * v.tail(d);
+  if (kind_ == PolicyKind::kGaussian) out.tail(d).setZero();
+}
+
+void Policy::FinishFisherVectorProduct(const Eigen::Ref<const Vec>& v, double damping, Eigen::Ref<Vec> out) const {
+  if (kind_ == PolicyKind::kGaussian) out.tail(action_size()) = 2.0 * v.tail(action_size());
   out += damping * v;
 }
 

@@ -168,8 +168,10 @@ TEST(PolicySearchTest, ShapedRewardsAndAdvantagesFollowTheOracle) {
   c.obs_clip = 0.5;  // filtered observations differ visibly from raw ones
   HandOracle oracle;
   PolicySearch search(c, BuiltinEnvFactory(c), &oracle);
-  Batch batch;
-  search.Collect(0, &batch);
+  Rollout rollout;
+  search.Collect(0, &rollout);
+  ASSERT_EQ(rollout.copies.size(), 1u);  // one env copy, one rank
+  const Batch& batch = rollout.copies[0];
   AdvantageTerms terms;
   search.ComputeAdvantages(batch, &terms);
   ASSERT_GT(batch.num_paths(), 1);

@@ -8,7 +8,9 @@
 #define THOR_ALGOS_ADVANTAGE_H_
 
 #include <string>
+#include <vector>
 
+#include "thor/algos/copy_sum.h"
 #include "thor/core/enum_names.h"
 #include "thor/core/types.h"
 
@@ -47,6 +49,9 @@ void TruncatedAdvantage(const Eigen::Ref<const Vec>& rewards, const Eigen::Ref<c
 // Shifts and scales `x` to mean 0 and standard deviation 1 (population std; unchanged scale if the
 // std is below 1e-8, so that a constant batch gives zeros rather than NaN).
 void Standardize(Eigen::Ref<Vec> x);
+// The same over a batch held in pieces (one per env copy of this rank); the mean and the std are
+// sums over every copy, added in copy order by `sum`.
+void Standardize(std::vector<Vec>* pieces, CopySum* sum);
 
 }  // namespace thor::algos
 

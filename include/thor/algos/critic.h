@@ -10,6 +10,7 @@
 
 #include <vector>
 
+#include "thor/algos/copy_sum.h"
 #include "thor/core/rng.h"
 #include "thor/core/types.h"
 #include "thor/nn/mlp.h"
@@ -46,11 +47,18 @@ class Critic {
   // Features [obs; t / H] (obs_dim + 1 rows).
   void Features(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const IVec>& time_steps, Mat* features) const;
   void Predict(const Eigen::Ref<const Mat>& features, Eigen::Ref<Vec> out);
-  // Fits to `targets` (mixed with the current predictions `current`, which are Predict(features)).
-  CriticFitSummary Fit(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& targets,
-                       const Eigen::Ref<const Vec>& current);
+  // Fits to `targets` (mixed with the current predictions `current`, which are Predict(features)) on
+  // a batch held in pieces, one per env copy of this rank (features[c], targets[c], current[c]);
+  // `sum` adds the pieces' terms of the loss and its gradient over all ranks in copy order.
+  CriticFitSummary Fit(const std::vector<Mat>& features, const std::vector<Vec>& targets,
+                       const std::vector<Vec>& current, CopySum* sum);
   // The fit's objective: MSE to the (already mixed) target y plus l2 * |p|^2, at parameters p, which
   // it leaves set in the network; writes the gradient to grad.
+  double Loss(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
+              Eigen::Ref<Vec> grad, CopySum* sum);
+  // The same on one piece on one rank.
+  CriticFitSummary Fit(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& targets,
+                       const Eigen::Ref<const Vec>& current);
   double Loss(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& y, const Eigen::Ref<const Vec>& p,
               Eigen::Ref<Vec> grad);
 
@@ -59,7 +67,11 @@ class Critic {
   nn::MlpWorkspace ws_;
   int horizon_ = 1;
   CriticOptions options_;
-  Mat grad_out_;
+  Mat grad_out_, partials_;
+  Vec total_, piece_;
+  // the loss with the batch's size n given
+  double Loss(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
+              Eigen::Ref<Vec> grad, CopySum* sum, double n);
 };
 
 }  // namespace thor::algos

@@ -11,6 +11,12 @@
 // one. A run is described by one resolved PolicySearchConfig (H and k explicit) that travels whole:
 // the CLI, a sweep's child runs and the library hand the same struct (or its JSON file) to
 // RunPolicySearch. Defaults are the TRPO-GAE code base's (spec §4); every one is a config key.
+//
+// Data-parallel over ranks (a Comm of size N, e.g. `mpirun -np N thor train`): the num_envs copies are
+// split over the ranks, each rank rolls out and differentiates its copies' episodes, and every sum over
+// the batch (gradient, Fisher-vector products, surrogate, KL, entropy, critic loss and gradient,
+// advantage and explained-variance moments, episode statistics) is a per-copy sum added in copy order
+// (CopySum), so the run's progress.csv is the same for every N; only rank 0 writes the run directory.
 #ifndef THOR_ALGOS_POLICY_SEARCH_H_
 #define THOR_ALGOS_POLICY_SEARCH_H_
 
@@ -176,6 +182,8 @@ struct IterationStats {
   int line_search_evals = 0;
   Index policy_columns = 0;  // columns the policy's forward pass ran on during the rollout
   double rollout_s = 0, advantage_s = 0, critic_s = 0, policy_s = 0;
+  double env_s = 0;   // of rollout_s: stepping this rank's env copies
+  double comm_s = 0;  // exchanges and reductions between ranks (inside the other phases)
 
   // The progress.csv columns, namespaced (rollout/, train/, time/), in order.
   template <class Self, class Field>
@@ -227,18 +235,20 @@ class PolicySearchImpl;
 class PolicySearch {
  public:
   // `make_env` builds each env copy (the config's horizon, when set, overrides the env's own);
-  // `oracle` may be null (V^e = 0) and must outlive the search. Throws thor::Error for an invalid
-  // config or an oracle of another observation dimension.
-  PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle);
+  // `oracle` may be null (V^e = 0) and must outlive the search; `comm` (null: one rank) splits the
+  // copies over ranks and must outlive it. Throws thor::Error for an invalid config, an oracle of
+  // another observation dimension or fewer copies than ranks.
+  PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
+               Comm* comm = nullptr);
   ~PolicySearch();
 
   // Alg. 1 line 4: whole episodes of the current stochastic policy, >= timesteps_per_batch steps.
-  void Collect(int iteration, Batch* batch);
-  // eq. 1 and the truncated GAE of `batch` with the current critic and oracle.
-  void ComputeAdvantages(const Batch& batch, AdvantageTerms* terms);
-  // Alg. 1 lines 5-8 on `batch`: advantages, critic refit on G, one TRPO step on the policy. Fills the
-  // train/ fields and advantage_s, critic_s, policy_s of `stats`.
-  void Update(const Batch& batch, IterationStats* stats);
+  void Collect(int iteration, Rollout* rollout);
+  // eq. 1 and the truncated GAE of one env copy's episodes with the current critic and oracle.
+  void ComputeAdvantages(const Batch& copy, AdvantageTerms* terms);
+  // Alg. 1 lines 5-8 on `rollout`: advantages, critic refit on G, one TRPO step on the policy. Fills
+  // the train/ fields and advantage_s, critic_s, policy_s of `stats`.
+  void Update(const Rollout& rollout, IterationStats* stats);
   // Collect then Update, with the rollout/ fields filled.
   IterationStats Iterate(int iteration);
 
@@ -269,11 +279,15 @@ struct RunOptions {
   // Called once when the run directory holds an unfinished run of the same config and the run
   // continues from its state.json at `iteration` (0-based, the next one to run).
   std::function<void(int iteration)> on_resume;
+  // The ranks the run is split over (null: one rank). Rank 0 reads and writes the run directory
+  // (and hands a resumed state to the others); the other ranks write nothing.
+  Comm* comm = nullptr;
 };
 
 struct RunResult {
   PolicySearchConfig config;  // resolved
-  std::vector<IterationStats> curve;  // every iteration, those before a resumption included
+  std::vector<IterationStats> curve;  // every iteration, those before a resumption included (on the
+                                      // other ranks than 0: this process's iterations only)
   int resumed_at = -1;                // the iteration the run resumed at (-1: started afresh)
   bool diverged = false;
   double wall_s = 0;

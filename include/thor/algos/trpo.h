@@ -3,9 +3,17 @@
 // the natural direction s = F^-1 g by conjugate gradient (F: Fisher-vector product of the mean KL plus
 // damping), scaled to the KL bound (full step s / sqrt(s'Fs / (2 max_kl))), then the backtracking line
 // search on L; the old parameters are kept when no fraction is accepted.
+//
+// The batch may be held in pieces, one per env copy (over ranks: this rank's copies): every mean over
+// the batch (L, g, the Fisher-vector products, the KL and entropy) is a sum of per-copy terms that
+// CopySum adds in copy order, so the step is the same for every number of ranks.
 #ifndef THOR_ALGOS_TRPO_H_
 #define THOR_ALGOS_TRPO_H_
 
+#include <vector>
+
+#include "thor/algos/copy_sum.h"
+#include "thor/algos/rollout.h"
 #include "thor/core/types.h"
 #include "thor/nn/optim.h"
 #include "thor/nn/policy.h"
@@ -35,16 +43,28 @@ struct TrpoStepSummary {
 class TrpoUpdater {
  public:
   explicit TrpoUpdater(const TrpoOptions& options) : options_(options) {}
+  // One step on the pieces copies[c] (obs, actions, dist) with their advantages[c].
+  TrpoStepSummary Step(const std::vector<Batch>& copies, const std::vector<Vec>& advantages, CopySum* sum,
+                       nn::Policy* policy);
+  // One step on one piece on one rank.
   TrpoStepSummary Step(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const Mat>& actions,
                        const Eigen::Ref<const Mat>& old_dist, const Eigen::Ref<const Vec>& advantages,
                        nn::Policy* policy);
 
  private:
+  // the mean over the batch of the per-sample values `f(c, out)` writes for piece c
+  template <class PerSample>
+  double Mean(PerSample&& f);
+
   TrpoOptions options_;
-  nn::PolicyWorkspace ws_, trial_ws_;
+  CopySum* sum_ = nullptr;
+  double n_ = 0;  // the batch's size
+  std::vector<nn::PolicyWorkspace> ws_, trial_ws_;  // per piece
+  std::vector<Vec> logp_old_, logp_, weights_, scratch_;
   nn::CgWorkspace cg_ws_;
   nn::Policy trial_;
-  Vec logp_old_, logp_, g_, stepdir_, fstep_, theta_, theta_new_, weights_, scratch_;
+  Mat partials_;  // per-piece terms of a sum in parameter space
+  Vec piece_, piece_sums_, g_, stepdir_, fstep_, theta_, theta_new_;
 };
 
 }  // namespace thor::algos

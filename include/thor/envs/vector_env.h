@@ -2,7 +2,8 @@
 // copy i terminates or truncates, its final observation is kept in final_observations() and the copy
 // is reset at once, so observations() always holds the observation to act on. Optionally steps the
 // copies over worker threads; results never depend on the thread count because each copy owns its
-// RNG stream (copy i is seeded with DeriveSeed(seed, i)).
+// RNG stream (copy i is seeded with DeriveSeed(seed, i)). A VectorEnv may hold copies first_copy ..
+// first_copy + N - 1 of a larger batch (one rank's share): each is seeded as it would be in the whole.
 #ifndef THOR_ENVS_VECTOR_ENV_H_
 #define THOR_ENVS_VECTOR_ENV_H_
 
@@ -20,13 +21,14 @@ class VectorEnv {
  public:
   using Factory = std::function<std::unique_ptr<Env>()>;
 
-  // `num_threads` <= 1 steps every copy in the calling thread.
-  VectorEnv(const Factory& factory, int num_envs, int num_threads = 1);
+  // `num_threads` <= 1 steps every copy in the calling thread; `first_copy` is the batch-wide index
+  // of copy 0.
+  VectorEnv(const Factory& factory, int num_envs, int num_threads = 1, int first_copy = 0);
   ~VectorEnv();
   VectorEnv(const VectorEnv&) = delete;
   VectorEnv& operator=(const VectorEnv&) = delete;
 
-  // Resets every copy; copy i uses seed DeriveSeed(seed, i).
+  // Resets every copy; copy i uses seed DeriveSeed(seed, first_copy + i).
   void Reset(uint64_t seed);
   // Steps copy i with column i of `actions` (act_dim x N); resets copies that ended.
   void Step(const Eigen::Ref<const Mat>& actions);

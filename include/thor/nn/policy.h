@@ -82,6 +82,14 @@ class Policy {
   //   out = H v + damping v, H the Hessian of mean_j KL(pi_current(.|s_j) || pi(.|s_j)) at pi = pi_current.
   void FisherVectorProduct(const Eigen::Ref<const Mat>& obs, PolicyWorkspace* ws, const Eigen::Ref<const Vec>& v,
                            double damping, Eigen::Ref<Vec> out) const;
+  // The product in two parts, for a batch held in pieces (one per env copy): the data term of the
+  // columns of `obs`, J^T M J v summed over them and divided by `count` (the whole batch's size), 0 in
+  // the log-std entries; then, once on the sum of the pieces, the terms that do not depend on the
+  // data: 2 v in the log-std entries (Gaussian) and damping v. FisherVectorProduct is the two on one
+  // piece with count = its columns.
+  void FisherDataTerm(const Eigen::Ref<const Mat>& obs, PolicyWorkspace* ws, const Eigen::Ref<const Vec>& v,
+                      double count, Eigen::Ref<Vec> out) const;
+  void FinishFisherVectorProduct(const Eigen::Ref<const Vec>& v, double damping, Eigen::Ref<Vec> out) const;
 
  private:
   PolicyKind kind_ = PolicyKind::kCategorical;
