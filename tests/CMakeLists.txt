@@ -14,6 +14,13 @@ target_include_directories(thor_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(thor_testing PUBLIC thor GTest::gtest PRIVATE thor_options)
 target_compile_definitions(thor_testing PUBLIC
   THOR_CLI_PATH="$<TARGET_FILE:thor_cli>")
+# the launcher of the tests over MPI ranks; without MPI they skip, saying so
+if(THOR_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(thor_testing PRIVATE THOR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+else()
+  target_compile_definitions(thor_testing PRIVATE THOR_MPIEXEC="")
+  message(STATUS "the tests over MPI ranks (mpi_*_test) will skip: no MPI in this build")
+endif()
 
 add_subdirectory(core)
 add_subdirectory(data)

@@ -8,6 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "thor/core/comm.h"
+#include "thor/core/error.h"
+
 namespace thor::testing {
 namespace {
 
@@ -28,10 +31,16 @@ std::string MakeTempDir(const std::string& prefix) {
   return made;
 }
 
-CliResult RunCli(const std::string& args) {
+CliResult RunCli(const std::string& args) { return RunCliOnRanks(1, args); }
+
+bool MpiRunAvailable() { return MpiBuilt() && std::string(THOR_MPIEXEC).size() > 0; }
+
+CliResult RunCliOnRanks(int ranks, const std::string& args) {
   const std::string dir = MakeTempDir("thor_cli_");
   const std::string out_path = dir + "/out", err_path = dir + "/err";
-  const std::string command = std::string(THOR_CLI_PATH) + " " + args + " </dev/null >" + out_path +
+  const std::string launcher =
+      ranks > 1 ? Str(THOR_MPIEXEC, " --allow-run-as-root --oversubscribe -np ", ranks, " ") : std::string();
+  const std::string command = launcher + std::string(THOR_CLI_PATH) + " " + args + " </dev/null >" + out_path +
                               " 2>" + err_path;
   const int status = std::system(command.c_str());
   CliResult result;

@@ -15,6 +15,11 @@ struct CliResult {
 // Runs `thor <args>` through /bin/sh (so `args` is shell syntax) and captures both streams.
 CliResult RunCli(const std::string& args);
 
+// `thor <args>` as `ranks` MPI ranks (mpirun --oversubscribe, as root too); ranks = 1 runs it plainly.
+CliResult RunCliOnRanks(int ranks, const std::string& args);
+// Whether the build has MPI and found mpirun (else the tests over ranks skip).
+bool MpiRunAvailable();
+
 // A fresh empty directory under the system's temp dir, removed by the caller if it likes.
 std::string MakeTempDir(const std::string& prefix);
 
