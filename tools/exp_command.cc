@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "thor/core/comm.h"
 #include "thor/core/data_files.h"
 #include "thor/core/error.h"
 #include "thor/core/json_config.h"
@@ -15,10 +16,17 @@
 namespace thor::cli {
 namespace {
 
+// Under mpirun or srun `--jobs` counts the runs at once on each rank, 1 unless given.
+int JobsPerRank(int jobs, bool given, const Comm& comm) { return comm.size() > 1 && !given ? 1 : jobs; }
+
+// Rank 0 speaks for a job over several ranks.
+MessageSink SinkOf(const Comm& comm) { return comm.rank() == 0 ? PrintLines() : MessageSink(); }
+
 struct SweepArgs {
   std::string config;
   int seeds = 0;
   int jobs = 2;
+  bool jobs_given = false;
   std::string out;
   std::string oracle;
   bool quick = false;
@@ -31,10 +39,12 @@ void RunSweepCommand(const SweepArgs& args) {
   const std::string out = !args.out.empty() ? args.out
                                             : Str("sweeps/", config.figure.empty() ? "sweep" : config.figure,
                                                   args.quick ? "-quick" : "");
+  Comm& comm = WorldComm();
   exp::SweepOptions options;
-  options.jobs = args.jobs;
-  options.show_progress = true;
-  exp::ExecuteSweep(config, out, args.oracle, seeds, options, PrintLines());
+  options.jobs = JobsPerRank(args.jobs, args.jobs_given, comm);
+  options.show_progress = comm.rank() == 0;
+  options.comm = &comm;
+  exp::ExecuteSweep(config, out, args.oracle, seeds, options, SinkOf(comm));
 }
 
 // `thor reproduce` and its older name `thor pipeline --task`: one figure's whole chain.
@@ -43,6 +53,7 @@ struct ReproduceArgs {
   std::string task;    // `thor pipeline --task`: mountaincar | sr-cartpole | acrobot500 | acrobot200
   int seeds = 0;
   int jobs = 2;
+  bool jobs_given = false;
   std::string out;
   bool quick = false;
   int iterations = 0;         // 0: the config's
@@ -79,14 +90,17 @@ void RunReproduce(const ReproduceArgs& args) {
     for (const std::string& assignment : args.set) ApplyOverride(&j["train"], assignment);
     config = exp::ExperimentConfig::FromJson(j, path + " (with the command's overrides)");
   }
+  Comm& comm = WorldComm();
   exp::ExperimentRunOptions run;
   run.dir = !args.out.empty() ? args.out : Str("results/", config.figure, args.quick ? "-quick" : "");
   run.seeds = args.seeds > 0 ? args.seeds : config.seeds;
-  run.jobs = args.jobs;
+  run.jobs = JobsPerRank(args.jobs, args.jobs_given, comm);
   run.command_line = CommandLine();
-  run.say = PrintLines();
-  run.show_progress = true;
+  run.say = SinkOf(comm);
+  run.show_progress = comm.rank() == 0;
+  run.comm = &comm;
   const std::string sweep_dir = exp::RunExperiment(config, run);
+  if (comm.rank() != 0) return;  // the figure and the report are written once
   const exp::FigurePaths paths = exp::PlotSweep(sweep_dir);
   const std::string report = exp::WriteReport(sweep_dir);
   std::printf("\n%s (%s, H = %d), %d seeds, %d iterations of >= %d steps\n", config.title.c_str(),
@@ -98,7 +112,10 @@ void RunReproduce(const ReproduceArgs& args) {
 // The options `thor reproduce` and `thor pipeline` share.
 void AddReproduceOptions(CLI::App* app, ReproduceArgs* args) {
   app->add_option("--seeds", args->seeds, "seeds per configuration (default: the config's)")->check(kCount);
-  app->add_option("--jobs", args->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
+  app->add_option("--jobs", args->jobs, "runs at once (per rank under mpirun: default 1)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str()
+      ->each([args](const std::string&) { args->jobs_given = true; });
   app->add_option("--iterations", args->iterations, "policy-search iterations (default: the config's)")->check(kCount);
   app->add_option("--batch", args->batch, "minimum steps per batch (default: the config's)")->check(kCount);
   app->add_option("--expert-iterations", args->expert_iterations, "expert TRPO iterations (default: the config's)")
@@ -133,7 +150,9 @@ void AddExperimentCommands(CLI::App& app) {
   CLI::App* sweep = app.add_subcommand("sweep", "Run every (configuration, seed) of an experiment config, resumably");
   sweep->add_option("config", args->config, "experiment config (configs/fig*.json)")->required()->check(CLI::ExistingFile);
   sweep->add_option("--seeds", args->seeds, "number of seeds (default: the config's)")->check(kCount);
-  sweep->add_option("--jobs", args->jobs, "runs at once")->check(CLI::Range(1, 256));
+  sweep->add_option("--jobs", args->jobs, "runs at once (per rank under mpirun: default 1)")
+      ->check(CLI::Range(1, 256))
+      ->each([args](const std::string&) { args->jobs_given = true; });
   sweep->add_option("--out", args->out, "sweep directory (default sweeps/<figure>)");
   sweep->add_option("--oracle", args->oracle, "oracle file for the THOR runs");
   sweep->add_flag("--quick", args->quick, "apply the config's `quick` overrides");

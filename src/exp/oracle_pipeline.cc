@@ -275,16 +275,21 @@ Json OracleAccuracySummary(const std::string& oracle_path) {
 
 std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOptions& options) {
   const std::string sweep_dir = options.dir + "/sweep";
-  std::string oracle;
-  if (!config.k_values.empty()) oracle = PrepareOracle(config, options.dir + "/oracle", options.command_line, options.say);
-  if (!oracle.empty()) {
-    // the report reads the oracle's accuracy from the sweep directory
-    MakeDirs(sweep_dir);
-    WriteFileAtomic(sweep_dir + "/oracle_accuracy.json", OracleAccuracySummary(oracle).dump(2) + "\n");
-  }
+  Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
+  const std::string oracle = OnRankZero(comm, [&] {
+    std::string path;
+    if (!config.k_values.empty()) path = PrepareOracle(config, options.dir + "/oracle", options.command_line, options.say);
+    if (!path.empty()) {
+      // the report reads the oracle's accuracy from the sweep directory
+      MakeDirs(sweep_dir);
+      WriteFileAtomic(sweep_dir + "/oracle_accuracy.json", OracleAccuracySummary(path).dump(2) + "\n");
+    }
+    return path;
+  });
   SweepOptions sweep;
   sweep.jobs = options.jobs;
   sweep.show_progress = options.show_progress;
+  sweep.comm = &comm;
   ExecuteSweep(config, sweep_dir, oracle, options.seeds, sweep, options.say);
   return sweep_dir;
 }

@@ -7,10 +7,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <thread>
 
+#include "thor/core/check.h"
 #include "thor/core/data_files.h"
 #include "thor/core/file_io.h"
 #include "thor/core/progress.h"
@@ -18,6 +22,16 @@
 
 namespace thor::exp {
 namespace {
+
+// This process's environment plus THOR_SERIAL=1: a run started by a rank of an MPI job is a run of
+// its own, not another rank (it would find the launcher's variables).
+std::vector<std::string> ChildEnvironment() {
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e)
+    if (std::strncmp(*e, "THOR_SERIAL=", 12) != 0) env.emplace_back(*e);
+  env.emplace_back("THOR_SERIAL=1");
+  return env;
+}
 
 // Writes the run's config into its directory and starts `thor train --config` on it, with stdout and
 // stderr sent to <dir>/log.txt; the child dies with us.
@@ -27,6 +41,15 @@ pid_t Launch(const std::string& binary, const RunSpec& run) {
   WriteFileAtomic(config_file, run.config.ToJson().dump(2) + "\n");
   const std::vector<std::string> args = {"train", "--config", config_file, "--out", run.dir, "--quiet"};
   const std::string log = run.dir + "/log.txt";
+  // built before fork: the child only redirects and execs
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(binary.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const std::vector<std::string> env = ChildEnvironment();
+  std::vector<char*> envp;
+  for (const std::string& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw Error("fork failed while starting a sweep run");
@@ -42,11 +65,7 @@ pid_t Launch(const std::string& binary, const RunSpec& run) {
     }
     const int null_fd = ::open("/dev/null", O_RDONLY);
     if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(binary.c_str()));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
+    ::execve(binary.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }
   return pid;
@@ -121,67 +140,234 @@ std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config) {
   return runs;
 }
 
-SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& options) {
-  if (options.jobs < 1) throw Error(Str("--jobs must be >= 1, got ", options.jobs));
-  const std::string binary = options.thor_binary.empty() ? SelfExecutable() : options.thor_binary;
-  SweepOutcome outcome;
-  std::vector<const RunSpec*> todo;
-  for (const RunSpec& run : runs) {
+namespace {
+
+// The messages between a sweep's ranks: {kind, run index, ok}.
+enum Message : int64_t { kAsk = 1, kRun, kNoMore, kDone, kBye, kGo };
+
+// The runs still to do, as indices into `runs`: finished runs are kept (counted as skipped); an
+// interrupted run with a saved state resumes from it (thor train does); anything else an
+// interrupted run left behind is not a result: it is cleared and started again.
+std::vector<size_t> PrepareRuns(const std::vector<RunSpec>& runs, SweepOutcome* outcome) {
+  std::vector<size_t> todo;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const RunSpec& run = runs[i];
     if (RunDir::IsFinished(run.dir)) {
-      ++outcome.skipped;
+      ++outcome->skipped;
       continue;
     }
-    // an interrupted run with a saved state resumes from it (thor train does); anything else an
-    // interrupted run left behind is not a result: start it again from scratch
     if (!FileExists(run.dir + "/state.json")) {
       std::error_code ec;
       std::filesystem::remove_all(run.dir, ec);
     }
-    todo.push_back(&run);
+    todo.push_back(i);
+  }
+  return todo;
+}
+
+void Record(const RunSpec& run, bool exited_ok, SweepOutcome* outcome) {
+  if (exited_ok && RunDir::IsFinished(run.dir)) {
+    ++outcome->completed;
+  } else {
+    ++outcome->failed;
+    outcome->failed_dirs.push_back(run.dir);
+  }
+}
+
+// The run processes of one rank.
+class Children {
+ public:
+  Children(const std::string& binary, const std::vector<RunSpec>& runs) : binary_(binary), runs_(runs) {}
+  int running() const { return int(running_.size()); }
+  void Start(size_t index) { running_[Launch(binary_, runs_[index])] = index; }
+  // The next finished run (its index and whether it exited with 0), waiting for one when `wait`;
+  // false when none has finished.
+  bool Reap(bool wait, size_t* index, bool* ok) {
+    while (!running_.empty()) {
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, wait ? 0 : WNOHANG);
+      if (pid == 0) return false;
+      if (pid < 0) {
+        if (errno == EINTR) continue;
+        return false;
+      }
+      auto it = running_.find(pid);
+      if (it == running_.end()) continue;
+      *index = it->second;
+      *ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      running_.erase(it);
+      return true;
+    }
+    return false;
   }
 
+ private:
+  std::string binary_;
+  const std::vector<RunSpec>& runs_;
+  std::map<pid_t, size_t> running_;
+};
+
+constexpr auto kPoll = std::chrono::milliseconds(20);
+
+// Rank 0 over MPI ranks: prepares the runs, hands them out on request, runs its own share, and
+// collects every rank's outcomes.
+SweepOutcome DispatchRuns(const std::vector<RunSpec>& runs, const SweepOptions& options, const std::string& binary) {
+  Comm& comm = *options.comm;
+  SweepOutcome outcome;
+  const std::vector<size_t> todo = PrepareRuns(runs, &outcome);
   ProgressLine progress(static_cast<long>(todo.size()), options.show_progress && ::isatty(STDERR_FILENO) == 1);
-  std::map<pid_t, const RunSpec*> running;
+  Children children(binary, runs);
   size_t next = 0;
-  long done = 0;
+  long done = 0, remote = 0;
+  int byes = 0;
   auto draw = [&] {
-    progress.Update(done, Str("runs: ", outcome.skipped, " kept, ", done, " done, ", running.size(),
-                              " running, ", todo.size() - next, " waiting"));
+    progress.Update(done, Str("runs over ", comm.size(), " ranks: ", outcome.skipped, " kept, ", done, " done, ",
+                              children.running() + remote, " running, ", todo.size() - next, " waiting"));
   };
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < options.jobs) {
-      running[Launch(binary, *todo[next])] = todo[next];
-      ++next;
+  while (next < todo.size() || children.running() > 0 || byes < comm.size() - 1) {
+    while (next < todo.size() && children.running() < options.jobs) children.Start(todo[next++]);
+    // the other ranks' requests and reports
+    std::vector<int64_t> message;
+    int source = 0;
+    bool busy = false;
+    while (comm.Receive(&message, &source, /*wait=*/false)) {
+      busy = true;
+      THOR_CHECK(!message.empty());
+      if (message[0] == kAsk) {
+        if (next < todo.size()) {
+          comm.Send(source, {kRun, int64_t(todo[next++])});
+          ++remote;
+        } else {
+          comm.Send(source, {kNoMore});
+        }
+      } else if (message[0] == kDone) {
+        THOR_CHECK_EQ(message.size(), 3u);
+        Record(runs[size_t(message[1])], message[2] != 0, &outcome);
+        --remote;
+        ++done;
+      } else {
+        THOR_CHECK_EQ(message[0], kBye);
+        ++byes;
+      }
+    }
+    size_t index = 0;
+    bool ok = false;
+    while (children.Reap(/*wait=*/false, &index, &ok)) {
+      busy = true;
+      Record(runs[index], ok, &outcome);
+      ++done;
     }
     draw();
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const RunSpec* run = it->second;
-    running.erase(it);
-    ++done;
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && RunDir::IsFinished(run->dir)) {
-      ++outcome.completed;
-    } else {
-      ++outcome.failed;
-      outcome.failed_dirs.push_back(run->dir);
-    }
+    if (!busy) std::this_thread::sleep_for(kPoll);
   }
   progress.Finish();
   return outcome;
 }
 
+// A rank other than 0: asks for a run whenever it has a free slot, runs it, reports it, until rank
+// 0 has no more.
+SweepOutcome WorkOnRuns(const std::vector<RunSpec>& runs, const SweepOptions& options, const std::string& binary) {
+  Comm& comm = *options.comm;
+  SweepOutcome outcome;
+  Children children(binary, runs);
+  int asking = 0;
+  bool no_more = false;
+  while (!no_more || children.running() > 0 || asking > 0) {
+    while (!no_more && children.running() + asking < options.jobs) {
+      comm.Send(0, {kAsk});
+      ++asking;
+    }
+    std::vector<int64_t> message;
+    int source = 0;
+    bool busy = false;
+    while (asking > 0 && comm.Receive(&message, &source, /*wait=*/false)) {
+      busy = true;
+      --asking;
+      if (message[0] == kRun) {
+        children.Start(size_t(message[1]));
+      } else {
+        THOR_CHECK_EQ(message[0], kNoMore);
+        no_more = true;
+      }
+    }
+    size_t index = 0;
+    bool ok = false;
+    while (children.Reap(/*wait=*/false, &index, &ok)) {
+      busy = true;
+      Record(runs[index], ok, &outcome);
+      comm.Send(0, {kDone, int64_t(index), ok ? 1 : 0});
+    }
+    if (!busy) std::this_thread::sleep_for(kPoll);
+  }
+  comm.Send(0, {kBye});
+  return outcome;
+}
+
+}  // namespace
+
+SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& options) {
+  if (options.jobs < 1) throw Error(Str("--jobs must be >= 1, got ", options.jobs));
+  const std::string binary = options.thor_binary.empty() ? SelfExecutable() : options.thor_binary;
+  if (options.comm != nullptr && options.comm->size() > 1)
+    return options.comm->rank() == 0 ? DispatchRuns(runs, options, binary) : WorkOnRuns(runs, options, binary);
+  SweepOutcome outcome;
+  const std::vector<size_t> todo = PrepareRuns(runs, &outcome);
+  ProgressLine progress(static_cast<long>(todo.size()), options.show_progress && ::isatty(STDERR_FILENO) == 1);
+  Children children(binary, runs);
+  size_t next = 0;
+  long done = 0;
+  auto draw = [&] {
+    progress.Update(done, Str("runs: ", outcome.skipped, " kept, ", done, " done, ", children.running(),
+                              " running, ", todo.size() - next, " waiting"));
+  };
+  while (next < todo.size() || children.running() > 0) {
+    while (next < todo.size() && children.running() < options.jobs) children.Start(todo[next++]);
+    draw();
+    size_t index = 0;
+    bool ok = false;
+    if (!children.Reap(/*wait=*/true, &index, &ok)) break;
+    Record(runs[index], ok, &outcome);
+    ++done;
+  }
+  progress.Finish();
+  return outcome;
+}
+
+std::string OnRankZero(Comm& comm, const std::function<std::string()>& work) {
+  std::string result;
+  if (comm.rank() == 0) {
+    try {
+      result = Str('R', work());
+    } catch (const Error& e) {
+      result = Str('E', e.what());
+    }
+    for (int r = 1; r < comm.size(); ++r) comm.Send(r, {kGo});
+  } else {
+    std::vector<int64_t> message;
+    int source = 0;
+    while (!comm.Receive(&message, &source, /*wait=*/false)) std::this_thread::sleep_for(kPoll);
+    THOR_CHECK(message.size() == 1 && message[0] == kGo && source == 0);
+  }
+  comm.Broadcast(&result);
+  if (result[0] == 'E') throw Error(result.substr(1));
+  return result.substr(1);
+}
+
 void ExecuteSweep(const ExperimentConfig& config, const std::string& sweep_dir, const std::string& oracle_path,
                   int seeds, const SweepOptions& options, const MessageSink& say) {
   const std::vector<RunSpec> runs = PlanSweep(config, sweep_dir, oracle_path, seeds);
-  WritePlan(config, runs, sweep_dir);
+  Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
+  // rank 0 writes the plan and speaks; the others only run what it hands them
+  OnRankZero(comm, [&] {
+    WritePlan(config, runs, sweep_dir);
+    return std::string();
+  });
+  if (comm.rank() != 0) {
+    RunSweep(runs, options);
+    return;
+  }
   Say(say, Str(config.figure, ": ", runs.size(), " runs (", seeds, " seeds) in ", sweep_dir, ", ", options.jobs,
-               " at a time"));
+               " at a time", comm.size() > 1 ? Str(" on each of ", comm.size(), " ranks") : std::string()));
   const SweepOutcome outcome = RunSweep(runs, options);
   Say(say, Str(config.figure, ": ", outcome.skipped, " runs kept, ", outcome.completed, " finished now, ",
                outcome.failed, " failed"));

@@ -35,13 +35,16 @@ CliResult RunCli(const std::string& args) { return RunCliOnRanks(1, args); }
 
 bool MpiRunAvailable() { return MpiBuilt() && std::string(THOR_MPIEXEC).size() > 0; }
 
+std::string CliCommand(int ranks, const std::string& args) {
+  const std::string launcher =
+      ranks > 1 ? Str(THOR_MPIEXEC, " --allow-run-as-root --oversubscribe -np ", ranks, " ") : std::string();
+  return launcher + THOR_CLI_PATH + " " + args;
+}
+
 CliResult RunCliOnRanks(int ranks, const std::string& args) {
   const std::string dir = MakeTempDir("thor_cli_");
   const std::string out_path = dir + "/out", err_path = dir + "/err";
-  const std::string launcher =
-      ranks > 1 ? Str(THOR_MPIEXEC, " --allow-run-as-root --oversubscribe -np ", ranks, " ") : std::string();
-  const std::string command = launcher + std::string(THOR_CLI_PATH) + " " + args + " </dev/null >" + out_path +
-                              " 2>" + err_path;
+  const std::string command = CliCommand(ranks, args) + " </dev/null >" + out_path + " 2>" + err_path;
   const int status = std::system(command.c_str());
   CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

@@ -17,6 +17,8 @@ CliResult RunCli(const std::string& args);
 
 // `thor <args>` as `ranks` MPI ranks (mpirun --oversubscribe, as root too); ranks = 1 runs it plainly.
 CliResult RunCliOnRanks(int ranks, const std::string& args);
+// The shell command of `thor <args>` on `ranks` ranks.
+std::string CliCommand(int ranks, const std::string& args);
 // Whether the build has MPI and found mpirun (else the tests over ranks skip).
 bool MpiRunAvailable();
 

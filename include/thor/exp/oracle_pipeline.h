@@ -12,6 +12,7 @@
 
 #include "thor/algos/oracle_fit.h"
 #include "thor/algos/policy_search.h"
+#include "thor/core/comm.h"
 #include "thor/core/json_config.h"
 #include "thor/core/messages.h"
 #include "thor/data/minari.h"
@@ -84,9 +85,11 @@ struct ExperimentRunOptions {
   std::string command_line;  // recorded in the artifacts
   MessageSink say;           // one line per step of the pipeline and the sweep
   bool show_progress = false;  // the sweep's progress line on stderr, when it is a terminal
+  Comm* comm = nullptr;        // MPI ranks: rank 0 prepares the oracle, then the sweep spreads over them
 };
 
-// PrepareOracle (when the config has k values), then the resumable sweep; returns the sweep dir.
+// PrepareOracle (when the config has k values; on rank 0 while the other ranks wait), then the
+// resumable sweep (over the ranks of options.comm); returns the sweep dir.
 // Throws thor::Error if any run failed.
 std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOptions& options);
 

@@ -1,0 +1,150 @@
+// Sweeps over MPI ranks (`mpirun -np N thor sweep`): the same run directories as one process
+// running one run at a time, each run run once; and a job killed mid-sweep (one rank SIGKILLed,
+// which ends the job) resumes to the same results. Skipped, saying so, when the build has no MPI.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "testing/run_cli.h"
+#include "testing/run_files.h"
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/run_dir.h"
+
+namespace thor::exp {
+namespace {
+
+#define THOR_SKIP_WITHOUT_MPI()                                                                        \
+  if (!testing::MpiRunAvailable())                                                                     \
+  GTEST_SKIP() << "this build has no MPI (configure with -DTHOR_MPI=ON after installing libopenmpi-dev)"
+
+// A TRPO-GAE experiment of `seeds` small CartPole runs of `iterations` iterations.
+std::string WriteConfig(const std::string& root, int iterations) {
+  const std::string path = root + "/experiment.json";
+  WriteFileAtomic(path, Str(R"({"figure": "mpi", "title": "sweep over ranks", "env": "CartPole-v1", "horizon": 100,
+    "k_values": [], "baselines": ["trpo"], "batch": 300, "iterations": )",
+                            iterations, R"(, "seeds": 6,
+    "train": {"policy_hidden": [16, 16], "critic_hidden": [16, 16]}})"));
+  return path;
+}
+
+std::vector<std::string> RunNames(const std::string& sweep_dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(sweep_dir + "/runs")) names.push_back(e.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// Every run of `a` and `b` finished with the same progress (but for the wall clock) and policy.
+void ExpectSameRuns(const std::string& a, const std::string& b) {
+  const std::vector<std::string> names = RunNames(a);
+  ASSERT_EQ(names.size(), 6u);
+  EXPECT_EQ(RunNames(b), names);
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    EXPECT_TRUE(RunDir::IsFinished(b + "/runs/" + name));
+    EXPECT_EQ(testing::ProgressWithoutTime(b + "/runs/" + name), testing::ProgressWithoutTime(a + "/runs/" + name));
+    EXPECT_EQ(ReadFile(b + "/runs/" + name + "/policy.bin"), ReadFile(a + "/runs/" + name + "/policy.bin"));
+  }
+}
+
+int CountLines(const std::string& text) { return int(std::count(text.begin(), text.end(), '\n')); }
+
+TEST(MpiSweepTest, ThreeRanksGiveTheRunsOfOneJobAtATimeEachRunOnce) {
+  THOR_SKIP_WITHOUT_MPI();
+  const std::string root = testing::MakeTempDir("thor_mpi_sweep_");
+  const std::string config = WriteConfig(root, 4);
+  const testing::CliResult one = testing::RunCli("sweep " + config + " --jobs 1 --out " + root + "/one");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const testing::CliResult three = testing::RunCliOnRanks(3, "sweep " + config + " --out " + root + "/three");
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  // rank 0 alone speaks: the plan line and the outcome line
+  EXPECT_EQ(CountLines(three.out), 2) << three.out;
+  EXPECT_NE(three.out.find("on each of 3 ranks"), std::string::npos) << three.out;
+  ExpectSameRuns(root + "/one", root + "/three");
+  // each run ran once: its log holds the one line `thor train` prints at its end
+  for (const std::string& name : RunNames(root + "/three"))
+    EXPECT_EQ(CountLines(ReadFile(root + "/three/runs/" + name + "/log.txt")), 1) << name;
+  std::filesystem::remove_all(root);
+}
+
+// The pids of `parent`'s children (mpirun's ranks).
+std::vector<pid_t> ChildrenOf(pid_t parent) {
+  std::vector<pid_t> children;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const size_t close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    char state = 0;
+    int ppid = 0;
+    if (std::sscanf(line.c_str() + close + 1, " %c %d", &state, &ppid) == 2 && ppid == parent)
+      children.push_back(pid_t(std::stoi(name)));
+  }
+  return children;
+}
+
+int CountWith(const std::string& sweep_dir, const std::string& file) {
+  int n = 0;
+  if (!std::filesystem::exists(sweep_dir + "/runs")) return 0;
+  for (const auto& e : std::filesystem::directory_iterator(sweep_dir + "/runs"))
+    n += std::filesystem::exists(e.path() / file);
+  return n;
+}
+
+TEST(MpiSweepTest, SweepWithARankKilledMidRunResumesToTheSameResults) {
+  THOR_SKIP_WITHOUT_MPI();
+  const std::string root = testing::MakeTempDir("thor_mpi_sweep_kill_");
+  const std::string config = WriteConfig(root, 30);
+  const testing::CliResult one = testing::RunCli("sweep " + config + " --jobs 1 --out " + root + "/one");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+
+  // three ranks, one of them killed once some runs finished and others hold a saved state
+  const std::string killed = root + "/killed";
+  const std::string command = "exec " + testing::CliCommand(3, "sweep " + config + " --out " + killed) +
+                              " >" + root + "/first.out 2>&1";
+  const pid_t launcher = ::fork();
+  ASSERT_GE(launcher, 0);
+  if (launcher == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while ((CountWith(killed, "summary.json") < 1 || CountWith(killed, "state.json") < 1) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const std::vector<pid_t> ranks = ChildrenOf(launcher);
+  ASSERT_FALSE(ranks.empty());
+  ::kill(ranks.back(), SIGKILL);
+  int status = 0;
+  ::waitpid(launcher, &status, 0);
+  const int finished = CountWith(killed, "summary.json");
+  ASSERT_LT(finished, 6) << "the sweep finished before a rank was killed";
+  EXPECT_NE(WIFEXITED(status) ? WEXITSTATUS(status) : 1, 0) << "the job should fail when a rank dies";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // orphans would go on writing now
+  EXPECT_EQ(CountWith(killed, "summary.json"), finished) << "runs outlived the killed job";
+
+  // the same command again finishes the sweep: finished runs kept, interrupted ones resumed
+  const testing::CliResult again = testing::RunCliOnRanks(3, "sweep " + config + " --out " + killed);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find(Str(finished, " runs kept")), std::string::npos) << again.out;
+  ExpectSameRuns(root + "/one", killed);
+  // at least one run was interrupted with a saved state and continued from it
+  int resumed = 0;
+  for (const std::string& name : RunNames(killed))
+    resumed += ReadFile(killed + "/runs/" + name + "/log.txt").find("resuming the unfinished run") != std::string::npos;
+  EXPECT_GE(resumed, 1);
+  std::filesystem::remove_all(root);
+}
+
+}  // namespace
+}  // namespace thor::exp
