@@ -14,9 +14,12 @@ target_sources(thor PRIVATE
   stats.cc
 )
 # the MPI communicator only when the build has MPI; nothing above core/comm.cc sees mpi.h
+# (MPI's headers on comm_mpi.cc alone, so that the rest compiles as in a build without MPI)
 if(THOR_HAVE_MPI)
   target_sources(thor PRIVATE comm_mpi.cc)
-  target_link_libraries(thor PRIVATE MPI::MPI_C)
+  set_source_files_properties(comm_mpi.cc TARGET_DIRECTORY thor PROPERTIES
+                              INCLUDE_DIRECTORIES "${MPI_C_INCLUDE_DIRS}" COMPILE_OPTIONS "${MPI_C_COMPILE_OPTIONS}")
+  target_link_libraries(thor PRIVATE ${MPI_C_LIBRARIES})
   set_source_files_properties(comm.cc TARGET_DIRECTORY thor PROPERTIES COMPILE_DEFINITIONS THOR_HAVE_MPI=1)
 else()
   set_source_files_properties(comm.cc TARGET_DIRECTORY thor PROPERTIES COMPILE_DEFINITIONS THOR_HAVE_MPI=0)

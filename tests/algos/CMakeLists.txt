@@ -1,4 +1,4 @@
-thor_add_test(algos_test SOURCES advantage_test.cc LABELS unit)
+thor_add_test(algos_test SOURCES advantage_test.cc copy_sum_test.cc LABELS unit)
 thor_add_test(trpo_test SOURCES trpo_test.cc LABELS unit)
 thor_add_test(critic_test SOURCES critic_test.cc LABELS unit)
 thor_add_test(rollout_test SOURCES rollout_test.cc LABELS unit)
