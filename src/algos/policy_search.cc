@@ -318,7 +318,7 @@ class PolicySearchImpl {
     stats.ep_len_mean = double(stats.steps) / stats.ep_count;
     stats.policy_columns = collector->last_forward_columns();
     Update(rollout_, &stats);
-    stats.comm_s = sum->comm_seconds() - comm_before;
+    stats.comm_s = sum->comm_seconds() - comm_before + collector->last_comm_seconds();
     return stats;
   }
 

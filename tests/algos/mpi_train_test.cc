@@ -19,10 +19,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-#define THOR_SKIP_WITHOUT_MPI()                                                                        \
-  if (!testing::MpiRunAvailable())                                                                     \
-  GTEST_SKIP() << "this build has no MPI (configure with -DTHOR_MPI=ON after installing libopenmpi-dev)"
-
 // `args` trained on 1, 2 and 3 ranks in <root>/n1..n3: every run's progress and policy equal rank
 // count 1's.
 void ExpectSameRunOnEveryRankCount(const std::string& args, const std::string& root) {

@@ -20,10 +20,6 @@
 namespace thor::exp {
 namespace {
 
-#define THOR_SKIP_WITHOUT_MPI()                                                                        \
-  if (!testing::MpiRunAvailable())                                                                     \
-  GTEST_SKIP() << "this build has no MPI (configure with -DTHOR_MPI=ON after installing libopenmpi-dev)"
-
 // A TRPO-GAE experiment of `seeds` small CartPole runs of `iterations` iterations.
 std::string WriteConfig(const std::string& root, int iterations) {
   const std::string path = root + "/experiment.json";

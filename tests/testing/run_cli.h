@@ -21,6 +21,10 @@ CliResult RunCliOnRanks(int ranks, const std::string& args);
 std::string CliCommand(int ranks, const std::string& args);
 // Whether the build has MPI and found mpirun (else the tests over ranks skip).
 bool MpiRunAvailable();
+// In a test over MPI ranks: skips it, saying why, when MpiRunAvailable() is false.
+#define THOR_SKIP_WITHOUT_MPI()                                                                        \
+  if (!::thor::testing::MpiRunAvailable())                                                             \
+  GTEST_SKIP() << "this build has no MPI (configure with -DTHOR_MPI=ON after installing libopenmpi-dev)"
 
 // A fresh empty directory under the system's temp dir, removed by the caller if it likes.
 std::string MakeTempDir(const std::string& prefix);
