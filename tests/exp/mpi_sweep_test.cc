@@ -1,6 +1,7 @@
 // Sweeps over MPI ranks (`mpirun -np N thor sweep`): the same run directories as one process
-// running one run at a time, each run run once; and a job killed mid-sweep (one rank SIGKILLed,
-// which ends the job) resumes to the same results. Skipped, saying so, when the build has no MPI.
+// running one run at a time, each run run once; a job killed mid-sweep (one rank SIGKILLed, which
+// ends the job) resumes to the same results; `thor reproduce` on three ranks prepares the oracle once
+// and gives the chain of one process. Skipped, saying so, when the build has no MPI.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -15,6 +16,7 @@
 #include "testing/run_files.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
+#include "thor/core/json_config.h"
 #include "thor/core/run_dir.h"
 
 namespace thor::exp {
@@ -67,6 +69,35 @@ TEST(MpiSweepTest, ThreeRanksGiveTheRunsOfOneJobAtATimeEachRunOnce) {
   // each run ran once: its log holds the one line `thor train` prints at its end
   for (const std::string& name : RunNames(root + "/three"))
     EXPECT_EQ(CountLines(ReadFile(root + "/three/runs/" + name + "/log.txt")), 1) << name;
+  std::filesystem::remove_all(root);
+}
+
+TEST(MpiSweepTest, ReproduceOnThreeRanksGivesTheChainOfOneProcessWithOneFigure) {
+  THOR_SKIP_WITHOUT_MPI();
+  const std::string root = testing::MakeTempDir("thor_mpi_repro_");
+  WriteFileAtomic(root + "/tiny.json", R"({"figure": "tiny", "title": "tiny SR-CartPole", "env": "SR-CartPole",
+    "horizon": 50, "k_values": [1, 5], "baselines": ["trpo"], "batch": 300, "iterations": 3, "seeds": 2,
+    "train": {"policy_hidden": [8], "critic_hidden": [8]},
+    "oracle": {"expert_iterations": 2, "expert_batch": 300, "demo_steps": 300}})");
+  const testing::CliResult one = testing::RunCli("reproduce " + root + "/tiny.json --jobs 1 --out " + root + "/one");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const testing::CliResult three = testing::RunCliOnRanks(3, "reproduce " + root + "/tiny.json --out " + root + "/three");
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  // the oracle was prepared once, the same; the runs are the same; rank 0 alone printed the table
+  auto fitted = [&](const std::string& dir) {
+    Json oracle = ReadJsonFile(dir + "/oracle/oracle.json");
+    oracle.erase("meta");  // the command line and paths
+    oracle.erase("checksum");
+    return oracle;
+  };
+  EXPECT_TRUE(fitted(root + "/three") == fitted(root + "/one")) << "the oracles differ";
+  ExpectSameRuns(root + "/one/sweep", root + "/three/sweep");
+  EXPECT_TRUE(std::filesystem::exists(root + "/three/sweep/figure.png"));
+  EXPECT_NE(ReadFile(root + "/three/sweep/report.md").find("TRPO-GAE | 2 |"), std::string::npos);
+  size_t tables = 0;
+  for (size_t at = three.out.find("configuration"); at != std::string::npos; at = three.out.find("configuration", at + 1))
+    ++tables;
+  EXPECT_EQ(tables, 1u) << three.out;
   std::filesystem::remove_all(root);
 }
 
