@@ -168,8 +168,10 @@ TEST(PolicySearchTest, ShapedRewardsAndAdvantagesFollowTheOracle) {
   c.obs_clip = 0.5;  // filtered observations differ visibly from raw ones
   HandOracle oracle;
   PolicySearch search(c, BuiltinEnvFactory(c), &oracle);
-  Batch batch;
-  search.Collect(0, &batch);
+  Rollout rollout;
+  search.Collect(0, &rollout);
+  ASSERT_EQ(rollout.copies.size(), 1u);  // one env copy, one rank
+  const Batch& batch = rollout.copies[0];
   AdvantageTerms terms;
   search.ComputeAdvantages(batch, &terms);
   ASSERT_GT(batch.num_paths(), 1);
@@ -198,10 +200,15 @@ TEST(PolicySearchTest, ShapedRewardByWindowSplitsAtTheWindowStart) {
   Vec r(5);
   r << 1, 3, 10, 20, 60;
   double before = 0, last = 0;
-  ShapedRewardByWindow(t, r, /*window_start=*/8, &before, &last);  // H = 10, k = 2
+  const Vec sums = ShapedRewardWindowSums(t, r, /*window_start=*/8);  // H = 10, k = 2
+  EXPECT_EQ(sums, (Vec(4) << 14, 3, 80, 2).finished());
+  ShapedRewardWindowMeans(sums, &before, &last);
   EXPECT_DOUBLE_EQ(before, (1 + 3 + 10) / 3.0);
   EXPECT_DOUBLE_EQ(last, 40.0);
-  ShapedRewardByWindow(t, r, /*window_start=*/0, &before, &last);  // k = H: every step is in the window
+  // two pieces of a batch: their sums add up to the whole batch's
+  const Vec pieces = ShapedRewardWindowSums(t.head(3), r.head(3), 8) + ShapedRewardWindowSums(t.tail(2), r.tail(2), 8);
+  EXPECT_EQ(pieces, sums);
+  ShapedRewardWindowMeans(ShapedRewardWindowSums(t, r, /*window_start=*/0), &before, &last);  // k = H
   EXPECT_TRUE(std::isnan(before));
   EXPECT_DOUBLE_EQ(last, 94.0 / 5);
 }
