@@ -134,16 +134,21 @@ TEST(ResumeTest, RngStateRoundTrips) {
   EXPECT_THROW(b.RestoreState("1 2 three"), Error);
 }
 
+// A time-input oracle file of the fitted form for a task with 4 observations and horizon H.
+std::string SaveToyOracle(const std::string& path, const std::string& env, int horizon) {
+  nn::Mlp net(/*in_dim=*/5, {8}, /*out_dim=*/1);
+  Rng rng(3);
+  net.InitGlorot(rng, 1.0);
+  const MlpOracle oracle(net, Vec::Zero(5), Vec::Ones(5), /*target_mean=*/0.0, /*target_scale=*/1.0, horizon);
+  SaveOracle(path, oracle, env, 0.995, Json::object());
+  return path;
+}
+
 TEST(KillTest, TrpoAndThorRunsSurviveSigkill) {
   const std::string root = testing::MakeTempDir("thor_kill_");
   testing::ExpectKillsLeaveTheSameRun("--env CartPole-v1 --algo trpo --iters 12 --batch 1000 --hidden 16,16 --seed 2",
                              root + "/trpo", 6);
-  // THOR with a fitted-form oracle file of CartPole's shape
-  nn::Mlp net(/*in_dim=*/5, {8}, /*out_dim=*/1);
-  Rng rng(3);
-  net.InitGlorot(rng, 1.0);
-  const MlpOracle oracle(net, Vec::Zero(5), Vec::Ones(5), /*target_mean=*/0.0, /*target_scale=*/1.0, /*horizon=*/500);
-  SaveOracle(root + "/oracle.json", oracle, "CartPole-v1", 0.995, Json::object());
+  SaveToyOracle(root + "/oracle.json", "CartPole-v1", 500);
   testing::ExpectKillsLeaveTheSameRun("--env CartPole-v1 --algo thor --k 10 --oracle " + root + "/oracle.json" +
                                  " --iters 12 --batch 1000 --hidden 16,16 --seed 2",
                              root + "/thor", 6);
@@ -151,10 +156,14 @@ TEST(KillTest, TrpoAndThorRunsSurviveSigkill) {
 }
 
 #if THOR_WITH_MUJOCO
-TEST(KillTest, MujocoRunSurvivesSigkill) {
+TEST(KillTest, MujocoTrpoAndThorRunsSurviveSigkill) {
   const std::string root = testing::MakeTempDir("thor_kill_mj_");
   testing::ExpectKillsLeaveTheSameRun("--env InvertedPendulum-v4 --algo trpo --iters 8 --batch 1000 --hidden 16,16 --seed 1",
                              root + "/trpo", 5);
+  SaveToyOracle(root + "/oracle.json", "InvertedPendulum-v4", 1000);
+  testing::ExpectKillsLeaveTheSameRun("--env InvertedPendulum-v4 --algo thor --k 20 --oracle " + root + "/oracle.json" +
+                                          " --iters 8 --batch 1000 --hidden 16,16 --seed 1",
+                                      root + "/thor", 5);
   std::filesystem::remove_all(root);
 }
 #endif
