@@ -42,16 +42,26 @@ void RunDir::Finish(Json summary, const std::string& status) const {
   WriteFileAtomic(File("summary.json"), summary.dump(2) + "\n");
 }
 
-bool RunDir::IsFinished(const std::string& path) {
+namespace {
+
+// The status of a finished run's summary.json ("" when there is none or it does not parse).
+std::string SummaryStatus(const std::string& path) {
   const std::string file = path + "/summary.json";
-  if (!FileExists(file)) return false;
+  if (!FileExists(file)) return "";
   try {
-    const Json summary = ReadJsonFile(file);
-    const std::string status = summary.value("status", "");
-    return status == "complete" || status == "diverged";
+    return ReadJsonFile(file).value("status", "");
   } catch (const Error&) {
-    return false;
+    return "";
   }
 }
+
+}  // namespace
+
+bool RunDir::IsFinished(const std::string& path) {
+  const std::string status = SummaryStatus(path);
+  return status == "complete" || status == "diverged";
+}
+
+bool RunDir::IsDiverged(const std::string& path) { return SummaryStatus(path) == "diverged"; }
 
 }  // namespace thor

@@ -99,7 +99,7 @@ std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* miss
       if (missing) ++*missing;
       continue;
     }
-    if (ReadJsonFile(run.dir + "/summary.json").value("status", "") == "diverged") {
+    if (RunDir::IsDiverged(run.dir)) {
       ++groups[g].diverged;
       continue;
     }

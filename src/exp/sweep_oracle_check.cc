@@ -54,7 +54,7 @@ bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_
   std::set<std::string> done;
   for (const RunSpec& run : ReadPlan(sweep_dir)) {
     if (done.count(run.label) || !RunDir::IsFinished(run.dir) || !FileExists(run.dir + "/policy.bin")) continue;
-    if (ReadJsonFile(run.dir + "/summary.json").value("status", "") == "diverged") continue;
+    if (RunDir::IsDiverged(run.dir)) continue;
     done.insert(run.label);
     OracleCheckConfig c = base;
     c.policy = run.dir;

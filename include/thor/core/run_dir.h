@@ -27,6 +27,8 @@ class RunDir {
 
   // True when `path` holds a finished run (summary.json with status "complete" or "diverged").
   static bool IsFinished(const std::string& path);
+  // True when `path` holds a run that stopped on non-finite numbers (status "diverged").
+  static bool IsDiverged(const std::string& path);
 
  private:
   RunDir() = default;
