@@ -265,8 +265,8 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
                     [&] { TrainExpert(eo, command_line, say); });
   MakeUnlessStamped(say, FileExists(d.out), dir + "/demos.stamp.json", demos_stamp, "demonstrations " + d.out,
                     [&] { RecordDemos(d, command_line, say); });
-  MakeUnlessStamped(say, FileExists(oo.out), oracle_stamp_path, oracle_stamp, "oracle " + oo.out,
-                    [&] { FitOracleFile(oo, command_line, say); });
+  FitOracleFile(oo, command_line, say);  // a current oracle returned above
+  WriteStamp(oracle_stamp_path, oracle_stamp);
   return oo.out;
 }
 
