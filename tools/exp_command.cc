@@ -11,6 +11,7 @@
 #include "thor/exp/claims.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/experiment_config.h"
+#include "thor/exp/form_decision.h"
 #include "thor/exp/oracle_pipeline.h"
 #include "thor/exp/plot.h"
 #include "thor/exp/sweep.h"
@@ -162,6 +163,22 @@ void RunClaims(const std::vector<std::string>& dirs) {
   for (size_t i = 0; i < holds.size(); ++i) std::printf("  holds in %d of %zu: %s\n", holds[i], dirs.size(), ids[i].c_str());
 }
 
+// `thor compare-forms A B`: which oracle form the task's figure uses, from its sweeps with both.
+void RunCompareForms(const std::vector<std::string>& dirs, const std::string& json_path) {
+  const exp::FormDecision d = exp::DecideOracleForm(exp::LoadFormSweep(dirs[0]), exp::LoadFormSweep(dirs[1]));
+  const std::string md = exp::FormDecisionMarkdown(d);
+  const std::string json = exp::FormDecisionToJson(d).dump(2) + "\n";
+  // both sweeps' reports show the table that decided between them
+  for (const std::string& dir : {d.time_dir, d.stationary_dir}) {
+    WriteFileAtomic(dir + "/sweep/oracle_form.md", md);
+    WriteFileAtomic(dir + "/sweep/oracle_form.json", json);
+    exp::WriteReport(dir + "/sweep");
+  }
+  if (!json_path.empty()) WriteFileAtomic(json_path, json);
+  std::printf("%s\nwrote oracle_form.md and oracle_form.json into %s/sweep and %s/sweep, and their reports\n",
+              md.c_str(), d.time_dir.c_str(), d.stationary_dir.c_str());
+}
+
 }  // namespace
 
 void PrintSummaryTable(const std::string& sweep_dir) {
@@ -229,6 +246,17 @@ void AddExperimentCommands(CLI::App& app) {
   CLI::App* claims = app.add_subcommand("claims", "Decide the paper's claims on one or more sweeps (e.g. one figure at several seed offsets)");
   claims->add_option("dirs", *claim_dirs, "sweep directories or `thor reproduce` output directories")->required();
   claims->callback([claim_dirs] { RunClaims(*claim_dirs); });
+
+  auto form_dirs = std::make_shared<std::vector<std::string>>();
+  auto form_json = std::make_shared<std::string>();
+  CLI::App* forms = app.add_subcommand(
+      "compare-forms", "Choose a task's oracle form from its THOR sweeps with the time-input and the stationary oracle");
+  forms->add_option("dirs", *form_dirs, "the two `thor reproduce` output directories (e.g. docs/results/fig1d docs/results/fig1d-time)")
+      ->required()
+      ->expected(2)
+      ->check(CLI::ExistingDirectory);
+  forms->add_option("--json", *form_json, "also write the decision as JSON here");
+  forms->callback([form_dirs, form_json] { RunCompareForms(*form_dirs, *form_json); });
 
   auto report_dir = std::make_shared<std::string>();
   CLI::App* report = app.add_subcommand("report", "Write a sweep's Markdown report (figure and table)");

@@ -3,6 +3,7 @@ target_sources(thor PRIVATE
   curves.cc
   experiment_config.cc
   expert_rollout.cc
+  form_decision.cc
   learning_check.cc
   oracle_check.cc
   oracle_pipeline.cc

@@ -8,16 +8,6 @@
 namespace thor::exp {
 namespace {
 
-// Standard error of a group's mean from its population std over `n` runs (sample variance inside).
-double StandardError(double population_std, int n) {
-  return n > 1 ? population_std / std::sqrt(double(n - 1)) : std::nan("");
-}
-
-// Welch's standard error of mean(a) - mean(b).
-double DifferenceSe(double std_a, int n_a, double std_b, int n_b) {
-  return std::hypot(StandardError(std_a, n_a), StandardError(std_b, n_b));
-}
-
 std::string Describe(const GroupSummary& g, double mean, double std) {
   return Str(g.legend, " ", FormatFixed(mean, 2), " ± ", FormatFixed(std, 2), " (n = ", g.runs, ")");
 }
@@ -40,6 +30,14 @@ Claim Compare(std::string id, std::string statement, const GroupSummary* a, cons
 }
 
 }  // namespace
+
+double StandardError(double population_std, int n) {
+  return n > 1 ? population_std / std::sqrt(double(n - 1)) : std::nan("");
+}
+
+double DifferenceSe(double std_a, int n_a, double std_b, int n_b) {
+  return std::hypot(StandardError(std_a, n_a), StandardError(std_b, n_b));
+}
 
 std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
   const GroupSummary *trpo = nullptr, *aggrevated = nullptr, *shaping = nullptr;

@@ -77,6 +77,15 @@ double AreaUnderCurve(const Curve& curve) {
   return curve.reward.empty() ? std::nan("") : sum / static_cast<double>(curve.reward.size());
 }
 
+ShapedRewardMeans ShapedRewardOf(const GroupSummary& group) {
+  std::vector<double> last, before;
+  for (const Curve& c : group.curves) {
+    last.push_back(FiniteMean(c.shaped_last_k));
+    before.push_back(FiniteMean(c.shaped_before_last_k));
+  }
+  return {FiniteMean(last), FiniteMean(before)};
+}
+
 std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* missing) {
   const std::vector<RunSpec> runs = ReadPlan(sweep_dir);
   std::vector<GroupSummary> groups;

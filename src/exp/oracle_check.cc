@@ -444,7 +444,7 @@ Json OracleCheckReport::ToJson() const {
               {"env", env},
               {"value_env", value_env},
               {"policy", policy_desc},
-              {"oracle_form", time_input ? "time-input" : "stationary"},
+              {"oracle_form", algos::OracleFormName(time_input)},
               {"time_input", time_input},
               {"horizon", config.horizon},
               {"discount", discount},

@@ -98,13 +98,9 @@ std::string ShapedRewardSection(const std::vector<GroupSummary>& groups) {
             "and before them; – where no step got there.\n\n| configuration | last k steps | before |\n"
             "|---|---|---|\n";
     any = true;
-    std::vector<double> last, before;
-    for (const Curve& c : s.curves) {
-      last.push_back(FiniteMean(c.shaped_last_k));
-      before.push_back(FiniteMean(c.shaped_before_last_k));
-    }
+    const ShapedRewardMeans shaped = ShapedRewardOf(s);
     auto cell = [](double v) { return std::isfinite(v) ? FormatShort(v, 3) : std::string("–"); };
-    md << "| " << s.legend << " | " << cell(FiniteMean(last)) << " | " << cell(FiniteMean(before)) << " |\n";
+    md << "| " << s.legend << " | " << cell(shaped.last_k) << " | " << cell(shaped.before_last_k) << " |\n";
   }
   return md.str();
 }
@@ -159,6 +155,8 @@ std::string WriteReport(const std::string& sweep_dir) {
   md << "\nPer-seed curves: [curves.csv](curves.csv) (configuration, seed, iteration, reward).\n";
   md << ShapedRewardSection(groups);
   md << OracleCheckSection(sweep_dir);
+  // the table that chose the oracle's form, which `thor compare-forms` writes into both sweeps
+  if (FileExists(sweep_dir + "/oracle_form.md")) md << ReadFile(sweep_dir + "/oracle_form.md");
   const std::string oracle_file = sweep_dir + "/oracle_accuracy.json";
   if (FileExists(oracle_file)) {
     const Json accuracy = ReadJsonFile(oracle_file);

@@ -47,6 +47,9 @@ class MlpOracle final : public CostToGoOracle {
   bool time_input_ = true;
 };
 
+// The form's name as reports print it: "time-input" (V^e(s, t)) or "stationary" (V^e(s)).
+inline const char* OracleFormName(bool time_input) { return time_input ? "time-input" : "stationary"; }
+
 }  // namespace thor::algos
 
 #endif  // THOR_ALGOS_MLP_ORACLE_H_

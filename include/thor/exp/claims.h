@@ -23,6 +23,12 @@ struct Claim {
   std::string evidence;      // the numbers that decided it
 };
 
+// Standard error of a group's mean from its population std over `n` runs (sample variance inside;
+// NaN for one run).
+double StandardError(double population_std, int n);
+// Welch's standard error of mean(a) - mean(b), from population stds.
+double DifferenceSe(double std_a, int n_a, double std_b, int n_b);
+
 // The claims of the paper that `groups` (one sweep's SummarizeSweep) can decide, in a fixed order.
 std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups);
 

@@ -46,6 +46,13 @@ struct GroupSummary {
   std::vector<double> finals, aucs;
 };
 
+// The shaped reward's mean over a group's runs in the last k steps before the time limit and before
+// them (each run's mean over its iterations first); NaN where no run has such steps or the columns.
+struct ShapedRewardMeans {
+  double last_k, before_last_k;
+};
+ShapedRewardMeans ShapedRewardOf(const GroupSummary& group);
+
 // Summaries of every configuration of the sweep in `sweep_dir`, in plan order; runs without a
 // finished summary are left out (and counted in `missing` if given); diverged runs are counted in
 // their group and left out of its curves.
