@@ -8,9 +8,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <utility>
 
 #include "testing/run_cli.h"
 #include "testing/run_files.h"
@@ -101,23 +103,43 @@ TEST(MpiSweepTest, ReproduceOnThreeRanksGivesTheChainOfOneProcessWithOneFigure) 
   std::filesystem::remove_all(root);
 }
 
-// The pids of `parent`'s children (mpirun's ranks).
-std::vector<pid_t> ChildrenOf(pid_t parent) {
+// The state letter of /proc/<pid>/stat and its parent pid (state 0 when the process is gone).
+std::pair<char, pid_t> StatOf(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(stat, line);
+  const size_t close = line.rfind(')');
+  char state = 0;
+  int ppid = 0;
+  if (close == std::string::npos || std::sscanf(line.c_str() + close + 1, " %c %d", &state, &ppid) != 2) return {0, 0};
+  return {state, pid_t(ppid)};
+}
+
+// The pids of `parent`'s children (mpirun's ranks), or of all its descendants.
+std::vector<pid_t> ChildrenOf(pid_t parent, bool descendants = false) {
   std::vector<pid_t> children;
   for (const auto& e : std::filesystem::directory_iterator("/proc")) {
     const std::string name = e.path().filename();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(e.path() / "stat");
-    std::string line;
-    std::getline(stat, line);
-    const size_t close = line.rfind(')');
-    if (close == std::string::npos) continue;
-    char state = 0;
-    int ppid = 0;
-    if (std::sscanf(line.c_str() + close + 1, " %c %d", &state, &ppid) == 2 && ppid == parent)
-      children.push_back(pid_t(std::stoi(name)));
+    const pid_t pid = pid_t(std::stoi(name));
+    if (StatOf(pid).second == parent) children.push_back(pid);
   }
+  if (descendants)
+    for (size_t i = 0, n = children.size(); i < n; ++i)
+      for (pid_t grandchild : ChildrenOf(children[i], true)) children.push_back(grandchild);
   return children;
+}
+
+// Waits until every process in `pids` has exited (a zombie counts as exited); false at the deadline.
+bool AllGone(const std::vector<pid_t>& pids, std::chrono::seconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  for (pid_t pid : pids) {
+    for (char state = StatOf(pid).first; state != 0 && state != 'Z' && state != 'X'; state = StatOf(pid).first) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  return true;
 }
 
 int CountWith(const std::string& sweep_dir, const std::string& file) {
@@ -125,6 +147,15 @@ int CountWith(const std::string& sweep_dir, const std::string& file) {
   if (!std::filesystem::exists(sweep_dir + "/runs")) return 0;
   for (const auto& e : std::filesystem::directory_iterator(sweep_dir + "/runs"))
     n += std::filesystem::exists(e.path() / file);
+  return n;
+}
+
+// Runs part-way: a saved state and no summary.
+int PartWay(const std::string& sweep_dir) {
+  int n = 0;
+  if (!std::filesystem::exists(sweep_dir + "/runs")) return 0;
+  for (const auto& e : std::filesystem::directory_iterator(sweep_dir + "/runs"))
+    n += std::filesystem::exists(e.path() / "state.json") && !std::filesystem::exists(e.path() / "summary.json");
   return n;
 }
 
@@ -145,31 +176,36 @@ TEST(MpiSweepTest, SweepWithARankKilledMidRunResumesToTheSameResults) {
     ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while ((CountWith(killed, "summary.json") < 1 || CountWith(killed, "state.json") < 1) &&
-         std::chrono::steady_clock::now() < deadline)
+  // the kill comes once a run has finished and another holds a saved state (state.json is written at
+  // the end of each of its 30 iterations and removed when it finishes)
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while ((CountWith(killed, "summary.json") < 1 || PartWay(killed) < 1) && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const std::vector<pid_t> ranks = ChildrenOf(launcher);
+  const std::vector<pid_t> job = ChildrenOf(launcher, /*descendants=*/true);  // ranks and their runs
   ASSERT_FALSE(ranks.empty());
   ::kill(ranks.back(), SIGKILL);
   int status = 0;
   ::waitpid(launcher, &status, 0);
+  EXPECT_NE(WIFEXITED(status) ? WEXITSTATUS(status) : 1, 0) << "the job should fail when a rank dies";
+  // no process of the job may outlive it: an orphaned run would write into a directory the resumed
+  // sweep owns. Counted once they are all gone, so that the count cannot race a dying run.
+  EXPECT_TRUE(AllGone(job, std::chrono::seconds(30))) << "processes of the killed job still run 30 s after it";
   const int finished = CountWith(killed, "summary.json");
   ASSERT_LT(finished, 6) << "the sweep finished before a rank was killed";
-  EXPECT_NE(WIFEXITED(status) ? WEXITSTATUS(status) : 1, 0) << "the job should fail when a rank dies";
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // orphans would go on writing now
-  EXPECT_EQ(CountWith(killed, "summary.json"), finished) << "runs outlived the killed job";
+  const int interrupted = PartWay(killed);
+  ASSERT_GE(interrupted, 1) << "no run was interrupted with a saved state";
 
   // the same command again finishes the sweep: finished runs kept, interrupted ones resumed
   const testing::CliResult again = testing::RunCliOnRanks(3, "sweep " + config + " --out " + killed);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find(Str(finished, " runs kept")), std::string::npos) << again.out;
   ExpectSameRuns(root + "/one", killed);
-  // at least one run was interrupted with a saved state and continued from it
+  // every run interrupted with a saved state continued from it
   int resumed = 0;
   for (const std::string& name : RunNames(killed))
     resumed += ReadFile(killed + "/runs/" + name + "/log.txt").find("resuming the unfinished run") != std::string::npos;
-  EXPECT_GE(resumed, 1);
+  EXPECT_GE(resumed, interrupted);
   std::filesystem::remove_all(root);
 }
 
