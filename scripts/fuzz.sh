@@ -4,6 +4,8 @@
 #   scripts/fuzz.sh                 smoke: every harness for THOR_FUZZ_SECONDS (default 5) from its seed
 #                                   corpus, with a fixed libFuzzer seed (demonstrations_raw_fuzz: its
 #                                   seeds only); fails on any crash
+#   THOR_FUZZ_RUNS=N scripts/fuzz.sh  the smoke as N inputs per harness instead of a time: with the fixed
+#                                   seed the same inputs on every machine (what CI runs)
 #   scripts/fuzz.sh NAME [ARGS...]  one harness (e.g. checkpoint_fuzz) with libFuzzer ARGS, e.g.
 #                                   -max_total_time=3600 -jobs=2, on a working corpus in build-fuzz
 #   THOR_FUZZ_BUILD_DIR=dir        build elsewhere
@@ -45,6 +47,7 @@ for name in "${harnesses[@]}"; do
   # raw bytes as an HDF5 file crash libhdf5 1.10.8 itself within seconds (docs/fuzzing.md), which
   # the project cannot fix: CI runs that harness over its seeds only, without mutating them
   budget=(-max_total_time="$seconds")
+  [ -n "${THOR_FUZZ_RUNS:-}" ] && budget=(-runs="$THOR_FUZZ_RUNS")
   [ "$name" = demonstrations_raw_fuzz ] && budget=(-runs=0)
   if "$build_dir/fuzz/$name" -seed=1 "${budget[@]}" -rss_limit_mb=2048 \
        -artifact_prefix="$build_dir/crashes/$name-" "$scratch" "fuzz/corpus/$name" >"$log" 2>&1; then
@@ -59,4 +62,6 @@ if ((${#failed[@]})); then
   echo "fuzz: ${#failed[@]} harness(es) failed: ${failed[*]}"
   exit 1
 fi
-echo "fuzz: ${#harnesses[@]} harnesses ran ${seconds} s each without a crash"
+budget_text="$seconds s"
+[ -n "${THOR_FUZZ_RUNS:-}" ] && budget_text="$THOR_FUZZ_RUNS inputs"
+echo "fuzz: ${#harnesses[@]} harnesses ran $budget_text each without a crash"
