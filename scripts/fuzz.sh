@@ -4,8 +4,8 @@
 #   scripts/fuzz.sh                 smoke: every harness for THOR_FUZZ_SECONDS (default 5) from its seed
 #                                   corpus, with a fixed libFuzzer seed (demonstrations_raw_fuzz: its
 #                                   seeds only); fails on any crash
-#   THOR_FUZZ_RUNS=N scripts/fuzz.sh  the smoke as N inputs per harness instead of a time: with the fixed
-#                                   seed the same inputs on every machine (what CI runs)
+#   THOR_FUZZ_RUNS=N scripts/fuzz.sh  the smoke as N inputs per harness instead of a time, the same
+#                                   count on every machine (what CI runs)
 #   scripts/fuzz.sh NAME [ARGS...]  one harness (e.g. checkpoint_fuzz) with libFuzzer ARGS, e.g.
 #                                   -max_total_time=3600 -jobs=2, on a working corpus in build-fuzz
 #   THOR_FUZZ_BUILD_DIR=dir        build elsewhere
