@@ -73,6 +73,7 @@ endif()
 if(THOR_NATIVE)
   # -ffp-contract=off: FMA contraction would change results and break bit-exact dynamics.
   target_compile_options(thor_options INTERFACE -march=native -ffp-contract=off)
+  target_compile_definitions(thor_options INTERFACE THOR_NATIVE_BUILD=1)  # tests compare VectorIsa with the CPU
 endif()
 if(THOR_SANITIZE)
   target_compile_options(thor_options INTERFACE -fsanitize=${THOR_SANITIZE} -fno-omit-frame-pointer)

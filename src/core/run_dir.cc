@@ -24,8 +24,8 @@ RunDir::RunDir(const std::string& path, const Json& config, uint64_t seed,
   std::error_code ec;
   std::filesystem::remove(File("summary.json"), ec);
   Json record = {{"config", config},         {"seed", seed},
-                 {"commit", GitCommit()},    {"command_line", command_line},
-                 {"started_at", UtcNow()}};
+                 {"commit", GitCommit()},    {"vector_isa", VectorIsa()},
+                 {"command_line", command_line}, {"started_at", UtcNow()}};
   WriteFileAtomic(File("config.json"), record.dump(2) + "\n");
 }
 
