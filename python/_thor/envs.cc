@@ -2,7 +2,9 @@
 // python/thor builds the spaces and the gymnasium.Env classes on top).
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
@@ -100,10 +102,20 @@ class EnvHandle {
   bool started_ = false;
 };
 
-// Copies of a registered task stepped together in C++ (same-step autoreset), the GIL released.
+// Copies of a registered task stepped together in C++ (same-step autoreset). The outputs of reset and
+// step live in NumPy buffers allocated once: with copy=false step returns those buffers themselves
+// (overwritten by the next step or reset), with copy=true fresh copies of them (Gymnasium's `copy`).
+// The GIL is released while stepping when it pays: `release_gil` true or false forces it; unset, it
+// is released when the previous step took longer than kReleaseGilAboveNs.
 class VectorEnvHandle {
  public:
-  VectorEnvHandle(const std::string& id, int num_envs, int threads, std::optional<int> horizon) {
+  // Releasing and retaking the GIL costs about 0.15 us a step (measured on 64 CartPoles, whose step
+  // takes 5.7 us); for steps shorter than this another Python thread gains next to nothing from it.
+  static constexpr int64_t kReleaseGilAboveNs = 20000;
+
+  VectorEnvHandle(const std::string& id, int num_envs, int threads, std::optional<int> horizon, bool copy,
+                  std::optional<bool> release_gil)
+      : copy_(copy), release_gil_(release_gil) {
     if (num_envs < 1 || num_envs > 4096) throw Error(Str("num_envs must be in [1, 4096], got ", num_envs));
     if (threads < 1 || threads > 256) throw Error(Str("threads must be in [1, 256], got ", threads));
     if (horizon.has_value() && *horizon <= 0) throw Error(Str(id, ": horizon must be > 0, got ", *horizon));
@@ -116,6 +128,15 @@ class VectorEnvHandle {
     id_ = env.id();
     float32_ = env.spec().float32_observations;
     actions_.resize(env.act_dim(), num_envs);
+
+    // the output buffers, reused by every step
+    const std::vector<py::ssize_t> shape{num_envs, env.obs_dim()};
+    obs_ = float32_ ? py::array(py::array_t<float>(shape)) : py::array(py::array_t<double>(shape));
+    final_obs_ = float32_ ? py::array(py::array_t<float>(shape)) : py::array(py::array_t<double>(shape));
+    rewards_ = py::array_t<double>(num_envs);
+    terminated_ = py::array_t<bool>(num_envs);
+    truncated_ = py::array_t<bool>(num_envs);
+    final_mask_ = py::array_t<bool>(num_envs);
   }
 
   py::tuple Reset(uint64_t seed) {
@@ -124,40 +145,47 @@ class VectorEnvHandle {
       venv_->Reset(seed);
     }
     started_ = true;
-    return py::make_tuple(SamplesToArray(venv_->observations(), float32_), py::dict());
+    WriteSamples(venv_->observations(), obs_);
+    return py::make_tuple(Output(obs_), py::dict());
   }
 
   py::tuple Step(const py::handle& actions) {
     if (!started_) throw Error(Str(id_, ": call reset() before step()"));
     ReadActions(actions);
-    {
+    released_gil_ = release_gil_.value_or(last_step_ns_ > kReleaseGilAboveNs);
+    if (released_gil_) {
       py::gil_scoped_release release;
-      venv_->Step(actions_);
+      TimedStep();
+    } else {
+      TimedStep();
     }
+    // the flags are 0/1 bytes on both sides, so they copy as bytes
     const int n = venv_->num_envs();
-    py::array_t<double> rewards(n);
-    std::copy(venv_->rewards().data(), venv_->rewards().data() + n, rewards.mutable_data());
-    py::array_t<bool> terminated(n), truncated(n);
-    bool any_ended = false;
-    for (int i = 0; i < n; ++i) {
-      terminated.mutable_data()[i] = venv_->terminated()[i] != 0;
-      truncated.mutable_data()[i] = venv_->truncated()[i] != 0;
-      any_ended = any_ended || venv_->terminated()[i] || venv_->truncated()[i];
-    }
+    std::memcpy(rewards_.mutable_data(), venv_->rewards().data(), n * sizeof(double));
+    static_assert(sizeof(bool) == sizeof(uint8_t));
+    std::memcpy(terminated_.mutable_data(), venv_->terminated().data(), n);
+    std::memcpy(truncated_.mutable_data(), venv_->truncated().data(), n);
+    WriteSamples(venv_->observations(), obs_);
     py::dict info;
-    if (any_ended) {
+    if (AnyEnded()) {
       // Gymnasium's same-step autoreset: the last observation of the copies that ended, and the mask
-      py::array_t<bool> mask(n);
-      for (int i = 0; i < n; ++i) mask.mutable_data()[i] = venv_->terminated()[i] || venv_->truncated()[i];
-      info["final_obs"] = SamplesToArray(venv_->final_observations(), float32_);
-      info["_final_obs"] = mask;
+      const uint8_t* __restrict terminated = venv_->terminated().data();
+      const uint8_t* __restrict truncated = venv_->truncated().data();
+      bool* __restrict mask = final_mask_.mutable_data();
+      for (int i = 0; i < n; ++i) mask[i] = (terminated[i] | truncated[i]) != 0;
+      WriteSamples(venv_->final_observations(), final_obs_);
+      info[final_obs_key_] = Output(final_obs_);
+      info[final_mask_key_] = Output(final_mask_);
     }
-    return py::make_tuple(SamplesToArray(venv_->observations(), float32_), rewards, terminated, truncated, info);
+    return py::make_tuple(Output(obs_), Output(rewards_), Output(terminated_), Output(truncated_), info);
   }
 
   int num_envs() const { return venv_->num_envs(); }
   const envs::Env& env() const { return venv_->env(0); }
   bool float32() const { return float32_; }
+  bool copy() const { return copy_; }
+  // whether the last step released the GIL
+  bool released_gil() const { return released_gil_; }
   py::array time_steps() const {
     py::array_t<int64_t> out(venv_->num_envs());
     for (int i = 0; i < venv_->num_envs(); ++i) out.mutable_data()[i] = venv_->time_steps()[i];
@@ -165,9 +193,52 @@ class VectorEnvHandle {
   }
 
  private:
+  // a buffer as step returns it: itself, or a copy of it with copy=true
+  py::object Output(const py::array& buffer) const {
+    if (!copy_) return buffer;
+    py::array out(buffer.dtype(), std::vector<py::ssize_t>(buffer.shape(), buffer.shape() + buffer.ndim()));
+    std::memcpy(out.mutable_data(), buffer.data(), buffer.nbytes());
+    return out;
+  }
+
+  void TimedStep() {
+    const auto start = std::chrono::steady_clock::now();
+    venv_->Step(actions_);
+    last_step_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  bool AnyEnded() const {
+    const uint8_t* __restrict terminated = venv_->terminated().data();
+    const uint8_t* __restrict truncated = venv_->truncated().data();
+    uint8_t any = 0;
+    for (int i = 0, n = venv_->num_envs(); i < n; ++i) any |= terminated[i] | truncated[i];
+    return any != 0;
+  }
+
+  // the column-major obs_dim x N samples `m` into the row-major (N, obs_dim) buffer `out`
+  void WriteSamples(const Mat& m, py::array& out) const {
+    if (float32_) {
+      float* __restrict p = static_cast<float*>(out.mutable_data());
+      const double* __restrict src = m.data();
+      for (Index i = 0, size = m.size(); i < size; ++i) p[i] = static_cast<float>(src[i]);
+    } else {
+      std::copy(m.data(), m.data() + m.size(), static_cast<double*>(out.mutable_data()));
+    }
+  }
+
   // actions: (N,) integers for a Discrete space, (N, act_dim) reals for a Box
   void ReadActions(const py::handle& obj) {
     const int n = venv_->num_envs();
+    if (space_.is_discrete()) {
+      // fast path: a C-contiguous int64 array of shape (N,), read in place
+      if (py::array_t<int64_t, py::array::c_style>::check_(obj)) {
+        const auto ints = py::reinterpret_borrow<py::array_t<int64_t, py::array::c_style>>(obj);
+        if (ints.ndim() == 1 && ints.shape(0) == n) {
+          ReadDiscrete(ints.data());
+          return;
+        }
+      }
+    }
     const py::array a = py::array::ensure(obj);
     if (!a) throw py::type_error(Str(id_, ": actions must be an array, got ", Describe(obj)));
     const char kind = a.dtype().kind();
@@ -178,12 +249,7 @@ class VectorEnvHandle {
       if (a.ndim() != 1 || a.shape(0) != n)
         throw Error(Str(id_, ": actions must have shape (", n, ",), got ", py::str(a.attr("shape")).cast<std::string>()));
       const auto ints = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
-      const int64_t* p = ints.data();
-      for (int i = 0; i < n; ++i) {
-        if (p[i] < 0 || p[i] >= space_.n)
-          throw Error(Str(id_, ": action ", p[i], " of copy ", i, " is not in the action space ", space_.ToString()));
-        actions_(0, i) = static_cast<double>(p[i]);
-      }
+      ReadDiscrete(ints.data());
       return;
     }
     if (kind != 'f' && kind != 'i' && kind != 'u')
@@ -197,13 +263,70 @@ class VectorEnvHandle {
     if (!actions_.allFinite()) throw Error(Str(id_, ": actions must be finite"));
   }
 
+  void ReadDiscrete(const int64_t* __restrict p) {
+    const int n = static_cast<int>(actions_.cols());
+    double* __restrict out = actions_.data();
+    const int64_t num_actions = space_.n;
+    bool in_range = true;
+    for (int i = 0; i < n; ++i) {
+      in_range &= p[i] >= 0 && p[i] < num_actions;
+      out[i] = static_cast<double>(p[i]);
+    }
+    if (in_range) return;
+    for (int i = 0; i < n; ++i)
+      if (p[i] < 0 || p[i] >= space_.n)
+        throw Error(Str(id_, ": action ", p[i], " of copy ", i, " is not in the action space ", space_.ToString()));
+  }
+
   std::unique_ptr<envs::VectorEnv> venv_;
   envs::Space space_;
   std::string id_;
   bool float32_ = false;
+  bool copy_ = true;
+  std::optional<bool> release_gil_;
+  bool released_gil_ = false;
+  int64_t last_step_ns_ = 0;  // wall time of the last step
   bool started_ = false;
   Mat actions_;
+  py::array obs_, final_obs_;
+  py::array_t<double> rewards_;
+  py::array_t<bool> terminated_, truncated_, final_mask_;
+  py::str final_obs_key_{"final_obs"}, final_mask_key_{"_final_obs"};  // made once, not per step
 };
+
+// VectorEnv.step as a plain CPython function (METH_O) bound to a capsule that points at the handle and
+// holds a reference to its Python object: without pybind11's dispatcher a call costs about 0.3 us
+// less (measured on 64 CartPoles: 5% of the step). Errors become the exceptions pybind11 would raise.
+constexpr const char* kStepCapsule = "thor.VectorEnv.step";
+
+PyObject* VectorStepFunction(PyObject* capsule, PyObject* actions) {
+  auto* handle = static_cast<VectorEnvHandle*>(PyCapsule_GetPointer(capsule, kStepCapsule));
+  if (handle == nullptr) return nullptr;
+  try {
+    return handle->Step(actions).release().ptr();
+  } catch (py::error_already_set& e) {
+    e.restore();
+  } catch (const py::builtin_exception& e) {
+    e.set_error();
+  } catch (const Error& e) {
+    PyErr_SetString(PyExc_ValueError, e.what());
+  } catch (const std::exception& e) {
+    PyErr_SetString(PyExc_RuntimeError, e.what());
+  }
+  return nullptr;
+}
+
+PyMethodDef kVectorStepDef = {"step", VectorStepFunction, METH_O,
+                              "step(actions) -> (obs, rewards, terminated, truncated, info)"};
+
+py::object MakeStepFunction(const py::object& self) {
+  auto* handle = self.cast<VectorEnvHandle*>();
+  py::capsule capsule(handle, kStepCapsule, [](PyObject* c) { Py_XDECREF(static_cast<PyObject*>(PyCapsule_GetContext(c))); });
+  if (PyCapsule_SetContext(capsule.ptr(), self.inc_ref().ptr()) != 0) throw py::error_already_set();
+  PyObject* function = PyCFunction_New(&kVectorStepDef, capsule.ptr());
+  if (function == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::object>(function);
+}
 
 template <class Handle>
 py::dict SpecDict(const Handle& h) {
@@ -282,10 +405,14 @@ void BindEnvs(py::module_& m) {
       .def_property_readonly("elapsed_steps", [](const EnvHandle& h) { return h.env().elapsed_steps(); });
 
   py::class_<VectorEnvHandle>(m, "VectorEnv", "Copies of a registered task stepped together in C++.")
-      .def(py::init<const std::string&, int, int, std::optional<int>>(), py::arg("id"), py::arg("num_envs"),
-           py::arg("threads") = 1, py::arg("horizon") = py::none())
+      .def(py::init<const std::string&, int, int, std::optional<int>, bool, std::optional<bool>>(), py::arg("id"),
+           py::arg("num_envs"), py::arg("threads") = 1, py::arg("horizon") = py::none(), py::arg("copy") = true,
+           py::arg("release_gil") = py::none())
       .def("reset", &VectorEnvHandle::Reset, py::arg("seed"))
       .def("step", &VectorEnvHandle::Step, py::arg("actions"))
+      .def_property_readonly("released_gil", &VectorEnvHandle::released_gil)
+      .def_property_readonly("step_function", &MakeStepFunction,
+                             "step as a function without pybind11's dispatch (what ThorVectorEnv.step is)")
       .def_property_readonly("num_envs", &VectorEnvHandle::num_envs)
       .def_property_readonly("time_steps", &VectorEnvHandle::time_steps)
       .def_property_readonly("spec", [](const VectorEnvHandle& h) { return SpecDict(h); });

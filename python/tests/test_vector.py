@@ -1,4 +1,7 @@
-"""thor.make_vec against N single envs: same observations, rewards, flags and same-step autoreset."""
+"""thor.make_vec against N single envs: same observations, rewards, flags and same-step autoreset; the
+output buffers with copy=False (reused) and copy=True (new arrays); the GIL setting."""
+
+import gc
 
 import numpy as np
 import pytest
@@ -6,10 +9,11 @@ import pytest
 import thor
 
 
-@pytest.mark.parametrize("env_id, threads", [("CartPole-v1", 1), ("Acrobot-v1", 2), ("InvertedPendulum-v4", 1)])
-def test_make_vec_equals_single_envs(env_id, threads):
+@pytest.mark.parametrize("env_id, threads, copy", [("CartPole-v1", 1, True), ("CartPole-v1", 1, False),
+                                                   ("Acrobot-v1", 2, True), ("InvertedPendulum-v4", 1, False)])
+def test_make_vec_equals_single_envs(env_id, threads, copy):
     n, seed = 5, 11
-    venv = thor.make_vec(env_id, n, threads=threads, seed=seed, horizon=30)
+    venv = thor.make_vec(env_id, n, threads=threads, seed=seed, horizon=30, copy=copy)
     singles = [thor.make(env_id, horizon=30) for _ in range(n)]
     obs, _ = venv.reset()
     single_obs = [e.reset(seed=thor.derive_seed(seed, i))[0] for i, e in enumerate(singles)]
@@ -49,3 +53,93 @@ def test_make_vec_bad_actions():
         venv.step(np.array([0, 2, 0]))
     with pytest.raises(ValueError, match="num_envs must be in"):
         thor.make_vec("CartPole-v1", 0)
+
+
+def run_lockstep(venv, steps, seed=0):
+    """Every step's outputs, copied, for random actions; and the arrays step returned (not copied)."""
+    rng = np.random.default_rng(seed)
+    obs, _ = venv.reset()
+    kept, returned = [(obs.copy(),)], [(obs,)]
+    for _ in range(steps):
+        obs, rewards, terminated, truncated, info = venv.step(rng.integers(2, size=venv.num_envs))
+        outputs = (obs, rewards, terminated, truncated, info.get("final_obs"), info.get("_final_obs"))
+        kept.append(tuple(None if x is None else x.copy() for x in outputs))
+        returned.append(outputs)
+    return kept, returned
+
+
+def test_copy_false_reuses_the_buffers_and_copy_true_does_not():
+    n, steps = 4, 60
+    reused = thor.make_vec("CartPole-v1", n, seed=3, copy=False)
+    fresh = thor.make_vec("CartPole-v1", n, seed=3, copy=True)
+    assert (reused.copy, fresh.copy) == (False, True)
+    kept_r, returned_r = run_lockstep(reused, steps)
+    kept_f, returned_f = run_lockstep(fresh, steps)
+    # the same values either way, step by step (final_obs too, on the steps where a copy ended)
+    ended_steps = 0
+    for a, b in zip(kept_r, kept_f):
+        for x, y in zip(a, b):
+            assert (x is None) == (y is None)
+            if x is not None:
+                np.testing.assert_array_equal(x, y)
+                assert x.dtype == y.dtype
+        ended_steps += len(a) > 1 and a[4] is not None
+    assert ended_steps >= 2
+    # copy=False: every step returns the same arrays (reset's observations too), holding the last step
+    obs_buffers = {id(r[0]) for r in returned_r}
+    assert len(obs_buffers) == 1
+    for k in range(1, 4):
+        assert len({id(r[k]) for r in returned_r[1:]}) == 1
+    final = [r[4] for r in returned_r[1:] if r[4] is not None]
+    assert len({id(x) for x in final}) == 1
+    np.testing.assert_array_equal(returned_r[1][0], kept_r[-1][0])  # overwritten by the later steps
+    np.testing.assert_array_equal(returned_r[1][1], kept_r[-1][1])
+    # copy=True: new arrays each step, which later steps leave alone
+    assert len({id(r[0]) for r in returned_f}) == len(returned_f)
+    for r, k in zip(returned_f, kept_f):
+        for x, y in zip(r, k):
+            if x is not None:
+                np.testing.assert_array_equal(x, y)
+
+
+def test_release_gil_settings_give_the_same_steps():
+    outputs = []
+    for release_gil in (None, True, False):
+        venv = thor.make_vec("CartPole-v1", 3, seed=5, release_gil=release_gil)
+        kept, _ = run_lockstep(venv, 40)
+        if release_gil is not None:
+            assert venv._core.released_gil is release_gil
+        outputs.append(kept)
+    for other in outputs[1:]:
+        for a, b in zip(outputs[0], other):
+            for x, y in zip(a, b):
+                if x is not None:
+                    np.testing.assert_array_equal(x, y)
+
+
+def test_the_bound_step_keeps_its_env_alive():
+    venv = thor.make_vec("CartPole-v1", 2, seed=0)
+    venv.reset()
+    step = venv.step
+    assert step.__name__ == "step"
+    del venv
+    gc.collect()
+    obs, rewards, terminated, truncated, info = step(np.zeros(2, np.int64))
+    assert obs.shape == (2, 4) and rewards.tolist() == [1.0, 1.0]
+
+
+def test_actions_of_other_integer_types_and_layouts():
+    """The int64 fast path and the general path read the same actions."""
+    a = thor.make_vec("CartPole-v1", 4, seed=1)
+    b = thor.make_vec("CartPole-v1", 4, seed=1)
+    a.reset()
+    b.reset()
+    actions = np.array([[1, 0], [0, 1], [1, 1], [0, 0]], np.int64)
+    for t in range(2):
+        column = actions[:, t]  # not C-contiguous
+        assert not column.flags.c_contiguous
+        oa = a.step(column)[0]
+        ob = b.step(column.astype(np.int32))[0]
+        np.testing.assert_array_equal(oa, ob)
+    with pytest.raises(ValueError, match="action -1 of copy 2 is not in the action space"):
+        a.step(np.array([0, 1, -1, 0], np.int64))

@@ -36,9 +36,12 @@ def make(env_id, horizon=None):
     return ThorEnv(env_id, horizon)
 
 
-def make_vec(env_id, num_envs, threads=1, seed=None, horizon=None):
-    """`num_envs` copies of a registered task stepped together in C++ over `threads` threads."""
-    return ThorVectorEnv(env_id, num_envs, threads, seed, horizon)
+def make_vec(env_id, num_envs, threads=1, seed=None, horizon=None, copy=True, release_gil=None):
+    """`num_envs` copies of a registered task stepped together in C++ over `threads` threads.
+
+    copy=False returns the same preallocated arrays from every step, overwritten by the next one
+    (the fast mode; see ThorVectorEnv); copy=True, the default, returns new arrays."""
+    return ThorVectorEnv(env_id, num_envs, threads, seed, horizon, copy, release_gil)
 
 
 class TrainResult:

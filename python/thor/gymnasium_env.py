@@ -97,17 +97,29 @@ class ThorEnv(_EnvBase):
 
 
 class ThorVectorEnv(_VectorBase):
-    """num_envs copies of a registered task stepped in C++ (GIL released); copy i is seeded with
-    thor.derive_seed(seed, i). step(actions): (N,) ints or (N, act_dim) reals."""
+    """num_envs copies of a registered task stepped in C++; copy i is seeded with
+    thor.derive_seed(seed, i). step(actions): (N,) ints or (N, act_dim) reals.
+
+    copy=True (the default, as Gymnasium's vector envs): reset and step return new arrays.
+    copy=False: they return the same preallocated arrays every time (observations, rewards,
+    terminated, truncated, and info["final_obs"] / info["_final_obs"]), which the next step or
+    reset overwrites in place; copy what you keep (np.copy). This is the fast mode: it saves the
+    allocation of five arrays per step. The info dict itself is new at every step.
+    The GIL is released while the copies step when a step takes longer than about 20 us (shorter
+    steps gain nothing from it); release_gil=True or False forces it either way.
+    """
 
     metadata = {"autoreset_mode": "same-step"}
 
-    def __init__(self, env_id, num_envs, threads=1, seed=None, horizon=None):
-        self._core = _thor.VectorEnv(env_id, num_envs, threads, horizon)
+    def __init__(self, env_id, num_envs, threads=1, seed=None, horizon=None, copy=True, release_gil=None):
+        self._core = _thor.VectorEnv(env_id, num_envs, threads, horizon, bool(copy), release_gil)
+        # the C++ step itself, called without a Python frame or pybind11's dispatch in between
+        self.step = self._core.step_function
         d = self._core.spec
         self.env_id = d["id"]
         self.horizon = d["max_episode_steps"]
         self.num_envs = num_envs
+        self.copy = bool(copy)
         self.single_observation_space = make_space(d["observation_space"])
         self.single_action_space = make_space(d["action_space"])
         if GYMNASIUM:
@@ -129,6 +141,7 @@ class ThorVectorEnv(_VectorBase):
         return self._core.reset(int(seed))
 
     def step(self, actions):
+        """(obs, rewards, terminated, truncated, info); each instance binds the C++ step directly."""
         return self._core.step(actions)
 
     @property
