@@ -95,6 +95,74 @@ def test_minari_directory_follows_minaris_format(cli_artifacts):
         np.testing.assert_array_equal(x["actions"], y["actions"])
 
 
+def minari_local_namespaces(root):
+    """Minari's list_local_namespaces (minari/namespace.py), restated: the directories under the root
+    that hold a namespace_metadata.json, without descending into a dataset (a directory with data/)."""
+    out = []
+
+    def walk(ns):
+        for name in sorted(os.listdir(os.path.join(root, ns))):
+            path = os.path.join(root, ns, name)
+            if not os.path.isdir(path) or name.startswith("."):
+                continue
+            contents = os.listdir(path)
+            if "namespace_metadata.json" in contents:
+                out.append(os.path.join(ns, name))
+            if "data" not in contents:
+                walk(os.path.join(ns, name))
+
+    walk("")
+    return sorted(out)
+
+
+def minari_local_datasets(root):
+    """Minari's list_local_datasets (minari/storage/local.py), restated: the directories with a data/
+    directory, each with its metadata.json, whose dataset_id must equal the directory's path."""
+    found = {}
+
+    def walk(ns):
+        path = os.path.join(root, ns)
+        if os.path.isdir(os.path.join(path, "data")):
+            meta = json.loads(open(os.path.join(path, "data", "metadata.json")).read())
+            assert meta["dataset_id"] == ns, (meta["dataset_id"], ns)
+            found[ns] = meta
+            return
+        for name in sorted(os.listdir(path)):
+            if os.path.isdir(os.path.join(path, name)) and not name.startswith("."):
+                walk(os.path.join(ns, name) if ns else name)
+
+    walk("")
+    return found
+
+
+def test_minari_namespaces_list_the_cli_dataset(cli_artifacts):
+    root = cli_artifacts / "minari"
+    assert minari_local_namespaces(root) == ["thor", "thor/cartpole"]
+    for ns in ["thor", "thor/cartpole"]:  # {} as Minari's create_namespace writes it without metadata
+        assert json.loads((root / ns / "namespace_metadata.json").read_text()) == {}
+    assert not (root / "thor/cartpole/test-v0" / "namespace_metadata.json").exists()
+    datasets = minari_local_datasets(root)
+    assert list(datasets) == ["thor/cartpole/test-v0"]
+    assert datasets["thor/cartpole/test-v0"]["total_episodes"] >= 1
+
+
+def test_save_minari_keeps_a_namespaces_metadata(tmp_path):
+    from toy_envs import GoRight
+    env = GoRight()
+    demos = thor.record_demos(env, lambda obs: 1, episodes=2, seed=0)
+    root = tmp_path / "root"
+    thor.save_minari(root, "toy/go-right-v0", demos, env.observation_space, env.action_space)
+    (root / "toy" / "namespace_metadata.json").write_text(json.dumps({"description": "toys", "author": "me"}))
+    thor.save_minari(root, "toy/walk/go-right-v1", demos, env.observation_space, env.action_space)
+    thor.save_minari(root, "flat-v0", demos, env.observation_space, env.action_space)
+    assert minari_local_namespaces(root) == ["toy", "toy/walk"]
+    assert json.loads((root / "toy" / "namespace_metadata.json").read_text()) == {"description": "toys", "author": "me"}
+    assert json.loads((root / "toy/walk" / "namespace_metadata.json").read_text()) == {}
+    assert sorted(minari_local_datasets(root)) == ["flat-v0", "toy/go-right-v0", "toy/walk/go-right-v1"]
+    with pytest.raises(ValueError, match="is malformed"):  # Minari parses the version as an integer
+        thor.save_minari(root, "toy/go-right", demos, env.observation_space, env.action_space)
+
+
 def test_demos_round_trip_through_file_and_minari(tmp_path):
     from toy_envs import GoRight
     env = GoRight()

@@ -17,6 +17,7 @@ namespace {
 constexpr const char* kMinariVersion = "0.5.3";  // the Minari whose format this follows
 constexpr const char* kMainFile = "main_data.hdf5";
 constexpr const char* kMetadataFile = "metadata.json";
+constexpr const char* kNamespaceMetadataFile = "namespace_metadata.json";
 
 bool IsDirectory(const std::string& path) {
   struct stat st;
@@ -81,9 +82,16 @@ std::string MinariDataPath(const std::string& root, const std::string& dataset_i
   return root + "/" + dataset_id + "/data";
 }
 
+std::vector<std::string> MinariNamespaces(const std::string& dataset_id) {
+  std::vector<std::string> out;
+  for (size_t slash = dataset_id.find('/'); slash != std::string::npos; slash = dataset_id.find('/', slash + 1))
+    out.push_back(dataset_id.substr(0, slash));
+  return out;
+}
+
 void SaveMinariDataset(const std::string& root, const Demonstrations& demos, const MinariDatasetSpec& spec) {
-  // Minari's dataset id pattern: (namespace/)name(-v<version>)
-  static const std::regex kId(R"(^(?:[-_\w][-_\w/]*[-_\w]+/)?[-_\w]+?(?:-v\d+)?$)");
+  // Minari's dataset id pattern, (namespace/)name-v<version>, with the version it needs to parse one
+  static const std::regex kId(R"(^(?:[-_\w][-_\w/]*[-_\w]+/)?[-_\w]+?-v\d+$)");
   Require(std::regex_match(spec.dataset_id, kId),
           Str("Minari dataset id '", spec.dataset_id, "' is malformed: use (namespace/)name-v<version>, e.g. "
               "thor/acrobot/expert-v0"));
@@ -126,6 +134,12 @@ void SaveMinariDataset(const std::string& root, const Demonstrations& demos, con
   if (!spec.algorithm_name.empty()) metadata["algorithm_name"] = spec.algorithm_name;
   if (!spec.description.empty()) metadata["description"] = spec.description;
   WriteFileAtomic(data_dir + "/" + kMetadataFile, metadata.dump(1) + "\n");
+
+  // namespace_metadata.json, {} as Minari writes it for a namespace made with a dataset
+  for (const std::string& ns : MinariNamespaces(spec.dataset_id)) {
+    const std::string path = root + "/" + ns + "/" + kNamespaceMetadataFile;
+    if (!FileExists(path)) WriteFileAtomic(path, "{}");
+  }
 }
 
 bool IsMinariDataset(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "testing/run_cli.h"
 #include "thor/core/error.h"
@@ -110,6 +111,36 @@ TEST_F(MinariTest, WritesMinarisMetadataAndReadsItBack) {
   }
 }
 
+TEST_F(MinariTest, EveryNamespaceGetsANamespaceMetadataFile) {
+  EXPECT_EQ(MinariNamespaces("thor/acrobot/expert-v0"), (std::vector<std::string>{"thor", "thor/acrobot"}));
+  EXPECT_EQ(MinariNamespaces("acrobot-v0"), std::vector<std::string>{});
+
+  MinariDatasetSpec spec;
+  spec.dataset_id = "thor/toy/expert-v0";
+  SaveMinariDataset(root_, MakeDemos(), spec);
+  // {} in thor/ and thor/toy/, as Minari's create_namespace writes it; none in the dataset's directory
+  for (const char* ns : {"/thor", "/thor/toy"}) {
+    SCOPED_TRACE(ns);
+    EXPECT_EQ(ReadFile(root_ + ns + "/namespace_metadata.json"), "{}");
+  }
+  EXPECT_FALSE(FileExists(root_ + "/thor/toy/expert-v0/namespace_metadata.json"));
+  EXPECT_FALSE(FileExists(root_ + "/namespace_metadata.json"));
+
+  // a namespace's existing metadata is kept when another dataset joins it
+  WriteFileAtomic(root_ + "/thor/namespace_metadata.json", R"({"description": "THOR-cpp's datasets"})");
+  spec.dataset_id = "thor/toy/random-v1";
+  SaveMinariDataset(root_, MakeDemos(), spec);
+  EXPECT_EQ(ReadJsonFile(root_ + "/thor/namespace_metadata.json")["description"], "THOR-cpp's datasets");
+  EXPECT_EQ(ReadFile(root_ + "/thor/toy/namespace_metadata.json"), "{}");
+
+  // a dataset without a namespace writes none
+  const std::string other = root_ + "/flat";
+  spec.dataset_id = "toy-v2";
+  SaveMinariDataset(other, MakeDemos(), spec);
+  EXPECT_FALSE(FileExists(other + "/namespace_metadata.json"));
+  EXPECT_FALSE(FileExists(other + "/toy-v2/namespace_metadata.json"));
+}
+
 TEST_F(MinariTest, TheTaskComesFromEnvSpecWithoutThorsKwargs) {
   // a dataset as Minari writes it for Gymnasium's own task: env_spec id and max_episode_steps only
   MinariDatasetSpec spec;
@@ -133,12 +164,16 @@ TEST_F(MinariTest, TheTaskComesFromEnvSpecWithoutThorsKwargs) {
 
 TEST_F(MinariTest, BadInputIsRefusedWithAMessage) {
   MinariDatasetSpec spec;
-  spec.dataset_id = "no spaces allowed";
-  try {
-    SaveMinariDataset(root_, MakeDemos(), spec);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("is malformed"));
+  // a space, no version (Minari's parse_dataset_id needs one), an empty namespace
+  for (const char* id : {"no spaces allowed-v0", "thor/acrobot/expert", "/expert-v0"}) {
+    SCOPED_TRACE(id);
+    spec.dataset_id = id;
+    try {
+      SaveMinariDataset(root_, MakeDemos(), spec);
+      FAIL();
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("is malformed"));
+    }
   }
   std::filesystem::create_directories(root_ + "/empty/data");
   try {

@@ -14,6 +14,13 @@
 // THOR's own tasks get env_spec id "thor/<task>" (the Gymnasium id the Python package registers),
 // kwargs {"env_id": task, "horizon": H} and max_episode_steps H.
 //
+// Namespaces (Minari's minari/namespace.py): the dataset id's namespace ("thor/acrobot" for
+// "thor/acrobot/expert-v0") and each of its parents ("thor") are directories under <root> that hold a
+// namespace_metadata.json, a JSON object of free metadata; Minari's list_local_namespaces lists the
+// directories that have one (without descending into a dataset's directory), and creates it as {} for
+// the namespaces of a dataset it writes. SaveMinariDataset does the same: it writes {} into every
+// namespace directory that has no namespace_metadata.json yet and leaves existing ones alone.
+//
 // Reading takes the task from metadata.json, since a main_data.hdf5 written by Minari has no task
 // attributes: kwargs.env_id, else env_spec.id without a "thor/" prefix; H from kwargs.horizon, else
 // env_spec.max_episode_steps; the dimensions from the two spaces.
@@ -22,6 +29,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "thor/core/types.h"
 #include "thor/data/demonstrations.h"
@@ -50,8 +58,14 @@ struct MinariDatasetSpec {
 // <root>/<dataset_id>/data
 std::string MinariDataPath(const std::string& root, const std::string& dataset_id);
 
+// The namespaces of a dataset id, outermost first: {"thor", "thor/acrobot"} for
+// "thor/acrobot/expert-v0", none for "acrobot-v0".
+std::vector<std::string> MinariNamespaces(const std::string& dataset_id);
+
 // Writes the dataset `spec.dataset_id` under `root` (episodes renumbered 0..N-1, as Minari indexes
-// them). Throws thor::Error on a malformed dataset id, bad content or I/O failure.
+// them) and the namespace_metadata.json of its namespaces. The id must carry a version,
+// "(namespace/)name-v<N>" (Minari's parse_dataset_id reads the version as an integer). Throws
+// thor::Error on a malformed dataset id, bad content or I/O failure.
 void SaveMinariDataset(const std::string& root, const Demonstrations& demos, const MinariDatasetSpec& spec);
 
 // Whether `path` is a Minari dataset directory (<root>/<id> or its data/ subdirectory).
