@@ -42,10 +42,14 @@ class Spec:
         return f"Spec(id={self.id!r}, max_episode_steps={self.max_episode_steps})"
 
 
+_ENTRY_POINT = "thor.gymnasium_env:ThorEnv"
+_VECTOR_ENTRY_POINT = "thor.gymnasium_env:ThorVectorEnv"
+
+
 def _spec(d):
     if GYMNASIUM:
         return gymnasium.envs.registration.EnvSpec(
-            id="thor/" + d["id"], entry_point="thor.gymnasium_env:ThorEnv",
+            id="thor/" + d["id"], entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
             reward_threshold=d["reward_threshold"], max_episode_steps=None,
             kwargs={"env_id": d["id"], "horizon": d["max_episode_steps"]})
     return Spec(d["id"], d["max_episode_steps"], d["reward_threshold"])
@@ -154,10 +158,16 @@ class ThorVectorEnv(_VectorBase):
 
 
 def register_gymnasium_envs():
-    """Registers every task as thor/<id> with Gymnasium (gymnasium.make("thor/Acrobot-v1"))."""
+    """Registers every task as thor/<id> with Gymnasium: gymnasium.make("thor/Acrobot-v1") makes a
+    ThorEnv, gymnasium.make_vec("thor/CartPole-v1", 64) a ThorVectorEnv (copies stepped in C++).
+
+    No max_episode_steps is registered, so make adds no TimeLimit: the task truncates itself at its
+    horizon H, which the horizon= keyword sets (gymnasium.make("thor/Acrobot-v1", horizon=100)); a
+    TimeLimit of the default H would cut a longer horizon short."""
     if not GYMNASIUM:
         return
     for env_id in _thor.env_ids():
         name = "thor/" + env_id
         if name not in gymnasium.registry:
-            gymnasium.register(id=name, entry_point="thor.gymnasium_env:ThorEnv", kwargs={"env_id": env_id})
+            gymnasium.register(id=name, entry_point=_ENTRY_POINT, vector_entry_point=_VECTOR_ENTRY_POINT,
+                               kwargs={"env_id": env_id})

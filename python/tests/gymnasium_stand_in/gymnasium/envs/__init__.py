@@ -1,0 +1,3 @@
+"""STAND-IN: gymnasium.envs (only its registration module)."""
+
+from gymnasium.envs import registration  # noqa: F401
