@@ -21,7 +21,10 @@ namespace {
 // env: a registered id (str) or a Python env (instance, or `make_env` callable making copies).
 py::dict Train(const py::dict& settings, const py::object& env, const py::object& make_env,
                const py::object& oracle, const std::string& out_dir, const py::object& progress) {
-  algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train");
+  // an Oracle object stands in the config as "<python>", before FromJson validates (aggrevated needs one)
+  Json settings_json = ToJson(settings);
+  if (!oracle.is_none() && !py::isinstance<py::str>(oracle)) settings_json["oracle"] = "<python>";
+  algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(settings_json, "thor.train");
   const bool python_env = !py::isinstance<py::str>(env) || !make_env.is_none();
 
   // the env factory and the resolved config

@@ -42,6 +42,16 @@ def test_python_env_with_thor_and_an_oracle_fitted_from_its_demonstrations(tmp_p
     assert run.config["horizon_k"] == 5
 
 
+def test_aggrevated_takes_an_oracle_object(tmp_path):
+    """algo="aggrevated" (THOR at k = 1) with an Oracle object, not only a file."""
+    demos = thor.record_demos(GoRight(), lambda obs: 1, episodes=10, seed=100)
+    oracle, _ = thor.fit_oracle(demos, discount=0.995, mc_epochs=2, td_epochs=1, max_lookahead=5)
+    run = thor.train(GoRight(), algo="aggrevated", oracle=oracle, seed=0, iterations=1,
+                     timesteps_per_batch=200, out_dir=tmp_path / "run")
+    assert run.config["algo"] == "aggrevated" and run.config["horizon_k"] == 1
+    assert run.config["oracle"] == "<python>"
+
+
 def test_bad_settings_raise_value_error_with_the_config_message(tmp_path):
     with pytest.raises(ValueError, match="key 'iterations' must be >= 1, got 0"):
         thor.train("CartPole-v1", iterations=0)
