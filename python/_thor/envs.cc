@@ -109,8 +109,8 @@ class EnvHandle {
 // is released when the previous step took longer than kReleaseGilAboveNs.
 class VectorEnvHandle {
  public:
-  // Releasing and retaking the GIL costs about 0.15 us a step (measured on 64 CartPoles, whose step
-  // takes 5.7 us); for steps shorter than this another Python thread gains next to nothing from it.
+  // Releasing and retaking the GIL costs about 0.1 us (1.5% of the profile of 64 CartPoles, whose step
+  // takes 5.8 us); for steps shorter than this another Python thread gains next to nothing from it.
   static constexpr int64_t kReleaseGilAboveNs = 20000;
 
   VectorEnvHandle(const std::string& id, int num_envs, int threads, std::optional<int> horizon, bool copy,
@@ -295,8 +295,8 @@ class VectorEnvHandle {
 };
 
 // VectorEnv.step as a plain CPython function (METH_O) bound to a capsule that points at the handle and
-// holds a reference to its Python object: without pybind11's dispatcher a call costs about 0.3 us
-// less (measured on 64 CartPoles: 5% of the step). Errors become the exceptions pybind11 would raise.
+// holds a reference to its Python object: without pybind11's dispatcher a call costs about 0.5 us
+// less (measured on 64 CartPoles: 9% of the 5.8 us step). Errors become the exceptions pybind11 would raise.
 constexpr const char* kStepCapsule = "thor.VectorEnv.step";
 
 PyObject* VectorStepFunction(PyObject* capsule, PyObject* actions) {
