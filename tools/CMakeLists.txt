@@ -1,4 +1,5 @@
 target_sources(thor_cli PRIVATE
+  cost_command.cc
   env_command.cc
   exp_command.cc
   main.cc

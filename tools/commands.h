@@ -33,6 +33,11 @@ void AddEnvCommands(CLI::App& app);
 void AddTrainCommands(CLI::App& app);
 // thor expert / demos / oracle (tools/oracle_command.cc).
 void AddOracleCommands(CLI::App& app);
+// thor cost (tools/cost_command.cc).
+void AddCostCommands(CLI::App& app);
+// The file of an experiment named `figure`: configs/<figure>.json (found as the data files are), or
+// `figure` itself when it is a path or ends in .json.
+std::string ExperimentConfigPath(const std::string& figure);
 
 }  // namespace thor::cli
 

@@ -79,9 +79,7 @@ const char* FigureOfTask(const std::string& task) {
 // The whole chain of one figure: expert, demonstrations, oracle, sweep, plot, report.
 void RunReproduce(const ReproduceArgs& args) {
   const std::string figure = args.task.empty() ? args.figure : FigureOfTask(args.task);
-  const bool is_file = figure.find('/') != std::string::npos || figure.ends_with(".json");
-  const std::string path =
-      is_file ? figure : FindDataFile("THOR_CONFIG_DIR", "configs", figure + ".json", "experiment config");
+  const std::string path = ExperimentConfigPath(figure);
   exp::ExperimentConfig config = exp::ExperimentConfig::Load(path);
   if (args.quick) config = config.Quick();
   if (args.iterations > 0 || args.batch > 0 || args.expert_iterations > 0 || !args.method.empty() ||
@@ -180,6 +178,11 @@ void RunCompareForms(const std::vector<std::string>& dirs, const std::string& js
 }
 
 }  // namespace
+
+std::string ExperimentConfigPath(const std::string& figure) {
+  const bool is_file = figure.find('/') != std::string::npos || figure.ends_with(".json");
+  return is_file ? figure : FindDataFile("THOR_CONFIG_DIR", "configs", figure + ".json", "experiment config");
+}
 
 void PrintSummaryTable(const std::string& sweep_dir) {
   int missing = 0;

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   thor::cli::AddTheoryCommands(app);
   thor::cli::AddTrainCommands(app);
   thor::cli::AddOracleCommands(app);
+  thor::cli::AddCostCommands(app);
 
   try {
     app.parse(argc, argv);

@@ -4,6 +4,7 @@ target_sources(thor PRIVATE
   experiment_config.cc
   expert_rollout.cc
   form_decision.cc
+  iteration_cost.cc
   learning_check.cc
   oracle_check.cc
   oracle_pipeline.cc

@@ -1,6 +1,6 @@
 thor_add_test(exp_test
   SOURCES claims_test.cc curves_test.cc experiment_config_test.cc expert_rollout_test.cc form_decision_test.cc
-          oracle_check_test.cc
+          iteration_cost_test.cc oracle_check_test.cc
           plot_test.cc sweep_test.cc
   LABELS unit)
 thor_add_test(oracle_cli_test SOURCES oracle_cli_test.cc LABELS integration)

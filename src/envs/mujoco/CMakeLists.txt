@@ -14,6 +14,7 @@ foreach(dir IN LISTS thor_mujoco_includes)
 endforeach()
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${thor_mujoco_existing_includes}")
 target_sources(thor PRIVATE
+  bare_stepping.cc
   builtin.cc
   hopper.cc
   inverted_double_pendulum.cc

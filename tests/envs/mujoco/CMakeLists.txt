@@ -1,5 +1,5 @@
 thor_add_test(mujoco_envs_test
-  SOURCES model_test.cc mujoco_env_test.cc tasks_test.cc conformance_test.cc golden_test.cc
+  SOURCES bare_stepping_test.cc model_test.cc mujoco_env_test.cc tasks_test.cc conformance_test.cc golden_test.cc
   LABELS unit)
 # own executable: it replaces the global operator new
 thor_add_test(mujoco_step_alloc_test SOURCES step_alloc_test.cc ../../testing/allocation_counter.cc LABELS unit)
