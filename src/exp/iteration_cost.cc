@@ -495,8 +495,23 @@ CostReport MergeCostReports(const std::vector<CostReport>& reports) {
             Str("cost report ", i + 1, " has seeds/warmup/repeats ", r.seeds, "/", r.warmup, "/", r.repeats,
                 ", the first ", merged.seeds, "/", merged.warmup, "/", merged.repeats));
     if (r.commit != merged.commit) merged.commit += " " + r.commit;
-    merged.experiments.insert(merged.experiments.end(), r.experiments.begin(), r.experiments.end());
-    merged.configs.insert(merged.configs.end(), r.configs.begin(), r.configs.end());
+    // an experiment measured in several windows (one precision each, say) becomes one
+    for (size_t e = 0; e < r.experiments.size(); ++e) {
+      const ExperimentCost& x = r.experiments[e];
+      auto same = std::find_if(merged.experiments.begin(), merged.experiments.end(),
+                               [&](const ExperimentCost& m) { return m.figure == x.figure; });
+      if (same == merged.experiments.end()) {
+        merged.experiments.push_back(x);
+        merged.configs.push_back(r.configs[e]);
+        continue;
+      }
+      Require(same->batch == x.batch && same->horizon == x.horizon && same->env == x.env,
+              Str("cost report ", i + 1, " measured ", x.figure, " on ", x.env, " at batch ", x.batch, ", H ",
+                  x.horizon, "; an earlier one on ", same->env, " at batch ", same->batch, ", H ", same->horizon));
+      if (!std::isfinite(same->bare_s_per_step)) same->bare_s_per_step = x.bare_s_per_step;
+      same->settings.insert(same->settings.end(), x.settings.begin(), x.settings.end());
+      same->side_by_side.insert(same->side_by_side.end(), x.side_by_side.begin(), x.side_by_side.end());
+    }
     commands.push_back(r.command_line);
     if (!r.load.empty()) loads.push_back(r.load);
   }
@@ -584,6 +599,8 @@ std::string CostReportMarkdown(const CostReport& report) {
   for (nn::Precision p : all) {
     double total = 0, floor = 0;
     for (size_t e = 0; e < report.experiments.size(); ++e) {
+      const std::vector<nn::Precision> measured = PrecisionsOf(report.experiments[e]);
+      if (std::find(measured.begin(), measured.end(), p) == measured.end()) continue;
       const PanelCoreHours h = HoursOf(report, e, p);
       total += h.total_core_h;
       floor += h.bare_core_h;

@@ -215,12 +215,24 @@ TEST(IterationCostTest, JsonReadsBackAndMerges) {
   CostReport other = back;
   other.commit = "def";
   other.load = "";
-  const CostReport merged = MergeCostReports({back, other});
-  EXPECT_EQ(merged.experiments.size(), 2u);
+  other.experiments[0].figure = "figy";
+  other.experiments[0].bare_s_per_step = 2e-4;
+  CostReport same_figure = back;  // figx again in another window: its settings join figx's
+  same_figure.experiments[0].bare_s_per_step = 3e-4;
+  same_figure.experiments[0].settings.resize(1);
+  const CostReport merged = MergeCostReports({back, other, same_figure});
+  ASSERT_EQ(merged.experiments.size(), 2u);
   EXPECT_EQ(merged.configs.size(), 2u);
+  EXPECT_EQ(merged.experiments[0].figure, "figx");
+  EXPECT_EQ(merged.experiments[0].settings.size(), 3u);
+  EXPECT_EQ(merged.experiments[0].bare_s_per_step, 3e-4);  // the first measured (figx's first was NaN)
+  EXPECT_EQ(merged.experiments[1].figure, "figy");
+  EXPECT_EQ(merged.experiments[1].settings.size(), 2u);
   EXPECT_EQ(merged.commit, "abc def");
-  EXPECT_EQ(merged.command_line, "thor cost figx; thor cost figx");
+  EXPECT_EQ(merged.command_line, "thor cost figx; thor cost figx; thor cost figx");
   EXPECT_EQ(merged.load, "a build");
+  same_figure.experiments[0].batch = 2000;
+  EXPECT_THROW(MergeCostReports({back, same_figure}), Error);
   other.repeats = 5;
   EXPECT_THROW(MergeCostReports({back, other}), Error);
   EXPECT_THROW(MergeCostReports({}), Error);

@@ -150,8 +150,10 @@ Json CostReportJson(const CostReport& report);
 // A report read back from CostReportJson's JSON (the medians recomputed from the samples); throws
 // thor::Error naming `where` and the key that is missing or wrong.
 CostReport CostReportFromJson(const Json& j, const std::string& where);
-// The experiments of several reports in one, in order (each report measured in its own window); the
-// seeds, warm-up and repeats must agree. Throws thor::Error otherwise or for none.
+// The experiments of several reports in one, in order (each report measured in its own window); an
+// experiment measured in several reports (one precision each, say) becomes one with every setting,
+// and the first bare stepping rate measured. The seeds, warm-up and repeats must agree, and the task,
+// batch and H of an experiment. Throws thor::Error otherwise or for none.
 CostReport MergeCostReports(const std::vector<CostReport>& reports);
 std::string CostReportMarkdown(const CostReport& report);
 
