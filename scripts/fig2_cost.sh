@@ -2,9 +2,10 @@
 # Measures the cost of Figure 2 (`thor cost`, exp/iteration_cost.h) in one measurement window per group
 # of tasks, then joins the windows into one report:
 #   scripts/fig2_cost.sh [OUT] [PAUSE_PATTERN]     default docs/results/fig2-cost, no pausing
-# PAUSE_PATTERN (a `pgrep -f` pattern) names long-running processes of this machine to stop (SIGSTOP)
-# for each window and continue (SIGCONT) right after it, even when the measurement fails; what else
-# ran is recorded in the report (`--load`). Extra `thor cost` flags go in THOR_COST_FLAGS.
+# PAUSE_PATTERN names long-running processes of this machine by the start of their command line (an
+# executable path: `pgrep -f "^PATTERN"`, so this script and `thor cost`, whose arguments hold it, never
+# match) to stop (SIGSTOP) for each window and continue (SIGCONT) right after it, even when the
+# measurement fails; what else ran is recorded in the report (`--load`) and in windows/*.load. Extra `thor cost` flags go in THOR_COST_FLAGS.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-docs/results/fig2-cost}"
@@ -13,17 +14,17 @@ thor=./build/thor
 mkdir -p "$out/windows"
 
 sampler=""
-resume() { if [ -n "$pause" ]; then pkill -CONT -f "$pause" || true; fi; }
+resume() { if [ -n "$pause" ]; then pkill -CONT -f "^$pause" || true; fi; }
 cleanup() {
   resume
   if [ -n "$sampler" ]; then kill "$sampler" 2>/dev/null || true; fi
 }
 trap cleanup EXIT INT TERM
 
-# the other busy processes (over 5% CPU) during a window, one line
+# the other busy processes (over 5% of CPU over their lifetime) during a window, one line
 others() {
-  ps -eo pcpu=,stat=,args= --sort=-pcpu | awk '$1 > 5 {printf "%s%% %s %s %s; ", $1, $2, $3, $4}' |
-    grep -v "thor cost" | head -c 600 || true
+  ps -eo pcpu=,stat=,args= --sort=-pcpu |
+    awk '$0 !~ /thor cost|ps -eo/ && $1 > 5 {printf "%s%% %s %s %s; ", $1, $2, $3, $4}' | head -c 600 || true
 }
 
 # windows of under 10 minutes each on this machine (2 cores, no AVX-512): Hopper and Swimmer one
@@ -34,7 +35,7 @@ files=()
 for i in "${!windows[@]}"; do
   group="${windows[$i]}"
   name="window$i"
-  if [ -n "$pause" ]; then pkill -STOP -f "$pause" || true; fi
+  if [ -n "$pause" ]; then pkill -STOP -f "^$pause" || true; fi
   sleep 2
   before="$(others)"
   start=$(date +%s)

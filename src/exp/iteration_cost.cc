@@ -329,9 +329,10 @@ PanelCoreHours HoursOf(const CostReport& report, size_t e, nn::Precision precisi
         m.setting.config.num_threads == 1)
       thor = &m;
   const CostMeasurement* trpo = FindCost(cost, "trpo", precision, 1, 1);
-  // medians at the measured batch (the config's unless overridden) per step
-  return CorePanelHours(report.configs[e], report.seeds, precision, thor ? thor->median.total_s / cost.batch : kNan,
-                        trpo ? trpo->median.total_s / cost.batch : kNan, cost.bare_s_per_step);
+  // CPU seconds (a core-hour is a core's time; on a shared machine the wall clock also counts the
+  // others' turns), at the measured batch (the config's unless overridden), per step
+  return CorePanelHours(report.configs[e], report.seeds, precision, thor ? thor->median.cpu_s / cost.batch : kNan,
+                        trpo ? trpo->median.cpu_s / cost.batch : kNan, cost.bare_s_per_step);
 }
 
 std::vector<nn::Precision> PrecisionsOf(const ExperimentCost& cost) {
@@ -488,13 +489,16 @@ CostReport MergeCostReports(const std::vector<CostReport>& reports) {
   CostReport merged = reports.front();
   merged.experiments.clear();
   merged.configs.clear();
-  std::vector<std::string> commands, loads;
+  std::vector<std::string> commits, commands, loads;
+  auto add = [](std::vector<std::string>* list, const std::string& item) {
+    if (!item.empty() && std::find(list->begin(), list->end(), item) == list->end()) list->push_back(item);
+  };
   for (size_t i = 0; i < reports.size(); ++i) {
     const CostReport& r = reports[i];
     Require(r.seeds == merged.seeds && r.warmup == merged.warmup && r.repeats == merged.repeats,
             Str("cost report ", i + 1, " has seeds/warmup/repeats ", r.seeds, "/", r.warmup, "/", r.repeats,
                 ", the first ", merged.seeds, "/", merged.warmup, "/", merged.repeats));
-    if (r.commit != merged.commit) merged.commit += " " + r.commit;
+    add(&commits, r.commit);
     // an experiment measured in several windows (one precision each, say) becomes one
     for (size_t e = 0; e < r.experiments.size(); ++e) {
       const ExperimentCost& x = r.experiments[e];
@@ -513,15 +517,16 @@ CostReport MergeCostReports(const std::vector<CostReport>& reports) {
       same->side_by_side.insert(same->side_by_side.end(), x.side_by_side.begin(), x.side_by_side.end());
     }
     commands.push_back(r.command_line);
-    if (!r.load.empty()) loads.push_back(r.load);
+    add(&loads, r.load);
   }
-  auto join = [](const std::vector<std::string>& items) {
+  auto join = [](const std::vector<std::string>& items, const char* separator) {
     std::string out;
-    for (const std::string& item : items) out += (out.empty() ? "" : "; ") + item;
+    for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
     return out;
   };
-  merged.command_line = join(commands);
-  merged.load = join(loads);
+  merged.commit = join(commits, " ");
+  merged.command_line = join(commands, "; ");
+  merged.load = join(loads, "; ");
   return merged;
 }
 
@@ -530,8 +535,8 @@ std::string CostReportMarkdown(const CostReport& report) {
   std::string md;
   md += Printf("Medians of %d timed iterations after %d warm-up iterations, seconds per iteration at the "
                "config's batch (phases scaled from the iteration's steps to the batch). network = rollout - "
-               "env stepping; CPU = the process's CPU time (every thread); x bare = total / (batch x bare "
-               "MuJoCo seconds per step).\n\n",
+               "env stepping; CPU = the process's CPU time (every thread); x bare = CPU / (batch x bare "
+               "MuJoCo seconds per step): the iteration's core time over its bare stepping's.\n\n",
                report.repeats, report.warmup);
   // per experiment: every setting's phases
   for (const ExperimentCost& cost : report.experiments) {
@@ -548,7 +553,7 @@ std::string CostReportMarkdown(const CostReport& report) {
                    EnumName(c.precision), c.num_envs, c.num_threads, Cell(p.env_s, 3).c_str(),
                    Cell(p.network_s, 3).c_str(), Cell(p.advantage_s, 3).c_str(), Cell(p.critic_s, 3).c_str(),
                    Cell(p.policy_s, 3).c_str(), Cell(p.total_s, 3).c_str(), Cell(p.cpu_s, 3).c_str(),
-                   Cell(p.total_s / (cost.batch * cost.bare_s_per_step), 2).c_str(),
+                   Cell(p.cpu_s / (cost.batch * cost.bare_s_per_step), 2).c_str(),
                    Cell(runs * cost.batch / p.total_s, 0).c_str());
     };
     for (const CostMeasurement& m : cost.settings) row(m, 1);
@@ -559,9 +564,11 @@ std::string CostReportMarkdown(const CostReport& report) {
   md += "### Two threads for one run, or two runs at a time\n\n"
         "Throughput in env steps per second of training on the whole machine (THOR with the oracle): one run "
         "with one copy on one thread, one run with two copies on two threads, and two one-copy runs side by "
-        "side (their sum).\n\n"
-        "| task | precision | 1 run, 1 thread | 1 run, 2 threads | 2 runs side by side | better |\n"
-        "|---|---|---|---|---|---|\n";
+        "side (their sum); the last but one column is the two runs' rate from their own threads' CPU time, "
+        "what two idle cores would give them (the wall-clock columns count the other processes' turns "
+        "too).\n\n"
+        "| task | precision | 1 run, 1 thread | 1 run, 2 threads | 2 runs side by side | 2 runs, by CPU time | "
+        "better |\n|---|---|---|---|---|---|---|\n";
   for (const ExperimentCost& cost : report.experiments) {
     for (nn::Precision p : PrecisionsOf(cost)) {
       const CostMeasurement* one = nullptr;
@@ -577,9 +584,10 @@ std::string CostReportMarkdown(const CostReport& report) {
       const double r1 = one ? cost.batch / one->median.total_s : kNan;
       const double r2 = two ? cost.batch / two->median.total_s : kNan;
       const double rp = pair ? 2.0 * cost.batch / pair->median.total_s : kNan;
+      const double rc = pair ? 2.0 * cost.batch / pair->median.cpu_s : kNan;
       const char* better = !(std::isfinite(r2) && std::isfinite(rp)) ? "-" : (r2 > rp ? "2 threads" : "2 runs");
-      md += Printf("| %s | %s | %s | %s | %s | %s |\n", cost.env.c_str(), EnumName(p), Cell(r1, 0).c_str(),
-                   Cell(r2, 0).c_str(), Cell(rp, 0).c_str(), better);
+      md += Printf("| %s | %s | %s | %s | %s | %s | %s |\n", cost.env.c_str(), EnumName(p), Cell(r1, 0).c_str(),
+                   Cell(r2, 0).c_str(), Cell(rp, 0).c_str(), Cell(rc, 0).c_str(), better);
     }
   }
   md += "\n";
@@ -588,7 +596,7 @@ std::string CostReportMarkdown(const CostReport& report) {
                "Every k value of the config runs THOR with the oracle and every baseline TRPO-GAE, at the config's "
                "iterations and batch (nominal steps: iterations x batch), on one copy and one thread; the "
                "expert is one TRPO-GAE run of expert_iterations at expert_batch, costed at TRPO-GAE's seconds "
-               "per step. floor = the same steps at the bare MuJoCo rate.\n\n"
+               "per step; from the medians' CPU time. floor = the same steps at the bare MuJoCo rate.\n\n"
                "| figure | precision | runs | learner steps | expert steps | learners core-h | expert core-h | "
                "total core-h | floor core-h | x floor |\n|---|---|---|---|---|---|---|---|---|---|\n",
                report.seeds);

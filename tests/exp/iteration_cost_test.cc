@@ -134,38 +134,44 @@ CostMeasurement Measured(const CostSetting& setting, double total_s) {
   CostMeasurement m;
   m.setting = setting;
   m.samples = {Sample(total_s - 1)};
+  m.samples[0].cpu_s = total_s;
   m.steps = {1000};
   m.median = MedianCost(m.samples);
   return m;
 }
 
-TEST(IterationCostTest, ReportTablesAndJson) {
-  const ExperimentConfig config = Figure();
-  const std::vector<CostSetting> s = CostSettings(config, 100, {nn::Precision::kFloat64}, {{1, 1}, {2, 2}}, {});
+// A report of figx on CartPole-v1 at batch 1000 with the measurements `settings`, for the tables.
+CostReport ReportOf(std::vector<CostMeasurement> settings, double bare_s_per_step) {
   CostReport report;
   report.seeds = 3;
   report.warmup = 1;
   report.repeats = 1;
-  report.configs = {config};
+  report.configs = {Figure()};
   ExperimentCost cost;
   cost.figure = "figx";
   cost.env = "CartPole-v1";
   cost.horizon = 200;
   cost.batch = 1000;
-  cost.bare_s_per_step = 1e-4;
+  cost.bare_s_per_step = bare_s_per_step;
+  cost.settings = std::move(settings);
+  report.experiments = {cost};
+  return report;
+}
+
+TEST(IterationCostTest, ReportTablesAndJson) {
+  const std::vector<CostSetting> s = CostSettings(Figure(), 100, {nn::Precision::kFloat64}, {{1, 1}, {2, 2}}, {});
   ASSERT_EQ(s.size(), 3u);
-  cost.settings = {Measured(s[0], 2), Measured(s[1], 1), Measured(s[2], 1.25)};
+  CostReport report = ReportOf({Measured(s[0], 2), Measured(s[1], 1), Measured(s[2], 1.25)}, 1e-4);
   CostMeasurement pair = Measured(s[0], 2.4);
   pair.setting.label = "thor-k100 x2";
-  cost.side_by_side = {pair};
-  report.experiments = {cost};
+  report.experiments[0].side_by_side = {pair};
   const std::string md = CostReportMarkdown(report);
   // THOR 1 copy: 1000 steps in 2 s, x bare = 2 / 0.1; 2 threads: 800 steps/s; 2 runs: 2000 / 2.4 = 833
   EXPECT_THAT(md, HasSubstr("| thor-k100 | float64 | 1 / 1 | 1.000 | 10.000 | 100.000 | -1.000 | 1.000 | 2.000 | "
                             "2.000 | 20.00 | 500 |"));
   EXPECT_THAT(md, HasSubstr("| thor-k100 x2 | float64 | 1 / 1 |"));
-  EXPECT_THAT(md, HasSubstr("| CartPole-v1 | float64 | 500 | 800 | 833 | 2 runs |"));
-  // core-hours: 3 seeds x 10 x (2 x 2 s + 1 x 1 s) + 4 x 1 s x 2 = 158 s = 0.0439 h
+  EXPECT_THAT(md, HasSubstr("| CartPole-v1 | float64 | 500 | 800 | 833 | 833 | 2 runs |"));
+  // core-hours from the CPU times: 3 seeds x 10 x (2 x 2 s + 1 x 1 s) + 4 x 1 s x 2 = 158 s = 0.0439 h
   EXPECT_THAT(md, HasSubstr("| figx | float64 | 3 x 3 | 0M | 0.0M | 0.0 | 0.0 | 0.0 | 0.0 | 16.12 |"));
   const Json j = CostReportJson(report);
   ASSERT_EQ(j["experiments"].size(), 1u);
@@ -179,26 +185,15 @@ TEST(IterationCostTest, ReportTablesAndJson) {
 TEST(IterationCostTest, JsonReadsBackAndMerges) {
   const ExperimentConfig config = Figure();
   const std::vector<CostSetting> s = CostSettings(config, 100, {nn::Precision::kFloat32}, {{1, 1}}, {});
-  CostReport report;
-  report.commit = "abc";
-  report.command_line = "thor cost figx";
-  report.load = "a build";
-  report.seeds = 3;
-  report.warmup = 1;
-  report.repeats = 2;
-  report.configs = {config};
-  ExperimentCost cost;
-  cost.figure = "figx";
-  cost.env = "CartPole-v1";
-  cost.horizon = 200;
-  cost.batch = 1000;
-  cost.bare_s_per_step = std::nan("");  // not a MuJoCo task: written as null
   CostMeasurement m = Measured(s[0], 2);
   m.samples = {Sample(1), Sample(3)};
   m.steps = {1000, 1100};
   m.median = Sample(2);  // not what the samples give: the reader recomputes it
-  cost.settings = {m, Measured(s[1], 1)};
-  report.experiments = {cost};
+  CostReport report = ReportOf({m, Measured(s[1], 1)}, std::nan(""));  // not MuJoCo: written as null
+  report.commit = "abc";
+  report.command_line = "thor cost figx";
+  report.load = "a build";
+  report.repeats = 2;
   const CostReport back = CostReportFromJson(CostReportJson(report), "cost.json");
   ASSERT_EQ(back.experiments.size(), 1u);
   const ExperimentCost& b = back.experiments[0];

@@ -152,7 +152,8 @@ Json CostReportJson(const CostReport& report);
 CostReport CostReportFromJson(const Json& j, const std::string& where);
 // The experiments of several reports in one, in order (each report measured in its own window); an
 // experiment measured in several reports (one precision each, say) becomes one with every setting,
-// and the first bare stepping rate measured. The seeds, warm-up and repeats must agree, and the task,
+// and the first bare stepping rate measured; the commits and loads are listed once each, the command
+// lines all. The seeds, warm-up and repeats must agree, and the task,
 // batch and H of an experiment. Throws thor::Error otherwise or for none.
 CostReport MergeCostReports(const std::vector<CostReport>& reports);
 std::string CostReportMarkdown(const CostReport& report);
