@@ -106,6 +106,16 @@ inline VecOf<T> TanhV(VecOf<T> x) {
   return (V)(((VI)magnitude & ~sign_bit) | sign);
 }
 
+// Row vectors per register tile: a tile holds MV x C accumulators of 64 bytes, which AVX-512's 32
+// registers take at MV = 4, C = 6; AVX2's 16 registers of 32 bytes take one 64-byte vector per tile
+// (2 x 6 registers), where 4 spilled to memory. Each lane sums its own row in the same order either
+// way, so the results do not depend on it.
+#if defined(__AVX512F__)
+constexpr int kTileVectors = 4;
+#else
+constexpr int kTileVectors = 1;
+#endif
+
 // One register tile: rows [0, MV lanes) of A against C columns of X, then the epilogue.
 template <typename T, int MV, int C, Epilogue E>
 inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, Index ldy, const T* bias,
@@ -137,14 +147,14 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
   }
 }
 
-// All rows of the output for C columns: tiles of 4 vectors, then the rest.
+// All rows of the output for C columns: tiles of kTileVectors vectors, then the rest.
 template <typename T, int C, Epilogue E>
 inline void Columns(const T* A, Index m, Index k, const T* X, Index ldx, T* Y, Index ldy, const T* bias,
                     const T* act) {
   constexpr int kLanes = Lanes<T>();
   Index r = 0;
-  for (; r + 4 * kLanes <= m; r += 4 * kLanes)
-    Tile<T, 4, C, E>(A + r, m, k, X, ldx, Y + r, ldy, bias + (bias ? r : 0), act + (act ? r : 0));
+  for (; r + kTileVectors * kLanes <= m; r += kTileVectors * kLanes)
+    Tile<T, kTileVectors, C, E>(A + r, m, k, X, ldx, Y + r, ldy, bias + (bias ? r : 0), act + (act ? r : 0));
   const T* b = bias + (bias ? r : 0);
   const T* t = act + (act ? r : 0);
   switch ((m - r) / kLanes) {
@@ -223,7 +233,8 @@ void AddOuterProducts(const T* Y, Index m, Index ldy, const T* X, Index k, Index
   THOR_CHECK(RowsSupported<T>(m));
   constexpr int kLanes = Lanes<T>();
   Index r = 0;
-  for (; r + 4 * kLanes <= m; r += 4 * kLanes) OuterRows<T, 4>(Y + r, ldy, X, k, ldx, n, G + r, m);
+  for (; r + kTileVectors * kLanes <= m; r += kTileVectors * kLanes)
+    OuterRows<T, kTileVectors>(Y + r, ldy, X, k, ldx, n, G + r, m);
   switch ((m - r) / kLanes) {
     case 3: OuterRows<T, 3>(Y + r, ldy, X, k, ldx, n, G + r, m); break;
     case 2: OuterRows<T, 2>(Y + r, ldy, X, k, ldx, n, G + r, m); break;
