@@ -9,22 +9,35 @@
 namespace thor::nn::kernels {
 namespace {
 
-// One 64-byte vector of T: an AVX-512 register where the machine has them, two or four narrower
-// ones (or scalar code) elsewhere; GCC and Clang lower the arithmetic to what -march allows.
+// One register of T: 64 bytes with AVX-512, 32 elsewhere (GCC and Clang lower 32-byte arithmetic to
+// what -march allows: two SSE registers, or scalar code). A wider type than the machine's registers
+// would be split by the compiler into register pairs that spill; the layers' row blocks stay 64 bytes
+// (Lanes, RowsSupported), so a block is one register or two, and the same layers take the kernels on
+// every machine. Each lane sums its own row in the same order at either width: the results agree.
+#if defined(__AVX512F__)
+constexpr int kRegisterBytes = 64;
+#else
+constexpr int kRegisterBytes = 32;
+#endif
 template <typename T>
 struct Simd;
 template <>
 struct Simd<double> {
-  using V = double __attribute__((vector_size(64)));
-  using VI = int64_t __attribute__((vector_size(64)));  // the same lanes as integers
+  using V = double __attribute__((vector_size(kRegisterBytes)));
+  using VI = int64_t __attribute__((vector_size(kRegisterBytes)));  // the same lanes as integers
 };
 template <>
 struct Simd<float> {
-  using V = float __attribute__((vector_size(64)));
-  using VI = int32_t __attribute__((vector_size(64)));
+  using V = float __attribute__((vector_size(kRegisterBytes)));
+  using VI = int32_t __attribute__((vector_size(kRegisterBytes)));
 };
 template <typename T>
 using VecOf = typename Simd<T>::V;
+// Lanes of T in one register.
+template <typename T>
+constexpr int RegisterLanes() {
+  return int(kRegisterBytes / sizeof(T));
+}
 
 template <typename T>
 inline VecOf<T> Load(const T* p) {
@@ -106,22 +119,16 @@ inline VecOf<T> TanhV(VecOf<T> x) {
   return (V)(((VI)magnitude & ~sign_bit) | sign);
 }
 
-// Row vectors per register tile: a tile holds MV x C accumulators of 64 bytes, which AVX-512's 32
-// registers take at MV = 4, C = 6; AVX2's 16 registers of 32 bytes take one 64-byte vector per tile
-// (2 x 6 registers), where 4 spilled to memory. Each lane sums its own row in the same order either
-// way, so the results do not depend on it.
-#if defined(__AVX512F__)
-constexpr int kTileVectors = 4;
-#else
-constexpr int kTileVectors = 1;
-#endif
+// Registers of rows per tile: a tile holds kTileVectors x C accumulators, with C = 6 columns 24 of
+// AVX-512's 32 registers or 12 of AVX2's 16 (4 x 6 there spilled to memory and ran 2x slower).
+constexpr int kTileVectors = kRegisterBytes == 64 ? 4 : 2;
 
 // One register tile: rows [0, MV lanes) of A against C columns of X, then the epilogue.
 template <typename T, int MV, int C, Epilogue E>
 inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, Index ldy, const T* bias,
                  const T* act) {
   using V = VecOf<T>;
-  constexpr int kLanes = Lanes<T>();
+  constexpr int kLanes = RegisterLanes<T>();
   V acc[MV][C] = {};
   for (Index p = 0; p < k; ++p) {
     V a[MV];
@@ -151,7 +158,7 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
 template <typename T, int C, Epilogue E>
 inline void Columns(const T* A, Index m, Index k, const T* X, Index ldx, T* Y, Index ldy, const T* bias,
                     const T* act) {
-  constexpr int kLanes = Lanes<T>();
+  constexpr int kLanes = RegisterLanes<T>();
   Index r = 0;
   for (; r + kTileVectors * kLanes <= m; r += kTileVectors * kLanes)
     Tile<T, kTileVectors, C, E>(A + r, m, k, X, ldx, Y + r, ldy, bias + (bias ? r : 0), act + (act ? r : 0));
@@ -180,7 +187,7 @@ void GemmWith(const T* A, Index m, Index k, const T* X, Index ldx, Index n, T* Y
 template <typename T, int MV, int C>
 inline void OuterTile(const T* Y, Index ldy, const T* X, Index ldx, Index n, T* G, Index ldg) {
   using V = VecOf<T>;
-  constexpr int kLanes = Lanes<T>();
+  constexpr int kLanes = RegisterLanes<T>();
   V acc[MV][C] = {};
   for (Index j = 0; j < n; ++j) {
     V y[MV];
@@ -231,7 +238,7 @@ void Gemm(Epilogue epilogue, const T* A, Index m, Index k, const T* X, Index ldx
 template <typename T>
 void AddOuterProducts(const T* Y, Index m, Index ldy, const T* X, Index k, Index ldx, Index n, T* G) {
   THOR_CHECK(RowsSupported<T>(m));
-  constexpr int kLanes = Lanes<T>();
+  constexpr int kLanes = RegisterLanes<T>();
   Index r = 0;
   for (; r + kTileVectors * kLanes <= m; r += kTileVectors * kLanes)
     OuterRows<T, kTileVectors>(Y + r, ldy, X, k, ldx, n, G + r, m);
@@ -246,7 +253,7 @@ void AddOuterProducts(const T* Y, Index m, Index ldy, const T* X, Index k, Index
 template <typename T>
 void Tanh(T* x, Index count) {
   using V = VecOf<T>;
-  constexpr int kLanes = Lanes<T>();
+  constexpr int kLanes = RegisterLanes<T>();
   // four vectors at a time: the dependent chain of one tanh is long, independent ones overlap
   constexpr Index kUnroll = 4;
   Index i = 0;
