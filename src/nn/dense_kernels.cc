@@ -120,7 +120,8 @@ inline VecOf<T> TanhV(VecOf<T> x) {
 }
 
 // Registers of rows per tile: a tile holds kTileVectors x C accumulators, with C = 6 columns 24 of
-// AVX-512's 32 registers or 12 of AVX2's 16 (4 x 6 there spilled to memory and ran 2x slower).
+// AVX-512's 32 registers or 12 of AVX2's 16 (4 x 6 tiles of 64-byte vectors needed 48 there and spilled:
+// an Acrobot iteration took about 10x as long).
 constexpr int kTileVectors = kRegisterBytes == 64 ? 4 : 2;
 
 // One register tile: rows [0, MV lanes) of A against C columns of X, then the epilogue.
