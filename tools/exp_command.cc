@@ -15,6 +15,7 @@
 #include "thor/exp/oracle_pipeline.h"
 #include "thor/exp/plot.h"
 #include "thor/exp/sweep.h"
+#include "thor/exp/sweep_comparison.h"
 
 namespace thor::cli {
 namespace {
@@ -177,6 +178,18 @@ void RunCompareForms(const std::vector<std::string>& dirs, const std::string& js
               md.c_str(), d.time_dir.c_str(), d.stationary_dir.c_str());
 }
 
+// `thor compare-sweeps A B`: whether two sweeps of one experiment that differ in some settings learn alike.
+void RunCompareSweeps(const std::vector<std::string>& dirs, double alpha, const std::string& out) {
+  const exp::SweepComparison c = exp::CompareSweeps(exp::LoadSweepSide(dirs[0]), exp::LoadSweepSide(dirs[1]), alpha);
+  const std::string md = exp::SweepComparisonMarkdown(c);
+  std::printf("%s", md.c_str());
+  if (out.empty()) return;
+  const std::string stem = out.ends_with(".md") ? out.substr(0, out.size() - 3) : out;
+  WriteFileAtomic(stem + ".md", md);
+  WriteFileAtomic(stem + ".json", exp::SweepComparisonToJson(c).dump(2) + "\n");
+  std::printf("\nwrote %s.md and %s.json\n", stem.c_str(), stem.c_str());
+}
+
 }  // namespace
 
 std::string ExperimentConfigPath(const std::string& figure) {
@@ -260,6 +273,24 @@ void AddExperimentCommands(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   forms->add_option("--json", *form_json, "also write the decision as JSON here");
   forms->callback([form_dirs, form_json] { RunCompareForms(*form_dirs, *form_json); });
+
+  auto compare_dirs = std::make_shared<std::vector<std::string>>();
+  auto compare_alpha = std::make_shared<double>(0.05);
+  auto compare_out = std::make_shared<std::string>();
+  CLI::App* compare = app.add_subcommand(
+      "compare-sweeps",
+      "Whether two sweeps of one experiment that differ in some settings (e.g. precision) learn alike: paired "
+      "t-tests per configuration on final reward and area, Holm-corrected");
+  compare->add_option("dirs", *compare_dirs, "two sweep directories or `thor reproduce` output directories (A B)")
+      ->required()
+      ->expected(2)
+      ->check(CLI::ExistingDirectory);
+  compare->add_option("--alpha", *compare_alpha, "family-wise false-alarm rate of \"differs\"")
+      ->check(CLI::Range(0.0, 1.0).description("in (0, 1)"));
+  compare->add_option("--out", *compare_out, "also write the table to OUT.md and OUT.json");
+  compare->callback([compare_dirs, compare_alpha, compare_out] {
+    RunCompareSweeps(*compare_dirs, *compare_alpha, *compare_out);
+  });
 
   auto report_dir = std::make_shared<std::string>();
   CLI::App* report = app.add_subcommand("report", "Write a sweep's Markdown report (figure and table)");

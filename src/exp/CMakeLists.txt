@@ -8,6 +8,7 @@ target_sources(thor PRIVATE
   learning_check.cc
   oracle_check.cc
   oracle_pipeline.cc
+  sweep_comparison.cc
   sweep_oracle_check.cc
   plot.cc
   sweep.cc

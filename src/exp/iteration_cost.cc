@@ -13,6 +13,7 @@
 #include "thor/core/error.h"
 #include "thor/core/format.h"
 #include "thor/core/rng.h"
+#include "thor/core/stats.h"
 #include "thor/envs/registry.h"
 #ifdef THOR_WITH_MUJOCO
 #include "thor/envs/mujoco/bare_stepping.h"
@@ -97,16 +98,6 @@ PhaseCost PhaseCostOf(const algos::IterationStats& stats, double cpu_s, int batc
   p.total_s = p.env_s + p.network_s + p.advantage_s + p.critic_s + p.policy_s;
   p.cpu_s = scale * cpu_s;
   return p;
-}
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return kNan;
-  const size_t n = values.size(), mid = n / 2;
-  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(mid), values.end());
-  const double upper = values[mid];
-  if (n % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + std::ptrdiff_t(mid));
-  return 0.5 * (lower + upper);
 }
 
 PhaseCost MedianCost(const std::vector<PhaseCost>& samples) {

@@ -3,6 +3,8 @@ thor_add_test(exp_test
           iteration_cost_test.cc oracle_check_test.cc
           plot_test.cc sweep_test.cc
   LABELS unit)
+thor_add_test(sweep_comparison_test SOURCES sweep_comparison_test.cc LABELS integration)
+add_dependencies(sweep_comparison_test thor_cli)
 thor_add_test(cost_cli_test SOURCES cost_cli_test.cc LABELS integration)
 add_dependencies(cost_cli_test thor_cli)
 thor_add_test(oracle_cli_test SOURCES oracle_cli_test.cc LABELS integration)

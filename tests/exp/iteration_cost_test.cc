@@ -32,14 +32,6 @@ PhaseCost Sample(double base) {
   return p;
 }
 
-TEST(IterationCostTest, MedianOfOddEvenAndEmpty) {
-  EXPECT_EQ(Median({3.0, 1.0, 2.0}), 2.0);
-  EXPECT_EQ(Median({4.0, 1.0, 3.0, 2.0}), 2.5);  // mean of the middle two
-  EXPECT_EQ(Median({7.0}), 7.0);
-  EXPECT_EQ(Median({5.0, 5.0, 1.0, 9.0, 5.0}), 5.0);
-  EXPECT_TRUE(std::isnan(Median({})));
-}
-
 TEST(IterationCostTest, MedianCostTakesEachFieldOnItsOwn) {
   // bases 1, 4, 2: every field's median is that of its own column (critic_s = -base has median -2,
   // policy_s = base^2 has median 4), not the fields of the median sample by total

@@ -45,8 +45,6 @@ struct PhaseCost {
 
 // The phases of one iteration scaled from its `stats.steps` steps to `batch` steps.
 PhaseCost PhaseCostOf(const algos::IterationStats& stats, double cpu_s, int batch);
-// The median of `values` (the mean of the middle two for an even count); NaN when empty.
-double Median(std::vector<double> values);
 // The per-field median of `samples` (each field on its own); all NaN when empty.
 PhaseCost MedianCost(const std::vector<PhaseCost>& samples);
 

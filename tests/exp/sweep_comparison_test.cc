@@ -1,0 +1,173 @@
+#include "thor/exp/sweep_comparison.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "testing/run_cli.h"
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/format.h"
+
+namespace thor::exp {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+struct RunValues {
+  std::string label;  // "thor_k2" or "trpo"
+  int seed;
+  double reward;      // on every iteration, so that final = area = reward
+  double wall_s;
+};
+
+// A sweep on disk: CartPole-v1, H = 20, float64 unless `precision` says otherwise, THOR runs with an
+// oracle file whose content is `oracle_text`.
+std::string MakeSide(const std::vector<RunValues>& runs, const std::string& precision = "float64",
+                     const std::string& oracle_text = "{\"same\": 1}", const std::string& env = "CartPole-v1") {
+  const std::string dir = testing::MakeTempDir("thor_compare_");
+  WriteFileAtomic(dir + "/oracle.json", oracle_text);
+  Json plan = {{"config", {{"title", "compare"}, {"env", env}}}, {"runs", Json::array()}};
+  for (const RunValues& r : runs) {
+    const bool thor = r.label != "trpo";
+    const std::string run_dir = Str(dir, "/runs/", r.label, "_s", r.seed);
+    MakeDirs(run_dir);
+    std::string csv = "iteration,env_steps,ep_reward_mean\n";
+    for (int i = 0; i < 4; ++i) csv += Str(i, ",", 10 * (i + 1), ",", r.reward, "\n");
+    WriteFileAtomic(run_dir + "/progress.csv", csv);
+    WriteFileAtomic(run_dir + "/summary.json", Json{{"status", "complete"}, {"wall_s", r.wall_s}}.dump());
+    Json config = {{"env", env}, {"horizon", 20}, {"seed", r.seed}, {"precision", precision},
+                   {"algo", thor ? "thor" : "trpo"}};
+    if (thor) {
+      config["horizon_k"] = 2;
+      config["oracle"] = dir + "/oracle.json";
+    }
+    plan["runs"].push_back({{"label", r.label}, {"legend", thor ? "THOR k=2" : "TRPO-GAE"}, {"seed", r.seed},
+                            {"dir", run_dir}, {"config", config}});
+  }
+  WriteFileAtomic(dir + "/sweep.json", plan.dump());
+  return dir;
+}
+
+std::vector<RunValues> Runs(const std::vector<double>& thor, const std::vector<double>& trpo, double wall_s) {
+  std::vector<RunValues> out;
+  for (size_t s = 0; s < thor.size(); ++s) out.push_back({"thor_k2", static_cast<int>(s), thor[s], wall_s});
+  for (size_t s = 0; s < trpo.size(); ++s) out.push_back({"trpo", static_cast<int>(s), trpo[s], wall_s});
+  return out;
+}
+
+TEST(SweepComparisonTest, PairedTestsByHandWithHolmOverAllOfThem) {
+  // THOR: differences 1, 2, 3, 4 (t = sqrt(15), 3 df); TRPO-GAE: differences 0.5, -0.5, 0.5, -0.5 (t = 0)
+  const SweepSide a = LoadSweepSide(MakeSide(Runs({11, 12, 13, 14}, {5.5, 4.5, 5.5, 4.5}, 30)));
+  const SweepSide b = LoadSweepSide(MakeSide(Runs({10, 10, 10, 10}, {5, 5, 5, 5}, 10), "float32"));
+  EXPECT_DOUBLE_EQ(a.median_wall_s, 30);
+  const SweepComparison c = CompareSweeps(a, b);
+  ASSERT_EQ(c.rows.size(), 2u);
+  const ComparisonRow& thor = c.rows[0];
+  EXPECT_EQ(thor.legend, "THOR k=2");
+  EXPECT_EQ(thor.final_test.n, 4);
+  EXPECT_DOUBLE_EQ(thor.final_test.mean_difference, 2.5);
+  EXPECT_DOUBLE_EQ(thor.a_auc, 12.5);
+  EXPECT_DOUBLE_EQ(thor.b_auc, 10.0);
+  const double u = std::sqrt(5.0);
+  const double p = 1 - 2 / std::numbers::pi * (std::atan(u) + u / (1 + u * u));  // 0.0305
+  EXPECT_NEAR(thor.final_test.p, p, 1e-12);
+  EXPECT_NEAR(thor.auc_test.p, p, 1e-12);
+  // four tests: the two at p = 0.0305 become 4 * 0.0305 = 0.122 and then max(0.122, 3 * 0.0305);
+  // TRPO-GAE's two at p = 1 stay 1
+  EXPECT_NEAR(thor.final_p_holm, 4 * p, 1e-12);
+  EXPECT_NEAR(thor.auc_p_holm, 4 * p, 1e-12);
+  EXPECT_DOUBLE_EQ(c.rows[1].final_test.p, 1.0);
+  EXPECT_DOUBLE_EQ(c.rows[1].final_p_holm, 1.0);
+  EXPECT_EQ(c.tests, 4);
+  EXPECT_EQ(c.differing, 0);  // 0.0305 alone would be "significant"; over four tests it is not
+  EXPECT_FALSE(thor.differs);
+  ASSERT_EQ(c.differences.size(), 1u);
+  EXPECT_EQ(c.differences[0].key, "precision");
+  EXPECT_EQ(c.differences[0].a, "\"float64\"");
+  EXPECT_EQ(c.differences[0].b, "\"float32\"");
+  const std::string md = SweepComparisonMarkdown(c);
+  EXPECT_THAT(md, HasSubstr("`precision` \"float64\" / \"float32\""));
+  EXPECT_THAT(md, HasSubstr("| THOR k=2 | 4 | 12.50 | 10.00 | 2.50 ["));
+  EXPECT_THAT(md, HasSubstr("A / B = 3.00"));
+  EXPECT_THAT(md, HasSubstr("**Same within seed noise**"));
+  const Json j = SweepComparisonToJson(c);
+  EXPECT_TRUE(j["same"].get<bool>());
+  EXPECT_NEAR(j["rows"][0]["final_test"]["p_holm"].get<double>(), 4 * p, 1e-12);
+
+  // at alpha = 0.2 the THOR row differs on both measures
+  const SweepComparison loose = CompareSweeps(a, b, 0.2);
+  EXPECT_EQ(loose.differing, 2);
+  EXPECT_TRUE(loose.rows[0].differs);
+  EXPECT_FALSE(loose.rows[1].differs);
+  EXPECT_THAT(loose.verdict, HasSubstr("2 of 4 paired tests differ"));
+  EXPECT_THAT(loose.verdict, HasSubstr("THOR k=2 (final), THOR k=2 (area)"));
+}
+
+TEST(SweepComparisonTest, OnlySeedsFinishedInBothArePaired) {
+  // B lacks seed 3 of THOR and has only one TRPO-GAE seed: THOR pairs 3 seeds, TRPO-GAE is left out
+  std::vector<RunValues> b_runs = Runs({10, 10, 10}, {5}, 10);
+  const SweepComparison c =
+      CompareSweeps(LoadSweepSide(MakeSide(Runs({11, 13, 15, 100}, {5, 6}, 10))), LoadSweepSide(MakeSide(b_runs)));
+  ASSERT_EQ(c.rows.size(), 1u);
+  EXPECT_EQ(c.rows[0].final_test.n, 3);
+  EXPECT_DOUBLE_EQ(c.rows[0].final_test.mean_difference, 3.0);  // 1, 3, 5: seed 3's +90 is not paired
+  EXPECT_EQ(c.tests, 2);
+}
+
+TEST(SweepComparisonTest, IdenticalSweepsAreTheSameAndOraclesAreComparedByContent) {
+  const std::vector<RunValues> runs = Runs({1, 2, 3}, {4, 5, 6}, 10);
+  SweepComparison c = CompareSweeps(LoadSweepSide(MakeSide(runs)), LoadSweepSide(MakeSide(runs)));
+  EXPECT_TRUE(c.differences.empty());  // the oracles' paths differ, their contents do not
+  EXPECT_EQ(c.differing, 0);
+  EXPECT_DOUBLE_EQ(c.rows[0].final_test.p, 1.0);
+  EXPECT_THAT(SweepComparisonMarkdown(c), HasSubstr("settings are the same (and so are their oracles)"));
+
+  c = CompareSweeps(LoadSweepSide(MakeSide(runs)), LoadSweepSide(MakeSide(runs, "float64", "{\"other\": 2}")));
+  ASSERT_EQ(c.differences.size(), 1u);
+  EXPECT_EQ(c.differences[0].key, "oracle");
+}
+
+TEST(SweepComparisonTest, RefusesWhatCannotBeCompared) {
+  auto message = [](const std::string& a, const std::string& b) {
+    try {
+      CompareSweeps(LoadSweepSide(a), LoadSweepSide(b));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string cartpole = MakeSide(Runs({1, 2}, {}, 1));
+  EXPECT_THAT(message(cartpole, MakeSide(Runs({1, 2}, {}, 1), "float64", "{}", "Acrobot-v1")),
+              HasSubstr("(Acrobot-v1, H = 20) are not the same task"));
+  EXPECT_THAT(message(cartpole, MakeSide(Runs({1}, {}, 1))), HasSubstr("share no configuration with 2 or more seeds"));
+  const std::string empty = testing::MakeTempDir("thor_compare_empty_");
+  EXPECT_THAT(message(cartpole, empty), HasSubstr("holds no sweep"));
+  EXPECT_THROW(CompareSweeps(LoadSweepSide(cartpole), LoadSweepSide(cartpole), 1.5), Error);
+}
+
+TEST(SweepComparisonTest, CommandWritesTheTableAndFailsClearly) {
+  // differences 10, 11, 10, 11: t = 36.4 on 3 df, far below 0.05 / 2
+  const std::string a = MakeSide(Runs({20, 21, 20, 21}, {}, 30));
+  const std::string b = MakeSide(Runs({10, 10, 10, 10}, {}, 10), "float32");
+  const std::string out = testing::MakeTempDir("thor_compare_out_") + "/parity";
+  const testing::CliResult r = testing::RunCli(Str("compare-sweeps ", a, " ", b, " --out ", out, ".md"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| THOR k=2 | 4 | 20.50 | 10.00 | 10.50 ["));
+  EXPECT_THAT(ReadFile(out + ".md"), HasSubstr("**Differs**"));
+  EXPECT_EQ(ReadJsonFile(out + ".json")["differing"].get<int>(), 2);
+
+  const testing::CliResult bad = testing::RunCli(Str("compare-sweeps ", a, " ", a, " --alpha 2"));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.err, HasSubstr("alpha"));
+  const testing::CliResult missing = testing::RunCli(Str("compare-sweeps ", a, " /nonexistent/dir"));
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_THAT(missing.err, HasSubstr("/nonexistent/dir"));
+  EXPECT_THAT(r.out, Not(HasSubstr("nan")));
+}
+
+}  // namespace
+}  // namespace thor::exp
