@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "thor/algos/policy_search.h"
+#include "thor/nn/mlp.h"
 
 namespace {
 
@@ -78,6 +79,28 @@ void BM_TrpoIteration(benchmark::State& state) {
   state.counters["GFLOP_per_s"] = 2 * macs / total * 1e-9;
   state.counters["frac_of_50GFLOPs"] = 2 * macs / total * 1e-9 / 50.0;
 }
+
+// One evaluation of the critic's loss gradient as L-BFGS does it, without the rest of an iteration:
+// a forward and a backward pass of a 5-h-h-1 tanh network on 5000 columns. Shorter and steadier
+// than BM_TrpoIteration, for comparing kernel changes.
+void BM_CriticPasses(benchmark::State& state) {
+  const int h = int(state.range(0));
+  thor::nn::Mlp net(5, {h, h}, 1, thor::nn::Activation::kTanh);
+  net.set_precision(state.range(1) != 0 ? thor::nn::Precision::kFloat32 : thor::nn::Precision::kFloat64);
+  thor::Rng rng(1);
+  net.InitGlorot(rng, 1.0);
+  thor::Mat x(5, 5000), grad_out(1, 5000);
+  for (thor::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
+  for (thor::Index i = 0; i < grad_out.size(); ++i) grad_out.data()[i] = rng.Normal();
+  thor::Vec grad(net.num_params());
+  thor::nn::MlpWorkspace ws;
+  for (auto _ : state) {
+    net.Forward(x, &ws);
+    net.Backward(x, &ws, grad_out, grad);
+    benchmark::DoNotOptimize(grad.data());
+  }
+}
+BENCHMARK(BM_CriticPasses)->ArgNames({"hidden", "float32"})->ArgsProduct({{32, 64}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // The run state written after every iteration (state_every = 1) for resuming: SaveState, the JSON
 // dump with its checksum and the atomic write (fsync included), for the default CartPole run.
