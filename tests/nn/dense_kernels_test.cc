@@ -78,6 +78,30 @@ TEST(DenseKernelsTest, FloatTanhAgreesWithLibmToAFewFloatUlps) {
   for (size_t i = 0; i < x.size(); ++i) EXPECT_EQ(std::signbit(y[i]), std::signbit(x[i])) << x[i];
 }
 
+// The float tanh at the special values, odd to the last bit (its sign goes onto the numerator with an
+// xor, so a lost sign of zero or a wrong sign beyond the clamp would show here).
+TEST(DenseKernelsTest, FloatTanhSpecialValuesAndSymmetry) {
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> x = {0.0f, -0.0f, inf, -inf, 20.0f, -20.0f, 9.5f, -1e-40f, std::nanf(""), 0.3f, -0.3f};
+  for (float v = 1.0f / 1024; v < 12.0f; v *= 1.37f) {
+    x.push_back(v);
+    x.push_back(-v);
+  }
+  std::vector<float> y = x;
+  Tanh(y.data(), Index(y.size()));
+  EXPECT_EQ(y[0], 0.0f);
+  EXPECT_FALSE(std::signbit(y[0]));
+  EXPECT_TRUE(std::signbit(y[1]));
+  EXPECT_EQ(y[2], 1.0f);
+  EXPECT_EQ(y[3], -1.0f);
+  EXPECT_EQ(y[4], 1.0f);
+  EXPECT_EQ(y[5], -1.0f);
+  EXPECT_EQ(y[6], 1.0f);  // tanh(9.5) rounds to 1 in float
+  EXPECT_NEAR(y[7], -1e-40f, 1e-44f);
+  EXPECT_TRUE(std::isnan(y[8]));
+  for (size_t i = 9; i + 1 < x.size(); i += 2) EXPECT_EQ(y[i], -y[i + 1]) << x[i];
+}
+
 struct Shape {
   Index m, k, n;
 };
