@@ -49,17 +49,27 @@ template <typename T>
 inline void Store(T* p, VecOf<T> v) {
   std::memcpy(p, &v, sizeof v);
 }
-// x in every lane. In the products' inner loops this compiles to a scalar add from memory and a
-// register broadcast reused by every row vector of the tile; spellings that let the compiler fold
-// the broadcast into each multiply-add instead were measured 10-15% slower (load-bound).
+// x in every lane, one broadcast reused by every row vector of the tile. With AVX-512, 0 + x compiles
+// to a scalar add from memory and a register broadcast; spellings that let the compiler fold the
+// broadcast into each multiply-add instead were measured 10-15% slower there (load-bound). AVX2 has
+// no broadcast operand, and x - 0, which folds to x (the sign of a zero is kept), is a single
+// broadcast from memory instead of an add and a shuffle: the critic's passes took 1.24-1.43x less
+// time in float32 and float64 on the AVX2 machine (BM_CriticPasses). Only x = -0 broadcasts
+// differently, and a zero product adds the same to any sum but a zero one: at most the sign of an
+// exact zero can change (the float64 runs checked came out bit for bit the same).
 template <typename T>
 inline VecOf<T> Splat(T x) {
+#if defined(__AVX512F__)
   return VecOf<T>{} + x;
+#else
+  return x - VecOf<T>{};
+#endif
 }
 
 // Constants of tanh in T: the clamp of y = -2|x| beyond which the quotient rounds to 1; 1.5 *
 // 2^(mantissa bits), whose addition rounds to an integer; ln 2 in two parts (the high part ends in
-// zero bits, so that k * hi is exact for the k that occur); the exponent's bias and width; and the
+// zero bits, so that k * hi is exact for the k that occur; float takes ln 2 rounded to float in one
+// fused multiply-add instead, see TanhV); the exponent's bias and width; and the
 // degree of expm1's Taylor series on |r| <= ln2 / 2 (relative error below 1e-17 in double, 1e-9 in
 // float).
 template <typename T>
@@ -74,7 +84,7 @@ struct TanhConstants<double> {
 template <>
 struct TanhConstants<float> {
   static constexpr float kClamp = -20.0f, kMagic = 12582912.0f, kLog2e = 1.44269504f,
-                         kLn2Hi = 0.693145751953125f, kLn2Lo = 1.428606765330187e-06f;
+                         kLn2Hi = 0.6931471805599453f, kLn2Lo = 0.0f;
   static constexpr int kMantissaBits = 23, kExponentBias = 127, kDegree = 8;
   static constexpr int32_t kSignBit = INT32_MIN;
 };
@@ -107,16 +117,19 @@ inline VecOf<T> TanhV(VecOf<T> x) {
   const V t = y * C::kLog2e + C::kMagic;
   const V kf = t - C::kMagic;
   V r = y - kf * C::kLn2Hi;
-  r = r - kf * C::kLn2Lo;
+  // In float, ln 2's rounding error (2e-9) times k (at most 29) moves expm1 by far less than an ulp
+  // where it matters (small k; for large k, e^y is negligible against 1), so the low part is dropped.
+  if constexpr (C::kLn2Lo != 0) r = r - kf * C::kLn2Lo;
   V p = Splat<T>(kCoefficients[C::kDegree]);
 #pragma GCC unroll 16
   for (int n = C::kDegree - 1; n >= 1; --n) p = p * r + kCoefficients[n];
   p = p * r;
   const VI k = (VI)t - (VI)Splat<T>(C::kMagic);
   const V scale = (V)((k + C::kExponentBias) << C::kMantissaBits);
-  const V m = scale * p + (scale - T(1));
-  const V magnitude = -m / (T(2) + m);  // >= 0, but -0 at x = 0
-  return (V)(((VI)magnitude & ~sign_bit) | sign);
+  // -m >= 0, computed as such (rounding is symmetric: exactly the negation of m) because it is +0 at
+  // x = 0, where m is +0: x's sign then goes onto the quotient with one xor of the numerator.
+  const V minus_m = (T(1) - scale) - scale * p;
+  return (V)((VI)minus_m ^ sign) / (T(2) - minus_m);
 }
 
 // Registers of rows per tile: a tile holds kTileVectors x C accumulators, with C = 6 columns 24 of
@@ -139,13 +152,16 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
       for (int v = 0; v < MV; ++v) acc[v][c] += a[v] * x;
     }
   }
+  // Unrolled, so that the accumulators stay in registers; a loop over them kept them on the stack,
+  // cleared by a call to memset for every tile.
+#pragma GCC unroll 8
   for (int c = 0; c < C; ++c) {
+#pragma GCC unroll 4
     for (int v = 0; v < MV; ++v) {
       T* y = Y + c * ldy + kLanes * v;
       V out = acc[v][c];
       if constexpr (E == Epilogue::kAdd) out += Load(y);
       if constexpr (E == Epilogue::kBias || E == Epilogue::kBiasTanh) out += Load(bias + kLanes * v);
-      if constexpr (E == Epilogue::kBiasTanh) out = TanhV<T>(out);
       if constexpr (E == Epilogue::kTanhGrad) {
         const V a = Load(act + c * ldy + kLanes * v);
         out *= T(1) - a * a;
@@ -153,6 +169,14 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
       Store(y, out);
     }
   }
+  // tanh from the stored tile (in L1), in a loop: inline in the unrolled epilogue above it measured
+  // 2% faster at 32-32 and 2% slower at 64-64 than no unrolling, this way 7% and 3% faster
+  if constexpr (E == Epilogue::kBiasTanh)
+    for (int c = 0; c < C; ++c)
+      for (int v = 0; v < MV; ++v) {
+        T* y = Y + c * ldy + kLanes * v;
+        Store(y, TanhV<T>(Load(y)));
+      }
 }
 
 // All rows of the output for C columns: tiles of kTileVectors vectors, then the rest.
