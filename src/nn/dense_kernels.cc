@@ -68,7 +68,8 @@ inline VecOf<T> Splat(T x) {
 
 // Constants of tanh in T: the clamp of y = -2|x| beyond which the quotient rounds to 1; 1.5 *
 // 2^(mantissa bits), whose addition rounds to an integer; ln 2 in two parts (the high part ends in
-// zero bits, so that k * hi is exact for the k that occur); the exponent's bias and width; and the
+// zero bits, so that k * hi is exact for the k that occur; float takes ln 2 rounded to float in one
+// fused multiply-add instead, see TanhV); the exponent's bias and width; and the
 // degree of expm1's Taylor series on |r| <= ln2 / 2 (relative error below 1e-17 in double, 1e-9 in
 // float).
 template <typename T>
@@ -83,7 +84,7 @@ struct TanhConstants<double> {
 template <>
 struct TanhConstants<float> {
   static constexpr float kClamp = -20.0f, kMagic = 12582912.0f, kLog2e = 1.44269504f,
-                         kLn2Hi = 0.693145751953125f, kLn2Lo = 1.428606765330187e-06f;
+                         kLn2Hi = 0.6931471805599453f, kLn2Lo = 0.0f;
   static constexpr int kMantissaBits = 23, kExponentBias = 127, kDegree = 8;
   static constexpr int32_t kSignBit = INT32_MIN;
 };
@@ -116,16 +117,19 @@ inline VecOf<T> TanhV(VecOf<T> x) {
   const V t = y * C::kLog2e + C::kMagic;
   const V kf = t - C::kMagic;
   V r = y - kf * C::kLn2Hi;
-  r = r - kf * C::kLn2Lo;
+  // In float, ln 2's rounding error (2e-9) times k (at most 29) moves expm1 by far less than an ulp
+  // where it matters (small k; for large k, e^y is negligible against 1), so the low part is dropped.
+  if constexpr (C::kLn2Lo != 0) r = r - kf * C::kLn2Lo;
   V p = Splat<T>(kCoefficients[C::kDegree]);
 #pragma GCC unroll 16
   for (int n = C::kDegree - 1; n >= 1; --n) p = p * r + kCoefficients[n];
   p = p * r;
   const VI k = (VI)t - (VI)Splat<T>(C::kMagic);
   const V scale = (V)((k + C::kExponentBias) << C::kMantissaBits);
-  const V m = scale * p + (scale - T(1));
-  const V magnitude = -m / (T(2) + m);  // >= 0, but -0 at x = 0
-  return (V)(((VI)magnitude & ~sign_bit) | sign);
+  // -m >= 0, computed as such (rounding is symmetric: exactly the negation of m) because it is +0 at
+  // x = 0, where m is +0: x's sign then goes onto the quotient with one xor of the numerator.
+  const V minus_m = (T(1) - scale) - scale * p;
+  return (V)((VI)minus_m ^ sign) / (T(2) - minus_m);
 }
 
 // Registers of rows per tile: a tile holds kTileVectors x C accumulators, with C = 6 columns 24 of
