@@ -151,13 +151,16 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
       for (int v = 0; v < MV; ++v) acc[v][c] += a[v] * x;
     }
   }
+  // Unrolled, so that the accumulators stay in registers; a loop over them kept them on the stack,
+  // cleared by a call to memset for every tile.
+#pragma GCC unroll 8
   for (int c = 0; c < C; ++c) {
+#pragma GCC unroll 4
     for (int v = 0; v < MV; ++v) {
       T* y = Y + c * ldy + kLanes * v;
       V out = acc[v][c];
       if constexpr (E == Epilogue::kAdd) out += Load(y);
       if constexpr (E == Epilogue::kBias || E == Epilogue::kBiasTanh) out += Load(bias + kLanes * v);
-      if constexpr (E == Epilogue::kBiasTanh) out = TanhV<T>(out);
       if constexpr (E == Epilogue::kTanhGrad) {
         const V a = Load(act + c * ldy + kLanes * v);
         out *= T(1) - a * a;
@@ -165,6 +168,14 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
       Store(y, out);
     }
   }
+  // tanh from the stored tile (in L1), in a loop: unrolled inline it would spill the accumulators
+  // and tanh's constants around each other
+  if constexpr (E == Epilogue::kBiasTanh)
+    for (int c = 0; c < C; ++c)
+      for (int v = 0; v < MV; ++v) {
+        T* y = Y + c * ldy + kLanes * v;
+        Store(y, TanhV<T>(Load(y)));
+      }
 }
 
 // All rows of the output for C columns: tiles of kTileVectors vectors, then the rest.
