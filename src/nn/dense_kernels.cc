@@ -168,8 +168,8 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
       Store(y, out);
     }
   }
-  // tanh from the stored tile (in L1), in a loop: unrolled inline it would spill the accumulators
-  // and tanh's constants around each other
+  // tanh from the stored tile (in L1), in a loop: inline in the unrolled epilogue above it measured
+  // 2% faster at 32-32 and 2% slower at 64-64 than no unrolling, this way 7% and 3% faster
   if constexpr (E == Epilogue::kBiasTanh)
     for (int c = 0; c < C; ++c)
       for (int v = 0; v < MV; ++v) {
