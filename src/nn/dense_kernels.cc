@@ -69,7 +69,7 @@ inline VecOf<T> Splat(T x) {
 // Constants of tanh in T: the clamp of y = -2|x| beyond which the quotient rounds to 1; 1.5 *
 // 2^(mantissa bits), whose addition rounds to an integer; ln 2 in two parts (the high part ends in
 // zero bits, so that k * hi is exact for the k that occur; float takes ln 2 rounded to float in one
-// fused multiply-add instead, see TanhV); the exponent's bias and width; and the
+// multiply and subtract instead, see TanhV); the exponent's bias and width; and the
 // degree of expm1's Taylor series on |r| <= ln2 / 2 (relative error below 1e-17 in double, 1e-9 in
 // float).
 template <typename T>
