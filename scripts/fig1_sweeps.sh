@@ -10,8 +10,10 @@
 #   ./build/thor compare-forms docs/results/A docs/results/B                    # after `decide`
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# de503cd (the defect fixes of [redesign]) plus the dense-kernel commits, same numbers, 10x faster on AVX2
-pin=${THOR_PIN:-7ad964c}
+# de503cd (the defect fixes of [redesign]) plus only dense-kernel commits, with the same numbers: 7ad964c
+# (10x faster on AVX2) and 3f38db1 (1.3-1.4x more; same progress.csv and policy.bin as 7ad964c on a
+# committed 200-iteration SR-CartPole run and an Acrobot one)
+pin=${THOR_PIN:-3f38db1}
 jobs=${THOR_JOBS:-2}
 mode=${1:-}
 shift || true
