@@ -19,6 +19,19 @@ const RunSpec* FindRun(const std::vector<RunSpec>& plan, const std::string& labe
   return nullptr;
 }
 
+// What an oracle file computes: its JSON without the provenance (`meta`: the command, commit and
+// paths that made it) and the checksum over it, so that an oracle made again elsewhere from the same
+// expert compares equal; a file that is missing or not a JSON object is its bytes ("" if missing).
+std::string OracleContent(const std::string& path) {
+  if (!FileExists(path)) return "";
+  const std::string text = ReadFile(path);
+  Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object()) return text;
+  j.erase("meta");
+  j.erase("checksum");
+  return j.dump();
+}
+
 // The settings of paired runs that differ, each key once with its first differing values. The
 // oracle is a path, different in every output directory, so its file contents are compared instead.
 std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<const RunSpec*, const RunSpec*>>& pairs) {
@@ -36,8 +49,7 @@ std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<con
     }
     if (!oracle_compared && !ra->config.oracle.empty() && !rb->config.oracle.empty()) {
       oracle_compared = true;
-      const bool both = FileExists(ra->config.oracle) && FileExists(rb->config.oracle);
-      if (!both || ReadFile(ra->config.oracle) != ReadFile(rb->config.oracle))
+      if (OracleContent(ra->config.oracle) != OracleContent(rb->config.oracle))
         out.push_back({"oracle", Str("\"", ra->config.oracle, "\""), Str("\"", rb->config.oracle, "\"")});
     }
   }

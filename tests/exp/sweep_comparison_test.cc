@@ -129,6 +129,15 @@ TEST(SweepComparisonTest, IdenticalSweepsAreTheSameAndOraclesAreComparedByConten
   c = CompareSweeps(LoadSweepSide(MakeSide(runs)), LoadSweepSide(MakeSide(runs, "float64", "{\"other\": 2}")));
   ASSERT_EQ(c.differences.size(), 1u);
   EXPECT_EQ(c.differences[0].key, "oracle");
+
+  // the same oracle made again by another command: its provenance and checksum differ, not its content
+  const std::string made_here = R"({"checksum": "aa", "net": [1, 2], "meta": {"command": "thor a", "commit": "1"}})";
+  const std::string made_there = R"({"checksum": "bb", "net": [1, 2], "meta": {"command": "thor b", "commit": "2"}})";
+  const std::string other_net = R"({"checksum": "aa", "net": [1, 3], "meta": {"command": "thor a", "commit": "1"}})";
+  c = CompareSweeps(LoadSweepSide(MakeSide(runs, "float64", made_here)), LoadSweepSide(MakeSide(runs, "float64", made_there)));
+  EXPECT_TRUE(c.differences.empty());
+  c = CompareSweeps(LoadSweepSide(MakeSide(runs, "float64", made_here)), LoadSweepSide(MakeSide(runs, "float64", other_net)));
+  ASSERT_EQ(c.differences.size(), 1u);
 }
 
 TEST(SweepComparisonTest, RefusesWhatCannotBeCompared) {

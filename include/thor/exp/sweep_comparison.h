@@ -45,7 +45,7 @@ struct ComparisonRow {
 struct SweepComparison {
   std::string a_dir, b_dir, env;
   int horizon = 0;
-  std::vector<SettingDifference> differences;  // "oracle" when the oracle files' contents differ
+  std::vector<SettingDifference> differences;  // "oracle" when the oracles differ beyond their provenance
   std::vector<ComparisonRow> rows;             // configurations with >= 2 paired seeds, A's order
   double alpha = 0.05;
   int tests = 0, differing = 0;  // tests made, and those that differ after Holm
