@@ -16,6 +16,7 @@
 #include "thor/core/run_dir.h"
 #include "thor/envs/registry.h"
 #include "thor/data/demonstrations.h"
+#include "thor/exp/curves.h"
 #include "thor/exp/expert_rollout.h"
 #include "thor/exp/sweep_oracle_check.h"
 
@@ -214,6 +215,23 @@ void MakeUnlessStamped(const MessageSink& say, bool artifact_exists, const std::
   WriteStamp(stamp_path, stamp);
 }
 
+// An expert whose mean episode reward never moved learned nothing (Figure 1a's first decision sweeps
+// had one: -200 on all 100 iterations of MountainCar), and the oracle fitted to its demonstrations is
+// a function of t alone: every figure made with it would be void. Refused, with what to change.
+void CheckExpertLearned(const std::string& expert_dir, const ExperimentConfig& config) {
+  const std::string progress = expert_dir + "/progress.csv";
+  if (!FileExists(progress)) return;  // an oracle from elsewhere, without its expert's record
+  const Curve curve = LoadCurve(progress);
+  if (curve.reward.size() < 2) return;
+  for (double r : curve.reward)
+    if (r != curve.reward.front()) return;
+  throw Error(Str("the expert in ", expert_dir, " never learned: its ep_reward_mean is ", FormatShort(curve.reward.front(), 6),
+                  " on all ", curve.reward.size(), " iterations (", progress,
+                  "), so an oracle fitted to its demonstrations would say nothing about the actions. Give experiment '",
+                  config.figure, "' an expert that learns: change oracle.expert_seed, oracle.expert_iterations or "
+                  "oracle.expert_batch in its config, and delete ", expert_dir));
+}
+
 }  // namespace
 
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
@@ -257,12 +275,14 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   // directory from the repository holds the oracle and its stamps, not the expert's checkpoint)
   const std::string oracle_stamp_path = dir + "/oracle.stamp.json";
   if (FileExists(oo.out) && StampMatches(oracle_stamp_path, oracle_stamp)) {
+    CheckExpertLearned(eo.out, config);
     Say(say, Printf("oracle pipeline: reusing oracle %s", oo.out.c_str()));
     return oo.out;
   }
   MakeUnlessStamped(say, RunDir::IsFinished(eo.out) && FileExists(eo.out + "/policy.bin"),
                     dir + "/expert.stamp.json", expert_stamp, "expert " + eo.out,
                     [&] { TrainExpert(eo, command_line, say); });
+  CheckExpertLearned(eo.out, config);
   MakeUnlessStamped(say, FileExists(d.out), dir + "/demos.stamp.json", demos_stamp, "demonstrations " + d.out,
                     [&] { RecordDemos(d, command_line, say); });
   FitOracleFile(oo, command_line, say);  // a current oracle returned above

@@ -7,6 +7,7 @@
 
 #include "testing/run_cli.h"
 #include "thor/core/file_io.h"
+#include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/exp/curves.h"
 
@@ -84,6 +85,39 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   const std::vector<GroupSummary> after = SummarizeSweep(sweep);
   ASSERT_EQ(before.size(), after.size());
   for (size_t g = 0; g < before.size(); ++g) EXPECT_EQ(before[g].mean, after[g].mean);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsRefusedWhetherNewOrReused) {
+  const std::string dir = testing::MakeTempDir("thor_repro_expert_");
+  const Json config = {{"figure", "flat"}, {"title", "flat expert"}, {"env", "CartPole-v1"}, {"horizon", 30},
+                       {"k_values", {5}}, {"baselines", Json::array()}, {"batch", 100}, {"iterations", 1},
+                       {"seeds", 1}, {"train", {{"policy_hidden", {4}}, {"critic_hidden", {4}}}},
+                       {"oracle", {{"expert_iterations", 3}, {"expert_batch", 100}, {"demo_steps", 60}}}};
+  WriteFileAtomic(dir + "/flat.json", config.dump());
+  const std::string command = "reproduce " + dir + "/flat.json --out " + dir + "/out";
+  const testing::CliResult first = testing::RunCli(command);
+  ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
+
+  // the expert's record as Figure 1a's first MountainCar expert had it: the same reward on every iteration
+  const std::string progress = dir + "/out/oracle/expert/progress.csv";
+  const std::string original = ReadFile(progress);
+  std::string flat = "iteration,env_steps,ep_reward_mean\n";
+  for (int i = 0; i < 3; ++i) flat += Str(i, ",", 100 * (i + 1), ",-30\n");
+  WriteFileAtomic(progress, flat);
+  const testing::CliResult reused = testing::RunCli(command);  // the oracle's stamp matches: reuse path
+  EXPECT_NE(reused.exit_code, 0);
+  EXPECT_THAT(reused.err, HasSubstr("never learned: its ep_reward_mean is -30 on all 3 iterations"));
+  EXPECT_THAT(reused.err, HasSubstr("oracle.expert_seed"));
+  std::filesystem::remove(dir + "/out/oracle/oracle.json");  // the expert is reused, the oracle fitted anew
+  const testing::CliResult refit = testing::RunCli(command);
+  EXPECT_NE(refit.exit_code, 0);
+  EXPECT_THAT(refit.err, HasSubstr("never learned"));
+  EXPECT_FALSE(FileExists(dir + "/out/oracle/oracle.json"));
+
+  WriteFileAtomic(progress, original);  // a learning expert passes
+  const testing::CliResult fine = testing::RunCli(command);
+  EXPECT_EQ(fine.exit_code, 0) << fine.err;
   std::filesystem::remove_all(dir);
 }
 
