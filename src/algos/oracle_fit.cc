@@ -102,8 +102,6 @@ OracleFitConfig OracleFitConfig::FromJson(const Json& j, const std::string& wher
 
 namespace {
 
-Json NumberOrNull(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
-
 IVec TimeSteps(const data::Episode& ep, Index count) {
   IVec t(count);
   for (Index j = 0; j < count; ++j) t(j) = static_cast<int>(ep.time_steps[j]);

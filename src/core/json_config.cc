@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -81,6 +82,8 @@ void ApplyOverride(Json* obj, const std::string& assignment) {
     start = dot + 1;
   }
 }
+
+Json NumberOrNull(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 Json ReadJsonFile(const std::string& path) {
   const std::string text = ReadFile(path);

@@ -190,7 +190,6 @@ Json FormDecisionToJson(const FormDecision& d) {
                     {"final_std", {r.time.final_std, r.stationary.final_std}},
                     {"final_difference", r.final_difference},
                     {"final_se", r.final_se}});
-  auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
   return Json{{"env", d.env},
               {"horizon", d.horizon},
               {"time_input_dir", d.time_dir},
@@ -202,8 +201,8 @@ Json FormDecisionToJson(const FormDecision& d) {
               {"significant", d.significant},
               {"time_input_larger", d.time_larger},
               {"stationary_larger", d.stationary_larger},
-              {"learner_mean_abs_error", {number(d.time_learner_error), number(d.stationary_learner_error)}},
-              {"random_mean_abs_error", {number(d.time_random_error), number(d.stationary_random_error)}},
+              {"learner_mean_abs_error", {NumberOrNull(d.time_learner_error), NumberOrNull(d.stationary_learner_error)}},
+              {"random_mean_abs_error", {NumberOrNull(d.time_random_error), NumberOrNull(d.stationary_random_error)}},
               {"chosen", algos::OracleFormName(d.chosen_time_input)},
               {"reason", d.reason}};
 }

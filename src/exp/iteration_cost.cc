@@ -44,7 +44,7 @@ void PhaseFields(Self& p, Field&& field) {
 
 Json PhaseJson(const PhaseCost& p) {
   Json j = Json::object();
-  PhaseFields(p, [&](const char* key, double v) { j[key] = std::isfinite(v) ? Json(v) : Json(nullptr); });
+  PhaseFields(p, [&](const char* key, double v) { j[key] = NumberOrNull(v); });
   return j;
 }
 
@@ -353,18 +353,17 @@ Json MeasurementJson(const CostMeasurement& m) {
 }
 
 Json HoursJson(const PanelCoreHours& h) {
-  auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
   return Json{{"figure", h.figure},
               {"precision", EnumName(h.precision)},
               {"seeds", h.seeds},
               {"configurations", h.configurations},
               {"learner_steps", h.learner_steps},
               {"expert_steps", h.expert_steps},
-              {"learner_core_h", num(h.learner_core_h)},
-              {"expert_core_h", num(h.expert_core_h)},
-              {"total_core_h", num(h.total_core_h)},
-              {"bare_core_h", num(h.bare_core_h)},
-              {"multiple_of_bare", num(h.multiple_of_bare)}};
+              {"learner_core_h", NumberOrNull(h.learner_core_h)},
+              {"expert_core_h", NumberOrNull(h.expert_core_h)},
+              {"total_core_h", NumberOrNull(h.total_core_h)},
+              {"bare_core_h", NumberOrNull(h.bare_core_h)},
+              {"multiple_of_bare", NumberOrNull(h.multiple_of_bare)}};
 }
 
 }  // namespace
@@ -381,7 +380,7 @@ Json CostReportJson(const CostReport& report) {
            {"env", cost.env},
            {"horizon", cost.horizon},
            {"batch", cost.batch},
-           {"bare_s_per_step", std::isfinite(cost.bare_s_per_step) ? Json(cost.bare_s_per_step) : Json(nullptr)}};
+           {"bare_s_per_step", NumberOrNull(cost.bare_s_per_step)}};
     x["experiment_config"] = report.configs[e].ToJson();
     x["settings"] = Json::array();
     for (const CostMeasurement& m : cost.settings) x["settings"].push_back(MeasurementJson(m));

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <set>
 #include <sstream>
 
 #include "thor/core/error.h"
@@ -36,15 +36,15 @@ std::string OracleContent(const std::string& path) {
 // oracle is a path, different in every output directory, so its file contents are compared instead.
 std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<const RunSpec*, const RunSpec*>>& pairs) {
   std::vector<SettingDifference> out;
-  std::map<std::string, bool> seen;
+  std::set<std::string> seen;
   bool oracle_compared = false;
   for (const auto& [ra, rb] : pairs) {
     const Json ja = ra->config.ToJson(), jb = rb->config.ToJson();
     for (const auto& [key, value] : ja.items()) {
-      if (key == "oracle" || seen[key]) continue;
+      if (key == "oracle" || seen.contains(key)) continue;
       const Json other = jb.contains(key) ? jb[key] : Json(nullptr);
       if (value == other) continue;
-      seen[key] = true;
+      seen.insert(key);
       out.push_back({key, value.dump(), other.dump()});
     }
     if (!oracle_compared && !ra->config.oracle.empty() && !rb->config.oracle.empty()) {
@@ -67,13 +67,11 @@ std::string Interval(const PairedTTest& t) {
   return Str(Number(t.mean_difference, 2), " [", Number(t.ci_low, 2), ", ", Number(t.ci_high, 2), "]");
 }
 
-Json Nullable(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
 Json TestJson(const PairedTTest& t, double p_holm) {
-  return {{"seeds", t.n},        {"mean_difference", Nullable(t.mean_difference)},
-          {"se", Nullable(t.se)}, {"t", Nullable(t.t)},
-          {"p", Nullable(t.p)},  {"p_holm", Nullable(p_holm)},
-          {"ci95", {Nullable(t.ci_low), Nullable(t.ci_high)}}};
+  return {{"seeds", t.n},        {"mean_difference", NumberOrNull(t.mean_difference)},
+          {"se", NumberOrNull(t.se)}, {"t", NumberOrNull(t.t)},
+          {"p", NumberOrNull(t.p)},  {"p_holm", NumberOrNull(p_holm)},
+          {"ci95", {NumberOrNull(t.ci_low), NumberOrNull(t.ci_high)}}};
 }
 
 }  // namespace
@@ -232,7 +230,7 @@ Json SweepComparisonToJson(const SweepComparison& c) {
               {"alpha", c.alpha},
               {"tests", c.tests},
               {"differing", c.differing},
-              {"median_wall_s", {Nullable(c.a_median_wall_s), Nullable(c.b_median_wall_s)}},
+              {"median_wall_s", {NumberOrNull(c.a_median_wall_s), NumberOrNull(c.b_median_wall_s)}},
               {"same", c.differing == 0},
               {"verdict", c.verdict}};
 }

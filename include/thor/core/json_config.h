@@ -93,6 +93,9 @@ void ApplyOverride(Json* obj, const std::string& assignment);
 // Parses a JSON file; errors name the path and the parse position.
 Json ReadJsonFile(const std::string& path);
 
+// `x` as a JSON number, or null when it is NaN or infinite (JSON has neither).
+Json NumberOrNull(double x);
+
 // FNV-1a 64 of the compact dump of `body` as 16 hex digits (nlohmann's dump is canonical: sorted
 // keys, shortest round-trip doubles), the checksum of the project's JSON files.
 std::string JsonChecksum(const Json& body);
