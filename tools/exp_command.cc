@@ -133,19 +133,12 @@ void AddReproduceOptions(CLI::App* app, ReproduceArgs* args) {
   app->add_flag("--quick", args->quick, "the config's small version");
 }
 
-// A reproduce output directory holds its sweep under sweep/; a sweep directory holds sweep.json.
-std::string SweepDirOf(const std::string& dir) {
-  if (FileExists(dir + "/sweep.json")) return dir;
-  if (FileExists(dir + "/sweep/sweep.json")) return dir + "/sweep";
-  throw Error(Str("'", dir, "' is neither a sweep directory nor a `thor reproduce` output (no sweep.json in it or in its sweep/)"));
-}
-
 // `thor claims DIR...`: the paper's claims decided on each sweep, and how many sweeps each holds on.
 void RunClaims(const std::vector<std::string>& dirs) {
   std::vector<int> holds;
   std::vector<std::string> ids;
   for (const std::string& dir : dirs) {
-    const std::vector<exp::Claim> claims = exp::EvaluateClaims(exp::SummarizeSweep(SweepDirOf(dir)));
+    const std::vector<exp::Claim> claims = exp::EvaluateClaims(exp::SummarizeSweep(exp::SweepDirOf(dir)));
     std::printf("%s\n", dir.c_str());
     if (holds.empty()) {
       holds.assign(claims.size(), 0);

@@ -117,6 +117,12 @@ void WritePlan(const ExperimentConfig& config, const std::vector<RunSpec>& runs,
   WriteFileAtomic(sweep_dir + "/sweep.json", plan.dump(2) + "\n");
 }
 
+std::string SweepDirOf(const std::string& dir) {
+  if (FileExists(dir + "/sweep.json")) return dir;
+  if (FileExists(dir + "/sweep/sweep.json")) return dir + "/sweep";
+  throw Error(Str("'", dir, "' holds no sweep: it is neither a sweep directory nor a `thor reproduce` output (no sweep.json in it or in its sweep/)"));
+}
+
 std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config) {
   const std::string path = sweep_dir + "/sweep.json";
   if (!FileExists(path)) throw Error(Str("'", sweep_dir, "' is not a sweep directory (no sweep.json)"));

@@ -78,12 +78,7 @@ Json TestJson(const PairedTTest& t, double p_holm) {
 
 SweepSide LoadSweepSide(const std::string& dir) {
   SweepSide s;
-  if (FileExists(dir + "/sweep/sweep.json"))
-    s.dir = dir + "/sweep";
-  else if (FileExists(dir + "/sweep.json"))
-    s.dir = dir;
-  else
-    throw Error(Str("'", dir, "' holds no sweep: neither ", dir, "/sweep/sweep.json nor ", dir, "/sweep.json exists"));
+  s.dir = SweepDirOf(dir);
   s.plan = ReadPlan(s.dir);
   s.groups = SummarizeSweep(s.dir);
   std::vector<double> walls;

@@ -44,6 +44,9 @@ void WritePlan(const ExperimentConfig& config, const std::vector<RunSpec>& runs,
                const std::string& sweep_dir);
 // Reads it back; throws thor::Error naming the file if it is missing or broken.
 std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config = nullptr);
+// The sweep directory of `dir`: `dir` itself when it holds sweep.json, its sweep/ when it is a
+// `thor reproduce` output; else throws thor::Error naming `dir`.
+std::string SweepDirOf(const std::string& dir);
 
 struct SweepOptions {
   int jobs = 1;               // processes at once (per rank over MPI ranks)
