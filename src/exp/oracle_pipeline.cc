@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 
 #include "thor/algos/checkpoint.h"
@@ -217,19 +218,92 @@ void MakeUnlessStamped(const MessageSink& say, bool artifact_exists, const std::
 
 // An expert whose mean episode reward never moved learned nothing (Figure 1a's first decision sweeps
 // had one: -200 on all 100 iterations of MountainCar), and the oracle fitted to its demonstrations is
-// a function of t alone: every figure made with it would be void. Refused, with what to change.
-void CheckExpertLearned(const std::string& expert_dir, const ExperimentConfig& config) {
+// a function of t alone: every figure made with it would be void. Returns why, or "" for an expert that
+// learned (or one from elsewhere, without its record).
+std::string WhyExpertUnlearned(const std::string& expert_dir) {
   const std::string progress = expert_dir + "/progress.csv";
-  if (!FileExists(progress)) return;  // an oracle from elsewhere, without its expert's record
+  if (!FileExists(progress)) return "";
   const Curve curve = LoadCurve(progress);
-  if (curve.reward.size() < 2) return;
+  if (curve.reward.size() < 2) return "";
   for (double r : curve.reward)
-    if (r != curve.reward.front()) return;
-  throw Error(Str("the expert in ", expert_dir, " never learned: its ep_reward_mean is ", FormatShort(curve.reward.front(), 6),
-                  " on all ", curve.reward.size(), " iterations (", progress,
-                  "), so an oracle fitted to its demonstrations would say nothing about the actions. Give experiment '",
-                  config.figure, "' an expert that learns: change oracle.expert_seed, oracle.expert_iterations or "
-                  "oracle.expert_batch in its config, and delete ", expert_dir));
+    if (r != curve.reward.front()) return "";
+  return Str("its ep_reward_mean is ", FormatShort(curve.reward.front(), 6), " on all ", curve.reward.size(),
+             " iterations (", progress, ")");
+}
+
+// The experts a recipe tries, in order: its seed, then the next ones, up to expert_attempts of them.
+struct ExpertAttempt {
+  ExpertOptions expert;
+  DemosOptions demos;
+  OracleOptions oracle;
+  Json expert_stamp, demos_stamp, oracle_stamp;
+};
+
+ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir, int attempt) {
+  const OracleRecipe& recipe = config.oracle;
+  const int horizon = config.EffectiveHorizon();
+  ExpertAttempt a;
+  // 1. the expert: TRPO-GAE on the dense twin of a sparse task, else on the task itself
+  ExpertOptions& eo = a.expert;
+  const std::string twin = envs::FindSpec(config.env).dense_twin;
+  eo.env = !recipe.expert_env.empty() ? recipe.expert_env : (!twin.empty() ? twin : config.env);
+  eo.horizon = recipe.expert_horizon > 0 ? recipe.expert_horizon : horizon;
+  eo.out = dir + "/expert";
+  eo.iterations = recipe.expert_iterations;
+  eo.batch = recipe.expert_batch;
+  eo.seed = recipe.expert_seed + uint64_t(attempt);
+  eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
+  a.expert_stamp = ExpertConfig(eo).ToJson();
+
+  // 2. demonstrations of the stochastic expert on the task itself, with its own rewards
+  DemosOptions& d = a.demos;
+  d.expert = eo.out;
+  d.steps = recipe.demo_steps;
+  d.out = dir + "/demos.h5";
+  d.env = config.env;
+  d.horizon = horizon;
+  d.seed = DeriveSeed(eo.seed, "demos");
+  a.demos_stamp = Json{{"expert", a.expert_stamp}, {"demos", DemosStamp(d)}};
+
+  // 3. the oracle, with the discount of the policy search it will shape
+  OracleOptions& oo = a.oracle;
+  oo.demos = d.out;
+  oo.out = dir + "/oracle.json";
+  oo.method = recipe.method;
+  oo.set.push_back(recipe.time_input ? "time_input=true" : "time_input=false");
+  oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oo.out).discount;
+  a.oracle_stamp = Json{{"demos", a.demos_stamp}, {"fit", OracleConfig(oo, config.env).ToJson()}};
+  return a;
+}
+
+// The record of the experts set aside, so that a resumed pipeline goes on from the next seed.
+constexpr const char* kUnlearnedFile = "unlearned_experts.json";
+
+Json ReadUnlearned(const std::string& dir) {
+  const std::string path = dir + "/" + kUnlearnedFile;
+  return FileExists(path) ? ReadJsonFile(path) : Json::array();
+}
+
+bool IsSetAside(const Json& unlearned, const Json& expert_stamp) {
+  for (const Json& e : unlearned)
+    if (e.value("expert", Json()) == expert_stamp) return true;
+  return false;
+}
+
+// Moves an expert that never learned out of the way (to expert-seed<N>-unlearned, its record kept)
+// and notes it, with why, in unlearned_experts.json.
+void SetAside(const std::string& dir, const ExpertAttempt& a, const std::string& why, const MessageSink& say) {
+  const std::string aside = Str(dir, "/expert-seed", a.expert.seed, "-unlearned");
+  std::filesystem::remove_all(aside);
+  std::filesystem::rename(a.expert.out, aside);
+  for (const char* stale : {"/expert.stamp.json", "/demos.h5", "/demos.stamp.json", "/oracle.json", "/oracle.stamp.json"})
+    std::filesystem::remove(dir + stale);
+  Json unlearned = ReadUnlearned(dir);
+  unlearned.push_back({{"seed", a.expert.seed}, {"why", why}, {"record", aside}, {"expert", a.expert_stamp}});
+  WriteFileAtomic(dir + "/" + kUnlearnedFile, unlearned.dump(2) + "\n");
+  Say(say, Printf("oracle pipeline: the expert of seed %llu never learned (%s); set aside in %s, trying seed %llu",
+                  static_cast<unsigned long long>(a.expert.seed), why.c_str(), aside.c_str(),
+                  static_cast<unsigned long long>(a.expert.seed + 1)));
 }
 
 }  // namespace
@@ -237,57 +311,45 @@ void CheckExpertLearned(const std::string& expert_dir, const ExperimentConfig& c
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
                           const std::string& command_line, const MessageSink& say) {
   MakeDirs(dir);
-  const OracleRecipe& recipe = config.oracle;
-  const int horizon = config.EffectiveHorizon();
-
-  // 1. the expert: TRPO-GAE on the dense twin of a sparse task, else on the task itself
-  ExpertOptions eo;
-  const std::string twin = envs::FindSpec(config.env).dense_twin;
-  eo.env = !recipe.expert_env.empty() ? recipe.expert_env : (!twin.empty() ? twin : config.env);
-  eo.horizon = recipe.expert_horizon > 0 ? recipe.expert_horizon : horizon;
-  eo.out = dir + "/expert";
-  eo.iterations = recipe.expert_iterations;
-  eo.batch = recipe.expert_batch;
-  eo.seed = recipe.expert_seed;
-  eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
-  const Json expert_stamp = ExpertConfig(eo).ToJson();
-
-  // 2. demonstrations of the stochastic expert on the task itself, with its own rewards
-  DemosOptions d;
-  d.expert = eo.out;
-  d.steps = recipe.demo_steps;
-  d.out = dir + "/demos.h5";
-  d.env = config.env;
-  d.horizon = horizon;
-  d.seed = DeriveSeed(recipe.expert_seed, "demos");
-  const Json demos_stamp{{"expert", expert_stamp}, {"demos", DemosStamp(d)}};
-
-  // 3. the oracle, with the discount of the policy search it will shape
-  OracleOptions oo;
-  oo.demos = d.out;
-  oo.out = dir + "/oracle.json";
-  oo.method = recipe.method;
-  oo.set.push_back(recipe.time_input ? "time_input=true" : "time_input=false");
-  oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oo.out).discount;
-  const Json oracle_stamp{{"demos", demos_stamp}, {"fit", OracleConfig(oo, config.env).ToJson()}};
-
-  // an oracle made by this very recipe needs neither its expert nor its demonstrations again (a results
-  // directory from the repository holds the oracle and its stamps, not the expert's checkpoint)
+  const int attempts = config.oracle.expert_attempts;
   const std::string oracle_stamp_path = dir + "/oracle.stamp.json";
-  if (FileExists(oo.out) && StampMatches(oracle_stamp_path, oracle_stamp)) {
-    CheckExpertLearned(eo.out, config);
-    Say(say, Printf("oracle pipeline: reusing oracle %s", oo.out.c_str()));
-    return oo.out;
+  const std::string expert_stamp_path = dir + "/expert.stamp.json";
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    const ExpertAttempt a = PlanAttempt(config, dir, attempt);
+    if (IsSetAside(ReadUnlearned(dir), a.expert_stamp)) continue;
+    // an oracle made by this very recipe needs neither its expert nor its demonstrations again (a results
+    // directory from the repository holds the oracle and its stamps, not the expert's checkpoint)
+    const bool oracle_current = FileExists(a.oracle.out) && StampMatches(oracle_stamp_path, a.oracle_stamp);
+    if (!oracle_current)
+      MakeUnlessStamped(say, RunDir::IsFinished(a.expert.out) && FileExists(a.expert.out + "/policy.bin"),
+                        expert_stamp_path, a.expert_stamp, "expert " + a.expert.out,
+                        [&] { TrainExpert(a.expert, command_line, say); });
+    const std::string why = WhyExpertUnlearned(a.expert.out);
+    if (!why.empty()) {
+      if (attempt + 1 < attempts) {
+        SetAside(dir, a, why, say);
+        continue;
+      }
+      throw Error(Str("the expert in ", a.expert.out, " never learned: ", why,
+                      ", so an oracle fitted to its demonstrations would say nothing about the actions",
+                      attempts > 1 ? Str(" (the seeds before it did not either: ", dir, "/", kUnlearnedFile, ")") : "",
+                      ". Give experiment '", config.figure, "' an expert that learns: change oracle.expert_seed, "
+                      "oracle.expert_attempts, oracle.expert_iterations or oracle.expert_batch in its config, and delete ",
+                      a.expert.out));
+    }
+    if (oracle_current) {
+      Say(say, Printf("oracle pipeline: reusing oracle %s", a.oracle.out.c_str()));
+      return a.oracle.out;
+    }
+    MakeUnlessStamped(say, FileExists(a.demos.out), dir + "/demos.stamp.json", a.demos_stamp,
+                      "demonstrations " + a.demos.out, [&] { RecordDemos(a.demos, command_line, say); });
+    FitOracleFile(a.oracle, command_line, say);  // a current oracle returned above
+    WriteStamp(oracle_stamp_path, a.oracle_stamp);
+    return a.oracle.out;
   }
-  MakeUnlessStamped(say, RunDir::IsFinished(eo.out) && FileExists(eo.out + "/policy.bin"),
-                    dir + "/expert.stamp.json", expert_stamp, "expert " + eo.out,
-                    [&] { TrainExpert(eo, command_line, say); });
-  CheckExpertLearned(eo.out, config);
-  MakeUnlessStamped(say, FileExists(d.out), dir + "/demos.stamp.json", demos_stamp, "demonstrations " + d.out,
-                    [&] { RecordDemos(d, command_line, say); });
-  FitOracleFile(oo, command_line, say);  // a current oracle returned above
-  WriteStamp(oracle_stamp_path, oracle_stamp);
-  return oo.out;
+  throw Error(Str("no expert of experiment '", config.figure, "' learned: the ", attempts, " seeds from oracle.expert_seed ",
+                  config.oracle.expert_seed, " are set aside in ", dir, "/", kUnlearnedFile,
+                  "; change oracle.expert_seed, oracle.expert_iterations or oracle.expert_batch in its config"));
 }
 
 Json OracleAccuracySummary(const std::string& oracle_path) {

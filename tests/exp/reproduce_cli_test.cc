@@ -88,12 +88,19 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   std::filesystem::remove_all(dir);
 }
 
+// The record of a flat expert: the same reward on every one of `iterations` iterations.
+void FlattenExpertRecord(const std::string& expert_dir, int iterations) {
+  std::string flat = "iteration,env_steps,ep_reward_mean\n";
+  for (int i = 0; i < iterations; ++i) flat += Str(i, ",", 100 * (i + 1), ",-30\n");
+  WriteFileAtomic(expert_dir + "/progress.csv", flat);
+}
+
 TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsRefusedWhetherNewOrReused) {
   const std::string dir = testing::MakeTempDir("thor_repro_expert_");
   const Json config = {{"figure", "flat"}, {"title", "flat expert"}, {"env", "CartPole-v1"}, {"horizon", 30},
                        {"k_values", {5}}, {"baselines", Json::array()}, {"batch", 100}, {"iterations", 1},
                        {"seeds", 1}, {"train", {{"policy_hidden", {4}}, {"critic_hidden", {4}}}},
-                       {"oracle", {{"expert_iterations", 3}, {"expert_batch", 100}, {"demo_steps", 60}}}};
+                       {"oracle", {{"expert_iterations", 3}, {"expert_batch", 100}, {"demo_steps", 60}, {"expert_attempts", 1}}}};
   WriteFileAtomic(dir + "/flat.json", config.dump());
   const std::string command = "reproduce " + dir + "/flat.json --out " + dir + "/out";
   const testing::CliResult first = testing::RunCli(command);
@@ -102,13 +109,12 @@ TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsRefusedWhetherNewOrReused) {
   // the expert's record as Figure 1a's first MountainCar expert had it: the same reward on every iteration
   const std::string progress = dir + "/out/oracle/expert/progress.csv";
   const std::string original = ReadFile(progress);
-  std::string flat = "iteration,env_steps,ep_reward_mean\n";
-  for (int i = 0; i < 3; ++i) flat += Str(i, ",", 100 * (i + 1), ",-30\n");
-  WriteFileAtomic(progress, flat);
+  FlattenExpertRecord(dir + "/out/oracle/expert", 3);
   const testing::CliResult reused = testing::RunCli(command);  // the oracle's stamp matches: reuse path
   EXPECT_NE(reused.exit_code, 0);
   EXPECT_THAT(reused.err, HasSubstr("never learned: its ep_reward_mean is -30 on all 3 iterations"));
   EXPECT_THAT(reused.err, HasSubstr("oracle.expert_seed"));
+  EXPECT_THAT(reused.err, HasSubstr("oracle.expert_attempts"));
   std::filesystem::remove(dir + "/out/oracle/oracle.json");  // the expert is reused, the oracle fitted anew
   const testing::CliResult refit = testing::RunCli(command);
   EXPECT_NE(refit.exit_code, 0);
@@ -118,6 +124,49 @@ TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsRefusedWhetherNewOrReused) {
   WriteFileAtomic(progress, original);  // a learning expert passes
   const testing::CliResult fine = testing::RunCli(command);
   EXPECT_EQ(fine.exit_code, 0) << fine.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsSetAsideAndTheNextSeedTrained) {
+  const std::string dir = testing::MakeTempDir("thor_repro_retry_");
+  const Json config = {{"figure", "retry"}, {"title", "retry expert"}, {"env", "CartPole-v1"}, {"horizon", 30},
+                       {"k_values", {5}}, {"baselines", Json::array()}, {"batch", 100}, {"iterations", 1},
+                       {"seeds", 1}, {"train", {{"policy_hidden", {4}}, {"critic_hidden", {4}}}},
+                       {"oracle", {{"expert_iterations", 3}, {"expert_batch", 100}, {"demo_steps", 60}, {"expert_attempts", 2}}}};
+  WriteFileAtomic(dir + "/retry.json", config.dump());
+  const std::string command = "reproduce " + dir + "/retry.json --out " + dir + "/out";
+  const std::string oracle_dir = dir + "/out/oracle";
+  ASSERT_EQ(testing::RunCli(command).exit_code, 0);
+  EXPECT_EQ(ReadJsonFile(oracle_dir + "/expert/config.json")["seed"], 0);
+
+  // seed 0's expert as MountainCar's first one was: set aside, seed 1 trained, the oracle fitted anew
+  FlattenExpertRecord(oracle_dir + "/expert", 3);
+  const std::string flat = ReadFile(oracle_dir + "/expert/progress.csv");
+  const testing::CliResult retried = testing::RunCli(command);
+  ASSERT_EQ(retried.exit_code, 0) << retried.out << retried.err;
+  EXPECT_THAT(retried.out, HasSubstr("the expert of seed 0 never learned (its ep_reward_mean is -30 on all 3 iterations"));
+  EXPECT_THAT(retried.out, HasSubstr("trying seed 1"));
+  EXPECT_EQ(ReadJsonFile(oracle_dir + "/expert/config.json")["seed"], 1);
+  EXPECT_EQ(ReadFile(oracle_dir + "/expert-seed0-unlearned/progress.csv"), flat);
+  const Json unlearned = ReadJsonFile(oracle_dir + "/unlearned_experts.json");
+  ASSERT_EQ(unlearned.size(), 1u);
+  EXPECT_EQ(unlearned[0]["seed"], 0);
+  EXPECT_EQ(ReadJsonFile(oracle_dir + "/oracle.stamp.json")["demos"]["expert"]["seed"], 1);
+  const std::string oracle = ReadFile(oracle_dir + "/oracle.json");
+
+  // resumed, nothing to do: seed 0 is not tried again, seed 1's oracle is reused
+  const testing::CliResult again = testing::RunCli(command);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_THAT(again.out, HasSubstr("reusing oracle"));
+  EXPECT_THAT(again.out, Not(HasSubstr("expert:")));
+  EXPECT_EQ(ReadFile(oracle_dir + "/oracle.json"), oracle);
+
+  // the last attempt flat too: refused, naming the record of the ones before it
+  FlattenExpertRecord(oracle_dir + "/expert", 3);
+  const testing::CliResult refused = testing::RunCli(command);
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_THAT(refused.err, HasSubstr("never learned"));
+  EXPECT_THAT(refused.err, HasSubstr("unlearned_experts.json"));
   std::filesystem::remove_all(dir);
 }
 

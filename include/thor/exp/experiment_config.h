@@ -20,6 +20,7 @@ struct OracleRecipe {
   std::string expert_env;      // task the expert trains on ("" = the task's dense twin, else the task)
   int expert_horizon = 0;      // horizon the expert trains with (0 = the experiment's)
   uint64_t expert_seed = 0;    // run seed of the expert (its demonstrations derive their own)
+  int expert_attempts = 3;     // experts that never learned are set aside and the next seed is tried
   int expert_iterations = 50;  // TRPO-GAE iterations of the expert
   int expert_batch = 10000;    // steps per expert iteration
   double expert_discount = 0.99;
@@ -33,6 +34,7 @@ struct OracleRecipe {
     field("expert_env", r.expert_env);
     field("expert_horizon", r.expert_horizon, AtLeast(0));
     field("expert_seed", r.expert_seed);
+    field("expert_attempts", r.expert_attempts, InRange(1, 100));
     field("expert_iterations", r.expert_iterations, AtLeast(1));
     field("expert_batch", r.expert_batch, AtLeast(1));
     field("expert_discount", r.expert_discount, InRange(0, 1));
