@@ -96,8 +96,9 @@ TEST(ExperimentConfigTest, RunConfigIsResolved) {
 }
 
 TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
-  int found = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(THOR_SOURCE_DIR) + "/configs")) {
+  const std::string dir = std::string(THOR_SOURCE_DIR) + "/configs";
+  int found = 0, pairs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".json") continue;
     const std::string name = entry.path().stem().string();
     if (name.rfind("fig", 0) != 0) continue;
@@ -105,12 +106,24 @@ TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
     const ExperimentConfig c = ExperimentConfig::Load(entry.path().string());
     EXPECT_EQ(c.figure, name);
     EXPECT_NO_THROW(c.Quick());
-    // Figure 1's oracle form is a per-task decision: each config states it rather than inheriting it
+    // the oracle form is a per-task decision: Figure 1's configs, and every figure measured in both
+    // forms, state theirs rather than inherit it, and the alternative under NAME-time or
+    // NAME-stationary has the other one
+    const Json oracle = ReadJsonFile(entry.path().string())["oracle"];
     if (name.rfind("fig1", 0) == 0) {
-      EXPECT_TRUE(ReadJsonFile(entry.path().string())["oracle"].contains("time_input")) << name;
+      EXPECT_TRUE(oracle.contains("time_input")) << name;
+    }
+    for (const char* form : {"-time", "-stationary"}) {
+      const std::string other = dir + "/" + name + form + ".json";
+      if (!std::filesystem::exists(other)) continue;
+      ++pairs;
+      ASSERT_TRUE(oracle.contains("time_input")) << name;
+      EXPECT_EQ(ReadJsonFile(other)["oracle"].value("time_input", true), !oracle["time_input"].get<bool>()) << other;
+      EXPECT_EQ(ExperimentConfig::Load(other).oracle.time_input, std::string(form) == "-time") << other;
     }
   }
-  EXPECT_EQ(found, 12);  // fig1a..fig1d with their other oracle form, fig2a..fig2d
+  EXPECT_EQ(found, 13);  // fig1a..fig1d with their other oracle form, fig2a..fig2d, fig2a's other form
+  EXPECT_EQ(pairs, 5);
 }
 
 TEST(ExperimentConfigTest, SweepCommandRejectsBadConfigBeforeAnyRun) {

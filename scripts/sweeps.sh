@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Figure 1's long sweeps, resumable on any machine from what is committed under docs/results, all from
-# one pinned binary so that every panel comes from one commit whatever main has become.
-#   scripts/fig1_sweeps.sh decide [fig1a fig1b fig1c fig1d]   # both oracle forms at 10 seeds (issue 13)
-#   scripts/fig1_sweeps.sh final CONFIG...                    # e.g. fig1d: the chosen form at 25 seeds
-#   scripts/fig1_sweeps.sh parity CONFIG...   # its learners in float32 (issue 14), into CONFIG-float32,
-#                                             # from the float64 sweep's expert
+# The figures' long sweeps, resumable on any machine from what is committed under docs/results, all
+# from one pinned binary so that every panel comes from one commit whatever main has become.
+#   scripts/sweeps.sh decide FIG...    # both oracle forms at 10 seeds (issue 13): FIG and its alternative,
+#                                      # configs/FIG-time.json or configs/FIG-stationary.json
+#   scripts/sweeps.sh final CONFIG...  # e.g. fig1d: the chosen form at 25 seeds
+#   scripts/sweeps.sh parity CONFIG... # its learners in float32 (issue 14), into CONFIG-float32,
+#                                      # from the float64 sweep's expert
 # Environment: THOR_PIN (the pinned commit, default below), THOR_JOBS (runs at once, default 2),
 # THOR_SEEDS (overrides the mode's seeds). Runs go under docs/results/<config name>/; commit finished
 # ones as they come with scripts/add_finished_runs.sh. Afterwards, from this checkout's build:
@@ -15,30 +16,30 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # de503cd (the defect fixes of [redesign]) plus only dense-kernel commits, with the same numbers: 7ad964c
 # (10x faster on AVX2) and 3f38db1 (1.3-1.4x more; same progress.csv and policy.bin as 7ad964c on a
-# committed 200-iteration SR-CartPole run and an Acrobot one)
+# committed 200-iteration SR-CartPole run and an Acrobot one; scripts/check_same_numbers.sh checks more)
 pin=${THOR_PIN:-3f38db1}
 jobs=${THOR_JOBS:-2}
 mode=${1:-}
 shift || true
+usage="usage: scripts/sweeps.sh decide FIG... | final CONFIG... | parity CONFIG..."
 case "$mode" in
-  decide) seeds=${THOR_SEEDS:-10}; [ $# -gt 0 ] || set -- fig1a fig1b fig1c fig1d ;;
-  final | parity) seeds=${THOR_SEEDS:-25}; [ $# -gt 0 ] || { echo "fig1_sweeps: $mode needs the chosen configs, e.g. fig1d" >&2; exit 2; } ;;
-  *) echo "usage: scripts/fig1_sweeps.sh decide [FIG...] | final CONFIG... | parity CONFIG..." >&2; exit 2 ;;
+  decide) seeds=${THOR_SEEDS:-10} ;;
+  final | parity) seeds=${THOR_SEEDS:-25} ;;
+  *) echo "$usage" >&2; exit 2 ;;
 esac
-# the other oracle form of each figure, runnable under its own config name
-alternative() {
-  case "$1" in
-    fig1a | fig1b) echo "$1-stationary" ;;
-    fig1c | fig1d) echo "$1-time" ;;
-    *) echo "fig1_sweeps: '$1' is not a Figure 1 panel (fig1a..fig1d)" >&2; exit 2 ;;
-  esac
-}
+[ $# -gt 0 ] || { echo "sweeps: $mode needs the figures' configs, e.g. fig1d; $usage" >&2; exit 2; }
 configs=()
 for fig in "$@"; do
-  if [ "$mode" = decide ]; then configs+=("$fig" "$(alternative "$fig")"); else configs+=("$fig"); fi
+  configs+=("$fig")
+  [ "$mode" = decide ] || continue
+  # the figure's other oracle form, runnable under its own config name
+  alternative=""
+  for form in time stationary; do [ -f "configs/$fig-$form.json" ] && alternative="$fig-$form"; done
+  [ -n "$alternative" ] || { echo "sweeps: '$fig' has no other oracle form to decide against (no configs/$fig-time.json or configs/$fig-stationary.json)" >&2; exit 2; }
+  configs+=("$alternative")
 done
 for name in "${configs[@]}"; do
-  [ -f "configs/$name.json" ] || { echo "fig1_sweeps: no configs/$name.json" >&2; exit 2; }
+  [ -f "configs/$name.json" ] || { echo "sweeps: no configs/$name.json" >&2; exit 2; }
 done
 bin=$(scripts/pinned_build.sh "$pin")
 for name in "${configs[@]}"; do
@@ -49,7 +50,7 @@ for name in "${configs[@]}"; do
     # makes the same demonstrations and oracle again (their stamps name their directory, so they are
     # not copied): the sweeps differ in the learners' precision alone, and `thor compare-sweeps` lists
     # `oracle` among the differences if the oracles' bytes do not match
-    [ -f "$out/oracle/expert/policy.bin" ] || { echo "fig1_sweeps: parity needs $out's expert (run final first)" >&2; exit 2; }
+    [ -f "$out/oracle/expert/policy.bin" ] || { echo "sweeps: parity needs $out's expert (run final first)" >&2; exit 2; }
     out="docs/results/$name-float32"
     mkdir -p "$out/oracle"
     [ -d "$out/oracle/expert" ] || cp -r "docs/results/$name/oracle/expert" "docs/results/$name/oracle/expert.stamp.json" "$out/oracle/"
