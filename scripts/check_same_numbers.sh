@@ -3,7 +3,8 @@
 # directory's config.json again with BIN and compares its progress.csv with the committed one,
 # every column but the wall time; prints one line per run and exits 1 when any differs. A sweep
 # extended with another commit's binary (e.g. Figure 1's seeds 10-24 at the pin, seeds 0-9 before it)
-# is one set of numbers only if this holds.
+# is one set of numbers only if this holds. A run made on other vector instructions than this machine's
+# (its config.json's vector_isa) differs in the last bits and then parts: another sample, not a defect.
 #   scripts/check_same_numbers.sh BIN RUN_DIR...   # from the repository's root (oracle paths are relative)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +26,9 @@ for run in "$@"; do
     [ -f "$run/$f" ] || { echo "check_same_numbers: $run has no $f (not a finished run)" >&2; exit 2; }
   done
   was=$(sed -n 's/.*"commit": "\([0-9a-f]\{7\}\).*/\1/p' "$run/summary.json" | head -1)
+  # the same commit on other vector instructions gives other last bits, and the trajectories part
+  isa=$(sed -n 's/.*"vector_isa": "\([^"]*\)".*/\1/p' "$run/config.json" | head -1)
+  was="$was, ${isa:-vector ISA unrecorded}"
   out="$tmp/$(basename "$run")"
   "$bin" train --config "$run/config.json" --out "$out" --quiet > "$out.log" 2>&1 ||
     { echo "check_same_numbers: $bin failed on $run:" >&2; cat "$out.log" >&2; exit 2; }
