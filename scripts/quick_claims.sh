@@ -3,16 +3,18 @@
 # move together, so each is a new expert, oracle and 3 learner seeds) and decides the paper's claims on
 # each: how often THOR with one truncated k learns faster than TRPO-GAE and ends better than AggreVaTeD.
 #   scripts/quick_claims.sh [FIGURE] [OUT]     default fig1b, results/quick-claims
+# THOR_BIN names the binary (default ./build/thor; a copy keeps a rebuild from changing it mid-way).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 figure="${1:-fig1b}"
 out="${2:-results/quick-claims}"
+thor=${THOR_BIN:-./build/thor}
 dirs=()
 for offset in 0 100 200 300 400; do
   dir="$out/$figure-offset$offset"
   mkdir -p "$out"
-  ./build/thor reproduce "$figure" --quick --seed-offset "$offset" --out "$dir" > "$dir.log" 2>&1 ||
+  "$thor" reproduce "$figure" --quick --seed-offset "$offset" --out "$dir" > "$dir.log" 2>&1 ||
     { echo "quick_claims: $figure at offset $offset failed, see $dir.log" >&2; exit 1; }
   dirs+=("$dir")
 done
-./build/thor claims "${dirs[@]}"
+"$thor" claims "${dirs[@]}"
