@@ -16,6 +16,7 @@
 #include "thor/exp/plot.h"
 #include "thor/exp/sweep.h"
 #include "thor/exp/sweep_comparison.h"
+#include "thor/exp/sweep_status.h"
 
 namespace thor::cli {
 namespace {
@@ -283,6 +284,27 @@ void AddExperimentCommands(CLI::App& app) {
   compare->add_option("--out", *compare_out, "also write the table to OUT.md and OUT.json");
   compare->callback([compare_dirs, compare_alpha, compare_out] {
     RunCompareSweeps(*compare_dirs, *compare_alpha, *compare_out);
+  });
+
+  auto status_dirs = std::make_shared<std::vector<std::string>>();
+  auto status_json = std::make_shared<bool>(false);
+  CLI::App* status = app.add_subcommand(
+      "status", "Where sweeps stand, from their directories alone: seeds finished, interrupted and not started per "
+                "configuration, the commits and vector ISAs of the finished runs, the time left");
+  status->add_option("dirs", *status_dirs, "sweep directories or `thor reproduce` output directories")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  status->add_flag("--json", *status_json, "one JSON array, one object per directory");
+  status->callback([status_dirs, status_json] {
+    Json all = Json::array();
+    for (const std::string& status_dir : *status_dirs) {
+      const exp::SweepStatus s = exp::ReadSweepStatus(status_dir);
+      if (*status_json)
+        all.push_back(exp::SweepStatusToJson(s));
+      else
+        std::printf("%s", exp::SweepStatusText(s).c_str());
+    }
+    if (*status_json) std::printf("%s\n", all.dump(2).c_str());
   });
 
   auto report_dir = std::make_shared<std::string>();

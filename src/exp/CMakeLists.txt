@@ -9,6 +9,7 @@ target_sources(thor PRIVATE
   oracle_check.cc
   oracle_pipeline.cc
   sweep_comparison.cc
+  sweep_status.cc
   sweep_oracle_check.cc
   plot.cc
   sweep.cc

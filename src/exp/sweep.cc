@@ -135,6 +135,12 @@ std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config) {
       run.legend = r.at("legend").get<std::string>();
       run.seed = r.at("seed").get<int>();
       run.dir = r.at("dir").get<std::string>();
+      // the plan names run directories as the sweep was started (relative to its working directory);
+      // read from elsewhere, a run is found under the sweep's runs/
+      if (!FileExists(run.dir)) {
+        const std::string here = sweep_dir + "/runs/" + std::filesystem::path(run.dir).filename().string();
+        if (FileExists(here)) run.dir = here;
+      }
       // plans written before run configs hold the command line instead
       if (r.contains("config")) run.config = algos::PolicySearchConfig::FromJson(r["config"], path + ": run config");
       runs.push_back(std::move(run));

@@ -63,6 +63,10 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
     EXPECT_EQ(recorded["horizon"], 50);
   }
   const std::vector<GroupSummary> before = SummarizeSweep(sweep);
+  const testing::CliResult status = testing::RunCli("status " + dir + "/out");
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_THAT(status.out, HasSubstr("6 of 6 planned runs finished"));
+  EXPECT_THAT(status.out, ::testing::ContainsRegex("AggreVaTeD \\(THOR k=1\\) +2 / 2 +done 0-1\n"));
 
   const testing::CliResult second = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out --jobs 2");
   ASSERT_EQ(second.exit_code, 0) << second.err;
