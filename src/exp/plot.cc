@@ -14,6 +14,7 @@
 #include "thor/exp/claims.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/sweep.h"
+#include "thor/exp/sweep_status.h"
 #include "thor/exp/sweep_oracle_check.h"
 
 namespace thor::exp {
@@ -105,6 +106,18 @@ std::string ShapedRewardSection(const std::vector<GroupSummary>& groups) {
   return md.str();
 }
 
+// Which binaries made the finished runs: runs of one commit on other vector instructions, or of
+// commits with the same numbers, are named so that a reader can tell one set of numbers from several.
+std::string ProvenanceSection(const std::string& sweep_dir) {
+  const SweepStatus s = ReadSweepStatus(sweep_dir);
+  std::ostringstream md;
+  md << "\n## Provenance\n\n" << s.finished << " of " << s.planned << " planned runs finished. By commit: " << RunCounts(s.commits)
+     << "; by vector instructions (each run's `config.json`; unrecorded before that field): " << RunCounts(s.vector_isas) << ".";
+  if (std::isfinite(s.median_wall_s)) md << " Median wall time of a run: " << FormatFixed(s.median_wall_s, 1) << " s.";
+  md << "\n";
+  return md.str();
+}
+
 }  // namespace
 
 std::string WriteReport(const std::string& sweep_dir) {
@@ -168,6 +181,7 @@ std::string WriteReport(const std::string& sweep_dir) {
   if (env.rfind("SR-", 0) == 0)
     md << "\nSparse-reward task: this project's definition (spec thor.md §7): reward 0 on every step and +1 "
           "on the step that reaches H without failure, so an episode's return is its success.\n";
+  md << ProvenanceSection(sweep_dir);
   const std::string path = sweep_dir + "/report.md";
   WriteFileAtomic(path, md.str());
   return path;

@@ -59,6 +59,12 @@ std::string SeedRanges(std::vector<int> seeds) {
   return out;
 }
 
+std::string RunCounts(const std::map<std::string, int>& counts) {
+  std::string text;
+  for (const auto& [key, n] : counts) text += Str(text.empty() ? "" : ", ", key, " (", n, ")");
+  return text.empty() ? std::string("none") : text;
+}
+
 SweepStatus ReadSweepStatus(const std::string& dir) {
   SweepStatus s;
   s.sweep_dir = SweepDirOf(dir);
@@ -114,13 +120,8 @@ std::string SweepStatusText(const SweepStatus& s) {
     if (!c.missing.empty()) seeds += Str(seeds.empty() ? "" : "; ", "not started ", SeedRanges(c.missing));
     out << Printf("  %-30s %4zu / %-3d  %s\n", c.legend.c_str(), c.finished.size(), c.planned(), seeds.c_str());
   }
-  auto counts = [](const std::map<std::string, int>& m) {
-    std::string text;
-    for (const auto& [key, n] : m) text += Str(text.empty() ? "" : ", ", key, " (", n, ")");
-    return text.empty() ? std::string("none") : text;
-  };
-  out << "  finished runs by commit: " << counts(s.commits) << "\n";
-  out << "  by vector ISA: " << counts(s.vector_isas) << "\n";
+  out << "  finished runs by commit: " << RunCounts(s.commits) << "\n";
+  out << "  by vector ISA: " << RunCounts(s.vector_isas) << "\n";
   if (s.finished < s.planned) {
     out << "  left: " << s.planned - s.finished << " runs";
     if (std::isfinite(s.remaining_run_s))

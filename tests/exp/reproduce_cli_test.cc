@@ -47,6 +47,7 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_THAT(report, HasSubstr("Sparse-reward task"));
   EXPECT_THAT(report, HasSubstr("## Claims"));
   EXPECT_THAT(report, HasSubstr("## Shaped reward near the time limit"));
+  EXPECT_THAT(report, HasSubstr("## Provenance\n\n6 of 6 planned runs finished. By commit: "));
   // the oracle's error on the random policy's states and on each configuration's learner
   EXPECT_THAT(report, HasSubstr("## Oracle error where the learner goes"));
   const Json check = ReadJsonFile(sweep + "/oracle_check.json");

@@ -58,6 +58,8 @@ TEST(SweepStatusTest, SeedRanges) {
   EXPECT_EQ(SeedRanges({8, 0, 2, 1, 5, 7}), "0-2, 5, 7-8");
   EXPECT_EQ(SeedRanges({3}), "3");
   EXPECT_EQ(SeedRanges({}), "");
+  EXPECT_EQ(RunCounts({{"b", 1}, {"a", 3}}), "a (3), b (1)");
+  EXPECT_EQ(RunCounts({}), "none");
 }
 
 TEST(SweepStatusTest, CountsSeedsCommitsAndTheTimeLeftByHand) {

@@ -46,6 +46,8 @@ struct SweepStatus {
 SweepStatus ReadSweepStatus(const std::string& dir);
 // Seeds as ranges: {0, 1, 2, 5, 7, 8} -> "0-2, 5, 7-8".
 std::string SeedRanges(std::vector<int> seeds);
+// {"a": 3, "b": 1} -> "a (3), b (1)"; "none" when empty.
+std::string RunCounts(const std::map<std::string, int>& counts);
 std::string SweepStatusText(const SweepStatus& s);
 Json SweepStatusToJson(const SweepStatus& s);
 
