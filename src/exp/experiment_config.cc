@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "thor/algos/oracle_fit.h"
 #include "thor/envs/registry.h"
 
 namespace thor::exp {
@@ -42,6 +43,10 @@ ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& wh
   if (!c.quick.is_object()) throw Error(Str(where, ": key 'quick' must be an object"));
   if (c.env.empty()) throw Error(Str(where, ": key 'env' is required"));
   RequireTask(c.env, where, "env");
+  // an oracle form not stated is the one the measurements favour for the task (algos::DefaultTimeInput),
+  // as `thor oracle` fits without the option
+  if (!(j.contains("oracle") && j["oracle"].is_object() && j["oracle"].contains("time_input")))
+    c.oracle.time_input = algos::DefaultTimeInput(c.env);
   if (!c.oracle.expert_env.empty()) RequireTask(c.oracle.expert_env, where + ": oracle", "expert_env");
   if (c.k_values.empty() && c.baselines.empty())
     throw Error(Str(where, ": nothing to run: 'k_values' and 'baselines' are both empty"));

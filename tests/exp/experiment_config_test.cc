@@ -95,6 +95,20 @@ TEST(ExperimentConfigTest, RunConfigIsResolved) {
   EXPECT_EQ(c.RunConfig(algos::Algo::kTrpo, 0, 0, "").horizon_k, 200);
 }
 
+TEST(ExperimentConfigTest, AnOracleFormNotStatedIsTheTasksDefault) {
+  // Acrobot's reward does not depend on t: stationary, as Figures 1c and 1d chose; a sparse task,
+  // whose reward comes at H: time-input, as Figure 1b chose
+  EXPECT_FALSE(ExperimentConfig::FromJson(Valid(), "cfg.json").oracle.time_input);
+  Json sparse = Valid();
+  sparse["env"] = "SR-CartPole";
+  EXPECT_TRUE(ExperimentConfig::FromJson(sparse, "cfg.json").oracle.time_input);
+  Json stated = Valid();
+  stated["oracle"] = {{"time_input", true}};
+  EXPECT_TRUE(ExperimentConfig::FromJson(stated, "cfg.json").oracle.time_input);
+  // the quick variant keeps the form
+  EXPECT_FALSE(ExperimentConfig::FromJson(Valid(), "cfg.json").Quick().oracle.time_input);
+}
+
 TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
   const std::string dir = std::string(THOR_SOURCE_DIR) + "/configs";
   int found = 0, pairs = 0;
@@ -106,13 +120,10 @@ TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
     const ExperimentConfig c = ExperimentConfig::Load(entry.path().string());
     EXPECT_EQ(c.figure, name);
     EXPECT_NO_THROW(c.Quick());
-    // the oracle form is a per-task decision: Figure 1's configs, and every figure measured in both
-    // forms, state theirs rather than inherit it, and the alternative under NAME-time or
-    // NAME-stationary has the other one
+    // the oracle form is a per-task decision: every figure states its own rather than inherit it, and
+    // the alternative under NAME-time or NAME-stationary has the other one
     const Json oracle = ReadJsonFile(entry.path().string())["oracle"];
-    if (name.rfind("fig1", 0) == 0) {
-      EXPECT_TRUE(oracle.contains("time_input")) << name;
-    }
+    EXPECT_TRUE(oracle.contains("time_input")) << name;
     for (const char* form : {"-time", "-stationary"}) {
       const std::string other = dir + "/" + name + form + ".json";
       if (!std::filesystem::exists(other)) continue;

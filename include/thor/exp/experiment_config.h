@@ -27,7 +27,8 @@ struct OracleRecipe {
   double expert_lambda = 1.0;
   int demo_steps = 25000;      // at least this many demonstration steps
   algos::OracleFitMethod method = algos::OracleFitMethod::kTdSchedule;  // td-schedule | td0 | mc
-  bool time_input = true;      // V^e(s, t) (spec §1) or V^e(s) (OracleFitConfig::time_input)
+  bool time_input = true;      // V^e(s, t) (spec §1) or V^e(s); a config that does not state it gets the
+                               // task's default form (algos::DefaultTimeInput), as `thor oracle` does
 
   template <class Self, class Field>
   static void Fields(Self& r, Field&& field) {
