@@ -34,6 +34,9 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
   c.algo = algos::Algo::kTrpo;
   c.discount = 0.99;   // the authors' expert settings (spec §5)
   c.gae_lambda = 1.0;
+  // stated, so that an expert (and the oracle fitted from it) stays what it is whatever the learners'
+  // default precision becomes
+  c.precision = nn::Precision::kFloat64;
   c.iterations = o.iterations;
   c.timesteps_per_batch = o.batch;
   c.seed = o.seed;
