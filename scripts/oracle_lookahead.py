@@ -20,9 +20,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("oracle")
     parser.add_argument("--episodes", type=int, default=5)
-    parser.add_argument("--gamma", type=float, default=0.99, help="the figure's discount")
+    parser.add_argument("--gamma", type=float, default=None,
+                        help="the discount of the lookahead (default: the oracle's own, that of the policy search it shapes)")
     args = parser.parse_args()
     oracle = thor.load_oracle(args.oracle)
+    gamma = oracle.discount if args.gamma is None else args.gamma
     env, probe = thor.make("MountainCar-v0"), thor.make("MountainCar-v0")
     rng = np.random.default_rng(0)
     agree, gaps = 0, []
@@ -36,14 +38,14 @@ def main():
                 probe.set_state(state)
                 next_obs, reward, terminated, _, _ = probe.step(action)
                 value = 0.0 if terminated else oracle.values(np.array([next_obs]), np.array([t + 1]))[0]
-                q.append(reward + args.gamma * value)
+                q.append(reward + gamma * value)
             agree += int(np.argmax(q) == (2 if obs[1] >= 0 else 0))
             gaps.append(max(q) - min(q))
             obs, _, terminated, truncated, _ = env.step(int(rng.integers(3)))
             if terminated or truncated:
                 break
     print(f"{args.oracle}: argmax Q pushes with the velocity on {agree} of {len(gaps)} random-policy states "
-          f"({100 * agree / len(gaps):.0f}%); median Q gap {np.median(gaps):.4g}")
+          f"({100 * agree / len(gaps):.0f}%); median Q gap {np.median(gaps):.4g} (gamma {gamma:g})")
 
 
 if __name__ == "__main__":
