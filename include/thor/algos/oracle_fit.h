@@ -39,9 +39,11 @@ namespace thor::algos {
 
 // The oracle form of a task when the user does not choose one: V^e(s, t) where the task's reward
 // depends on t (the sparse-reward tasks: +1 only on reaching H, so the value is a function of t), and
-// the stationary V^e(s) everywhere else, the form the Figure 1 measurements favour (on Acrobot the
-// time-input form extrapolates in t to values no return reaches and THOR with k < H fails; see
-// docs/results/fig1c and fig1d). Tasks outside the built-in registry count as not depending on t.
+// the stationary V^e(s) everywhere else, the form the Figure 1 measurements favour on every task whose
+// reward does not depend on t (on Acrobot and MountainCar the time-input form overvalues the states of
+// a failing policy, and THOR with k < H fails where it does not with V^e(s); docs/results/fig1a, fig1c,
+// fig1d); Figure 1b chose V^e(s, t) on SR-CartPole. Tasks outside the built-in registry count as not
+// depending on t.
 bool DefaultTimeInput(const std::string& env_id);
 
 // ------------------------------------------------------------------------------------------------
