@@ -100,14 +100,20 @@ void FlattenExpertRecord(const std::string& expert_dir, int iterations) {
   WriteFileAtomic(expert_dir + "/progress.csv", flat);
 }
 
-TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsRefusedWhetherNewOrReused) {
-  const std::string dir = testing::MakeTempDir("thor_repro_expert_");
-  const Json config = {{"figure", "flat"}, {"title", "flat expert"}, {"env", "CartPole-v1"}, {"horizon", 30},
+// A one-iteration CartPole experiment with a 3-iteration expert trying `attempts` seeds, written to
+// <dir>/<name>.json; returns the `thor reproduce` command that runs it into <dir>/out.
+std::string TinyExpertExperiment(const std::string& dir, const std::string& name, int attempts) {
+  const Json config = {{"figure", name}, {"title", name + " expert"}, {"env", "CartPole-v1"}, {"horizon", 30},
                        {"k_values", {5}}, {"baselines", Json::array()}, {"batch", 100}, {"iterations", 1},
                        {"seeds", 1}, {"train", {{"policy_hidden", {4}}, {"critic_hidden", {4}}}},
-                       {"oracle", {{"expert_iterations", 3}, {"expert_batch", 100}, {"demo_steps", 60}, {"expert_attempts", 1}}}};
-  WriteFileAtomic(dir + "/flat.json", config.dump());
-  const std::string command = "reproduce " + dir + "/flat.json --out " + dir + "/out";
+                       {"oracle", {{"expert_iterations", 3}, {"expert_batch", 100}, {"demo_steps", 60}, {"expert_attempts", attempts}}}};
+  WriteFileAtomic(dir + "/" + name + ".json", config.dump());
+  return "reproduce " + dir + "/" + name + ".json --out " + dir + "/out";
+}
+
+TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsRefusedWhetherNewOrReused) {
+  const std::string dir = testing::MakeTempDir("thor_repro_expert_");
+  const std::string command = TinyExpertExperiment(dir, "flat", /*attempts=*/1);
   const testing::CliResult first = testing::RunCli(command);
   ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
 
@@ -134,12 +140,7 @@ TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsRefusedWhetherNewOrReused) {
 
 TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsSetAsideAndTheNextSeedTrained) {
   const std::string dir = testing::MakeTempDir("thor_repro_retry_");
-  const Json config = {{"figure", "retry"}, {"title", "retry expert"}, {"env", "CartPole-v1"}, {"horizon", 30},
-                       {"k_values", {5}}, {"baselines", Json::array()}, {"batch", 100}, {"iterations", 1},
-                       {"seeds", 1}, {"train", {{"policy_hidden", {4}}, {"critic_hidden", {4}}}},
-                       {"oracle", {{"expert_iterations", 3}, {"expert_batch", 100}, {"demo_steps", 60}, {"expert_attempts", 2}}}};
-  WriteFileAtomic(dir + "/retry.json", config.dump());
-  const std::string command = "reproduce " + dir + "/retry.json --out " + dir + "/out";
+  const std::string command = TinyExpertExperiment(dir, "retry", /*attempts=*/2);
   const std::string oracle_dir = dir + "/out/oracle";
   ASSERT_EQ(testing::RunCli(command).exit_code, 0);
   EXPECT_EQ(ReadJsonFile(oracle_dir + "/expert/config.json")["seed"], 0);
