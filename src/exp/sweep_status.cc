@@ -9,6 +9,7 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
+#include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
 #include "thor/core/stats.h"
 #include "thor/exp/sweep.h"
@@ -36,12 +37,6 @@ std::string StringIn(const std::string& path, const char* key) {
   } catch (const Error&) {
     return "";
   }
-}
-
-std::string Duration(double seconds) {
-  if (seconds < 600) return Printf("%.0f s", seconds);
-  if (seconds < 5400) return Printf("%.0f min", seconds / 60);
-  return Printf("%.1f h", seconds / 3600);
 }
 
 }  // namespace
@@ -85,9 +80,10 @@ SweepStatus ReadSweepStatus(const std::string& dir) {
       ++s.finished;
       it->finished.push_back(run.seed);
       if (RunDir::IsDiverged(run.dir)) it->diverged.push_back(run.seed);
+      // a finished run's summary parses (RunDir::IsFinished read its status)
       const Json summary = ReadJsonFile(run.dir + "/summary.json");
       if (summary.contains("wall_s") && summary["wall_s"].is_number()) walls.push_back(summary["wall_s"].get<double>());
-      const std::string commit = StringIn(run.dir + "/summary.json", "commit");
+      const std::string commit = summary.contains("commit") && summary["commit"].is_string() ? summary["commit"].get<std::string>() : "";
       ++s.commits[commit.empty() ? "unrecorded" : commit.substr(0, 12)];
       const std::string isa = StringIn(run.dir + "/config.json", "vector_isa");
       ++s.vector_isas[isa.empty() ? "unrecorded" : isa];
@@ -109,7 +105,7 @@ SweepStatus ReadSweepStatus(const std::string& dir) {
 std::string SweepStatusText(const SweepStatus& s) {
   std::ostringstream out;
   out << s.sweep_dir << ": " << s.finished << " of " << s.planned << " planned runs finished";
-  if (std::isfinite(s.median_wall_s)) out << ", median " << Duration(s.median_wall_s) << " a run";
+  if (std::isfinite(s.median_wall_s)) out << ", median " << FormatDuration(s.median_wall_s) << " a run";
   out << "\n";
   out << Printf("  %-30s %9s  %s\n", "configuration", "finished", "seeds");
   for (const ConfigurationStatus& c : s.configurations) {
@@ -125,7 +121,7 @@ std::string SweepStatusText(const SweepStatus& s) {
   if (s.finished < s.planned) {
     out << "  left: " << s.planned - s.finished << " runs";
     if (std::isfinite(s.remaining_run_s))
-      out << ", about " << Duration(s.remaining_run_s) << " of one run at a time at the median\n";
+      out << ", about " << FormatDuration(s.remaining_run_s) << " of one run at a time at the median\n";
     else
       out << " (no finished run records its wall time)\n";
   }

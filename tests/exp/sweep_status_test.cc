@@ -92,10 +92,10 @@ TEST(SweepStatusTest, CountsSeedsCommitsAndTheTimeLeftByHand) {
   // the partial run's 15 of 20 iterations and three whole runs, at 150 s a run
   EXPECT_DOUBLE_EQ(s.remaining_run_s, 0.75 * 150 + 3 * 150);
   const std::string text = SweepStatusText(s);
-  EXPECT_THAT(text, HasSubstr("4 of 8 planned runs finished, median 150 s a run"));
+  EXPECT_THAT(text, HasSubstr("4 of 8 planned runs finished, median 2m30s a run"));
   EXPECT_THAT(text, HasSubstr("done 0-2 (diverged 2); seed 3 at iteration 5 of 20"));
   EXPECT_THAT(text, HasSubstr("not started 1-3"));
-  EXPECT_THAT(text, HasSubstr("left: 4 runs, about 562 s of one run at a time"));
+  EXPECT_THAT(text, HasSubstr("left: 4 runs, about 9m23s of one run at a time"));
   EXPECT_EQ(SweepStatusToJson(s)["remaining_run_s"], 562.5);
 }
 
