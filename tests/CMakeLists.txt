@@ -45,3 +45,10 @@ add_test(NAME include_graph_rejects_violations
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckIncludeGraph.cmake)
 set_tests_properties(include_graph_rejects_violations PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "2 forbidden arrow.*algos -> exp points up.*nn -> envs joins two modules of level 1")
+
+# the analysis scripts of scripts/ that the results' documents quote (pytest, Debian's python)
+if(Python_FOUND)
+  add_test(NAME scripts_tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
+  set_tests_properties(scripts_tests PROPERTIES LABELS unit TIMEOUT 120)
+endif()
