@@ -134,13 +134,11 @@ std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config) {
       run.label = r.at("label").get<std::string>();
       run.legend = r.at("legend").get<std::string>();
       run.seed = r.at("seed").get<int>();
-      run.dir = r.at("dir").get<std::string>();
-      // the plan names run directories as the sweep was started (relative to its working directory);
-      // read from elsewhere, a run is found under the sweep's runs/
-      if (!FileExists(run.dir)) {
-        const std::string here = sweep_dir + "/runs/" + std::filesystem::path(run.dir).filename().string();
-        if (FileExists(here)) run.dir = here;
-      }
+      // A run lives in its sweep's runs/ (PlanSweep), but the plan names it as the sweep was started,
+      // relative to that working directory. That path can name another sweep's run: read from the
+      // repository's root, a copy of docs/results/fig1d would read the original's runs. So a run is
+      // always this sweep's runs/<its name>.
+      run.dir = sweep_dir + "/runs/" + std::filesystem::path(r.at("dir").get<std::string>()).filename().string();
       // plans written before run configs hold the command line instead
       if (r.contains("config")) run.config = algos::PolicySearchConfig::FromJson(r["config"], path + ": run config");
       runs.push_back(std::move(run));

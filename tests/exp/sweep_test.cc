@@ -146,6 +146,26 @@ TEST(SweepTest, PlanHoldsResolvedRunConfigs) {
   EXPECT_EQ(runs[6].config.algo, algos::Algo::kTrpo);
 }
 
+// A copy of a sweep reads its own runs, even where the plan's paths (as the original sweep named them)
+// still name the original's: comparing a copy with its original must not compare the original twice.
+TEST(SweepTest, ACopiedSweepReadsItsOwnRunsNotThoseItsPlanNames) {
+  const std::string root = testing::MakeTempDir("thor_plan_copy_");
+  const ExperimentConfig config = ExperimentConfig::FromJson(
+      {{"figure", "t"}, {"env", "CartPole-v1"}, {"horizon", 200}, {"baselines", {"trpo"}}, {"batch", 300}, {"iterations", 2}},
+      "t.json");
+  const std::string original = root + "/original/sweep";
+  WritePlan(config, PlanSweep(config, original, "", 1), original);
+  const std::string copy = root + "/copy/sweep";
+  std::filesystem::create_directories(copy);
+  std::filesystem::copy_file(original + "/sweep.json", copy + "/sweep.json");
+  const std::string name = "CartPole-v1__trpo__kH__s0";
+  MakeDirs(original + "/runs/" + name);  // the plan's own path exists, and is not the copy's run
+  const std::vector<RunSpec> runs = ReadPlan(copy);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].dir, copy + "/runs/" + name);
+  EXPECT_EQ(ReadPlan(original)[0].dir, original + "/runs/" + name);
+}
+
 // A seed offset moves the expert's seed and every run's, and names the runs by their seeds.
 TEST(SweepTest, SeedOffsetMovesExpertAndRunSeeds) {
   const Json j = {{"figure", "t"}, {"env", "CartPole-v1"}, {"horizon", 200}, {"k_values", {10}},
