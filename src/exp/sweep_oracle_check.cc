@@ -1,6 +1,8 @@
 #include "thor/exp/sweep_oracle_check.h"
 
+#include <map>
 #include <set>
+#include <utility>
 
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
@@ -23,6 +25,14 @@ Json Summary(const OracleCheckReport& report, const std::string& source, const s
   j["legend"] = legend;
   if (seed >= 0) j["seed"] = seed;
   return j;
+}
+
+// Which run a learner's row checked: its commit and the time it finished, from its summary.json. A
+// sweep's run can be run again after the check (e.g. on another machine), and the check can be run
+// again only where the expert's policy is, so the report compares this with the run there now.
+Json RunIdentity(const std::string& run_dir) {
+  const Json summary = ReadJsonFile(run_dir + "/summary.json");
+  return {{"commit", summary.value("commit", "")}, {"finished_at", summary.value("finished_at", "")}};
 }
 
 std::string Bins(const Json& row, const char* key, int digits) {
@@ -58,7 +68,9 @@ bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_
     done.insert(run.label);
     OracleCheckConfig c = base;
     c.policy = run.dir;
-    rows.push_back(Summary(CheckOracle(c), run.label, run.legend, run.seed));
+    Json row = Summary(CheckOracle(c), run.label, run.legend, run.seed);
+    row["run"] = RunIdentity(run.dir);
+    rows.push_back(std::move(row));
   }
   WriteFileAtomic(sweep_dir + "/oracle_check.json",
                   Json{{"oracle", oracle_file}, {"options", {{"states", options.states}, {"rollouts", options.rollouts},
@@ -90,9 +102,32 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
         "configuration's first seed. Step bins: ", bins, ".\n\n"
         "| states from | seed | episode return | mean abs error | max abs error | bias | mean SE | "
         "mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");
+    // each learner's row against the run of its configuration and seed in the sweep now
+    std::map<std::pair<std::string, int>, std::string> runs_now;
+    for (const RunSpec& run : ReadPlan(sweep_dir))
+      if (RunDir::IsFinished(run.dir)) runs_now[{run.label, run.seed}] = run.dir;
+    std::string earlier, unrecorded;
     for (const Json& r : rows) {
       const Json& o = r.at("overall");
-      md += Str("| ", r.at("legend").get<std::string>(), " | ", r.contains("seed") ? Str(r["seed"].get<int>()) : "–",
+      std::string seed = r.contains("seed") ? Str(r["seed"].get<int>()) : "–";
+      if (r.contains("seed")) {
+        const auto now = runs_now.find({r.at("source").get<std::string>(), r["seed"].get<int>()});
+        const std::string name = Str(r.at("legend").get<std::string>(), " seed ", seed);
+        if (!r.contains("run")) {
+          seed += " †";
+          unrecorded += Str(unrecorded.empty() ? "" : ", ", name);
+        } else if (now == runs_now.end() || RunIdentity(now->second) != r["run"]) {
+          seed += " *";
+          const Json& was = r["run"];
+          earlier += Str(earlier.empty() ? "" : "; ", name, ": checked on the run of commit ",
+                         was.value("commit", "").substr(0, 12), " finished ", was.value("finished_at", ""),
+                         now == runs_now.end() ? ", which the sweep no longer holds finished"
+                                               : Str(", the sweep's is commit ",
+                                                     RunIdentity(now->second).value("commit", "").substr(0, 12),
+                                                     " finished ", RunIdentity(now->second).value("finished_at", "")));
+        }
+      }
+      md += Str("| ", r.at("legend").get<std::string>(), " | ", seed,
                 " | ", FormatFixed(r.at("episode_return_mean").get<double>(), 2), " | ",
                 FormatShort(o.at("mean_abs_error").get<double>(), 3), " | ",
                 FormatShort(o.at("max_abs_error").get<double>(), 3), " | ",
@@ -105,7 +140,14 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
     for (const Json& b : first.at("theorem2_bound"))
       bounds += Str(bounds.empty() ? "" : ", ", "k = ", b.at("k").get<int>(), ": ",
                     FormatShort(b.at("eps_mean_abs").get<double>(), 3));
-    return md + bounds + ".\n";
+    md += bounds + ".\n";
+    if (!earlier.empty())
+      md += Str("\n* Checked on an earlier run of that configuration and seed than the sweep's (", earlier,
+                "). The check runs again only where the expert's policy.bin is.\n");
+    if (!unrecorded.empty())
+      md += Str("\n† This check file does not record which run it checked (it predates that record): ", unrecorded,
+                ". It may be an earlier run of that seed than the sweep's.\n");
+    return md;
   } catch (const nlohmann::json::exception& e) {
     throw Error(Str(path, ": malformed oracle check: ", e.what()));
   }

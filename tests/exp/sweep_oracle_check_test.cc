@@ -1,0 +1,80 @@
+#include "thor/exp/sweep_oracle_check.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "testing/run_cli.h"
+#include "thor/core/file_io.h"
+#include "thor/core/format.h"
+#include "thor/core/json_config.h"
+
+namespace thor::exp {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// One row of oracle_check.json as CheckOracleOnSweep writes it (one step bin).
+Json CheckRow(const std::string& source, const std::string& legend, int seed) {
+  Json row = {{"source", source}, {"legend", legend}, {"episode_return_mean", -80.0}, {"oracle_form", "stationary"},
+              {"overall", {{"mean_abs_error", 1.5}, {"max_abs_error", 4.0}, {"bias", 0.5}, {"mean_se", 0.25}}},
+              {"bins", {{{"t_begin", 0}, {"t_end", 20}, {"states", 10}, {"mean_abs_error", 1.5}, {"bias", 0.5}}}},
+              {"theorem2_bound", {{{"k", 10}, {"eps_mean_abs", 7.0}}}}};
+  if (seed >= 0) row["seed"] = seed;
+  return row;
+}
+
+Json Identity(const std::string& commit, const std::string& finished_at) {
+  return {{"commit", commit}, {"finished_at", finished_at}};
+}
+
+// A sweep of three finished runs (k = 2, k = 5, TRPO-GAE; seed 0) and an oracle check of them.
+std::string MakeCheckedSweep(const Json& learner_rows) {
+  const std::string dir = testing::MakeTempDir("thor_sweep_check_");
+  Json plan = {{"config", {{"title", "check"}}}, {"runs", Json::array()}};
+  for (const char* label : {"thor_k2", "thor_k5", "trpo"}) {
+    const std::string run_dir = Str(dir, "/runs/", label, "_s0");
+    MakeDirs(run_dir);
+    WriteFileAtomic(run_dir + "/summary.json",
+                    Json{{"status", "complete"}, {"commit", std::string(40, 'a')}, {"finished_at", "2026-12-17T10:00:00Z"}}
+                        .dump());
+    plan["runs"].push_back({{"label", label}, {"legend", label}, {"seed", 0}, {"dir", run_dir}});
+  }
+  WriteFileAtomic(dir + "/sweep.json", plan.dump());
+  Json rows = Json::array({CheckRow("random", "uniformly random actions", -1)});
+  for (const Json& r : learner_rows) rows.push_back(r);
+  WriteFileAtomic(dir + "/oracle_check.json",
+                  Json{{"oracle", "o.json"}, {"options", {{"states", 10}, {"rollouts", 2}}}, {"rows", rows}}.dump());
+  return dir;
+}
+
+TEST(SweepOracleCheckTest, MarksRowsOfEarlierRunsAndRowsThatDoNotSayWhichRun) {
+  const std::string now = std::string(40, 'a');
+  Json current = CheckRow("thor_k2", "THOR k=2", 0);
+  current["run"] = Identity(now, "2026-12-17T10:00:00Z");
+  Json earlier = CheckRow("thor_k5", "THOR k=5", 0);
+  earlier["run"] = Identity(std::string(40, 'b'), "2026-12-16T09:00:00Z");  // since run again
+  const Json unrecorded = CheckRow("trpo", "TRPO-GAE", 0);
+  const std::string md = OracleCheckSection(MakeCheckedSweep(Json::array({current, earlier, unrecorded})));
+  EXPECT_THAT(md, HasSubstr("| THOR k=2 | 0 | -80.00 |"));
+  EXPECT_THAT(md, HasSubstr("| THOR k=5 | 0 * | -80.00 |"));
+  EXPECT_THAT(md, HasSubstr("| TRPO-GAE | 0 † | -80.00 |"));
+  EXPECT_THAT(md, HasSubstr("| uniformly random actions | – |"));
+  EXPECT_THAT(md, HasSubstr("THOR k=5 seed 0: checked on the run of commit bbbbbbbbbbbb finished 2026-12-16T09:00:00Z, "
+                            "the sweep's is commit aaaaaaaaaaaa finished 2026-12-17T10:00:00Z"));
+  EXPECT_THAT(md, Not(HasSubstr("THOR k=2 seed 0:")));
+  EXPECT_THAT(md, HasSubstr("predates that record): TRPO-GAE seed 0."));
+}
+
+TEST(SweepOracleCheckTest, AllRowsOfTheSweepsRunsNeedNoNote) {
+  const std::string now = std::string(40, 'a');
+  Json row = CheckRow("thor_k2", "THOR k=2", 0);
+  row["run"] = Identity(now, "2026-12-17T10:00:00Z");
+  const std::string md = OracleCheckSection(MakeCheckedSweep(Json::array({row})));
+  EXPECT_THAT(md, HasSubstr("## Oracle error where the learner goes"));
+  EXPECT_THAT(md, Not(HasSubstr("earlier run")));
+  EXPECT_THAT(md, Not(HasSubstr("†")));
+}
+
+}  // namespace
+}  // namespace thor::exp
