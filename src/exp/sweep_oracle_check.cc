@@ -103,9 +103,9 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
         "| states from | seed | episode return | mean abs error | max abs error | bias | mean SE | "
         "mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");
     // each learner's row against the run of its configuration and seed in the sweep now
-    std::map<std::pair<std::string, int>, std::string> runs_now;
+    std::map<std::pair<std::string, int>, Json> runs_now;
     for (const RunSpec& run : ReadPlan(sweep_dir))
-      if (RunDir::IsFinished(run.dir)) runs_now[{run.label, run.seed}] = run.dir;
+      if (RunDir::IsFinished(run.dir)) runs_now[{run.label, run.seed}] = RunIdentity(run.dir);
     std::string earlier, unrecorded;
     for (const Json& r : rows) {
       const Json& o = r.at("overall");
@@ -116,15 +116,14 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
         if (!r.contains("run")) {
           seed += " †";
           unrecorded += Str(unrecorded.empty() ? "" : ", ", name);
-        } else if (now == runs_now.end() || RunIdentity(now->second) != r["run"]) {
+        } else if (now == runs_now.end() || now->second != r["run"]) {
           seed += " *";
-          const Json& was = r["run"];
-          earlier += Str(earlier.empty() ? "" : "; ", name, ": checked on the run of commit ",
-                         was.value("commit", "").substr(0, 12), " finished ", was.value("finished_at", ""),
+          const auto described = [](const Json& id) {
+            return Str("commit ", id.value("commit", "").substr(0, 12), " finished ", id.value("finished_at", ""));
+          };
+          earlier += Str(earlier.empty() ? "" : "; ", name, ": checked on the run of ", described(r["run"]),
                          now == runs_now.end() ? ", which the sweep no longer holds finished"
-                                               : Str(", the sweep's is commit ",
-                                                     RunIdentity(now->second).value("commit", "").substr(0, 12),
-                                                     " finished ", RunIdentity(now->second).value("finished_at", "")));
+                                               : Str(", the sweep's is ", described(now->second)));
         }
       }
       md += Str("| ", r.at("legend").get<std::string>(), " | ", seed,
@@ -142,10 +141,10 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
                     FormatShort(b.at("eps_mean_abs").get<double>(), 3));
     md += bounds + ".\n";
     if (!earlier.empty())
-      md += Str("\n* Checked on an earlier run of that configuration and seed than the sweep's (", earlier,
-                "). The check runs again only where the expert's policy.bin is.\n");
+      md += Str("\nRows marked * were checked on an earlier run of that configuration and seed than the sweep's (",
+                earlier, "). The check runs again only where the expert's policy.bin is.\n");
     if (!unrecorded.empty())
-      md += Str("\n† This check file does not record which run it checked (it predates that record): ", unrecorded,
+      md += Str("\nRows marked † do not record which run they checked (the check predates that record): ", unrecorded,
                 ". It may be an earlier run of that seed than the sweep's.\n");
     return md;
   } catch (const nlohmann::json::exception& e) {

@@ -60,10 +60,11 @@ TEST(SweepOracleCheckTest, MarksRowsOfEarlierRunsAndRowsThatDoNotSayWhichRun) {
   EXPECT_THAT(md, HasSubstr("| THOR k=5 | 0 * | -80.00 |"));
   EXPECT_THAT(md, HasSubstr("| TRPO-GAE | 0 † | -80.00 |"));
   EXPECT_THAT(md, HasSubstr("| uniformly random actions | – |"));
+  EXPECT_THAT(md, HasSubstr("Rows marked * were checked on an earlier run"));
   EXPECT_THAT(md, HasSubstr("THOR k=5 seed 0: checked on the run of commit bbbbbbbbbbbb finished 2026-12-16T09:00:00Z, "
                             "the sweep's is commit aaaaaaaaaaaa finished 2026-12-17T10:00:00Z"));
   EXPECT_THAT(md, Not(HasSubstr("THOR k=2 seed 0:")));
-  EXPECT_THAT(md, HasSubstr("predates that record): TRPO-GAE seed 0."));
+  EXPECT_THAT(md, HasSubstr("Rows marked † do not record which run they checked (the check predates that record): TRPO-GAE seed 0."));
 }
 
 TEST(SweepOracleCheckTest, AllRowsOfTheSweepsRunsNeedNoNote) {
