@@ -35,6 +35,10 @@ Json RunIdentity(const std::string& run_dir) {
   return {{"commit", summary.value("commit", "")}, {"finished_at", summary.value("finished_at", "")}};
 }
 
+std::string DescribeRun(const Json& identity) {
+  return Str("commit ", identity.value("commit", "").substr(0, 12), " finished ", identity.value("finished_at", ""));
+}
+
 std::string Bins(const Json& row, const char* key, int digits) {
   std::string out;
   for (const Json& b : row.at("bins")) {
@@ -103,27 +107,24 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
         "| states from | seed | episode return | mean abs error | max abs error | bias | mean SE | "
         "mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");
     // each learner's row against the run of its configuration and seed in the sweep now
-    std::map<std::pair<std::string, int>, Json> runs_now;
-    for (const RunSpec& run : ReadPlan(sweep_dir))
-      if (RunDir::IsFinished(run.dir)) runs_now[{run.label, run.seed}] = RunIdentity(run.dir);
+    std::map<std::pair<std::string, int>, std::string> run_dirs;
+    for (const RunSpec& run : ReadPlan(sweep_dir)) run_dirs[{run.label, run.seed}] = run.dir;
     std::string earlier, unrecorded;
     for (const Json& r : rows) {
       const Json& o = r.at("overall");
       std::string seed = r.contains("seed") ? Str(r["seed"].get<int>()) : "–";
       if (r.contains("seed")) {
-        const auto now = runs_now.find({r.at("source").get<std::string>(), r["seed"].get<int>()});
+        const auto dir = run_dirs.find({r.at("source").get<std::string>(), r["seed"].get<int>()});
+        const bool finished = dir != run_dirs.end() && RunDir::IsFinished(dir->second);
+        const Json now = finished ? RunIdentity(dir->second) : Json();
         const std::string name = Str(r.at("legend").get<std::string>(), " seed ", seed);
         if (!r.contains("run")) {
           seed += " †";
           unrecorded += Str(unrecorded.empty() ? "" : ", ", name);
-        } else if (now == runs_now.end() || now->second != r["run"]) {
+        } else if (now != r["run"]) {
           seed += " *";
-          const auto described = [](const Json& id) {
-            return Str("commit ", id.value("commit", "").substr(0, 12), " finished ", id.value("finished_at", ""));
-          };
-          earlier += Str(earlier.empty() ? "" : "; ", name, ": checked on the run of ", described(r["run"]),
-                         now == runs_now.end() ? ", which the sweep no longer holds finished"
-                                               : Str(", the sweep's is ", described(now->second)));
+          earlier += Str(earlier.empty() ? "" : "; ", name, ": checked on the run of ", DescribeRun(r["run"]),
+                         finished ? Str(", the sweep's is ", DescribeRun(now)) : ", which the sweep no longer holds finished");
         }
       }
       md += Str("| ", r.at("legend").get<std::string>(), " | ", seed,

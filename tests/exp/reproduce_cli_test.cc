@@ -56,16 +56,17 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_EQ(check["rows"][3]["source"], "trpo");
   EXPECT_EQ(check["rows"][1]["oracle_form"], "time-input");
   EXPECT_FALSE(check["rows"][1].contains("per_state"));
-  // each learner's row says which run it checked, so that a report can tell when the run changed since
-  EXPECT_FALSE(check["rows"][0].contains("run"));
-  for (const Json& plan_run : ReadJsonFile(sweep + "/sweep.json")["runs"])
-    if (plan_run["label"] == "trpo" && plan_run["seed"] == 0) {
-      EXPECT_EQ(check["rows"][3]["run"]["finished_at"],
-                ReadJsonFile(plan_run["dir"].get<std::string>() + "/summary.json")["finished_at"]);
-    }
   EXPECT_THAT(report, Not(HasSubstr("earlier run of that configuration")));
   // every THOR run was given the oracle, the baseline was not
   const Json plan = ReadJsonFile(sweep + "/sweep.json");
+  // each learner's row says which run it checked, so that a report can tell when the run changed since
+  EXPECT_FALSE(check["rows"][0].contains("run"));
+  for (const Json& run : plan["runs"]) {
+    if (run["label"] == "trpo" && run["seed"] == 0) {
+      EXPECT_EQ(check["rows"][3]["run"]["finished_at"],
+                ReadJsonFile(run["dir"].get<std::string>() + "/summary.json")["finished_at"]);
+    }
+  }
   for (const Json& run : plan["runs"]) {
     const Json recorded = ReadJsonFile(run["dir"].get<std::string>() + "/config.json")["config"];
     EXPECT_EQ(recorded["oracle"].get<std::string>().empty(), run["label"] == "trpo") << run["dir"];
