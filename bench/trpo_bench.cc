@@ -49,7 +49,7 @@ void BM_TrpoIteration(benchmark::State& state) {
   // warm up a few iterations so that episodes have a realistic length
   int it = 0;
   for (; it < 3; ++it) search.Iterate(it);
-  double rollout = 0, adv = 0, critic = 0, policy = 0, steps = 0, macs = 0, critic_evals = 0;
+  double rollout = 0, adv = 0, critic = 0, policy = 0, steps = 0, macs = 0, critic_evals = 0, critic_grads = 0;
   for (auto _ : state) {
     const thor::algos::IterationStats r = search.Iterate(it++);
     rollout += r.rollout_s;
@@ -58,10 +58,12 @@ void BM_TrpoIteration(benchmark::State& state) {
     policy += r.policy_s;
     steps += double(r.steps);
     critic_evals += double(r.critic_evals);
+    critic_grads += double(r.critic_gradients);
     const double T = double(r.steps);
     macs += double(r.policy_columns) * pc.fwd;                   // rollout forward passes
     macs += 2 * T * cc.fwd;                                      // critic predictions (old values, warm start)
-    macs += double(r.critic_evals) * T * (cc.fwd + cc.bwd);      // L-BFGS evaluations
+    macs += double(r.critic_evals) * T * cc.fwd;                 // L-BFGS values
+    macs += double(r.critic_gradients) * T * cc.bwd;             // and gradients (accepted steps only)
     macs += T * (pc.fwd + pc.bwd);                               // surrogate gradient
     macs += double(r.cg_iterations + 1) * T * (pc.jvp + pc.bwd); // FVPs (CG + the step scale)
     macs += double(r.line_search_evals + 1) * T * pc.fwd;        // line search + KL/entropy pass
@@ -74,6 +76,7 @@ void BM_TrpoIteration(benchmark::State& state) {
   state.counters["policy_ms"] = 1e3 * policy / n;
   state.counters["steps_per_iter"] = steps / n;
   state.counters["critic_evals"] = critic_evals / n;
+  state.counters["critic_grads"] = critic_grads / n;
   state.counters["train_steps_per_s"] = steps / total;
   state.counters["GFLOP_per_iter"] = 2 * macs / n * 1e-9;
   state.counters["GFLOP_per_s"] = 2 * macs / total * 1e-9;

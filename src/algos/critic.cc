@@ -1,5 +1,8 @@
 #include "thor/algos/critic.h"
 
+#include <functional>
+#include <utility>
+
 #include "thor/core/check.h"
 
 namespace thor::algos {
@@ -18,8 +21,9 @@ void Critic::Features(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const I
 }
 
 void Critic::Predict(const Eigen::Ref<const Mat>& features, Eigen::Ref<Vec> out) {
-  net_.Forward(features, &ws_);
-  out = ws_.output().row(0).transpose();
+  if (ws_.empty()) ws_.resize(1);
+  net_.Forward(features, &ws_[0]);
+  out = ws_[0].output().row(0).transpose();
 }
 
 namespace {
@@ -33,36 +37,66 @@ double Columns(const std::vector<Mat>& features, CopySum* sum) {
 
 double Critic::Loss(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
                     Eigen::Ref<Vec> grad, CopySum* sum) {
-  return Loss(features, y, p, grad, sum, Columns(features, sum));
+  const double n = Columns(features, sum);
+  const double loss = LossValue(features, y, p, sum, n);
+  LossGradient(features, y, p, grad, sum, n);
+  return loss;
 }
 
-double Critic::Loss(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
-                    Eigen::Ref<Vec> grad, CopySum* sum, double n) {
-  const Index np = net_.num_params();
+double Critic::LossValue(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
+                         CopySum* sum, double n) {
   THOR_CHECK_EQ(features.size(), y.size());
-  // per piece: its squared error and the gradient of its share of the MSE, by backpropagation
+  // per piece: its squared error, its activations kept in its own workspace for LossGradient
   net_.set_params(p);
-  partials_.resize(np + 1, Index(features.size()));
+  if (ws_.size() < features.size()) ws_.resize(features.size());
+  squared_errors_.resize(Index(features.size()));
   for (size_t c = 0; c < features.size(); ++c) {
-    net_.Forward(features[c], &ws_);
+    net_.Forward(features[c], &ws_[c]);
     grad_out_.resize(1, features[c].cols());
-    grad_out_ = ws_.output() - y[c].transpose();
-    partials_(np, Index(c)) = grad_out_.squaredNorm();
+    grad_out_ = ws_[c].output() - y[c].transpose();
+    squared_errors_[Index(c)] = grad_out_.squaredNorm();
+  }
+  // the pieces added in copy order; l2 * |params|^2, weights and biases
+  return sum->Sum(squared_errors_) / n + options_.l2 * p.squaredNorm();
+}
+
+void Critic::LossGradient(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
+                          Eigen::Ref<Vec> grad, CopySum* sum, double n) {
+  const Index np = net_.num_params();
+  // per piece: the gradient of its share of the MSE, by backpropagation from LossValue's activations
+  partials_.resize(np, Index(features.size()));
+  for (size_t c = 0; c < features.size(); ++c) {
+    grad_out_.resize(1, features[c].cols());
+    grad_out_ = ws_[c].output() - y[c].transpose();
     grad_out_ *= 2.0 / n;
     // into an own buffer first, as the alignment of a column of partials_ would change the rounding
     piece_.resize(np);
-    net_.Backward(features[c], &ws_, grad_out_, piece_);
-    partials_.col(Index(c)).head(np) = piece_;
+    net_.Backward(features[c], &ws_[c], grad_out_, piece_);
+    partials_.col(Index(c)) = piece_;
   }
-  // the pieces added in copy order: MSE and its gradient
-  total_.resize(np + 1);
-  sum->Sum(partials_, total_);
-  grad = total_.head(np);
-  const double mse = total_[np] / n;
-  // l2 * |params|^2, weights and biases
+  sum->Sum(partials_, grad);
   grad += 2.0 * options_.l2 * p;
-  return mse + options_.l2 * p.squaredNorm();
 }
+
+namespace {
+// the fit's objective: the loss's value at every trial point, its gradient at the accepted ones
+class FitObjective final : public nn::Differentiable {
+ public:
+  using Value_ = std::function<double(const Eigen::Ref<const Vec>&)>;
+  using Gradient_ = std::function<void(const Eigen::Ref<const Vec>&, Eigen::Ref<Vec>)>;
+  FitObjective(Value_ value, Gradient_ gradient, Index n) : value_(std::move(value)), gradient_(std::move(gradient)), x_(n) {}
+  double Value(const Eigen::Ref<const Vec>& x) override {
+    x_ = x;
+    return value_(x);
+  }
+  void Gradient(Eigen::Ref<Vec> grad) override { gradient_(x_, grad); }
+
+ private:
+  Value_ value_;
+  Gradient_ gradient_;
+  Vec x_;
+};
+}  // namespace
 
 CriticFitSummary Critic::Fit(const std::vector<Mat>& features, const std::vector<Vec>& targets,
                              const std::vector<Vec>& current, CopySum* sum) {
@@ -75,10 +109,10 @@ CriticFitSummary Critic::Fit(const std::vector<Mat>& features, const std::vector
     y[c] = options_.mix * targets[c] + (1.0 - options_.mix) * current[c];
   }
   const double n = Columns(features, sum);
-  nn::Objective objective = [&](const Eigen::Ref<const Vec>& p, Eigen::Ref<Vec> g) {
-    return Loss(features, y, p, g, sum, n);
-  };
   Vec p = net_.params();
+  FitObjective objective([&](const Eigen::Ref<const Vec>& x) { return LossValue(features, y, x, sum, n); },
+                         [&](const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> g) { LossGradient(features, y, x, g, sum, n); },
+                         p.size());
   nn::LbfgsOptions lo;
   lo.max_iters = options_.lbfgs_iters;
   const nn::LbfgsSummary s = nn::Lbfgs(objective, p, lo);
@@ -88,6 +122,7 @@ CriticFitSummary Critic::Fit(const std::vector<Mat>& features, const std::vector
   summary.loss_after = s.final_value;
   summary.iterations = s.iterations;
   summary.evaluations = s.evaluations;
+  summary.gradients = s.gradients;
   return summary;
 }
 

@@ -317,6 +317,7 @@ class PolicySearchImpl {
     stats->critic_loss_before = fit.loss_before;
     stats->critic_loss_after = fit.loss_after;
     stats->critic_evals = fit.evaluations;
+    stats->critic_gradients = fit.gradients;
     stats->advantage_s = Seconds(t0, t1);
     stats->critic_s = Seconds(t1, t2);
     stats->policy_s = Seconds(t2, t3);

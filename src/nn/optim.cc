@@ -75,13 +75,15 @@ void LbfgsMemory::Direction(const Eigen::Ref<const Vec>& g, Eigen::Ref<Vec> d) {
   }
 }
 
-LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& options) {
+LbfgsSummary Lbfgs(Differentiable& f, Eigen::Ref<Vec> x, const LbfgsOptions& options) {
   const Index n = x.size();
   LbfgsMemory memory(options.memory, n);
   Vec g(n), g_new(n), d(n), x_new(n), s(n), y(n);
   LbfgsSummary summary;
-  double fx = f(x, g);
+  double fx = f.Value(x);
+  f.Gradient(g);
   summary.evaluations = 1;
+  summary.gradients = 1;
   summary.initial_value = fx;
   for (int iter = 0; iter < options.max_iters; ++iter) {
     if (g.cwiseAbs().maxCoeff() <= options.grad_tol) break;
@@ -99,7 +101,7 @@ LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& op
     bool ok = false;
     for (int e = 0; e < options.max_evals_per_iter; ++e) {
       x_new = x + step * d;
-      f_new = f(x_new, g_new);
+      f_new = f.Value(x_new);
       ++summary.evaluations;
       if (std::isfinite(f_new) && f_new <= fx + options.armijo * step * slope) {
         ok = true;
@@ -108,6 +110,8 @@ LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& op
       step *= 0.5;
     }
     if (!ok) break;
+    f.Gradient(g_new);
+    ++summary.gradients;
     // store the correction pair when the curvature is positive
     s = x_new - x;
     y = g_new - g;
@@ -121,6 +125,25 @@ LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& op
   }
   summary.final_value = fx;
   return summary;
+}
+
+namespace {
+// value and gradient together, the gradient kept for the Gradient call that may follow
+class JointObjective final : public Differentiable {
+ public:
+  JointObjective(const Objective& f, Index n) : f_(f), grad_(n) {}
+  double Value(const Eigen::Ref<const Vec>& x) override { return f_(x, grad_); }
+  void Gradient(Eigen::Ref<Vec> grad) override { grad = grad_; }
+
+ private:
+  const Objective& f_;
+  Vec grad_;
+};
+}  // namespace
+
+LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& options) {
+  JointObjective joint(f, x.size());
+  return Lbfgs(joint, x, options);
 }
 
 LineSearchResult BacktrackingLineSearch(const std::function<double(const Eigen::Ref<const Vec>&)>& f,

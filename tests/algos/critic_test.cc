@@ -148,5 +148,45 @@ TEST(CriticTest, FitIsDeterministic) {
   EXPECT_EQ(fit(), fit());
 }
 
+// Fit takes the loss's gradient only at the steps L-BFGS accepts, backpropagating each piece's own
+// forward pass; the result must be the parameters of L-BFGS on the joint value and gradient bit for
+// bit, on a batch in pieces (a gradient from another piece's activations would differ) and in both
+// precisions.
+TEST(CriticTest, FitDifferentiatesOnlyAcceptedStepsAndEqualsTheJointObjectiveBitForBit) {
+  for (const nn::Precision precision : {nn::Precision::kFloat64, nn::Precision::kFloat32}) {
+    Rng rng(11);
+    Critic critic(2, {16, 16}, nn::Activation::kTanh, kHorizon, CriticOptions{});
+    critic.set_precision(precision);
+    critic.Init(rng);
+    const Mat all = MakeFeatures(critic, rng, 500);
+    const std::vector<Mat> pieces = {all.leftCols(200), all.rightCols(300)};
+    std::vector<Vec> targets, current;
+    for (const Mat& f : pieces) {
+      targets.push_back((f.row(0).array().sin() + 3 * f.row(2).array()).matrix().transpose());
+      current.emplace_back(f.cols());
+      critic.Predict(f, current.back());
+    }
+    Critic joint = critic;
+    CopySum sum(&SerialComm(), 2);
+    const CriticFitSummary s = critic.Fit(pieces, targets, current, &sum);
+    // the reference: the joint loss and gradient at every trial point
+    std::vector<Vec> mixed;
+    for (size_t c = 0; c < pieces.size(); ++c) mixed.push_back(0.1 * targets[c] + 0.9 * current[c]);
+    nn::Objective loss = [&](const Eigen::Ref<const Vec>& p, Eigen::Ref<Vec> g) {
+      return joint.Loss(pieces, mixed, p, g, &sum);
+    };
+    Vec p = joint.net().params();
+    nn::LbfgsOptions lo;
+    lo.max_iters = CriticOptions{}.lbfgs_iters;
+    const nn::LbfgsSummary ref = nn::Lbfgs(loss, p, lo);
+    EXPECT_EQ(critic.net().params(), p) << EnumName(precision);
+    EXPECT_EQ(s.loss_after, ref.final_value);
+    EXPECT_EQ(s.evaluations, ref.evaluations);
+    // a gradient at the start and at each accepted step, none at the rejected trial points
+    EXPECT_EQ(s.gradients, s.iterations + 1);
+    EXPECT_GT(s.evaluations, s.gradients) << "no step was rejected: the test checks nothing of the split";
+  }
+}
+
 }  // namespace
 }  // namespace thor::algos

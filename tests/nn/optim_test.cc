@@ -82,6 +82,54 @@ TEST(LbfgsTest, MinimisesRosenbrockAndAQuadratic) {
   EXPECT_LT((z - Vec::Ones(5)).norm(), 1e-6);
 }
 
+// Rosenbrock as a Differentiable that checks each gradient is asked at the last value's point.
+class CountingRosenbrock final : public Differentiable {
+ public:
+  double Value(const Eigen::Ref<const Vec>& x) override {
+    last_ = x;
+    ++values;
+    const double a = 1 - x[0], b = x[1] - x[0] * x[0];
+    return a * a + 100 * b * b;
+  }
+  void Gradient(Eigen::Ref<Vec> g) override {
+    ++gradients;
+    const double b = last_[1] - last_[0] * last_[0];
+    g[0] = -2 * (1 - last_[0]) - 400 * last_[0] * b;
+    g[1] = 200 * b;
+  }
+  int values = 0, gradients = 0;
+
+ private:
+  Vec last_;
+};
+
+TEST(LbfgsTest, TakesGradientsOnlyAtAcceptedStepsAndMatchesTheJointObjective) {
+  CountingRosenbrock split;
+  Vec x(2);
+  x << -1.2, 1.0;
+  LbfgsOptions options;
+  options.max_iters = 200;
+  const LbfgsSummary s = Lbfgs(split, x, options);
+  EXPECT_EQ(s.evaluations, split.values);
+  EXPECT_EQ(s.gradients, split.gradients);
+  EXPECT_EQ(s.gradients, s.iterations + 1);
+  EXPECT_GT(s.evaluations, s.gradients);  // Rosenbrock's valley rejects first steps (56 values, 47 gradients)
+  // the same iterates as with value and gradient computed together at every point
+  Objective joint = [](const Eigen::Ref<const Vec>& z, Eigen::Ref<Vec> g) {
+    const double a = 1 - z[0], b = z[1] - z[0] * z[0];
+    g[0] = -2 * a - 400 * z[0] * b;
+    g[1] = 200 * b;
+    return a * a + 100 * b * b;
+  };
+  Vec y(2);
+  y << -1.2, 1.0;
+  const LbfgsSummary r = Lbfgs(joint, y, options);
+  EXPECT_EQ(x, y);
+  EXPECT_EQ(s.evaluations, r.evaluations);
+  EXPECT_EQ(s.iterations, r.iterations);
+  EXPECT_EQ(r.gradients, r.iterations + 1);
+}
+
 // -H g from the dense BFGS inverse update over `pairs` (oldest first), H0 = (s'y / y'y) I of the newest:
 // H <- (I - rho y s')' H (I - rho y s') + rho s s', the formula the two-loop recursion evaluates.
 Vec DenseLbfgsDirection(const std::vector<std::pair<Vec, Vec>>& pairs, const Vec& g) {

@@ -29,7 +29,8 @@ struct CriticFitSummary {
   double loss_before = 0;  // objective at the warm start
   double loss_after = 0;
   int iterations = 0;
-  int evaluations = 0;
+  int evaluations = 0;  // values of the loss taken by L-BFGS
+  int gradients = 0;    // of which also differentiated (the start and the accepted steps)
 };
 
 class Critic {
@@ -64,14 +65,18 @@ class Critic {
 
  private:
   nn::Mlp net_;
-  nn::MlpWorkspace ws_;
+  std::vector<nn::MlpWorkspace> ws_;  // one per piece, as LossGradient backpropagates LossValue's passes
   int horizon_ = 1;
   CriticOptions options_;
   Mat grad_out_, partials_;
-  Vec total_, piece_;
-  // the loss with the batch's size n given
-  double Loss(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
-              Eigen::Ref<Vec> grad, CopySum* sum, double n);
+  Vec squared_errors_, piece_;
+  // The loss at p, with the batch's size n given; leaves p set in the network and each piece's
+  // activations in ws_.
+  double LossValue(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
+                   CopySum* sum, double n);
+  // Its gradient at the p of the last LossValue.
+  void LossGradient(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
+                    Eigen::Ref<Vec> grad, CopySum* sum, double n);
 };
 
 }  // namespace thor::algos

@@ -31,6 +31,17 @@ CgSummary ConjugateGradient(const LinearOperator& apply, const Eigen::Ref<const 
 // Objective for L-BFGS: returns f(x) and writes its gradient to grad.
 using Objective = std::function<double(const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> grad)>;
 
+// An objective whose value and gradient come apart: L-BFGS takes the value at every trial point of its
+// line search and the gradient only at the points it accepts. For a network's loss a rejected step then
+// costs the forward pass alone, without the backward pass (about two thirds of the pair's work).
+class Differentiable {
+ public:
+  virtual ~Differentiable() = default;
+  virtual double Value(const Eigen::Ref<const Vec>& x) = 0;
+  // The gradient at the x of the last Value call.
+  virtual void Gradient(Eigen::Ref<Vec> grad) = 0;
+};
+
 struct LbfgsOptions {
   int max_iters = 25;         // iterations (updates of x)
   int memory = 10;            // stored correction pairs
@@ -42,7 +53,8 @@ struct LbfgsOptions {
 
 struct LbfgsSummary {
   int iterations = 0;
-  int evaluations = 0;
+  int evaluations = 0;  // values taken
+  int gradients = 0;    // gradients taken: one at the start and one per accepted step
   double initial_value = 0;
   double final_value = 0;
 };
@@ -70,6 +82,9 @@ class LbfgsMemory {
 
 // Minimises f from x (updated in place) with a backtracking Armijo line search; the first iteration
 // steps 1/|g|; pairs with s'y <= 0 are skipped.
+LbfgsSummary Lbfgs(Differentiable& f, Eigen::Ref<Vec> x, const LbfgsOptions& options);
+// The same for an objective that gives its value and gradient together (every trial point's gradient
+// is then computed and the rejected ones' dropped).
 LbfgsSummary Lbfgs(const Objective& f, Eigen::Ref<Vec> x, const LbfgsOptions& options);
 
 // Backtracking line search of the TRPO code base: tries x + frac * full_step for
