@@ -53,13 +53,16 @@ TEST(LineSearchTest, HandComputedBacktracking) {
   EXPECT_EQ(x_new[0], 0.0);
 }
 
+// Rosenbrock's function at x, its gradient written to g.
+double Rosenbrock(const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> g) {
+  const double a = 1 - x[0], b = x[1] - x[0] * x[0];
+  g[0] = -2 * a - 400 * x[0] * b;
+  g[1] = 200 * b;
+  return a * a + 100 * b * b;
+}
+
 TEST(LbfgsTest, MinimisesRosenbrockAndAQuadratic) {
-  Objective rosen = [](const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> g) {
-    const double a = 1 - x[0], b = x[1] - x[0] * x[0];
-    g[0] = -2 * a - 400 * x[0] * b;
-    g[1] = 200 * b;
-    return a * a + 100 * b * b;
-  };
+  Objective rosen = Rosenbrock;
   Vec x(2);
   x << -1.2, 1.0;
   LbfgsOptions options;
@@ -88,19 +91,16 @@ class CountingRosenbrock final : public Differentiable {
   double Value(const Eigen::Ref<const Vec>& x) override {
     last_ = x;
     ++values;
-    const double a = 1 - x[0], b = x[1] - x[0] * x[0];
-    return a * a + 100 * b * b;
+    return Rosenbrock(x, unused_);
   }
   void Gradient(Eigen::Ref<Vec> g) override {
     ++gradients;
-    const double b = last_[1] - last_[0] * last_[0];
-    g[0] = -2 * (1 - last_[0]) - 400 * last_[0] * b;
-    g[1] = 200 * b;
+    Rosenbrock(last_, g);
   }
   int values = 0, gradients = 0;
 
  private:
-  Vec last_;
+  Vec last_, unused_ = Vec(2);
 };
 
 TEST(LbfgsTest, TakesGradientsOnlyAtAcceptedStepsAndMatchesTheJointObjective) {
@@ -115,12 +115,7 @@ TEST(LbfgsTest, TakesGradientsOnlyAtAcceptedStepsAndMatchesTheJointObjective) {
   EXPECT_EQ(s.gradients, s.iterations + 1);
   EXPECT_GT(s.evaluations, s.gradients);  // Rosenbrock's valley rejects first steps (56 values, 47 gradients)
   // the same iterates as with value and gradient computed together at every point
-  Objective joint = [](const Eigen::Ref<const Vec>& z, Eigen::Ref<Vec> g) {
-    const double a = 1 - z[0], b = z[1] - z[0] * z[0];
-    g[0] = -2 * a - 400 * z[0] * b;
-    g[1] = 200 * b;
-    return a * a + 100 * b * b;
-  };
+  Objective joint = Rosenbrock;
   Vec y(2);
   y << -1.2, 1.0;
   const LbfgsSummary r = Lbfgs(joint, y, options);
