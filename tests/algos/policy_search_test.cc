@@ -268,12 +268,12 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   const PolicySearchConfig back = PolicySearchConfig::FromJson(c.ToJson(), "t");
   EXPECT_EQ(back.ToJson(), c.ToJson());
   EXPECT_EQ(c.ToJson()["algo"], "trpo");  // enums travel by name
-  EXPECT_EQ(c.ToJson()["precision"], "float64");
-  c.ApplyOverrides({"horizon_k=20", "tail=critic", "gae_lambda=1.0", "precision=float32"});
+  EXPECT_EQ(c.ToJson()["precision"], "float32");  // the default since the parity sweeps of issue 14
+  c.ApplyOverrides({"horizon_k=20", "tail=critic", "gae_lambda=1.0", "precision=float64"});
   EXPECT_EQ(c.horizon_k, 20);
   EXPECT_EQ(c.tail, Tail::kCritic);
   EXPECT_EQ(c.gae_lambda, 1.0);
-  EXPECT_EQ(c.precision, nn::Precision::kFloat32);
+  EXPECT_EQ(c.precision, nn::Precision::kFloat64);
   auto message = [&](const std::vector<std::string>& sets) {
     try {
       PolicySearchConfig copy = c;

@@ -109,6 +109,7 @@ TEST(TrpoRegressionTest, IterationZeroKlOfAShortFixedSeedRunIsPinned) {
   config.timesteps_per_batch = 600;
   config.policy_hidden = config.critic_hidden = {16, 16};
   config.seed = 11;
+  config.precision = nn::Precision::kFloat64;  // the value pinned below is float64 arithmetic's
   const std::string dir = testing::MakeTempDir("thor_trpo_pin_") + "/run";
   RunOptions options;
   options.out_dir = dir;

@@ -80,7 +80,7 @@ TEST(ExperimentConfigTest, BadConfigsNameTheKey) {
 
 TEST(ExperimentConfigTest, RunConfigIsResolved) {
   Json j = Valid();
-  j["train"] = {{"discount", 0.99}, {"precision", "float32"}};
+  j["train"] = {{"discount", 0.99}, {"precision", "float64"}};  // not the default
   const ExperimentConfig c = ExperimentConfig::FromJson(j, "cfg.json");
   const algos::PolicySearchConfig run = c.RunConfig(algos::Algo::kThor, 10, 3, "o.json");
   EXPECT_EQ(run.env, "Acrobot-v1");
@@ -90,7 +90,7 @@ TEST(ExperimentConfigTest, RunConfigIsResolved) {
   EXPECT_EQ(run.iterations, 5);
   EXPECT_EQ(run.timesteps_per_batch, 1000);
   EXPECT_EQ(run.discount, 0.99);
-  EXPECT_EQ(run.precision, nn::Precision::kFloat32);
+  EXPECT_EQ(run.precision, nn::Precision::kFloat64);
   EXPECT_EQ(run.oracle, "o.json");
   EXPECT_EQ(c.RunConfig(algos::Algo::kTrpo, 0, 0, "").horizon_k, 200);
 }
@@ -124,6 +124,12 @@ TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
     // the alternative under NAME-time or NAME-stationary has the other one
     const Json oracle = ReadJsonFile(entry.path().string())["oracle"];
     EXPECT_TRUE(oracle.contains("time_input")) << name;
+    // so is the precision: Figure 1's float64, the arithmetic of its committed runs, whatever the
+    // default; Figure 2's float32
+    EXPECT_TRUE(ReadJsonFile(entry.path().string())["train"].contains("precision")) << name;
+    EXPECT_EQ(c.RunConfig(algos::Algo::kThor, 10, 0, "o.json").precision,
+              name.rfind("fig1", 0) == 0 ? nn::Precision::kFloat64 : nn::Precision::kFloat32)
+        << name;
     for (const char* form : {"-time", "-stationary"}) {
       const std::string other = dir + "/" + name + form + ".json";
       if (!std::filesystem::exists(other)) continue;

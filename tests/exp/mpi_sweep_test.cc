@@ -162,7 +162,9 @@ int PartWay(const std::string& sweep_dir) {
 TEST(MpiSweepTest, SweepWithARankKilledMidRunResumesToTheSameResults) {
   THOR_SKIP_WITHOUT_MPI();
   const std::string root = testing::MakeTempDir("thor_mpi_sweep_kill_");
-  const std::string config = WriteConfig(root, 30);
+  // 60 iterations: a run that holds a saved state when a rank is killed must still be running when
+  // the other ranks go down (at 30, float32 runs finished in that window once in a loaded ctest)
+  const std::string config = WriteConfig(root, 60);
   const testing::CliResult one = testing::RunCli("sweep " + config + " --jobs 1 --out " + root + "/one");
   ASSERT_EQ(one.exit_code, 0) << one.err;
 
@@ -177,7 +179,7 @@ TEST(MpiSweepTest, SweepWithARankKilledMidRunResumesToTheSameResults) {
     ::_exit(127);
   }
   // the kill comes once a run has finished and another holds a saved state (state.json is written at
-  // the end of each of its 30 iterations and removed when it finishes)
+  // the end of each of its 60 iterations and removed when it finishes)
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while ((CountWith(killed, "summary.json") < 1 || PartWay(killed) < 1) && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -74,7 +74,10 @@ struct PolicySearchConfig {
   std::vector<int> policy_hidden{64, 64};  // policy MLP hidden sizes
   std::vector<int> critic_hidden{64, 64};  // critic MLP hidden sizes
   nn::Activation activation = nn::Activation::kTanh;    // hidden activation of both networks
-  nn::Precision precision = nn::Precision::kFloat64;    // arithmetic of both networks
+  // arithmetic of both networks: float32 gave Figures 1b and 1a the same curves as float64 within
+  // seed noise at 25 seeds (docs/results/fig1{b,a}-float32/parity.md) in runs 2.3-2.7x shorter; Figure 1's
+  // configs state float64, the precision of their committed runs
+  nn::Precision precision = nn::Precision::kFloat32;
   double output_scale = 0.1;           // Glorot scale of the policy's output layer
   double init_log_std = 0.0;           // Gaussian policies' initial log-std
   double obs_clip = 5.0;               // observation filter clip
