@@ -39,7 +39,7 @@ double Critic::Loss(const std::vector<Mat>& features, const std::vector<Vec>& y,
                     Eigen::Ref<Vec> grad, CopySum* sum) {
   const double n = Columns(features, sum);
   const double loss = LossValue(features, y, p, sum, n);
-  LossGradient(features, y, p, grad, sum, n);
+  LossGradient(features, y, grad, sum, n);
   return loss;
 }
 
@@ -60,8 +60,8 @@ double Critic::LossValue(const std::vector<Mat>& features, const std::vector<Vec
   return sum->Sum(squared_errors_) / n + options_.l2 * p.squaredNorm();
 }
 
-void Critic::LossGradient(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
-                          Eigen::Ref<Vec> grad, CopySum* sum, double n) {
+void Critic::LossGradient(const std::vector<Mat>& features, const std::vector<Vec>& y, Eigen::Ref<Vec> grad,
+                          CopySum* sum, double n) {
   const Index np = net_.num_params();
   // per piece: the gradient of its share of the MSE, by backpropagation from LossValue's activations
   partials_.resize(np, Index(features.size()));
@@ -75,7 +75,7 @@ void Critic::LossGradient(const std::vector<Mat>& features, const std::vector<Ve
     partials_.col(Index(c)) = piece_;
   }
   sum->Sum(partials_, grad);
-  grad += 2.0 * options_.l2 * p;
+  grad += 2.0 * options_.l2 * net_.params();
 }
 
 namespace {
@@ -83,18 +83,14 @@ namespace {
 class FitObjective final : public nn::Differentiable {
  public:
   using Value_ = std::function<double(const Eigen::Ref<const Vec>&)>;
-  using Gradient_ = std::function<void(const Eigen::Ref<const Vec>&, Eigen::Ref<Vec>)>;
-  FitObjective(Value_ value, Gradient_ gradient, Index n) : value_(std::move(value)), gradient_(std::move(gradient)), x_(n) {}
-  double Value(const Eigen::Ref<const Vec>& x) override {
-    x_ = x;
-    return value_(x);
-  }
-  void Gradient(Eigen::Ref<Vec> grad) override { gradient_(x_, grad); }
+  using Gradient_ = std::function<void(Eigen::Ref<Vec>)>;
+  FitObjective(Value_ value, Gradient_ gradient) : value_(std::move(value)), gradient_(std::move(gradient)) {}
+  double Value(const Eigen::Ref<const Vec>& x) override { return value_(x); }
+  void Gradient(Eigen::Ref<Vec> grad) override { gradient_(grad); }
 
  private:
   Value_ value_;
   Gradient_ gradient_;
-  Vec x_;
 };
 }  // namespace
 
@@ -111,8 +107,7 @@ CriticFitSummary Critic::Fit(const std::vector<Mat>& features, const std::vector
   const double n = Columns(features, sum);
   Vec p = net_.params();
   FitObjective objective([&](const Eigen::Ref<const Vec>& x) { return LossValue(features, y, x, sum, n); },
-                         [&](const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> g) { LossGradient(features, y, x, g, sum, n); },
-                         p.size());
+                         [&](Eigen::Ref<Vec> g) { LossGradient(features, y, g, sum, n); });
   nn::LbfgsOptions lo;
   lo.max_iters = options_.lbfgs_iters;
   const nn::LbfgsSummary s = nn::Lbfgs(objective, p, lo);

@@ -74,9 +74,9 @@ class Critic {
   // activations in ws_.
   double LossValue(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
                    CopySum* sum, double n);
-  // Its gradient at the p of the last LossValue.
-  void LossGradient(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
-                    Eigen::Ref<Vec> grad, CopySum* sum, double n);
+  // Its gradient at the parameters of the last LossValue, from its activations.
+  void LossGradient(const std::vector<Mat>& features, const std::vector<Vec>& y, Eigen::Ref<Vec> grad, CopySum* sum,
+                    double n);
 };
 
 }  // namespace thor::algos

@@ -183,7 +183,7 @@ struct IterationStats {
   double cg_residual = 0;
   double critic_loss_before = 0, critic_loss_after = 0;
   int critic_evals = 0;      // L-BFGS objective evaluations
-  int critic_gradients = 0;  // of which also differentiated (not logged: a rejected step's costs a forward pass)
+  int critic_gradients = 0;  // of which also differentiated (not logged, so progress.csv keeps its columns)
   double explained_variance_before = 0, explained_variance_after = 0;
   double wall_s = 0;         // since the run started, resumed runs included (set by RunPolicySearch)
   // not recorded: work counts and phase times (they differ between machines)
