@@ -1,5 +1,7 @@
 #include "thor/algos/critic.h"
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <utility>
 
@@ -106,19 +108,50 @@ CriticFitSummary Critic::Fit(const std::vector<Mat>& features, const std::vector
   }
   const double n = Columns(features, sum);
   Vec p = net_.params();
+  CriticFitSummary summary;
+  if (options_.standardize) {
+    TargetUnits(y, sum, n, &summary.target_mean, &summary.target_std);
+    for (Vec& piece : y) piece = (piece.array() - summary.target_mean) / summary.target_std;
+    ToUnits(summary.target_mean, summary.target_std, &p);
+  }
   FitObjective objective([&](const Eigen::Ref<const Vec>& x) { return LossValue(features, y, x, sum, n); },
                          [&](Eigen::Ref<Vec> g) { LossGradient(features, y, g, sum, n); });
   nn::LbfgsOptions lo;
   lo.max_iters = options_.lbfgs_iters;
   const nn::LbfgsSummary s = nn::Lbfgs(objective, p, lo);
+  if (options_.standardize) FromUnits(summary.target_mean, summary.target_std, &p);
   net_.set_params(p);
-  CriticFitSummary summary;
   summary.loss_before = s.initial_value;
   summary.loss_after = s.final_value;
   summary.iterations = s.iterations;
   summary.evaluations = s.evaluations;
   summary.gradients = s.gradients;
   return summary;
+}
+
+void Critic::TargetUnits(const std::vector<Vec>& y, CopySum* sum, double n, double* mean, double* std) {
+  // two passes, each summed over the pieces in copy order, as the loss is
+  Vec piece(Index(y.size()));
+  for (size_t c = 0; c < y.size(); ++c) piece[Index(c)] = y[c].sum();
+  *mean = sum->Sum(piece) / n;
+  for (size_t c = 0; c < y.size(); ++c) piece[Index(c)] = (y[c].array() - *mean).square().sum();
+  const double sd = std::sqrt(sum->Sum(piece) / n);
+  // constant targets carry no scale; dividing by a vanishing std would blow the output layer up
+  *std = sd > 1e-12 * std::max(1.0, std::abs(*mean)) ? sd : 1.0;
+}
+
+void Critic::ToUnits(double mean, double std, Vec* p) const {
+  const int out = net_.num_layers() - 1;
+  const Index w = net_.weight_offset(out), b = net_.bias_offset(out), nw = b - w;
+  p->segment(w, nw) /= std;
+  (*p)[b] = ((*p)[b] - mean) / std;
+}
+
+void Critic::FromUnits(double mean, double std, Vec* p) const {
+  const int out = net_.num_layers() - 1;
+  const Index w = net_.weight_offset(out), b = net_.bias_offset(out), nw = b - w;
+  p->segment(w, nw) *= std;
+  (*p)[b] = (*p)[b] * std + mean;
 }
 
 CriticFitSummary Critic::Fit(const Eigen::Ref<const Mat>& features, const Eigen::Ref<const Vec>& targets,

@@ -210,7 +210,8 @@ class PolicySearchImpl {
     policy.set_precision(config.precision);
     filter = nn::ObsFilter(obs_dim, config.obs_clip);
     critic = Critic(obs_dim, config.critic_hidden, config.activation, config.horizon,
-                    CriticOptions{config.critic_mix, config.critic_l2, config.critic_lbfgs_iters});
+                    CriticOptions{config.critic_mix, config.critic_l2, config.critic_lbfgs_iters, config.critic_output_scale,
+                                  config.critic_standardize});
     Rng critic_rng(DeriveSeed(config.seed, "critic_init"));
     critic.Init(critic_rng);
     critic.set_precision(config.precision);

@@ -188,5 +188,106 @@ TEST(CriticTest, FitDifferentiatesOnlyAcceptedStepsAndEqualsTheJointObjectiveBit
   }
 }
 
+
+CriticOptions Standardized() {
+  CriticOptions o;
+  o.standardize = true;
+  return o;
+}
+
+// Explained variance of predictions b of targets y.
+double ExplainedVariance(const Vec& y, const Vec& b) {
+  const auto centred = [](const Vec& v) { return Vec(v.array() - v.mean()); };
+  return 1.0 - centred(y - b).squaredNorm() / centred(y).squaredNorm();
+}
+
+// A standardised fit does not depend on the targets' units: a critic predicting a * b + c, fitted to
+// a * y + c, ends predicting a * (the fit of b to y) + c. The reference loss is not so: its weight
+// decay weighs against an MSE a^2 times smaller.
+TEST(CriticTest, StandardizedFitIsTheSameInAnyUnitsOfTheTargets) {
+  constexpr double a = 1e-3, c = 0.25;
+  for (const bool standardize : {true, false}) {
+    CriticOptions options;
+    options.standardize = standardize;
+    Rng rng(13);
+    Critic unit(2, {16}, nn::Activation::kTanh, kHorizon, options);
+    unit.Init(rng);
+    const Mat f = MakeFeatures(unit, rng, 300);
+    const Vec y = (f.row(0).array().sin() + f.row(2).array()).matrix().transpose();
+    // the same network in the other units: its output layer times a, plus c
+    Critic scaled = unit;
+    Vec p = unit.net().params();
+    const int out = unit.net().num_layers() - 1;
+    const Index w = unit.net().weight_offset(out), b = unit.net().bias_offset(out);
+    p.segment(w, b - w) *= a;
+    p[b] = a * p[b] + c;
+    scaled.set_params(p);
+    Vec current_unit(f.cols()), current_scaled(f.cols());
+    unit.Predict(f, current_unit);
+    scaled.Predict(f, current_scaled);
+    ASSERT_LT((current_scaled - (a * current_unit.array() + c).matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    unit.Fit(f, y, current_unit);
+    scaled.Fit(f, (a * y.array() + c).matrix(), current_scaled);
+    Vec after_unit(f.cols()), after_scaled(f.cols());
+    unit.Predict(f, after_unit);
+    scaled.Predict(f, after_scaled);
+    const double gap = ((after_scaled.array() - c) / a - after_unit.array()).cwiseAbs().maxCoeff();
+    if (standardize) {
+      EXPECT_LT(gap, 1e-6);
+    } else {
+      EXPECT_GT(gap, 0.1) << "the reference fit came out unit-free: the test cannot tell the two apart";
+    }
+  }
+}
+
+// The sparse tasks' case: targets of order 1e-2 refitted every iteration with the reference's mix and
+// weight decay. The reference critic decays to a constant (explained variance 0). Standardised and
+// started with a small output layer, it fits them: a plain Glorot output (order 1) would still be
+// 0.9^40 of its initial noise here, as each fit's target is 0.9 of the last prediction.
+TEST(CriticTest, StandardizedFitKeepsACriticOfSmallTargetsAlive) {
+  for (const bool standardize : {false, true}) {
+    CriticOptions options;
+    options.standardize = standardize;
+    options.output_scale = standardize ? 0.01 : 1.0;
+    Rng rng(17);
+    Critic critic(2, {16, 16}, nn::Activation::kTanh, kHorizon, options);
+    critic.Init(rng);
+    const Mat f = MakeFeatures(critic, rng, 400);
+    const Vec y = 0.01 * (f.row(0).array().sin() + f.row(2).array()).matrix().transpose();
+    Vec current(f.cols());
+    for (int fit = 0; fit < 40; ++fit) {
+      critic.Predict(f, current);
+      critic.Fit(f, y, current);
+    }
+    critic.Predict(f, current);
+    const double ev = ExplainedVariance(y, current);
+    Vec centred = current.array() - current.mean();
+    if (standardize) {
+      EXPECT_GT(ev, 0.9);
+    } else {
+      EXPECT_LT(std::abs(ev), 0.05) << "the reference critic did not decay: the test shows nothing";
+      EXPECT_LT(centred.cwiseAbs().maxCoeff(), 1e-4);
+    }
+  }
+}
+
+// Constant targets have no scale: the fit keeps std 1 and stays finite.
+TEST(CriticTest, StandardizedFitOfConstantTargetsStaysFinite) {
+  Rng rng(19);
+  Critic critic(2, {8}, nn::Activation::kTanh, kHorizon, Standardized());
+  critic.Init(rng);
+  Vec p = critic.net().params();
+  const int out = critic.net().num_layers() - 1;
+  p.segment(critic.net().weight_offset(out), critic.net().bias_offset(out) + 1 - critic.net().weight_offset(out))
+      .setZero();
+  critic.set_params(p);
+  const Mat f = MakeFeatures(critic, rng, 50);
+  const Vec zeros = Vec::Zero(f.cols());
+  const CriticFitSummary s = critic.Fit(f, zeros, zeros);
+  EXPECT_EQ(s.target_mean, 0.0);
+  EXPECT_EQ(s.target_std, 1.0);
+  EXPECT_TRUE(critic.net().params().allFinite());
+}
+
 }  // namespace
 }  // namespace thor::algos

@@ -5,6 +5,11 @@
 // mean squared error plus l2 * the sum of squares of all parameters, biases included (as the reference
 // code's weight decay on every trainable variable), minimised by L-BFGS for `lbfgs_iters` iterations on
 // the full batch, warm-started from the current parameters.
+// `standardize` (not the reference) fits in the units of the mixed targets' batch mean and std: the
+// output layer is mapped into those units, fitted, and mapped back, so the network always predicts in
+// the task's units and no extra state is kept. The weight decay then weighs against an MSE of order 1
+// whatever the reward's scale; with the reference loss, targets of order 1e-2 (the sparse tasks) leave
+// an MSE far below l2 * |params|^2 and the fit drives the critic to a constant.
 #ifndef THOR_ALGOS_CRITIC_H_
 #define THOR_ALGOS_CRITIC_H_
 
@@ -23,11 +28,14 @@ struct CriticOptions {
   double l2 = 1e-3;           // weight decay on all parameters, biases included
   int lbfgs_iters = 25;       // L-BFGS iterations per fit
   double output_scale = 1.0;  // Glorot scale of the output layer at init (1: plain Glorot, the reference)
+  bool standardize = false;   // fit in the units of the targets' batch mean and std (false: the reference)
 };
 
 struct CriticFitSummary {
-  double loss_before = 0;  // objective at the warm start
+  double loss_before = 0;  // objective at the warm start (in standardised units when standardising)
   double loss_after = 0;
+  double target_mean = 0;  // the units of a standardised fit (0 and 1 otherwise)
+  double target_std = 1;
   int iterations = 0;
   int evaluations = 0;  // values of the loss taken by L-BFGS
   int gradients = 0;    // of which also differentiated (the start and the accepted steps)
@@ -74,6 +82,11 @@ class Critic {
   // activations in ws_.
   double LossValue(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
                    CopySum* sum, double n);
+  // The mixed targets' mean and std over the batch (all ranks, copy order); std 1 for constant targets.
+  void TargetUnits(const std::vector<Vec>& y, CopySum* sum, double n, double* mean, double* std);
+  // Maps the output layer of p from predicting in the task's units to predicting (value - mean) / std.
+  void ToUnits(double mean, double std, Vec* p) const;
+  void FromUnits(double mean, double std, Vec* p) const;
   // Its gradient at the parameters of the last LossValue, from its activations.
   void LossGradient(const std::vector<Mat>& features, const std::vector<Vec>& y, Eigen::Ref<Vec> grad, CopySum* sum,
                     double n);

@@ -89,6 +89,9 @@ struct PolicySearchConfig {
   double critic_mix = 0.1;             // weight of the new target in the critic fit
   double critic_l2 = 1e-3;             // critic weight decay
   int critic_lbfgs_iters = 25;         // L-BFGS iterations per critic fit
+  bool critic_standardize = false;     // fit the critic in its targets' batch units (algos/critic.h;
+                                       // false: the reference)
+  double critic_output_scale = 1.0;    // Glorot scale of the critic's output layer (1: the reference)
   int checkpoint_every = 0;            // extra policy_iterNNNN.bin every N iterations (0: final only)
   int state_every = 1;                 // save the whole run state (state.json) every N iterations, so an
                                        // interrupted run resumes exactly (0: never)
@@ -125,6 +128,8 @@ struct PolicySearchConfig {
     field("critic_mix", c.critic_mix, Range{0, 1, /*lo_open=*/true, /*hi_open=*/false});
     field("critic_l2", c.critic_l2, AtLeast(0));
     field("critic_lbfgs_iters", c.critic_lbfgs_iters, AtLeast(0));
+    field("critic_standardize", c.critic_standardize);
+    field("critic_output_scale", c.critic_output_scale, AtLeast(0));
     field("checkpoint_every", c.checkpoint_every, AtLeast(0));
     field("state_every", c.state_every, AtLeast(0));
     field("stop_reward", c.stop_reward, Finite());
