@@ -16,8 +16,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # de503cd (the defect fixes of [redesign]) plus only dense-kernel commits, with the same numbers: 7ad964c
 # (10x faster on AVX2) and 3f38db1 (1.3-1.4x more; same progress.csv and policy.bin as 7ad964c on a
-# committed 200-iteration SR-CartPole run and an Acrobot one; scripts/check_same_numbers.sh checks more)
-pin=${THOR_PIN:-3f38db1}
+# committed 200-iteration SR-CartPole run and an Acrobot one; scripts/check_same_numbers.sh checks more).
+# Figure 1 ran at 3f38db1 (THOR_PIN=3f38db1). Figure 2 runs at a6f2737, which adds the critic options
+# that Figure 2's sparse panels state and gives 3f38db1's numbers on every config without them
+# (check_same_numbers: "same" on a committed float32 SR-CartPole run).
+pin=${THOR_PIN:-a6f2737}
 jobs=${THOR_JOBS:-2}
 mode=${1:-}
 shift || true
