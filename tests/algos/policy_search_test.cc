@@ -292,6 +292,7 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   EXPECT_THAT(message({"policy_hidden=[64,0]"}), ::testing::HasSubstr("policy_hidden' must be >= 1"));
   EXPECT_THAT(message({"discount=1.5"}), ::testing::HasSubstr("discount' must be in [0, 1], got 1.5"));
   EXPECT_THAT(message({"critic_mix=0"}), ::testing::HasSubstr("critic_mix' must be in (0, 1], got 0"));
+  EXPECT_THAT(message({"critic_output_scale=-1"}), ::testing::HasSubstr("critic_output_scale' must be >= 0, got -1"));
   // the key list comes from the same table as ToJson
   std::vector<std::string> keys;
   const Json as_json = c.ToJson();
@@ -299,7 +300,7 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   std::vector<std::string> table = ConfigKeys<PolicySearchConfig>();
   std::sort(table.begin(), table.end());
   EXPECT_EQ(keys, table);
-  EXPECT_EQ(table.size(), 32u);
+  EXPECT_EQ(table.size(), 34u);
 
   std::string error;
   PolicySearchConfig bad;
