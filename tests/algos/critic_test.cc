@@ -188,7 +188,6 @@ TEST(CriticTest, FitDifferentiatesOnlyAcceptedStepsAndEqualsTheJointObjectiveBit
   }
 }
 
-
 CriticOptions Standardized() {
   CriticOptions o;
   o.standardize = true;
