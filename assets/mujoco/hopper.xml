@@ -20,6 +20,9 @@
 <mujoco model="hopper">
   <compiler angle="degree" coordinate="local" inertiafromgeom="true"/>
   <option timestep="0.002" integrator="RK4"/>
+  <!-- MuJoCo's default stack, sized for 500 constraints, is 10 MB of every mjData; these models use at most a few
+       hundred numbers of it, and running out is MuJoCo's hard error, never a silent change of the dynamics -->
+  <size nstack="100000"/>
   <default>
     <joint armature="1" damping="1" limited="true"/>
     <geom contype="1" conaffinity="1" condim="1" margin="0.001" solimp="0.8 0.8 0.01" solref="0.02 1"

@@ -8,6 +8,9 @@
     <numeric name="frame_skip" data="2"/>
   </custom>
   <option timestep="0.01" gravity="1e-5 0 -9.81" integrator="RK4"/>
+  <!-- MuJoCo's default stack, sized for 500 constraints, is 10 MB of every mjData; these models use at most a few
+       hundred numbers of it, and running out is MuJoCo's hard error, never a silent change of the dynamics -->
+  <size nstack="100000"/>
   <default>
     <joint damping="0.05"/>
     <geom contype="0" friction="1 0.1 0.1" rgba="0.7 0.7 0 1"/>

@@ -4,6 +4,9 @@
 <mujoco model="inverted_pendulum">
   <compiler angle="degree" inertiafromgeom="true"/>
   <option timestep="0.02" gravity="0 0 -9.81" integrator="RK4"/>
+  <!-- MuJoCo's default stack, sized for 500 constraints, is 10 MB of every mjData; these models use at most a few
+       hundred numbers of it, and running out is MuJoCo's hard error, never a silent change of the dynamics -->
+  <size nstack="100000"/>
   <default>
     <joint armature="0" damping="1" limited="true"/>
     <geom contype="0" friction="1 0.1 0.1" rgba="0.7 0.7 0 1"/>

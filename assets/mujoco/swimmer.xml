@@ -5,6 +5,9 @@
 <mujoco model="swimmer">
   <compiler angle="degree" coordinate="local" inertiafromgeom="true"/>
   <option timestep="0.01" density="4000" viscosity="0.1" integrator="RK4"/>
+  <!-- MuJoCo's default stack, sized for 500 constraints, is 10 MB of every mjData; these models use at most a few
+       hundred numbers of it, and running out is MuJoCo's hard error, never a silent change of the dynamics -->
+  <size nstack="100000"/>
   <default>
     <joint armature="0.1"/>
     <geom contype="0" conaffinity="0" condim="1" rgba="0.8 0.6 0.4 1"/>

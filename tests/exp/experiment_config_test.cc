@@ -139,8 +139,8 @@ TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
       EXPECT_EQ(ExperimentConfig::Load(other).oracle.time_input, std::string(form) == "-time") << other;
     }
   }
-  EXPECT_EQ(found, 13);  // fig1a..fig1d with their other oracle form, fig2a..fig2d, fig2a's other form
-  EXPECT_EQ(pairs, 5);
+  EXPECT_EQ(found, 14);  // fig1a..fig1d with their other oracle form, fig2a..fig2d, fig2a's and fig2c's other form
+  EXPECT_EQ(pairs, 6);
 }
 
 TEST(ExperimentConfigTest, SweepCommandRejectsBadConfigBeforeAnyRun) {
