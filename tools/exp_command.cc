@@ -225,7 +225,7 @@ void AddExperimentCommands(CLI::App& app) {
   auto repro = std::make_shared<ReproduceArgs>();
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "Reproduce a figure of the paper: expert, demonstrations, oracle, sweep, plot, report");
-  reproduce->add_option("figure", repro->figure, "fig1a..fig1d (their other oracle form: fig1a-time, fig1b-stationary, fig1c-time, fig1d-time), fig2a..fig2d (fig2a-stationary), or a config file")->required();
+  reproduce->add_option("figure", repro->figure, "fig1a..fig1d (their other oracle form: fig1a-time, fig1b-stationary, fig1c-time, fig1d-time), fig2a..fig2d (fig2a-stationary, fig2c-stationary), or a config file")->required();
   reproduce->add_option("--out", repro->out, "output directory (default results/<figure>[-quick])");
   AddReproduceOptions(reproduce, repro.get());
   reproduce->callback([repro] { RunReproduce(*repro); });
