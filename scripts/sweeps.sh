@@ -9,8 +9,9 @@
 # Environment: THOR_PIN (the pinned commit, default below), THOR_JOBS (runs at once, default 2),
 # THOR_SEEDS (overrides the mode's seeds), THOR_PIN_ISA (scripts/pinned_build.sh: avx2 on an AVX-512
 # machine to resume a sweep begun on an AVX2 one with its numbers), THOR_MIXED_ISA=1 (resume with another
-# arithmetic anyway: the new runs are other samples of the experiment, not the same numbers). Runs go under docs/results/<config name>/; commit finished
-# ones as they come with scripts/add_finished_runs.sh. Afterwards, from this checkout's build:
+# arithmetic anyway: the new runs are other samples of the experiment, not the same numbers). Runs go
+# under docs/results/<config name>/; commit finished ones as they come with scripts/add_finished_runs.sh.
+# Afterwards, from this checkout's build:
 #   ./build/thor reproduce configs/NAME.json --seeds N --out docs/results/NAME   # oracle check + report
 #   ./build/thor compare-forms docs/results/A docs/results/B                    # after `decide`
 #   ./build/thor compare-sweeps docs/results/NAME docs/results/NAME-float32 --out docs/results/NAME-float32/parity
@@ -48,13 +49,14 @@ for name in "${configs[@]}"; do
 done
 bin=$(scripts/pinned_build.sh "$pin")
 # the arithmetic the binary computes in, as its run directories record it (a one-step run)
+isa_of() { sed -n 's/^ *"vector_isa": "\(.*\)",*$/\1/p' "$@" 2>/dev/null || true; }
 probe=$(mktemp -d)
 "$bin" train --env CartPole-v1 --iters 1 --batch 1 --quiet --out "$probe/run" >/dev/null
-isa=$(sed -n 's/^ *"vector_isa": "\(.*\)",*$/\1/p' "$probe/run/config.json")
+isa=$(isa_of "$probe/run/config.json")
 rm -rf "$probe"
 for name in "${configs[@]}"; do
-  others=$(cat "docs/results/$name"/oracle/expert/config.json "docs/results/$name"/sweep/runs/*/config.json 2>/dev/null |
-    sed -n 's/^ *"vector_isa": "\(.*\)",*$/\1/p' | sort -u | grep -vx "$isa" || true)
+  others=$(isa_of "docs/results/$name"/oracle/expert/config.json "docs/results/$name"/sweep/runs/*/config.json |
+    sort -u | grep -vx "$isa" || true)
   if [ -n "$others" ] && [ "${THOR_MIXED_ISA:-0}" != 1 ]; then
     echo "sweeps: docs/results/$name holds runs computed with $(echo $others) and $bin computes with $isa;" \
       "resume with THOR_PIN_ISA=avx2 for an AVX2 sweep on an AVX-512 machine, or THOR_MIXED_ISA=1 to mix" >&2
