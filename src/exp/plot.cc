@@ -44,7 +44,9 @@ FigurePaths PlotSweep(const std::string& sweep_dir) {
 
   std::ostringstream script;
   const std::string title = config.value("title", config.value("env", std::string("sweep")));
-  script << "set title " << QuoteGnuplot(title) << "\n"
+  // the title is centred on the whole image, not over the plot area, which the key outside narrows:
+  // a figure's long title would run off the image's left edge
+  script << "set label 1 " << QuoteGnuplot(title) << " at screen 0.5, screen 0.96 center\nset tmargin 3\n"
          << "set xlabel \"iteration\"\nset ylabel \"undiscounted episode reward\"\n"
          << "set key outside right top vertical\nset grid\n";
   std::ostringstream plots;

@@ -32,7 +32,7 @@ TEST(PlotTest, DataFilesHoldMeanAndMeanPlusStdPerIteration) {
   EXPECT_EQ(ReadFile(dir + "/plot/g1.dat"), "# iteration mean mean+std (2 seeds)\n0 0 0\n1 0 0\n2 3 6\n");
   // the script draws each group's mean solid and its mean + std dotted in the same colour
   const std::string script = ReadFile(dir + "/plot/figure.gp");
-  EXPECT_THAT(script, HasSubstr("set title \"test sweep\""));
+  EXPECT_THAT(script, HasSubstr("set label 1 \"test sweep\" at screen 0.5, screen 0.96 center"));
   EXPECT_THAT(script, HasSubstr("g0.dat\" using 1:2 with lines lw 2 lc rgb \"#0072B2\" title \"G0 (2 seeds)\""));
   EXPECT_THAT(script, HasSubstr("g0.dat\" using 1:3 with lines lw 1.5 dt 3 lc rgb \"#0072B2\" notitle"));
   EXPECT_THAT(script, HasSubstr("g1.dat\" using 1:2 with lines lw 2 lc rgb \"#D55E00\" title \"G1 (2 seeds)\""));
