@@ -155,6 +155,24 @@ namespace {
 // The messages between a sweep's ranks: {kind, run index, ok}.
 enum Message : int64_t { kAsk = 1, kRun, kNoMore, kDone, kBye, kGo };
 
+// A finished run is kept only if it ran the config the plan gives it now: otherwise a changed
+// experiment config would mix old runs into the new sweep. A config recorded by an older binary is
+// read with today's defaults for the keys it predates, so a key added since does not count as a change.
+void RequirePlannedConfig(const RunSpec& run) {
+  const std::string path = run.dir + "/run_config.json";
+  if (!FileExists(path)) return;  // runs of sweeps before run_config.json: nothing to compare
+  const Json recorded = algos::PolicySearchConfig::FromJson(ReadJsonFile(path), path).ToJson();
+  const Json planned = run.config.ToJson();
+  if (recorded == planned) return;
+  std::string keys;
+  for (auto it = planned.begin(); it != planned.end(); ++it)
+    if (!recorded.contains(it.key()) || recorded[it.key()] != it.value())
+      keys += Str(keys.empty() ? "" : ", ", it.key(), " ", recorded.value(it.key(), Json()).dump(), " -> ",
+                  it.value().dump());
+  throw Error(Str(run.dir, " finished with another config than the sweep plans for it (", keys,
+                  "): move the run aside to run it again, or sweep with the config it ran"));
+}
+
 // The runs still to do, as indices into `runs`: finished runs are kept (counted as skipped); an
 // interrupted run with a saved state resumes from it (thor train does); anything else an
 // interrupted run left behind is not a result: it is cleared and started again.
@@ -163,6 +181,7 @@ std::vector<size_t> PrepareRuns(const std::vector<RunSpec>& runs, SweepOutcome* 
   for (size_t i = 0; i < runs.size(); ++i) {
     const RunSpec& run = runs[i];
     if (RunDir::IsFinished(run.dir)) {
+      RequirePlannedConfig(run);
       ++outcome->skipped;
       continue;
     }

@@ -122,6 +122,34 @@ TEST(SweepTest, FailingRunIsReportedAndOthersGoOn) {
   std::filesystem::remove_all(root);
 }
 
+// A finished run is kept only for the config it ran: a sweep planned with another one stops, naming
+// the run and the key, before it starts anything; the same plan keeps it.
+TEST(SweepTest, FinishedRunOfAnotherConfigStopsTheSweep) {
+  const std::string root = testing::MakeTempDir("thor_sweep_changed_");
+  SweepOptions options;
+  options.jobs = 1;
+  options.show_progress = false;
+  options.thor_binary = WriteFakeTrainer(root);
+  std::vector<RunSpec> runs = MakeRuns(root, 2);
+  ASSERT_EQ(RunSweep(runs, options).completed, 2);
+  EXPECT_EQ(RunSweep(runs, options).skipped, 2);
+  runs[1].config.discount = 0.9;
+  try {
+    RunSweep(runs, options);
+    ADD_FAILURE() << "a finished run of another config was kept";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(root + "/runs/r1 finished with another config"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("discount 0.995 -> 0.9"), std::string::npos) << e.what();
+  }
+  // a config recorded before a key existed is read with the key's default: not a change
+  Json recorded = ReadJsonFile(runs[0].dir + "/run_config.json");
+  recorded.erase("critic_standardize");
+  WriteFileAtomic(runs[0].dir + "/run_config.json", recorded.dump(2) + "\n");
+  runs[1].config.discount = runs[0].config.discount;
+  EXPECT_EQ(RunSweep(runs, options).skipped, 2);
+  std::filesystem::remove_all(root);
+}
+
 // The plan resolves every run once: one config per (configuration, seed), named as `thor train` names it.
 TEST(SweepTest, PlanHoldsResolvedRunConfigs) {
   const Json j = {{"figure", "t"}, {"env", "CartPole-v1"}, {"horizon", 200}, {"k_values", {1, 10, 200}},
