@@ -50,6 +50,15 @@ std::vector<RunSpec> MakeRuns(const std::string& sweep_dir, int n) {
   return runs;
 }
 
+// Options of a sweep that runs `binary` in place of `thor train`, `jobs` at a time, without a progress line.
+SweepOptions FakeSweepOptions(const std::string& binary, int jobs) {
+  SweepOptions options;
+  options.jobs = jobs;
+  options.show_progress = false;
+  options.thor_binary = binary;
+  return options;
+}
+
 int CountFinished(const std::vector<RunSpec>& runs) {
   int n = 0;
   for (const RunSpec& run : runs) n += RunDir::IsFinished(run.dir);
@@ -58,10 +67,7 @@ int CountFinished(const std::vector<RunSpec>& runs) {
 
 TEST(SweepTest, KilledSweepResumesToTheResultsOfAnUninterruptedOne) {
   const std::string root = testing::MakeTempDir("thor_sweep_");
-  SweepOptions options;
-  options.jobs = 2;
-  options.show_progress = false;
-  options.thor_binary = WriteFakeTrainer(root);
+  SweepOptions options = FakeSweepOptions(WriteFakeTrainer(root), 2);
 
   // uninterrupted reference
   const std::vector<RunSpec> reference = MakeRuns(root + "/ref", 6);
@@ -110,10 +116,7 @@ TEST(SweepTest, FailingRunIsReportedAndOthersGoOn) {
                   "[ \"$seed\" = 1 ] && exit 3\n"
                   "mkdir -p \"$out\"; echo '{\"status\": \"complete\"}' > \"$out/summary.json\"\n");
   std::filesystem::permissions(script, std::filesystem::perms::owner_all);
-  SweepOptions options;
-  options.jobs = 2;
-  options.show_progress = false;
-  options.thor_binary = script;
+  const SweepOptions options = FakeSweepOptions(script, 2);
   const SweepOutcome outcome = RunSweep(MakeRuns(root, 3), options);
   EXPECT_EQ(outcome.completed, 2);
   EXPECT_EQ(outcome.failed, 1);
@@ -126,10 +129,7 @@ TEST(SweepTest, FailingRunIsReportedAndOthersGoOn) {
 // the run and the key, before it starts anything; the same plan keeps it.
 TEST(SweepTest, FinishedRunOfAnotherConfigStopsTheSweep) {
   const std::string root = testing::MakeTempDir("thor_sweep_changed_");
-  SweepOptions options;
-  options.jobs = 1;
-  options.show_progress = false;
-  options.thor_binary = WriteFakeTrainer(root);
+  const SweepOptions options = FakeSweepOptions(WriteFakeTrainer(root), 1);
   std::vector<RunSpec> runs = MakeRuns(root, 2);
   ASSERT_EQ(RunSweep(runs, options).completed, 2);
   EXPECT_EQ(RunSweep(runs, options).skipped, 2);
