@@ -164,11 +164,10 @@ void RequirePlannedConfig(const RunSpec& run) {
   const Json recorded = algos::PolicySearchConfig::FromJson(ReadJsonFile(path), path).ToJson();
   const Json planned = run.config.ToJson();
   if (recorded == planned) return;
-  std::string keys;
+  std::string keys;  // both are the same struct's JSON, so they hold the same keys
   for (auto it = planned.begin(); it != planned.end(); ++it)
-    if (!recorded.contains(it.key()) || recorded[it.key()] != it.value())
-      keys += Str(keys.empty() ? "" : ", ", it.key(), " ", recorded.value(it.key(), Json()).dump(), " -> ",
-                  it.value().dump());
+    if (recorded.at(it.key()) != it.value())
+      keys += Str(keys.empty() ? "" : ", ", it.key(), " ", recorded.at(it.key()).dump(), " -> ", it.value().dump());
   throw Error(Str(run.dir, " finished with another config than the sweep plans for it (", keys,
                   "): move the run aside to run it again, or sweep with the config it ran"));
 }
