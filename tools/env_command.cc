@@ -40,8 +40,9 @@ void InfoCommand(const std::string& id) {
   std::printf("horizon:           %d (time limit H; EnvOptions::horizon or replay --horizon override it)\n",
               spec.max_episode_steps);
   std::printf("reward:            %s\n", spec.reward_summary.c_str());
-  std::printf("reward range:      [%s, %s] per step\n", FormatDouble(spec.reward_min).c_str(),
-              FormatDouble(spec.reward_max).c_str());
+  std::printf("reward range:      [%s, %s] %s\n", FormatDouble(spec.reward_min).c_str(),
+              FormatDouble(spec.reward_max).c_str(),
+              spec.reward_at_horizon_only ? "on the step that reaches H, 0 before it" : "per step");
   std::printf("reward threshold:  %s\n",
               std::isnan(spec.reward_threshold) ? "none" : FormatDouble(spec.reward_threshold).c_str());
   std::printf("reference:         %s\n", spec.reference.c_str());

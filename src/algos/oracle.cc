@@ -1,5 +1,8 @@
 #include "thor/algos/oracle.h"
 
+#include <algorithm>
+#include <utility>
+
 #include "thor/core/check.h"
 
 namespace thor::algos {
@@ -10,6 +13,23 @@ void ZeroOracle::Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<c
   THOR_CHECK_EQ(time_steps.size(), raw_obs.cols());
   THOR_CHECK_EQ(out.size(), raw_obs.cols());
   out.setZero();
+}
+
+ClippedOracle::ClippedOracle(const CostToGoOracle* base, envs::ReturnRange range)
+    : base_(base), range_(std::move(range)) {
+  THOR_CHECK(base_ != nullptr);
+  THOR_CHECK(range_.lo.size() >= 1 && range_.hi.size() == range_.lo.size());
+}
+
+void ClippedOracle::Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
+                           Eigen::Ref<Vec> out) const {
+  base_->Values(raw_obs, time_steps, out);
+  const Index H = range_.lo.size() - 1;
+  for (Index j = 0; j < out.size(); ++j) {
+    THOR_CHECK_GE(time_steps[j], 0);
+    const Index t = std::min<Index>(time_steps[j], H);
+    out[j] = std::clamp(out[j], range_.lo[t], range_.hi[t]);
+  }
 }
 
 }  // namespace thor::algos

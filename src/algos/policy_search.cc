@@ -33,6 +33,7 @@ bool PolicySearchConfig::Validate(std::string* error) const {
   if (algo == Algo::kTrpo && !oracle.empty())
     return fail("algo 'trpo' takes no oracle (use algo 'thor' with k >= H for shaping alone)");
   if (algo == Algo::kAggrevated && oracle.empty()) return fail("algo 'aggrevated' needs an oracle file");
+  if (oracle_clip && algo == Algo::kTrpo) return fail("oracle_clip clips an oracle; algo 'trpo' has none");
   return true;
 }
 
@@ -195,6 +196,15 @@ class PolicySearchImpl {
     if (oracle != nullptr)
       Require(oracle->obs_dim() == obs_dim, Str("oracle expects observations of dimension ", oracle->obs_dim(),
                                                 ", task '", config.env, "' has ", obs_dim));
+    if (config.oracle_clip) {
+      Require(oracle != nullptr, "config: oracle_clip is set but the run has no oracle");
+      envs::ReturnRange range = envs::TaskReturnRange(probe->spec(), config.horizon, config.discount);
+      Require(range.bounded(), Str("config: oracle_clip: task '", config.env,
+                                   "' declares no finite reward bound (EnvSpec reward_min, reward_max), so no "
+                                   "value is outside its return range"));
+      clipped_oracle = std::make_unique<ClippedOracle>(oracle, std::move(range));
+      oracle = clipped_oracle.get();
+    }
     if (comm == nullptr) comm = &SerialComm();
     sum = std::make_unique<CopySum>(comm, config.num_envs);
     collector = std::make_unique<RolloutCollector>(WithHorizon(std::move(make_env), config.horizon),
@@ -381,6 +391,7 @@ class PolicySearchImpl {
 
   PolicySearchConfig config;
   const CostToGoOracle* oracle;
+  std::unique_ptr<ClippedOracle> clipped_oracle;  // what `oracle` points to with oracle_clip
   int obs_dim = 0;
   std::unique_ptr<CopySum> sum;  // the copies' split over the ranks, and the sums over them
   std::unique_ptr<RolloutCollector> collector;

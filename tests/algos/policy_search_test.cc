@@ -193,6 +193,70 @@ TEST(PolicySearchTest, ShapedRewardsAndAdvantagesFollowTheOracle) {
   EXPECT_GT((batch.raw_obs - batch.obs).cwiseAbs().maxCoeff(), 0.1);
 }
 
+// With oracle_clip, the loop shapes SR-CartPole's rewards with the hand oracle clamped to
+// [0, gamma^(H-1-t)] (its values run from about 1 down to below 0, so both bounds act); a task without
+// finite reward bounds, and TRPO-GAE, refuse the key.
+TEST(PolicySearchTest, OracleClipShapesWithTheOracleInTheTasksReturnRange) {
+  PolicySearchConfig c = SmallConfig();
+  c.env = "SR-CartPole";
+  c.algo = Algo::kAggrevated;
+  c.oracle = "hand-made";
+  c.oracle_clip = true;
+  HandOracle oracle;
+  PolicySearch search(c, BuiltinEnvFactory(c), &oracle);
+  Rollout rollout;
+  search.Collect(0, &rollout);
+  const Batch& batch = rollout.copies[0];
+  AdvantageTerms terms;
+  search.ComputeAdvantages(batch, &terms);
+  const double gamma = c.discount;
+  const int H = search.horizon();
+  ASSERT_EQ(H, 200);
+  int below = 0, above = 0;
+  auto V = [&](Index col) {
+    const int t = batch.time_steps[col];
+    const double v = 1.0 - 10.0 * std::abs(batch.raw_obs(2, col)) - t / 500.0, hi = std::pow(gamma, H - 1 - t);
+    below += v < 0;
+    above += v > hi;
+    return std::clamp(v, 0.0, hi);
+  };
+  for (int p = 0; p < batch.num_paths(); ++p) {
+    const Index s0 = batch.path_start[p], L = batch.path_length[p];
+    for (Index i = 0; i < L; ++i) {
+      const Index t = s0 + i;
+      const double next = i + 1 < L ? V(t + 1) : 0.0;
+      ASSERT_NEAR(terms.shaped[t], batch.rewards[t] + gamma * next - V(t), 1e-12) << "step " << t;
+    }
+  }
+  EXPECT_GT(below, 0);
+  EXPECT_GT(above, 0);
+
+  PolicySearchConfig trpo = SmallConfig();
+  trpo.oracle_clip = true;
+  std::string error;
+  EXPECT_FALSE(trpo.Validate(&error));
+  EXPECT_THAT(error, ::testing::HasSubstr("oracle_clip"));
+  PolicySearchConfig no_oracle = c;
+  no_oracle.algo = Algo::kThor;
+  EXPECT_THROW(PolicySearch(no_oracle, BuiltinEnvFactory(no_oracle), nullptr), Error);
+#ifdef THOR_WITH_MUJOCO
+  PolicySearchConfig unbounded = c;
+  unbounded.env = "Swimmer-v4";
+  class SwimmerOracle final : public CostToGoOracle {
+    void Values(const Eigen::Ref<const Mat>&, const Eigen::Ref<const IVec>&, Eigen::Ref<Vec> out) const override {
+      out.setZero();
+    }
+    int obs_dim() const override { return 8; }
+  } swimmer_oracle;
+  try {
+    PolicySearch(unbounded, BuiltinEnvFactory(unbounded), &swimmer_oracle);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("task 'Swimmer-v4' declares no finite reward bound"));
+  }
+#endif
+}
+
 // The shaped reward's means inside and before the last window, on hand values.
 TEST(PolicySearchTest, ShapedRewardByWindowSplitsAtTheWindowStart) {
   IVec t(5);
@@ -300,7 +364,7 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   std::vector<std::string> table = ConfigKeys<PolicySearchConfig>();
   std::sort(table.begin(), table.end());
   EXPECT_EQ(keys, table);
-  EXPECT_EQ(table.size(), 34u);
+  EXPECT_EQ(table.size(), 35u);
 
   std::string error;
   PolicySearchConfig bad;

@@ -62,7 +62,8 @@ TEST(RegistryTest, UnknownIdAndBadHorizonAreErrors) {
   EXPECT_THROW(MakeEnv("Acrobot-v1", EnvOptions{.horizon = -3}), Error);
 }
 
-// Conformance of every registered task: shapes, bounds, finite rewards in the declared range.
+// Conformance of every registered task: shapes, bounds, finite rewards in the declared range (and
+// on the horizon's step only, where the task says so).
 TEST(EnvConformanceTest, EveryTask) {
   for (const std::string& id : BuiltinRegistry().Ids()) {
     SCOPED_TRACE(id);
@@ -81,6 +82,9 @@ TEST(EnvConformanceTest, EveryTask) {
       ASSERT_TRUE(std::isfinite(r.reward));
       ASSERT_GE(r.reward, spec.reward_min);
       ASSERT_LE(r.reward, spec.reward_max);
+      if (spec.reward_at_horizon_only && !r.truncated) {
+        ASSERT_EQ(r.reward, 0.0);
+      }
       ASSERT_TRUE(obs.allFinite());
       if (r.terminated || r.truncated) env->Reset(obs);
     }

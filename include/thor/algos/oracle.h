@@ -11,6 +11,7 @@
 #include <string>
 
 #include "thor/core/types.h"
+#include "thor/envs/return_range.h"
 
 namespace thor::algos {
 
@@ -37,6 +38,22 @@ class ZeroOracle final : public CostToGoOracle {
 
  private:
   int obs_dim_;
+};
+
+// Another oracle's values clipped to the task's return range from each step (envs/return_range.h): a
+// value outside it is wrong for every policy, whichever the expert. A network oracle extrapolates past
+// it on states its demonstrations never visit (docs/results/fig2b-diagnosis: negative values of a
+// sparse task's success probability). `base` must outlive it; steps t >= H get the range at H, {0}.
+class ClippedOracle final : public CostToGoOracle {
+ public:
+  ClippedOracle(const CostToGoOracle* base, envs::ReturnRange range);
+  void Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& time_steps,
+              Eigen::Ref<Vec> out) const override;
+  int obs_dim() const override { return base_->obs_dim(); }
+
+ private:
+  const CostToGoOracle* base_;
+  envs::ReturnRange range_;
 };
 
 // Loads an oracle written by `thor oracle` from `path`. Throws thor::Error naming the path and the

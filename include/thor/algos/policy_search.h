@@ -63,6 +63,8 @@ struct PolicySearchConfig {
   int horizon_k = 0;                   // THOR's truncation k, 0 = not set (k = H); resolved: 1..H
   Tail tail = Tail::kNone;             // none | critic (spec §3)
   std::string oracle;                  // oracle file for thor/aggrevated ("" = V^e = 0)
+  bool oracle_clip = false;            // clip V^e(s, t) to the task's return range from step t
+                                       // (envs/return_range.h; false: the spec's oracle as fitted)
   uint64_t seed = 0;                   // run seed
   int iterations = 200;                // policy updates
   int timesteps_per_batch = 5000;      // minimum steps per batch
@@ -106,6 +108,7 @@ struct PolicySearchConfig {
     field("horizon_k", c.horizon_k, AtLeast(0));
     field("tail", c.tail);
     field("oracle", c.oracle);
+    field("oracle_clip", c.oracle_clip);
     field("seed", c.seed);
     field("iterations", c.iterations, AtLeast(1));
     field("timesteps_per_batch", c.timesteps_per_batch, AtLeast(1));

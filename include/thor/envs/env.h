@@ -60,6 +60,9 @@ struct EnvSpec {
   // for every task; these are tighter where the task allows it).
   double reward_min = -std::numeric_limits<double>::infinity();
   double reward_max = std::numeric_limits<double>::infinity();
+  // Every step's reward is 0 but the one that reaches the time limit (the sparse-reward tasks): the
+  // bounds above then hold for that step alone (envs/return_range.h).
+  bool reward_at_horizon_only = false;
   // Gymnasium's observation dtype is float32 (the observations are float32 values); else float64.
   bool float32_observations = false;
 };

@@ -23,6 +23,9 @@ EnvSpec SparseSpec(const std::string& id, const EnvSpec& dense, const std::strin
   spec.reference = "THOR-cpp's definition (THOR spec §7; the paper's was never published), dynamics of " + dense.id;
   spec.reward_summary = "0 on every step; +1 on the step that reaches H " + success;
   spec.dense_twin = dense.id;
+  spec.reward_min = 0.0;
+  spec.reward_max = 1.0;
+  spec.reward_at_horizon_only = true;
   return spec;
 }
 
