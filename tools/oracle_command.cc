@@ -50,6 +50,7 @@ CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
       ->delimiter(',');
   k->add_option("--bins", c->bins, "Equal step-index bins of [0, H)")->capture_default_str()->check(kCount);
   k->add_option("--seed", c->seed, "Seed of the check")->capture_default_str();
+  k->add_flag("--clip", c->oracle_clip, "Check V^e clipped to the task's return range (the runs' oracle_clip)");
   k->add_option("--threads", c->num_threads, "Threads stepping the env copies (the result does not change)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));

@@ -9,12 +9,14 @@
 #include <utility>
 
 #include "thor/algos/checkpoint.h"
+#include "thor/algos/oracle.h"
 #include "thor/algos/oracle_file.h"
 #include "thor/algos/policy_search.h"
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 #include "thor/core/format.h"
 #include "thor/core/rng.h"
+#include "thor/envs/registry.h"
 #include "thor/envs/vector_env.h"
 #include "thor/exp/expert_rollout.h"
 #include "thor/tabular/k_step.h"
@@ -425,7 +427,15 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
 
   // 3. the oracle's error against it
   report.oracle_values.resize(report.sampled.time_steps.size());
-  file.oracle.Values(report.sampled.obs, report.sampled.time_steps, report.oracle_values);
+  if (config.oracle_clip) {
+    envs::ReturnRange range = envs::TaskReturnRange(envs::FindSpec(report.value_env), horizon, report.discount);
+    Require(range.bounded(), Str("oracle check: oracle_clip: task '", report.value_env,
+                                 "' declares no finite reward bound, so no value is outside its return range"));
+    const algos::ClippedOracle clipped(&file.oracle, std::move(range));
+    clipped.Values(report.sampled.obs, report.sampled.time_steps, report.oracle_values);
+  } else {
+    file.oracle.Values(report.sampled.obs, report.sampled.time_steps, report.oracle_values);
+  }
   report.comparison = CompareOracle(report.oracle_values, report.expert, report.sampled.time_steps, horizon,
                                     report.discount, config.bins, report.config.k_values);
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -467,8 +477,9 @@ Json OracleCheckReport::ToJson() const {
 
 std::string FormatOracleCheck(const OracleCheckReport& r) {
   const OracleCheckConfig& c = r.config;
-  std::string out = Printf("oracle check of %s: %s, fitted on %s, H = %d, gamma %g\n", c.oracle.c_str(),
-                           FormName(r.time_input).c_str(), r.value_env.c_str(), c.horizon, r.discount);
+  std::string out = Printf("oracle check of %s: %s%s, fitted on %s, H = %d, gamma %g\n", c.oracle.c_str(),
+                           FormName(r.time_input).c_str(), c.oracle_clip ? ", clipped to the task's return range" : "",
+                           r.value_env.c_str(), c.horizon, r.discount);
   out += Printf("states: %d drawn from the %lld steps of %d episodes (return mean %.4g) of %s on %s\n",
                 int(r.sampled.time_steps.size()), static_cast<long long>(r.sampled.pool_steps), r.sampled.episodes,
                 r.sampled.episode_returns.size() ? r.sampled.episode_returns.mean() : 0.0, r.policy_desc.c_str(),

@@ -389,7 +389,9 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   ExecuteSweep(config, sweep_dir, oracle, options.seeds, sweep, options.say);
   if (!oracle.empty())  // once, on rank 0, while the others wait for the report
     OnRankZero(comm, [&] {
-      CheckOracleOnSweep(sweep_dir, oracle, options.dir + "/oracle/expert", {}, options.say);
+      SweepOracleCheckOptions check;
+      check.oracle_clip = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oracle).oracle_clip;
+      CheckOracleOnSweep(sweep_dir, oracle, options.dir + "/oracle/expert", check, options.say);
       return std::string();
     });
   return sweep_dir;

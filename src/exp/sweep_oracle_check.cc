@@ -63,6 +63,7 @@ bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_
   base.rollouts = options.rollouts;
   base.episodes = options.episodes;
   base.seed = options.seed;
+  base.oracle_clip = options.oracle_clip;
   Json rows = Json::array();
   rows.push_back(Summary(CheckOracle(base), "random", "uniformly random actions", -1));
   std::set<std::string> done;
@@ -76,11 +77,11 @@ bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_
     row["run"] = RunIdentity(run.dir);
     rows.push_back(std::move(row));
   }
+  Json check_options = {{"states", options.states}, {"rollouts", options.rollouts}, {"episodes", options.episodes},
+                        {"seed", options.seed}};
+  if (options.oracle_clip) check_options["oracle_clip"] = true;  // absent: the files from before the key
   WriteFileAtomic(sweep_dir + "/oracle_check.json",
-                  Json{{"oracle", oracle_file}, {"options", {{"states", options.states}, {"rollouts", options.rollouts},
-                                                             {"episodes", options.episodes}, {"seed", options.seed}}},
-                       {"rows", rows}}
-                          .dump(2) + "\n");
+                  Json{{"oracle", oracle_file}, {"options", check_options}, {"rows", rows}}.dump(2) + "\n");
   Say(say, Str("oracle check: ", rows.size(), " policies, wrote ", sweep_dir, "/oracle_check.json"));
   return true;
 }
@@ -102,7 +103,10 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
         check.at("options").at("states").get<int>(), " states (with their step t) from each policy's rollouts, "
         "restored each in the simulator and estimated the expert's true value there from ",
         check.at("options").at("rollouts").get<int>(), " rollouts of the expert to H. Error = oracle - expert; "
-        "the oracle is ", first.at("oracle_form").get<std::string>(), ". Learners: the final policy of each "
+        "the oracle is ", first.at("oracle_form").get<std::string>(),
+        check.at("options").value("oracle_clip", false) ? ", clipped to the task's return range as the runs use it"
+                                                       : "",
+        ". Learners: the final policy of each "
         "configuration's first seed. Step bins: ", bins, ".\n\n"
         "| states from | seed | episode return | mean abs error | max abs error | bias | mean SE | "
         "mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");

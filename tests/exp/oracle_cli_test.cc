@@ -169,6 +169,36 @@ TEST_F(OracleCheckCliTest, SamplesWithTheInitialOrASavedPolicy) {
   EXPECT_THAT(r.out, HasSubstr("policy " + dir_ + "/expert/policy.bin"));
 }
 
+// --clip checks the oracle as runs with oracle_clip use it: CartPole's return from t lies in
+// [0, (1 - 0.99^(50-t)) / 0.01], so an oracle of about -100 everywhere is 0 everywhere, and only the
+// oracle's column changes.
+TEST_F(OracleCheckCliTest, ClipChecksTheOracleInTheTasksReturnRange) {
+  nn::Mlp net(/*in_dim=*/5, {6}, /*out_dim=*/1);
+  Rng rng(3);
+  net.InitGlorot(rng, 1.0);
+  const std::string low = dir_ + "/oracle_low.json";
+  algos::SaveOracle(low, algos::MlpOracle(net, Vec::Zero(5), Vec::Ones(5), /*target_mean=*/-100, /*target_scale=*/2,
+                                          /*horizon=*/50),
+                    "CartPole-v1", /*discount=*/0.99, Json::object());
+  const std::string base = "oracle check --oracle " + low + " --expert " + dir_ + "/expert --rollouts 2 --episodes 5 "
+                           "--states 20 --json ";
+  testing::CliResult r = testing::RunCli(base + dir_ + "/as_fitted.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("clipped")));
+  r = testing::RunCli(base + dir_ + "/clipped.json --clip");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("time-input V^e(s, t), clipped to the task's return range, fitted on CartPole-v1"));
+  const Json fitted = ReadJsonFile(dir_ + "/as_fitted.json"), clipped = ReadJsonFile(dir_ + "/clipped.json");
+  EXPECT_EQ(clipped["config"]["oracle_clip"], true);
+  ASSERT_EQ(clipped["per_state"]["oracle"].size(), 20u);
+  for (size_t j = 0; j < 20; ++j) {
+    EXPECT_LT(fitted["per_state"]["oracle"][j].get<double>(), -50.0);
+    EXPECT_EQ(clipped["per_state"]["oracle"][j].get<double>(), 0.0);
+  }
+  EXPECT_EQ(clipped["per_state"]["expert"], fitted["per_state"]["expert"]);
+  EXPECT_DOUBLE_EQ(clipped["overall"]["bias"].get<double>(), -clipped["overall"]["expert_mean"].get<double>());
+}
+
 TEST_F(OracleCheckCliTest, BadInputExitsWithTwo) {
   ExpectExit2("oracle check --oracle " + dir_ + "/missing.json --expert " + dir_ + "/expert", "missing.json");
   ExpectExit2("oracle check --oracle " + Oracle(true) + " --expert " + dir_ + "/nothing", dir_ + "/nothing");

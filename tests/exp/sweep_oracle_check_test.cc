@@ -29,7 +29,7 @@ Json Identity(const std::string& commit, const std::string& finished_at) {
 }
 
 // A sweep of three finished runs (k = 2, k = 5, TRPO-GAE; seed 0) and an oracle check of them.
-std::string MakeCheckedSweep(const Json& learner_rows) {
+std::string MakeCheckedSweep(const Json& learner_rows, bool oracle_clip = false) {
   const std::string dir = testing::MakeTempDir("thor_sweep_check_");
   Json plan = {{"config", {{"title", "check"}}}, {"runs", Json::array()}};
   for (const char* label : {"thor_k2", "thor_k5", "trpo"}) {
@@ -43,8 +43,10 @@ std::string MakeCheckedSweep(const Json& learner_rows) {
   WriteFileAtomic(dir + "/sweep.json", plan.dump());
   Json rows = Json::array({CheckRow("random", "uniformly random actions", -1)});
   for (const Json& r : learner_rows) rows.push_back(r);
+  Json options = {{"states", 10}, {"rollouts", 2}};
+  if (oracle_clip) options["oracle_clip"] = true;
   WriteFileAtomic(dir + "/oracle_check.json",
-                  Json{{"oracle", "o.json"}, {"options", {{"states", 10}, {"rollouts", 2}}}, {"rows", rows}}.dump());
+                  Json{{"oracle", "o.json"}, {"options", options}, {"rows", rows}}.dump());
   return dir;
 }
 
@@ -75,6 +77,10 @@ TEST(SweepOracleCheckTest, AllRowsOfTheSweepsRunsNeedNoNote) {
   EXPECT_THAT(md, HasSubstr("## Oracle error where the learner goes"));
   EXPECT_THAT(md, Not(HasSubstr("earlier run")));
   EXPECT_THAT(md, Not(HasSubstr("†")));
+  EXPECT_THAT(md, HasSubstr("the oracle is stationary. Learners"));
+  // a check of the clipped oracle says so
+  EXPECT_THAT(OracleCheckSection(MakeCheckedSweep(Json::array({row}), /*oracle_clip=*/true)),
+              HasSubstr("the oracle is stationary, clipped to the task's return range as the runs use it. Learners"));
 }
 
 }  // namespace

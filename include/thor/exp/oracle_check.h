@@ -130,6 +130,8 @@ struct OracleCheckConfig {
   int bins = 5;                      // step-index bins of [0, H)
   uint64_t seed = 0;                 // the check's seed
   int num_threads = 1;               // threads stepping the env copies (never changes the result)
+  bool oracle_clip = false;          // check V^e clipped to its task's return range, as the runs
+                                     // with the policy search's oracle_clip use it
 
   template <class Self, class Field>
   static void Fields(Self& c, Field&& field) {
@@ -147,6 +149,7 @@ struct OracleCheckConfig {
     field("bins", c.bins, AtLeast(1));
     field("seed", c.seed);
     field("num_threads", c.num_threads, InRange(1, 256));
+    field("oracle_clip", c.oracle_clip);
   }
 
   // False, with a message naming the field, its value and the expected range (the files are

@@ -16,6 +16,7 @@ struct SweepOracleCheckOptions {
   int rollouts = 8;    // expert rollouts per state
   int episodes = 50;   // sampling episodes per policy
   uint64_t seed = 0;
+  bool oracle_clip = false;  // the learners' oracle_clip (OracleCheckConfig)
 };
 
 // Checks `oracle_file` (whose expert run is `expert_dir`) on the random policy and on the learners of
