@@ -127,14 +127,29 @@ TEST(PolicySearchTest, ThorWithoutTruncationOrOracleIsTrpoForBothTails) {
 }
 
 // A known oracle: V^e(s, t) = 1 - |theta| * 10 - t / 500.
+double HandValue(double theta, int t) { return 1.0 - 10.0 * std::abs(theta) - t / 500.0; }
 class HandOracle final : public CostToGoOracle {
  public:
   void Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Ref<const IVec>& t,
               Eigen::Ref<Vec> out) const override {
-    for (Index j = 0; j < raw_obs.cols(); ++j) out[j] = 1.0 - 10.0 * std::abs(raw_obs(2, j)) - t[j] / 500.0;
+    for (Index j = 0; j < raw_obs.cols(); ++j) out[j] = HandValue(raw_obs(2, j), t[j]);
   }
   int obs_dim() const override { return 4; }
 };
+
+// Eq. 1 on every step of the batch: r' = r + gamma V(s', t+1) - V(s, t), V = 0 after a path's end,
+// with V(column) the oracle's value the test expects there.
+template <class Value>
+void ExpectShapedBy(const Batch& batch, const AdvantageTerms& terms, double gamma, Value&& V) {
+  for (int p = 0; p < batch.num_paths(); ++p) {
+    const Index s0 = batch.path_start[p], L = batch.path_length[p];
+    for (Index i = 0; i < L; ++i) {
+      const Index t = s0 + i;
+      const double next = i + 1 < L ? V(t + 1) : 0.0;
+      ASSERT_NEAR(terms.shaped[t], batch.rewards[t] + gamma * next - V(t), 1e-12) << "step " << t;
+    }
+  }
+}
 
 TEST(PolicySearchTest, OracleShapingChangesTheRunButNotTheReportedReward) {
   PolicySearchConfig c = SmallConfig();
@@ -175,19 +190,11 @@ TEST(PolicySearchTest, ShapedRewardsAndAdvantagesFollowTheOracle) {
   AdvantageTerms terms;
   search.ComputeAdvantages(batch, &terms);
   ASSERT_GT(batch.num_paths(), 1);
-  const double gamma = c.discount;
-  auto V = [&](Index col) {
-    return 1.0 - 10.0 * std::abs(batch.raw_obs(2, col)) - double(batch.time_steps[col]) / 500.0;
-  };
-  for (int p = 0; p < batch.num_paths(); ++p) {
-    const Index s0 = batch.path_start[p], L = batch.path_length[p];
-    for (Index i = 0; i < L; ++i) {
-      const Index t = s0 + i;
-      const double next = i + 1 < L ? V(t + 1) : 0.0;
-      ASSERT_NEAR(terms.shaped[t], batch.rewards[t] + gamma * next - V(t), 1e-12) << "step " << t;
-      ASSERT_NEAR(terms.advantages[t], terms.shaped[t] - terms.values[t], 1e-12) << "step " << t;
-      ASSERT_NEAR(terms.returns[t], terms.shaped[t], 1e-12) << "step " << t;
-    }
+  ExpectShapedBy(batch, terms, c.discount,
+                 [&](Index col) { return HandValue(batch.raw_obs(2, col), batch.time_steps[col]); });
+  for (Index t = 0; t < batch.num_steps(); ++t) {
+    ASSERT_NEAR(terms.advantages[t], terms.shaped[t] - terms.values[t], 1e-12) << "step " << t;
+    ASSERT_NEAR(terms.returns[t], terms.shaped[t], 1e-12) << "step " << t;
   }
   // the oracle saw raw observations, not the filtered ones
   EXPECT_GT((batch.raw_obs - batch.obs).cwiseAbs().maxCoeff(), 0.1);
@@ -209,25 +216,16 @@ TEST(PolicySearchTest, OracleClipShapesWithTheOracleInTheTasksReturnRange) {
   const Batch& batch = rollout.copies[0];
   AdvantageTerms terms;
   search.ComputeAdvantages(batch, &terms);
-  const double gamma = c.discount;
   const int H = search.horizon();
   ASSERT_EQ(H, 200);
   int below = 0, above = 0;
-  auto V = [&](Index col) {
+  ExpectShapedBy(batch, terms, c.discount, [&](Index col) {
     const int t = batch.time_steps[col];
-    const double v = 1.0 - 10.0 * std::abs(batch.raw_obs(2, col)) - t / 500.0, hi = std::pow(gamma, H - 1 - t);
+    const double v = HandValue(batch.raw_obs(2, col), t), hi = std::pow(c.discount, H - 1 - t);
     below += v < 0;
     above += v > hi;
     return std::clamp(v, 0.0, hi);
-  };
-  for (int p = 0; p < batch.num_paths(); ++p) {
-    const Index s0 = batch.path_start[p], L = batch.path_length[p];
-    for (Index i = 0; i < L; ++i) {
-      const Index t = s0 + i;
-      const double next = i + 1 < L ? V(t + 1) : 0.0;
-      ASSERT_NEAR(terms.shaped[t], batch.rewards[t] + gamma * next - V(t), 1e-12) << "step " << t;
-    }
-  }
+  });
   EXPECT_GT(below, 0);
   EXPECT_GT(above, 0);
 
