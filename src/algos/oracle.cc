@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "thor/core/check.h"
+#include "thor/core/error.h"
 
 namespace thor::algos {
 
@@ -30,6 +31,14 @@ void ClippedOracle::Values(const Eigen::Ref<const Mat>& raw_obs, const Eigen::Re
     const Index t = std::min<Index>(time_steps[j], H);
     out[j] = std::clamp(out[j], range_.lo[t], range_.hi[t]);
   }
+}
+
+ClippedOracle ClipToReturnRange(const CostToGoOracle* base, const envs::EnvSpec& spec, int horizon, double discount) {
+  envs::ReturnRange range = envs::TaskReturnRange(spec, horizon, discount);
+  Require(range.bounded(), Str("oracle_clip: task '", spec.id,
+                               "' declares no finite reward bound (EnvSpec reward_min, reward_max), so no value is "
+                               "outside its return range"));
+  return ClippedOracle(base, std::move(range));
 }
 
 }  // namespace thor::algos

@@ -198,11 +198,8 @@ class PolicySearchImpl {
                                                 ", task '", config.env, "' has ", obs_dim));
     if (config.oracle_clip) {
       Require(oracle != nullptr, "config: oracle_clip is set but the run has no oracle");
-      envs::ReturnRange range = envs::TaskReturnRange(probe->spec(), config.horizon, config.discount);
-      Require(range.bounded(), Str("config: oracle_clip: task '", config.env,
-                                   "' declares no finite reward bound (EnvSpec reward_min, reward_max), so no "
-                                   "value is outside its return range"));
-      clipped_oracle = std::make_unique<ClippedOracle>(oracle, std::move(range));
+      clipped_oracle =
+          std::make_unique<ClippedOracle>(ClipToReturnRange(oracle, probe->spec(), config.horizon, config.discount));
       oracle = clipped_oracle.get();
     }
     if (comm == nullptr) comm = &SerialComm();

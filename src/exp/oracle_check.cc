@@ -428,10 +428,8 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
   // 3. the oracle's error against it
   report.oracle_values.resize(report.sampled.time_steps.size());
   if (config.oracle_clip) {
-    envs::ReturnRange range = envs::TaskReturnRange(envs::FindSpec(report.value_env), horizon, report.discount);
-    Require(range.bounded(), Str("oracle check: oracle_clip: task '", report.value_env,
-                                 "' declares no finite reward bound, so no value is outside its return range"));
-    const algos::ClippedOracle clipped(&file.oracle, std::move(range));
+    const algos::ClippedOracle clipped =
+        algos::ClipToReturnRange(&file.oracle, envs::FindSpec(report.value_env), horizon, report.discount);
     clipped.Values(report.sampled.obs, report.sampled.time_steps, report.oracle_values);
   } else {
     file.oracle.Values(report.sampled.obs, report.sampled.time_steps, report.oracle_values);

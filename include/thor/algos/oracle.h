@@ -56,6 +56,11 @@ class ClippedOracle final : public CostToGoOracle {
   envs::ReturnRange range_;
 };
 
+// `base` clipped to the return range of task `spec` with time limit `horizon` and `discount` (the
+// key oracle_clip). Throws thor::Error naming the task when it declares no finite reward bound, where
+// the clip would never act.
+ClippedOracle ClipToReturnRange(const CostToGoOracle* base, const envs::EnvSpec& spec, int horizon, double discount);
+
 // Loads an oracle written by `thor oracle` from `path`. Throws thor::Error naming the path and the
 // problem (missing, truncated, corrupt, wrong version). Defined with the oracle file
 // (thor/algos/oracle_file.h).
