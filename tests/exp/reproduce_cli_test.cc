@@ -120,6 +120,33 @@ std::string TinyExpertExperiment(const std::string& dir, const std::string& name
   return "reproduce " + dir + "/" + name + ".json --out " + dir + "/out";
 }
 
+// A config that clips its oracle (train key oracle_clip) runs with it, and its report's oracle check
+// checks the clipped oracle.
+TEST(ReproduceCliTest, AnOracleClipOfTheConfigReachesTheRunsAndTheCheck) {
+  const std::string dir = testing::MakeTempDir("thor_repro_clip_");
+  const Json config = {{"figure", "tiny-clip"},
+                       {"title", "tiny SR-CartPole, clipped oracle"},
+                       {"env", "SR-CartPole"},
+                       {"horizon", 50},
+                       {"k_values", {5}},
+                       {"baselines", Json::array()},
+                       {"batch", 300},
+                       {"iterations", 2},
+                       {"seeds", 1},
+                       {"train", {{"policy_hidden", {8}}, {"critic_hidden", {8}}, {"oracle_clip", true}}},
+                       {"oracle", {{"expert_iterations", 2}, {"expert_batch", 300}, {"demo_steps", 300}}}};
+  WriteFileAtomic(dir + "/tiny.json", config.dump());
+  const testing::CliResult r = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::string sweep = dir + "/out/sweep";
+  const Json plan = ReadJsonFile(sweep + "/sweep.json");
+  ASSERT_EQ(plan["runs"].size(), 1u);
+  EXPECT_EQ(ReadJsonFile(plan["runs"][0]["dir"].get<std::string>() + "/config.json")["config"]["oracle_clip"], true);
+  EXPECT_EQ(ReadJsonFile(sweep + "/oracle_check.json")["options"]["oracle_clip"], true);
+  EXPECT_THAT(ReadFile(sweep + "/report.md"), HasSubstr("clipped to the task's return range as the runs use it"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsRefusedWhetherNewOrReused) {
   const std::string dir = testing::MakeTempDir("thor_repro_expert_");
   const std::string command = TinyExpertExperiment(dir, "flat", /*attempts=*/1);
