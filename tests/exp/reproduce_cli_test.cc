@@ -17,20 +17,24 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+// An SR-CartPole experiment that runs in seconds: AggreVaTeD, THOR k = 5 and TRPO-GAE, 2 seeds.
+Json TinyConfig() {
+  return {{"figure", "tiny"},
+          {"title", "tiny SR-CartPole"},
+          {"env", "SR-CartPole"},
+          {"horizon", 50},
+          {"k_values", {1, 5}},
+          {"baselines", {"trpo"}},
+          {"batch", 300},
+          {"iterations", 3},
+          {"seeds", 2},
+          {"train", {{"policy_hidden", {8}}, {"critic_hidden", {8}}}},
+          {"oracle", {{"expert_iterations", 2}, {"expert_batch", 300}, {"demo_steps", 300}}}};
+}
+
 TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   const std::string dir = testing::MakeTempDir("thor_repro_");
-  const Json config = {{"figure", "tiny"},
-                       {"title", "tiny SR-CartPole"},
-                       {"env", "SR-CartPole"},
-                       {"horizon", 50},
-                       {"k_values", {1, 5}},
-                       {"baselines", {"trpo"}},
-                       {"batch", 300},
-                       {"iterations", 3},
-                       {"seeds", 2},
-                       {"train", {{"policy_hidden", {8}}, {"critic_hidden", {8}}}},
-                       {"oracle", {{"expert_iterations", 2}, {"expert_batch", 300}, {"demo_steps", 300}}}};
-  WriteFileAtomic(dir + "/tiny.json", config.dump());
+  WriteFileAtomic(dir + "/tiny.json", TinyConfig().dump());
   const testing::CliResult first = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out --jobs 2");
   ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
   EXPECT_THAT(first.out, HasSubstr("6 runs (2 seeds)"));
@@ -124,17 +128,11 @@ std::string TinyExpertExperiment(const std::string& dir, const std::string& name
 // checks the clipped oracle.
 TEST(ReproduceCliTest, AnOracleClipOfTheConfigReachesTheRunsAndTheCheck) {
   const std::string dir = testing::MakeTempDir("thor_repro_clip_");
-  const Json config = {{"figure", "tiny-clip"},
-                       {"title", "tiny SR-CartPole, clipped oracle"},
-                       {"env", "SR-CartPole"},
-                       {"horizon", 50},
-                       {"k_values", {5}},
-                       {"baselines", Json::array()},
-                       {"batch", 300},
-                       {"iterations", 2},
-                       {"seeds", 1},
-                       {"train", {{"policy_hidden", {8}}, {"critic_hidden", {8}}, {"oracle_clip", true}}},
-                       {"oracle", {{"expert_iterations", 2}, {"expert_batch", 300}, {"demo_steps", 300}}}};
+  Json config = TinyConfig();
+  config["k_values"] = {5};
+  config["baselines"] = Json::array();
+  config["seeds"] = 1;
+  config["train"]["oracle_clip"] = true;
   WriteFileAtomic(dir + "/tiny.json", config.dump());
   const testing::CliResult r = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
