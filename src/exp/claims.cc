@@ -17,7 +17,7 @@ Claim Compare(std::string id, std::string statement, const GroupSummary* a, cons
   Claim c;
   c.id = std::move(id);
   c.statement = std::move(statement);
-  if (a == nullptr || b == nullptr || a->runs == 0 || b->runs == 0) return c;
+  if (a == nullptr || b == nullptr || a->runs < 2 || b->runs < 2) return c;
   c.applicable = true;
   const double ma = auc ? a->auc_mean : a->final_mean, sa = auc ? a->auc_std : a->final_std;
   const double mb = auc ? b->auc_mean : b->final_mean, sb = auc ? b->auc_std : b->final_std;
@@ -42,14 +42,16 @@ double DifferenceSe(double std_a, int n_a, double std_b, int n_b) {
 std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
   const GroupSummary *trpo = nullptr, *aggrevated = nullptr, *shaping = nullptr;
   const GroupSummary *best_auc = nullptr, *best_final = nullptr, *both = nullptr;
+  // a configuration of one seed has no spread: no claim across seeds can rest on it (an interim report
+  // has such configurations while its sweep runs)
   for (const GroupSummary& g : groups) {
-    if (g.runs == 0) continue;
+    if (g.runs < 2) continue;
     if (!g.thor) trpo = &g;
     else if (g.k == 1) aggrevated = &g;
     else if (g.k >= g.horizon) shaping = &g;
   }
   for (const GroupSummary& g : groups) {
-    if (g.runs == 0 || !g.thor || g.k <= 1 || g.k >= g.horizon) continue;
+    if (g.runs < 2 || !g.thor || g.k <= 1 || g.k >= g.horizon) continue;
     if (best_auc == nullptr || g.auc_mean > best_auc->auc_mean) best_auc = &g;
     if (best_final == nullptr || g.final_mean > best_final->final_mean) best_final = &g;
     // one k that does both, preferring the larger area when several do

@@ -76,6 +76,23 @@ TEST(ClaimsTest, OneKMustDoBoth) {
   EXPECT_EQ(Verdict(Find(claims, "shaping_final_over_trpo")), "not applicable");
 }
 
+// An interim sweep's configuration of one seed has no spread: it is never the best k, and a claim
+// whose only side is such a configuration is not decided (its SE would be undefined).
+TEST(ClaimsTest, ConfigurationsOfOneSeedDecideNothing) {
+  const std::vector<GroupSummary> groups = {Group("AggreVaTeD", true, 1, 12.8, 0.04, 19.1, 0.3, 2),
+                                            Group("THOR k=5", true, 5, 3059.5, 63.7, 2067.5, 374.7, 2),
+                                            Group("THOR k=8", true, 8, 3134.9, 0.0, 2248.8, 0.0, 1)};
+  const std::vector<Claim> claims = EvaluateClaims(groups);
+  const Claim& final_claim = Find(claims, "truncated_final_over_aggrevated");
+  ASSERT_TRUE(final_claim.applicable);
+  EXPECT_TRUE(final_claim.significant);
+  EXPECT_NE(final_claim.evidence.find("THOR k=5 3059.50"), std::string::npos) << final_claim.evidence;
+  EXPECT_EQ(final_claim.evidence.find("nan"), std::string::npos) << final_claim.evidence;
+  const std::vector<GroupSummary> only_one = {Group("AggreVaTeD", true, 1, 12.8, 0.04, 19.1, 0.3, 2),
+                                              Group("THOR k=8", true, 8, 3134.9, 0.0, 2248.8, 0.0, 1)};
+  EXPECT_FALSE(Find(EvaluateClaims(only_one), "truncated_final_over_aggrevated").applicable);
+}
+
 TEST(ClaimsTest, JsonCarriesTheVerdicts) {
   const std::vector<GroupSummary> groups = {Group("THOR k=5", true, 5, 2.0, 1.0, 3.5, 1.0),
                                             Group("TRPO-GAE", false, 10, 1.0, 2.0, 1.0, 1.0)};
