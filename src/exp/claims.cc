@@ -29,6 +29,18 @@ Claim Compare(std::string id, std::string statement, const GroupSummary* a, cons
   return c;
 }
 
+// The truncated THOR configuration (1 < k < H, at least 2 seeds) with the best final reward among
+// those whose k `in` accepts.
+template <typename KInRange>
+const GroupSummary* BestFinal(const std::vector<GroupSummary>& groups, KInRange in) {
+  const GroupSummary* best = nullptr;
+  for (const GroupSummary& g : groups) {
+    if (g.runs < 2 || !g.thor || g.k <= 1 || g.k >= g.horizon || !in(g.k, g.horizon)) continue;
+    if (best == nullptr || g.final_mean > best->final_mean) best = &g;
+  }
+  return best;
+}
+
 }  // namespace
 
 double StandardError(double population_std, int n) {
@@ -92,6 +104,11 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
     // a ratio of variances: no SE reported; significance is not claimed
   }
   claims.push_back(spread);
+  claims.push_back(Compare("k_20_30_over_smaller_k",
+                           "THOR needs k of about 20-30% of H: its best k in [0.2 H, 0.3 H] ends better than its "
+                           "best 1 < k < 0.2 H (final reward)",
+                           BestFinal(groups, [](int k, int h) { return 5 * k >= h && 10 * k <= 3 * h; }),
+                           BestFinal(groups, [](int k, int h) { return 5 * k < h; }), /*auc=*/false));
   return claims;
 }
 

@@ -93,6 +93,49 @@ TEST(ClaimsTest, ConfigurationsOfOneSeedDecideNothing) {
   EXPECT_FALSE(Find(EvaluateClaims(only_one), "truncated_final_over_aggrevated").applicable);
 }
 
+// Figure 2's k values on H = 1000: k = 200 and 300 are the 20-30% window, k = 100 the shorter
+// truncation; k = 1 and k = H belong to neither, however well they do.
+TEST(ClaimsTest, KOfTwentyToThirtyPercentAgainstShorterTruncations) {
+  auto at_h = [](GroupSummary g) {
+    g.horizon = 1000;
+    return g;
+  };
+  std::vector<GroupSummary> groups = {
+      at_h(Group("AggreVaTeD", true, 1, 9.0, 1.0, 0.0, 1.0)),
+      at_h(Group("THOR k=100", true, 100, 2.0, 1.0, 0.0, 1.0)),
+      at_h(Group("THOR k=199", true, 199, 8.0, 1.0, 0.0, 1.0)),  // just below 0.2 H: a shorter truncation
+      at_h(Group("THOR k=200", true, 200, 3.0, 1.0, 0.0, 1.0)),
+      at_h(Group("THOR k=300", true, 300, 10.5, 1.0, 0.0, 1.0)),
+      at_h(Group("THOR k=301", true, 301, 20.0, 1.0, 0.0, 1.0)),  // just above 0.3 H: in neither
+      at_h(Group("THOR k=H", true, 1000, 30.0, 1.0, 0.0, 1.0)),
+  };
+  const Claim claim = Find(EvaluateClaims(groups), "k_20_30_over_smaller_k");
+  EXPECT_TRUE(claim.applicable);
+  EXPECT_TRUE(claim.holds);  // k=300's 10.5 against k=199's 8.0: 2.5 > 2 SE of 1
+  EXPECT_TRUE(claim.significant);
+  EXPECT_EQ(claim.evidence.rfind("final reward: THOR k=300 10.50 ± 1.00 (n = 3) against THOR k=199 8.00", 0), 0u)
+      << claim.evidence;
+  groups[4].final_mean = 7.0;  // k=300 now below k=199, and k=200 is lower still
+  const Claim below = Find(EvaluateClaims(groups), "k_20_30_over_smaller_k");
+  EXPECT_FALSE(below.holds);
+  EXPECT_EQ(Verdict(below), "does not hold (within seed noise)");
+  groups.erase(groups.begin() + 1, groups.begin() + 3);  // no truncation shorter than 0.2 H is left
+  EXPECT_FALSE(Find(EvaluateClaims(groups), "k_20_30_over_smaller_k").applicable);
+}
+
+// Figure 1's k values (1, 2, 3, 10 on H = 200): none is in 20-30% of H, so Figure 1 decides nothing.
+TEST(ClaimsTest, KOfTwentyToThirtyPercentIsNotApplicableToFigureOne) {
+  std::vector<GroupSummary> groups;
+  for (int k : {1, 2, 3, 10}) {
+    groups.push_back(Group("THOR", true, k, /*final=*/k, 1.0, 0.0, 1.0));
+    groups.back().horizon = 200;
+  }
+  EXPECT_FALSE(Find(EvaluateClaims(groups), "k_20_30_over_smaller_k").applicable);
+  groups.push_back(Group("THOR k=40", true, 40, 50.0, 1.0, 0.0, 1.0));  // 0.2 H: now it applies
+  groups.back().horizon = 200;
+  EXPECT_TRUE(Find(EvaluateClaims(groups), "k_20_30_over_smaller_k").applicable);
+}
+
 TEST(ClaimsTest, JsonCarriesTheVerdicts) {
   const std::vector<GroupSummary> groups = {Group("THOR k=5", true, 5, 2.0, 1.0, 3.5, 1.0),
                                             Group("TRPO-GAE", false, 10, 1.0, 2.0, 1.0, 1.0)};
