@@ -5,10 +5,17 @@
 # extended with another commit's binary (e.g. Figure 1's seeds 10-24 at the pin, seeds 0-9 before it)
 # is one set of numbers only if this holds. A run made on other vector instructions than this machine's
 # (its config.json's vector_isa) differs in the last bits and then parts: another sample, not a defect.
+# --restore also gives a run that has lost its checkpoint (committed runs carry none, and a fresh
+# machine has none) the policy.bin of the rerun, when and only when the numbers are the same: a
+# figure's oracle check reads the expert's and the learners' final policies, so a report made on
+# another machine than the runs' rests on the same policies, not retrained look-alikes.
 #   scripts/check_same_numbers.sh BIN RUN_DIR...   # from the repository's root (oracle paths are relative)
+#   scripts/check_same_numbers.sh --restore BIN docs/results/fig2c/oracle/expert RUN_DIR...
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 2 ] || { echo "usage: scripts/check_same_numbers.sh BIN RUN_DIR..." >&2; exit 2; }
+restore=0
+if [ "${1:-}" = --restore ]; then restore=1; shift; fi
+[ $# -ge 2 ] || { echo "usage: scripts/check_same_numbers.sh [--restore] BIN RUN_DIR..." >&2; exit 2; }
 bin=$1
 shift
 [ -x "$bin" ] || { echo "check_same_numbers: '$bin' is not an executable" >&2; exit 2; }
@@ -33,9 +40,15 @@ for run in "$@"; do
   "$bin" train --config "$run/config.json" --out "$out" --quiet > "$out.log" 2>&1 ||
     { echo "check_same_numbers: $bin failed on $run:" >&2; cat "$out.log" >&2; exit 2; }
   if cmp -s <(numbers "$run/progress.csv") <(numbers "$out/progress.csv"); then
-    echo "same      $run ($was; $(($(wc -l < "$run/progress.csv") - 1)) iterations)"
+    restored=""
+    if [ $restore = 1 ] && [ ! -f "$run/policy.bin" ]; then
+      # through a temporary name in the run directory, so that no half-copied checkpoint is ever read
+      cp "$out/policy.bin" "$run/policy.bin.tmp.$$" && mv "$run/policy.bin.tmp.$$" "$run/policy.bin"
+      restored="; policy.bin restored"
+    fi
+    echo "same      $run ($was; $(($(wc -l < "$run/progress.csv") - 1)) iterations$restored)"
   else
-    echo "DIFFERENT $run ($was): first differing row $(cmp <(numbers "$run/progress.csv") <(numbers "$out/progress.csv") | sed 's/.*line //')"
+    echo "DIFFERENT $run ($was)$([ $restore = 1 ] && echo ', nothing restored'): first differing row $(cmp <(numbers "$run/progress.csv") <(numbers "$out/progress.csv") | sed 's/.*line //')"
     status=1
   fi
 done

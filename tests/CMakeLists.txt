@@ -50,5 +50,7 @@ set_tests_properties(include_graph_rejects_violations PROPERTIES LABELS unit
 if(Python_FOUND)
   add_test(NAME scripts_tests
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
-  set_tests_properties(scripts_tests PROPERTIES LABELS unit TIMEOUT 120)
+  # the shell scripts' tests run the CLI itself
+  set_tests_properties(scripts_tests PROPERTIES LABELS unit TIMEOUT 120
+                       ENVIRONMENT THOR_BIN=$<TARGET_FILE:thor_cli>)
 endif()
