@@ -7,6 +7,9 @@
 #include <memory>
 #include <numeric>
 #include <utility>
+#if defined(__GLIBC__)
+#include <malloc.h>  // malloc_trim
+#endif
 
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/oracle.h"
@@ -105,6 +108,16 @@ void RunUntilEnded(envs::VectorEnv& vec, Mat obs, std::vector<uint8_t> running, 
     }
     obs = vec.observations();
   }
+}
+
+// glibc keeps the freed mjData of the expert's copies (gigabytes on the MuJoCo tasks) in its heap,
+// split by the small blocks allocated among them, so each further check in one process grew the
+// resident set: Figure 2a's report over 7 policies peaked at 15.4 GB, 5.3 GB with those buffers
+// mmap'd instead (2026-12-22). Handing the free pages back keeps a sweep's check at one policy's peak.
+void ReturnFreedMemory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 
 }  // namespace
@@ -424,6 +437,7 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
   } catch (const Error& e) {
     throw Error(Str(expert_path, ": ", e.what()));
   }
+  ReturnFreedMemory();
 
   // 3. the oracle's error against it
   report.oracle_values.resize(report.sampled.time_steps.size());
