@@ -193,11 +193,12 @@ algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& 
 // ------------------------------------------------------------------------------------------------
 // the whole chain
 
-bool StampMatches(const std::string& stamp_path, const Json& stamp) {
+bool StampMatches(const std::string& stamp_path, const Json& stamp, const StampReader& today) {
   if (!FileExists(stamp_path)) return false;
   try {
-    return ReadJsonFile(stamp_path) == stamp;
-  } catch (const Error&) {
+    const Json recorded = ReadJsonFile(stamp_path);
+    return recorded == stamp || (today && today(recorded, stamp_path) == stamp);
+  } catch (const std::exception&) {  // unreadable, or a form today's configs refuse: not this recipe's
     return false;
   }
 }
@@ -208,10 +209,25 @@ void WriteStamp(const std::string& stamp_path, const Json& stamp) {
 
 namespace {
 
+// A stamp recorded by an older binary, read with today's defaults for the config keys it predates (as
+// a sweep reads its runs' configs), so that a key added since, at its default, does not make a
+// committed figure's expert and oracle stale: 8594559's oracle_clip had `thor reproduce fig2a` train
+// Figure 2a's expert and oracle again on a fresh clone. The stamp file itself is left as recorded.
+Json ExpertStampToday(const Json& recorded, const std::string& where) {
+  return algos::PolicySearchConfig::FromJson(recorded, where).ToJson();
+}
+Json DemosStampToday(const Json& recorded, const std::string& where) {
+  return Json{{"expert", ExpertStampToday(recorded.at("expert"), where)}, {"demos", recorded.at("demos")}};
+}
+Json OracleStampToday(const Json& recorded, const std::string& where) {
+  return Json{{"demos", DemosStampToday(recorded.at("demos"), where)},
+              {"fit", algos::OracleFitConfig::FromJson(recorded.at("fit"), where).ToJson()}};
+}
+
 // Runs `make` unless the artifact is there and was made with exactly `stamp`; then records the stamp.
 void MakeUnlessStamped(const MessageSink& say, bool artifact_exists, const std::string& stamp_path, const Json& stamp,
-                       const std::string& what, const std::function<void()>& make) {
-  if (artifact_exists && StampMatches(stamp_path, stamp)) {
+                       const StampReader& today, const std::string& what, const std::function<void()>& make) {
+  if (artifact_exists && StampMatches(stamp_path, stamp, today)) {
     Say(say, Printf("oracle pipeline: reusing %s", what.c_str()));
     return;
   }
@@ -287,9 +303,15 @@ Json ReadUnlearned(const std::string& dir) {
   return FileExists(path) ? ReadJsonFile(path) : Json::array();
 }
 
-bool IsSetAside(const Json& unlearned, const Json& expert_stamp) {
-  for (const Json& e : unlearned)
-    if (e.value("expert", Json()) == expert_stamp) return true;
+bool IsSetAside(const Json& unlearned, const Json& expert_stamp, const std::string& where) {
+  for (const Json& e : unlearned) {
+    const Json recorded = e.value("expert", Json());
+    if (recorded == expert_stamp) return true;
+    try {
+      if (ExpertStampToday(recorded, where) == expert_stamp) return true;
+    } catch (const std::exception&) {  // another recipe's expert
+    }
+  }
   return false;
 }
 
@@ -319,13 +341,14 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   const std::string expert_stamp_path = dir + "/expert.stamp.json";
   for (int attempt = 0; attempt < attempts; ++attempt) {
     const ExpertAttempt a = PlanAttempt(config, dir, attempt);
-    if (IsSetAside(ReadUnlearned(dir), a.expert_stamp)) continue;
+    if (IsSetAside(ReadUnlearned(dir), a.expert_stamp, dir + "/" + kUnlearnedFile)) continue;
     // an oracle made by this very recipe needs neither its expert nor its demonstrations again (a results
     // directory from the repository holds the oracle and its stamps, not the expert's checkpoint)
-    const bool oracle_current = FileExists(a.oracle.out) && StampMatches(oracle_stamp_path, a.oracle_stamp);
+    const bool oracle_current =
+        FileExists(a.oracle.out) && StampMatches(oracle_stamp_path, a.oracle_stamp, OracleStampToday);
     if (!oracle_current)
       MakeUnlessStamped(say, RunDir::IsFinished(a.expert.out) && FileExists(a.expert.out + "/policy.bin"),
-                        expert_stamp_path, a.expert_stamp, "expert " + a.expert.out,
+                        expert_stamp_path, a.expert_stamp, ExpertStampToday, "expert " + a.expert.out,
                         [&] { TrainExpert(a.expert, command_line, say); });
     const std::string why = WhyExpertUnlearned(a.expert.out);
     if (!why.empty()) {
@@ -344,7 +367,7 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
       Say(say, Printf("oracle pipeline: reusing oracle %s", a.oracle.out.c_str()));
       return a.oracle.out;
     }
-    MakeUnlessStamped(say, FileExists(a.demos.out), dir + "/demos.stamp.json", a.demos_stamp,
+    MakeUnlessStamped(say, FileExists(a.demos.out), dir + "/demos.stamp.json", a.demos_stamp, DemosStampToday,
                       "demonstrations " + a.demos.out, [&] { RecordDemos(a.demos, command_line, say); });
     FitOracleFile(a.oracle, command_line, say);  // a current oracle returned above
     WriteStamp(oracle_stamp_path, a.oracle_stamp);

@@ -6,6 +6,8 @@
 #include <filesystem>
 
 #include "testing/run_cli.h"
+#include "thor/algos/oracle_fit.h"
+#include "thor/algos/policy_search.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
@@ -207,6 +209,62 @@ TEST(ReproduceCliTest, AnExpertThatNeverLearnedIsSetAsideAndTheNextSeedTrained) 
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_THAT(refused.err, HasSubstr("never learned"));
   EXPECT_THAT(refused.err, HasSubstr("unlearned_experts.json"));
+  std::filesystem::remove_all(dir);
+}
+
+// Drops from `stamp` (at `path`, a JSON pointer) every key whose value is today's default: the stamp an
+// older binary, which had not those keys yet, would have written.
+void DropDefaultKeys(Json* stamp, const std::string& path, const Json& defaults) {
+  Json& j = (*stamp)[Json::json_pointer(path)];
+  for (auto it = defaults.begin(); it != defaults.end(); ++it)
+    if (j.contains(it.key()) && j[it.key()] == it.value()) j.erase(it.key());
+}
+
+// A committed figure's stamps predate config keys added since, at their defaults (Figure 2a's lack
+// oracle_clip): the oracle is reused all the same, not made again; a changed value still remakes it.
+TEST(ReproduceCliTest, StampsOfAnOlderBinaryAreReadWithTodaysDefaults) {
+  const std::string dir = testing::MakeTempDir("thor_repro_stamps_");
+  const std::string command = TinyExpertExperiment(dir, "stamps", /*attempts=*/1);
+  ASSERT_EQ(testing::RunCli(command).exit_code, 0);
+  const std::string oracle_dir = dir + "/out/oracle";
+  const std::string oracle = ReadFile(oracle_dir + "/oracle.json");
+  const Json policy_defaults = algos::PolicySearchConfig().ToJson();
+  const Json fit_defaults = algos::OracleFitConfig().ToJson();
+  Json oracle_stamp = ReadJsonFile(oracle_dir + "/oracle.stamp.json");
+  const size_t keys_before = oracle_stamp["demos"]["expert"].size() + oracle_stamp["fit"].size();
+  DropDefaultKeys(&oracle_stamp, "/demos/expert", policy_defaults);
+  DropDefaultKeys(&oracle_stamp, "/fit", fit_defaults);
+  ASSERT_LT(oracle_stamp["demos"]["expert"].size() + oracle_stamp["fit"].size() + 10, keys_before);
+  ASSERT_FALSE(oracle_stamp["demos"]["expert"].contains("oracle_clip"));
+  WriteFileAtomic(oracle_dir + "/oracle.stamp.json", oracle_stamp.dump(1));
+  Json expert_stamp = ReadJsonFile(oracle_dir + "/expert.stamp.json");
+  DropDefaultKeys(&expert_stamp, "", policy_defaults);
+  WriteFileAtomic(oracle_dir + "/expert.stamp.json", expert_stamp.dump(1));
+
+  const testing::CliResult reused = testing::RunCli(command);
+  ASSERT_EQ(reused.exit_code, 0) << reused.err;
+  EXPECT_THAT(reused.out, HasSubstr("reusing oracle"));
+  EXPECT_THAT(reused.out, Not(HasSubstr("expert:")));
+  EXPECT_EQ(ReadFile(oracle_dir + "/oracle.json"), oracle);
+  EXPECT_EQ(ReadJsonFile(oracle_dir + "/oracle.stamp.json"), oracle_stamp);  // left as recorded
+
+  // without the oracle, the expert's stamp of the older form is reused too: only the oracle is fitted
+  std::filesystem::remove(oracle_dir + "/oracle.json");
+  const testing::CliResult refit = testing::RunCli(command);
+  ASSERT_EQ(refit.exit_code, 0) << refit.err;
+  EXPECT_THAT(refit.out, HasSubstr("reusing expert"));
+  EXPECT_EQ(ReadFile(oracle_dir + "/oracle.json"), oracle);
+
+  // a recorded value that differs from today's recipe is a change: expert and oracle are made again
+  Json changed = ReadJsonFile(oracle_dir + "/oracle.stamp.json");
+  changed["demos"]["expert"]["discount"] = 0.5;
+  WriteFileAtomic(oracle_dir + "/oracle.stamp.json", changed.dump(1));
+  expert_stamp["discount"] = 0.5;
+  WriteFileAtomic(oracle_dir + "/expert.stamp.json", expert_stamp.dump(1));
+  const testing::CliResult remade = testing::RunCli(command);
+  ASSERT_EQ(remade.exit_code, 0) << remade.err;
+  EXPECT_THAT(remade.out, Not(HasSubstr("reusing oracle")));
+  EXPECT_THAT(remade.out, HasSubstr("expert:"));
   std::filesystem::remove_all(dir);
 }
 

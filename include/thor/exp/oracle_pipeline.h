@@ -7,6 +7,7 @@
 #define THOR_EXP_ORACLE_PIPELINE_H_
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -68,8 +69,13 @@ algos::OracleFitConfig OracleConfig(const OracleOptions& o, const std::string& e
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line,
                                      const MessageSink& say);
 
-// Whether `stamp_path` holds exactly `stamp` (false if it is missing or unreadable).
-bool StampMatches(const std::string& stamp_path, const Json& stamp);
+// A recorded stamp in today's form (e.g. with today's defaults for the keys an older binary did not
+// write); throws if today's configs refuse it. Its arguments: the recorded stamp and its file.
+using StampReader = std::function<Json(const Json&, const std::string&)>;
+
+// Whether `stamp_path` holds `stamp`, exactly or once `today` has read it (false if it is missing,
+// unreadable or refused).
+bool StampMatches(const std::string& stamp_path, const Json& stamp, const StampReader& today = nullptr);
 void WriteStamp(const std::string& stamp_path, const Json& stamp);
 
 // Expert, demonstrations and oracle for `config` under `dir`; returns the oracle file.
