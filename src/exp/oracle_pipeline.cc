@@ -331,6 +331,34 @@ void SetAside(const std::string& dir, const ExpertAttempt& a, const std::string&
                   static_cast<unsigned long long>(a.expert.seed + 1)));
 }
 
+// Whether PrepareOracle would reuse the oracle in `dir`: that of the first expert not set aside, if
+// its stamp is this recipe's.
+bool OracleIsCurrent(const ExperimentConfig& config, const std::string& dir) {
+  for (int attempt = 0; attempt < config.oracle.expert_attempts; ++attempt) {
+    const ExpertAttempt a = PlanAttempt(config, dir, attempt);
+    if (IsSetAside(ReadUnlearned(dir), a.expert_stamp, dir + "/" + kUnlearnedFile)) continue;
+    return FileExists(a.oracle.out) && StampMatches(dir + "/oracle.stamp.json", a.oracle_stamp, OracleStampToday);
+  }
+  return false;
+}
+
+// The finished runs under `sweep_dir` that were shaped with `oracle_file` (as their config.json names it).
+std::vector<std::string> RunsShapedWith(const std::string& sweep_dir, const std::string& oracle_file) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> runs;
+  std::error_code ec;
+  const fs::path oracle = fs::weakly_canonical(oracle_file, ec);
+  if (!fs::is_directory(sweep_dir + "/runs")) return runs;
+  for (const fs::directory_entry& e : fs::directory_iterator(sweep_dir + "/runs")) {
+    const std::string run = e.path().string();
+    if (!RunDir::IsFinished(run) || !FileExists(run + "/config.json")) continue;
+    const std::string used = ReadJsonFile(run + "/config.json").value("config", Json::object()).value("oracle", "");
+    if (!used.empty() && fs::weakly_canonical(used, ec) == oracle) runs.push_back(run);
+  }
+  std::sort(runs.begin(), runs.end());
+  return runs;
+}
+
 }  // namespace
 
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
@@ -397,7 +425,19 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
   const std::string oracle = OnRankZero(comm, [&] {
     std::string path;
-    if (!config.k_values.empty()) path = PrepareOracle(config, options.dir + "/oracle", options.command_line, options.say);
+    const std::string oracle_dir = options.dir + "/oracle", oracle_file = oracle_dir + "/oracle.json";
+    // a new oracle over the one that finished runs were shaped with would leave them in the sweep,
+    // reported beside runs and an oracle check of another oracle
+    if (!config.k_values.empty() && FileExists(oracle_file) && !OracleIsCurrent(config, oracle_dir)) {
+      const std::vector<std::string> shaped = RunsShapedWith(sweep_dir, oracle_file);
+      if (!shaped.empty())
+        throw Error(Str(oracle_file, " was made by another recipe than experiment '", config.figure, "''s (",
+                        oracle_dir, "/oracle.stamp.json differs), and ", shaped.size(), " finished runs in ", sweep_dir,
+                        "/runs were shaped with it (", shaped.front(), shaped.size() > 1 ? ", ..." : "",
+                        "): a new oracle would mix them with runs shaped by another. Move ", sweep_dir,
+                        "/runs aside to sweep again with the new oracle, or restore the recipe it was made with"));
+    }
+    if (!config.k_values.empty()) path = PrepareOracle(config, oracle_dir, options.command_line, options.say);
     if (!path.empty()) {
       // the report reads the oracle's accuracy from the sweep directory
       MakeDirs(sweep_dir);

@@ -261,10 +261,37 @@ TEST(ReproduceCliTest, StampsOfAnOlderBinaryAreReadWithTodaysDefaults) {
   WriteFileAtomic(oracle_dir + "/oracle.stamp.json", changed.dump(1));
   expert_stamp["discount"] = 0.5;
   WriteFileAtomic(oracle_dir + "/expert.stamp.json", expert_stamp.dump(1));
+  // (its finished run was shaped with the oracle being replaced: ANewOracleUnderFinishedShapedRunsIsRefused)
+  std::filesystem::remove_all(dir + "/out/sweep/runs");
   const testing::CliResult remade = testing::RunCli(command);
   ASSERT_EQ(remade.exit_code, 0) << remade.err;
   EXPECT_THAT(remade.out, Not(HasSubstr("reusing oracle")));
   EXPECT_THAT(remade.out, HasSubstr("expert:"));
+  std::filesystem::remove_all(dir);
+}
+
+// A changed oracle recipe over a sweep with finished THOR runs is refused before the oracle is made
+// again (the runs were shaped with the old one); with the runs moved aside it goes on.
+TEST(ReproduceCliTest, ANewOracleUnderFinishedShapedRunsIsRefused) {
+  const std::string dir = testing::MakeTempDir("thor_repro_reshape_");
+  const std::string command = TinyExpertExperiment(dir, "reshape", /*attempts=*/1);
+  ASSERT_EQ(testing::RunCli(command).exit_code, 0);
+  const std::string oracle_file = dir + "/out/oracle/oracle.json";
+  const std::string oracle = ReadFile(oracle_file);
+  Json config = ReadJsonFile(dir + "/reshape.json");
+  config["oracle"]["demo_steps"] = 90;  // another recipe
+  WriteFileAtomic(dir + "/reshape.json", config.dump());
+  const testing::CliResult refused = testing::RunCli(command);
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_THAT(refused.err, HasSubstr(oracle_file + " was made by another recipe than experiment 'reshape''s"));
+  EXPECT_THAT(refused.err, HasSubstr("1 finished runs in " + dir + "/out/sweep/runs were shaped with it"));
+  EXPECT_EQ(ReadFile(oracle_file), oracle);  // refused before anything was made
+
+  std::filesystem::rename(dir + "/out/sweep/runs", dir + "/runs-of-the-old-oracle");
+  const testing::CliResult again = testing::RunCli(command);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(ReadFile(oracle_file), oracle);
+  EXPECT_THAT(again.out, HasSubstr("0 runs kept, 1 finished now"));
   std::filesystem::remove_all(dir);
 }
 
