@@ -53,7 +53,7 @@ double DifferenceSe(double std_a, int n_a, double std_b, int n_b) {
 
 std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
   const GroupSummary *trpo = nullptr, *aggrevated = nullptr, *shaping = nullptr;
-  const GroupSummary *best_auc = nullptr, *best_final = nullptr, *both = nullptr;
+  const GroupSummary *best_auc = nullptr, *both = nullptr;
   // a configuration of one seed has no spread: no claim across seeds can rest on it (an interim report
   // has such configurations while its sweep runs)
   for (const GroupSummary& g : groups) {
@@ -65,7 +65,6 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
   for (const GroupSummary& g : groups) {
     if (g.runs < 2 || !g.thor || g.k <= 1 || g.k >= g.horizon) continue;
     if (best_auc == nullptr || g.auc_mean > best_auc->auc_mean) best_auc = &g;
-    if (best_final == nullptr || g.final_mean > best_final->final_mean) best_final = &g;
     // one k that does both, preferring the larger area when several do
     if (trpo && aggrevated && g.auc_mean > trpo->auc_mean && g.final_mean > aggrevated->final_mean &&
         (both == nullptr || g.auc_mean > both->auc_mean))
@@ -77,7 +76,7 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
                            best_auc, trpo, /*auc=*/true));
   claims.push_back(Compare("truncated_final_over_aggrevated",
                            "THOR with some 1 < k < H ends better than AggreVaTeD (k = 1; final reward)",
-                           best_final, aggrevated, /*auc=*/false));
+                           BestFinal(groups, [](int, int) { return true; }), aggrevated, /*auc=*/false));
   Claim one;
   one.id = "one_k_does_both";
   one.statement = "one truncated k does both: larger area than TRPO-GAE and better final reward than AggreVaTeD";

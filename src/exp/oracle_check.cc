@@ -112,8 +112,9 @@ void RunUntilEnded(envs::VectorEnv& vec, Mat obs, std::vector<uint8_t> running, 
 
 // glibc keeps the freed mjData of the expert's copies (gigabytes on the MuJoCo tasks) in its heap,
 // split by the small blocks allocated among them, so each further check in one process grew the
-// resident set: Figure 2a's report over 7 policies peaked at 15.4 GB, 5.3 GB with those buffers
-// mmap'd instead (2026-12-22). Handing the free pages back keeps a sweep's check at one policy's peak.
+// resident set: Figure 2a's report over 7 policies peaked at 15.4 GB (5.3 GB with those buffers
+// mmap'd instead, 5.1 GB with this; 2026-12-22). Handing the free pages back keeps a sweep's check at
+// one policy's peak.
 void ReturnFreedMemory() {
 #if defined(__GLIBC__)
   malloc_trim(0);

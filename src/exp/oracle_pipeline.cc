@@ -331,13 +331,20 @@ void SetAside(const std::string& dir, const ExpertAttempt& a, const std::string&
                   static_cast<unsigned long long>(a.expert.seed + 1)));
 }
 
-// Whether PrepareOracle would reuse the oracle in `dir`: that of the first expert not set aside, if
-// its stamp is this recipe's.
+bool IsSetAside(const std::string& dir, const ExpertAttempt& a) {
+  return IsSetAside(ReadUnlearned(dir), a.expert_stamp, dir + "/" + kUnlearnedFile);
+}
+
+// Whether the oracle in `dir` was made by attempt `a`'s recipe.
+bool OracleMadeBy(const std::string& dir, const ExpertAttempt& a) {
+  return FileExists(a.oracle.out) && StampMatches(dir + "/oracle.stamp.json", a.oracle_stamp, OracleStampToday);
+}
+
+// Whether PrepareOracle would reuse the oracle in `dir`: that of the first expert not set aside.
 bool OracleIsCurrent(const ExperimentConfig& config, const std::string& dir) {
   for (int attempt = 0; attempt < config.oracle.expert_attempts; ++attempt) {
     const ExpertAttempt a = PlanAttempt(config, dir, attempt);
-    if (IsSetAside(ReadUnlearned(dir), a.expert_stamp, dir + "/" + kUnlearnedFile)) continue;
-    return FileExists(a.oracle.out) && StampMatches(dir + "/oracle.stamp.json", a.oracle_stamp, OracleStampToday);
+    if (!IsSetAside(dir, a)) return OracleMadeBy(dir, a);
   }
   return false;
 }
@@ -369,11 +376,10 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
   const std::string expert_stamp_path = dir + "/expert.stamp.json";
   for (int attempt = 0; attempt < attempts; ++attempt) {
     const ExpertAttempt a = PlanAttempt(config, dir, attempt);
-    if (IsSetAside(ReadUnlearned(dir), a.expert_stamp, dir + "/" + kUnlearnedFile)) continue;
+    if (IsSetAside(dir, a)) continue;
     // an oracle made by this very recipe needs neither its expert nor its demonstrations again (a results
     // directory from the repository holds the oracle and its stamps, not the expert's checkpoint)
-    const bool oracle_current =
-        FileExists(a.oracle.out) && StampMatches(oracle_stamp_path, a.oracle_stamp, OracleStampToday);
+    const bool oracle_current = OracleMadeBy(dir, a);
     if (!oracle_current)
       MakeUnlessStamped(say, RunDir::IsFinished(a.expert.out) && FileExists(a.expert.out + "/policy.bin"),
                         expert_stamp_path, a.expert_stamp, ExpertStampToday, "expert " + a.expert.out,
@@ -424,11 +430,11 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   const std::string sweep_dir = options.dir + "/sweep";
   Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
   const std::string oracle = OnRankZero(comm, [&] {
-    std::string path;
+    if (config.k_values.empty()) return std::string();
     const std::string oracle_dir = options.dir + "/oracle", oracle_file = oracle_dir + "/oracle.json";
     // a new oracle over the one that finished runs were shaped with would leave them in the sweep,
     // reported beside runs and an oracle check of another oracle
-    if (!config.k_values.empty() && FileExists(oracle_file) && !OracleIsCurrent(config, oracle_dir)) {
+    if (FileExists(oracle_file) && !OracleIsCurrent(config, oracle_dir)) {
       const std::vector<std::string> shaped = RunsShapedWith(sweep_dir, oracle_file);
       if (!shaped.empty())
         throw Error(Str(oracle_file, " was made by another recipe than experiment '", config.figure, "''s (",
@@ -437,12 +443,10 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
                         "): a new oracle would mix them with runs shaped by another. Move ", sweep_dir,
                         "/runs aside to sweep again with the new oracle, or restore the recipe it was made with"));
     }
-    if (!config.k_values.empty()) path = PrepareOracle(config, oracle_dir, options.command_line, options.say);
-    if (!path.empty()) {
-      // the report reads the oracle's accuracy from the sweep directory
-      MakeDirs(sweep_dir);
-      WriteFileAtomic(sweep_dir + "/oracle_accuracy.json", OracleAccuracySummary(path).dump(2) + "\n");
-    }
+    const std::string path = PrepareOracle(config, oracle_dir, options.command_line, options.say);
+    // the report reads the oracle's accuracy from the sweep directory
+    MakeDirs(sweep_dir);
+    WriteFileAtomic(sweep_dir + "/oracle_accuracy.json", OracleAccuracySummary(path).dump(2) + "\n");
     return path;
   });
   SweepOptions sweep;

@@ -1,7 +1,8 @@
 // The paper's claims about a sweep, each decided from its numbers (final reward and area under the
 // curve over seeds): truncated THOR (1 < k < H) against TRPO-GAE and AggreVaTeD, shaping alone (k = H)
 // against TRPO-GAE, the spread over seeds, and Figure 2's "k of 20-30% of H" (its best such k against
-// the shorter truncations; not applicable without both, as in Figure 1's k values). A claim holds when the means are ordered as claimed;
+// the shorter truncations; not applicable without both, as in Figure 1's k values). A claim holds
+// when the means are ordered as claimed;
 // it is also marked significant when the difference exceeds twice its standard error (Welch's SE of
 // the difference of two means), so that a 3-seed ordering is not read as more than it is.
 #ifndef THOR_EXP_CLAIMS_H_
