@@ -8,6 +8,7 @@ target_sources(thor PRIVATE
   json_config.cc
   logger.cc
   number_text.cc
+  product_blocking.cc
   progress.cc
   rng.cc
   run_dir.cc

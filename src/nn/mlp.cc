@@ -6,6 +6,7 @@
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 #include "thor/core/json_config.h"
+#include "thor/core/product_blocking.h"
 #include "dense_kernels.h"
 
 namespace thor::nn {
@@ -24,6 +25,7 @@ int64_t MlpParamCount(const std::vector<int>& sizes, int64_t limit) {
 
 Mlp::Mlp(int in_dim, const std::vector<int>& hidden, int out_dim, Activation activation)
     : activation_(activation) {
+  UseFixedProductBlocking();
   THOR_CHECK_GT(in_dim, 0);
   THOR_CHECK_GT(out_dim, 0);
   sizes_.push_back(in_dim);

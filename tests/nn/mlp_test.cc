@@ -5,12 +5,14 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "testing/grad_check.h"
 #include "thor/core/error.h"
+#include "thor/core/product_blocking.h"
 
 namespace thor::nn {
 namespace {
@@ -228,6 +230,20 @@ TEST(MlpTest, FromJsonStringChecksTheSizesBeforeAllocating) {
   } catch (const Error& e) {
     EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("expected more than the given parameters"));
   }
+}
+
+// In a fresh process (the threadsafe death-test style re-runs the binary), so that no earlier network
+// has fixed the blocking already: the first network's construction must fix it, whatever L1 the CPU
+// reports, before any product of its training.
+TEST(MlpTest, TheFirstNetworkFixesTheProductBlocking) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        Eigen::setCpuCacheSizes(48 * 1024, Eigen::l2CacheSize(), Eigen::l3CacheSize());
+        const Mlp mlp(2, {4}, 1);
+        std::exit(Eigen::l1CacheSize() == kProductBlockingL1 ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 }  // namespace
