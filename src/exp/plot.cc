@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -11,6 +12,8 @@
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/core/logger.h"
+#include "thor/core/progress.h"
+#include "thor/core/run_dir.h"
 #include "thor/exp/claims.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/sweep.h"
@@ -108,6 +111,18 @@ std::string ShapedRewardSection(const std::vector<GroupSummary>& groups) {
   return md.str();
 }
 
+// The wall time and core-hours of the expert that a `thor reproduce` output's oracle came from, as a
+// sentence ("" when `expert_dir` holds no finished expert recording its wall time).
+std::string ExpertCost(const std::filesystem::path& expert_dir) {
+  if (!RunDir::IsFinished(expert_dir.string())) return "";
+  const Json summary = ReadJsonFile((expert_dir / "summary.json").string());
+  if (!summary.contains("wall_s") || !summary["wall_s"].is_number()) return "";
+  const double wall_s = summary["wall_s"].get<double>();
+  const int threads = ReadJsonFile((expert_dir / "config.json").string()).at("config").value("num_threads", 1);
+  return Str(" The oracle's expert: ", FormatDuration(wall_s), ", ", FormatFixed(wall_s * threads / 3600, 2),
+             " core-hours.");
+}
+
 // Which binaries made the finished runs: runs of one commit on other vector instructions, or of
 // commits with the same numbers, are named so that a reader can tell one set of numbers from several.
 std::string ProvenanceSection(const std::string& sweep_dir) {
@@ -116,6 +131,11 @@ std::string ProvenanceSection(const std::string& sweep_dir) {
   md << "\n## Provenance\n\n" << s.finished << " of " << s.planned << " planned runs finished. By commit: " << RunCounts(s.commits)
      << "; by vector instructions (each run's `config.json`; unrecorded before that field): " << RunCounts(s.vector_isas) << ".";
   if (std::isfinite(s.median_wall_s)) md << " Median wall time of a run: " << FormatFixed(s.median_wall_s, 1) << " s.";
+  if (s.total_wall_s > 0)
+    md << " Cost as measured: " << FormatDuration(s.total_wall_s) << " of wall time in all, "
+       << FormatFixed(s.core_s / 3600, 2) << " core-hours (each run's wall time times its worker threads; runs "
+       << "that shared the machine with others count their slower wall time).";
+  md << ExpertCost(std::filesystem::path(SweepDirOf(sweep_dir)).parent_path() / "oracle" / "expert");
   md << "\n";
   return md.str();
 }

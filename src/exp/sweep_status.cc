@@ -82,7 +82,12 @@ SweepStatus ReadSweepStatus(const std::string& dir) {
       if (RunDir::IsDiverged(run.dir)) it->diverged.push_back(run.seed);
       // a finished run's summary parses (RunDir::IsFinished read its status)
       const Json summary = ReadJsonFile(run.dir + "/summary.json");
-      if (summary.contains("wall_s") && summary["wall_s"].is_number()) walls.push_back(summary["wall_s"].get<double>());
+      if (summary.contains("wall_s") && summary["wall_s"].is_number()) {
+        const double wall_s = summary["wall_s"].get<double>();
+        walls.push_back(wall_s);
+        s.total_wall_s += wall_s;
+        s.core_s += wall_s * run.config.num_threads;
+      }
       const std::string commit = summary.contains("commit") && summary["commit"].is_string() ? summary["commit"].get<std::string>() : "";
       ++s.commits[commit.empty() ? "unrecorded" : commit.substr(0, 12)];
       const std::string isa = StringIn(run.dir + "/config.json", "vector_isa");
@@ -118,6 +123,9 @@ std::string SweepStatusText(const SweepStatus& s) {
   }
   out << "  finished runs by commit: " << RunCounts(s.commits) << "\n";
   out << "  by vector ISA: " << RunCounts(s.vector_isas) << "\n";
+  if (s.total_wall_s > 0)
+    out << "  wall time of the finished runs: " << FormatDuration(s.total_wall_s) << " in all, "
+        << FormatFixed(s.core_s / 3600, 2) << " core-hours\n";
   if (s.finished < s.planned) {
     out << "  left: " << s.planned - s.finished << " runs";
     if (std::isfinite(s.remaining_run_s))
@@ -144,6 +152,8 @@ Json SweepStatusToJson(const SweepStatus& s) {
               {"commits", s.commits},
               {"vector_isas", s.vector_isas},
               {"median_wall_s", NumberOrNull(s.median_wall_s)},
+              {"total_wall_s", s.total_wall_s},
+              {"core_s", s.core_s},
               {"remaining_run_s", NumberOrNull(s.remaining_run_s)}};
 }
 

@@ -54,6 +54,8 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_THAT(report, HasSubstr("## Claims"));
   EXPECT_THAT(report, HasSubstr("## Shaped reward near the time limit"));
   EXPECT_THAT(report, HasSubstr("## Provenance\n\n6 of 6 planned runs finished. By commit: "));
+  EXPECT_THAT(report, HasSubstr(" core-hours (each run's wall time times its worker threads"));
+  EXPECT_THAT(report, HasSubstr("The oracle's expert: "));
   // the oracle's error on the random policy's states and on each configuration's learner
   EXPECT_THAT(report, HasSubstr("## Oracle error where the learner goes"));
   const Json check = ReadJsonFile(sweep + "/oracle_check.json");

@@ -48,7 +48,8 @@ std::string MakeSweep(const std::vector<FakeRun>& runs) {
       }
     }
     plan["runs"].push_back({{"label", r.label}, {"legend", r.label == "trpo" ? "TRPO-GAE" : "THOR k=2"}, {"seed", r.seed},
-                            {"dir", run_dir}, {"config", {{"env", "CartPole-v1"}, {"iterations", 20}}}});
+                            {"dir", run_dir},
+                            {"config", {{"env", "CartPole-v1"}, {"iterations", 20}, {"num_threads", r.label == "trpo" ? 2 : 1}}}});
   }
   WriteFileAtomic(dir + "/sweep.json", plan.dump());
   return dir;
@@ -89,6 +90,8 @@ TEST(SweepStatusTest, CountsSeedsCommitsAndTheTimeLeftByHand) {
   EXPECT_EQ(s.vector_isas.at("avx2+fma"), 3);
   EXPECT_EQ(s.vector_isas.at("unrecorded"), 1);
   EXPECT_DOUBLE_EQ(s.median_wall_s, 150);  // of 100, 100, 300, 200
+  EXPECT_DOUBLE_EQ(s.total_wall_s, 700);
+  EXPECT_DOUBLE_EQ(s.core_s, 100 + 100 + 300 + 2 * 200);  // TRPO-GAE's run steps its copies on 2 threads
   // the partial run's 15 of 20 iterations and three whole runs, at 150 s a run
   EXPECT_DOUBLE_EQ(s.remaining_run_s, 0.75 * 150 + 3 * 150);
   const std::string text = SweepStatusText(s);
@@ -96,7 +99,9 @@ TEST(SweepStatusTest, CountsSeedsCommitsAndTheTimeLeftByHand) {
   EXPECT_THAT(text, HasSubstr("done 0-2 (diverged 2); seed 3 at iteration 5 of 20"));
   EXPECT_THAT(text, HasSubstr("not started 1-3"));
   EXPECT_THAT(text, HasSubstr("left: 4 runs, about 9m23s of one run at a time"));
+  EXPECT_THAT(text, HasSubstr("wall time of the finished runs: 11m40s in all, 0.25 core-hours"));
   EXPECT_EQ(SweepStatusToJson(s)["remaining_run_s"], 562.5);
+  EXPECT_EQ(SweepStatusToJson(s)["core_s"], 900);
 }
 
 TEST(SweepStatusTest, FindsItsRunsFromAnotherDirectoryAndSaysWhenNothingTimesTheRest) {

@@ -36,6 +36,9 @@ struct SweepStatus {
   std::map<std::string, int> commits;      // finished runs by commit (12 hex digits)
   std::map<std::string, int> vector_isas;  // finished runs by vector ISA ("unrecorded" before it was)
   double median_wall_s = 0;  // of a finished run (NaN when none records it)
+  // of the finished runs that record their wall time: the sum, and the sum of each run's wall time
+  // times its worker threads (num_threads), its core-seconds
+  double total_wall_s = 0, core_s = 0;
   int planned = 0, finished = 0;
   // wall seconds of one run at a time still needed: every unfinished run at the median, the partial
   // ones for their remaining iterations only (NaN without a median)
