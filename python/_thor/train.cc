@@ -11,6 +11,7 @@
 #include "oracle_handle.h"
 #include "python_env.h"
 #include "thor/algos/oracle.h"
+#include "thor/algos/oracle_file.h"
 #include "thor/algos/policy_search.h"
 #include "thor/core/error.h"
 
@@ -55,15 +56,18 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
       config.oracle = "<python>";
     }
   }
+  algos::RunOptions options;
   if (!config.oracle.empty() && ve == nullptr) {
-    loaded = python_env ? algos::LoadOracle(config.oracle)
-                        : algos::LoadOracleForRun(config.oracle, config.env, config.discount, config.horizon);
+    algos::OracleFile file = python_env ? algos::ReadOracleFile(config.oracle)
+                                        : algos::ReadOracleFileForRun(config.oracle, config.env, config.discount,
+                                                                      config.horizon);
+    options.oracle_checksum = file.checksum;
+    loaded = std::make_unique<algos::MlpOracle>(std::move(file.oracle));
     ve = loaded.get();
   }
   std::string error;
   if (!config.Validate(&error)) throw Error("thor.train: " + error);
 
-  algos::RunOptions options;
   options.out_dir = out_dir.empty() ? "runs/" + algos::RunName(config) : out_dir;
   options.command_line = "thor.train (Python)";
   options.on_iteration = [&](const algos::IterationStats& stats) {

@@ -98,6 +98,7 @@ OracleFile ReadOracleFile(const std::string& path) {
     ReadKey(j, "time_input", &time_input, where);
   }
   if (j.contains("meta")) file.meta = j["meta"];
+  file.checksum = checksum;
   Require(horizon >= 1, Str(where, ": horizon must be >= 1, got ", horizon));
   Require(obs_dim >= 1, Str(where, ": obs_dim must be >= 1, got ", obs_dim));
   Require(mean.size() == size_t(obs_dim) + 1 && std_dev.size() == size_t(obs_dim) + 1,
@@ -146,11 +147,15 @@ void RequireOracleFits(const OracleFile& file, const std::string& path, const st
           Str(where, ": fitted for horizon H = ", file.oracle.horizon(), ", the run has H = ", horizon));
 }
 
-std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const std::string& env_id,
-                                                 double discount, int horizon) {
+OracleFile ReadOracleFileForRun(const std::string& path, const std::string& env_id, double discount, int horizon) {
   OracleFile file = ReadOracleFile(path);
   RequireOracleFits(file, path, env_id, discount, horizon);
-  return std::make_unique<MlpOracle>(std::move(file.oracle));
+  return file;
+}
+
+std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const std::string& env_id,
+                                                 double discount, int horizon) {
+  return std::make_unique<MlpOracle>(ReadOracleFileForRun(path, env_id, discount, horizon).oracle);
 }
 
 }  // namespace thor::algos

@@ -13,6 +13,7 @@
 
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/critic.h"
+#include "thor/algos/oracle_file.h"
 #include "thor/algos/trpo.h"
 #include "thor/core/check.h"
 #include "thor/core/error.h"
@@ -452,7 +453,7 @@ std::string FirstDifference(const Json& there, const Json& here) {
 
 // The state.json of an unfinished run in `dir` for `config`, or null when there is none to resume.
 // Throws thor::Error for a state of another config or a damaged file.
-Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config) {
+Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config, const std::string& oracle_checksum) {
   const std::string path = dir + "/state.json";
   if (dir.empty() || !FileExists(path) || RunDir::IsFinished(dir)) return nullptr;
   Json state;
@@ -470,16 +471,25 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   const std::string diff = FirstDifference(state["config"], config.ToJson());
   Require(diff.empty(), Str(dir, " holds an unfinished run of another config (", diff,
                             "); remove the directory or choose another --out"));
+  // the same path may hold another oracle by now (refitted); states before this field cannot tell
+  if (state.contains("oracle_checksum")) {
+    const std::string was = state["oracle_checksum"].get<std::string>();
+    Require(was == oracle_checksum,
+            Str(dir, " holds an unfinished run shaped by another oracle (oracle_checksum: was '", was, "', now '",
+                oracle_checksum, "' in ", config.oracle.empty() ? std::string("no oracle file") : config.oracle,
+                "); remove the directory or choose another --out"));
+  }
   return state;
 }
 
 }  // namespace
 
 void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
-                  const Logger::Offsets& progress) {
+                  const Logger::Offsets& progress, const std::string& oracle_checksum) {
   Json body = {{"format", kStateFormat},
                {"format_version", kStateVersion},
                {"config", search.config().ToJson()},
+               {"oracle_checksum", oracle_checksum},
                {"next_iteration", next_iteration},
                {"wall_s", wall_s},
                {"progress_bytes", {progress.csv, progress.jsonl}},
@@ -507,9 +517,11 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   std::string outcome = "N";
   if (lead) {
     try {
-      state = ReadResumableState(options.out_dir, c);
+      state = ReadResumableState(options.out_dir, c, options.oracle_checksum);
       if (state.is_null()) {
-        run_dir = std::make_unique<RunDir>(options.out_dir, c.ToJson(), c.seed, options.command_line);
+        const Json provenance = options.oracle_checksum.empty() ? Json::object()
+                                                                : Json{{"oracle_checksum", options.oracle_checksum}};
+        run_dir = std::make_unique<RunDir>(options.out_dir, c.ToJson(), c.seed, options.command_line, provenance);
         logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"));
       } else {
         // an interrupted run of this config: its state, and its rows up to that state
@@ -561,7 +573,7 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
     if (c.stop_early && stats.ep_reward_mean >= c.stop_reward) break;
     // the whole state after this iteration, written atomically after its row
     if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
-      SaveRunState(run_dir->File("state.json"), search, it + 1, stats.wall_s, logger->offsets());
+      SaveRunState(run_dir->File("state.json"), search, it + 1, stats.wall_s, logger->offsets(), options.oracle_checksum);
   }
   result.wall_s = wall_before + Seconds(start, Clock::now());
   if (!lead) return result;
@@ -586,9 +598,13 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
 RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOptions& options) {
   const PolicySearchConfig resolved = ResolveBuiltin(config);
   std::unique_ptr<CostToGoOracle> oracle;
-  if (!resolved.oracle.empty())
-    oracle = LoadOracleForRun(resolved.oracle, resolved.env, resolved.discount, resolved.horizon);
-  return RunPolicySearch(resolved, BuiltinEnvFactory(resolved), oracle.get(), options);
+  RunOptions recorded = options;
+  if (!resolved.oracle.empty()) {
+    OracleFile file = ReadOracleFileForRun(resolved.oracle, resolved.env, resolved.discount, resolved.horizon);
+    recorded.oracle_checksum = file.checksum;
+    oracle = std::make_unique<MlpOracle>(std::move(file.oracle));
+  }
+  return RunPolicySearch(resolved, BuiltinEnvFactory(resolved), oracle.get(), recorded);
 }
 
 }  // namespace thor::algos

@@ -17,8 +17,8 @@ std::string UtcNow() {
   return buffer;
 }
 
-RunDir::RunDir(const std::string& path, const Json& config, uint64_t seed,
-               const std::string& command_line)
+RunDir::RunDir(const std::string& path, const Json& config, uint64_t seed, const std::string& command_line,
+               const Json& provenance)
     : path_(path) {
   MakeDirs(path_);
   std::error_code ec;
@@ -26,6 +26,7 @@ RunDir::RunDir(const std::string& path, const Json& config, uint64_t seed,
   Json record = {{"config", config},         {"seed", seed},
                  {"commit", GitCommit()},    {"vector_isa", VectorIsa()},
                  {"command_line", command_line}, {"started_at", UtcNow()}};
+  for (const auto& [key, value] : provenance.items()) record[key] = value;
   WriteFileAtomic(File("config.json"), record.dump(2) + "\n");
 }
 

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "thor/algos/oracle_file.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
@@ -123,6 +124,31 @@ std::string ExpertCost(const std::filesystem::path& expert_dir) {
              " core-hours.");
 }
 
+// Which oracle shaped the finished runs, against the one a `thor reproduce` output holds now, as
+// sentences: a run records its oracle file's checksum, not the path's content at report time.
+std::string OracleProvenance(const SweepStatus& s, const std::filesystem::path& oracle_file) {
+  std::string text = Str(" By shaping oracle (each run's `config.json` `oracle_checksum`, unrecorded before that field; "
+                         "none: no oracle): ", RunCounts(s.oracles), ".");
+  if (!FileExists(oracle_file.string())) return text;
+  std::string checksum;
+  try {
+    checksum = algos::ReadOracleFile(oracle_file.string()).checksum;
+  } catch (const Error& e) {
+    return text + Str(" The oracle in oracle/oracle.json does not read: ", e.what(), ".");
+  }
+  int shaped = 0, other = 0;
+  for (const auto& [key, count] : s.oracles) {
+    if (key == "none") continue;
+    shaped += count;
+    if (key != "unrecorded" && key != checksum) other += count;
+  }
+  const auto same = s.oracles.find(checksum);
+  text += Str(" The oracle in oracle/oracle.json has checksum ", checksum, "; ",
+              same == s.oracles.end() ? 0 : same->second, " of the ", shaped, " runs shaped by an oracle record it");
+  if (other > 0) text += Str(", and ", other, other == 1 ? " records" : " record", " another oracle's: not shaped by this one");
+  return text + ".";
+}
+
 // Which binaries made the finished runs: runs of one commit on other vector instructions, or of
 // commits with the same numbers, are named so that a reader can tell one set of numbers from several.
 std::string ProvenanceSection(const std::string& sweep_dir) {
@@ -135,7 +161,9 @@ std::string ProvenanceSection(const std::string& sweep_dir) {
     md << " Cost as measured: " << FormatDuration(s.total_wall_s) << " of wall time in all, "
        << FormatFixed(s.core_s / 3600, 2) << " core-hours (each run's wall time times its worker threads; runs "
        << "that shared the machine with others count their slower wall time).";
-  md << ExpertCost(std::filesystem::path(SweepDirOf(sweep_dir)).parent_path() / "oracle" / "expert");
+  const std::filesystem::path oracle_dir = std::filesystem::path(SweepDirOf(sweep_dir)).parent_path() / "oracle";
+  md << OracleProvenance(s, oracle_dir / "oracle.json");
+  md << ExpertCost(oracle_dir / "expert");
   md << "\n";
   return md.str();
 }

@@ -92,6 +92,8 @@ SweepStatus ReadSweepStatus(const std::string& dir) {
       ++s.commits[commit.empty() ? "unrecorded" : commit.substr(0, 12)];
       const std::string isa = StringIn(run.dir + "/config.json", "vector_isa");
       ++s.vector_isas[isa.empty() ? "unrecorded" : isa];
+      const std::string oracle = StringIn(run.dir + "/config.json", "oracle_checksum");
+      ++s.oracles[!oracle.empty() ? oracle : run.config.oracle.empty() ? "none" : "unrecorded"];
     } else if (FileExists(run.dir + "/state.json")) {
       const int done = ProgressRows(run.dir + "/progress.csv");
       it->partial.push_back({run.seed, done});
@@ -123,6 +125,7 @@ std::string SweepStatusText(const SweepStatus& s) {
   }
   out << "  finished runs by commit: " << RunCounts(s.commits) << "\n";
   out << "  by vector ISA: " << RunCounts(s.vector_isas) << "\n";
+  out << "  by shaping oracle (its file's checksum): " << RunCounts(s.oracles) << "\n";
   if (s.total_wall_s > 0)
     out << "  wall time of the finished runs: " << FormatDuration(s.total_wall_s) << " in all, "
         << FormatFixed(s.core_s / 3600, 2) << " core-hours\n";
@@ -151,6 +154,7 @@ Json SweepStatusToJson(const SweepStatus& s) {
               {"configurations", configurations},
               {"commits", s.commits},
               {"vector_isas", s.vector_isas},
+              {"oracles", s.oracles},
               {"median_wall_s", NumberOrNull(s.median_wall_s)},
               {"total_wall_s", s.total_wall_s},
               {"core_s", s.core_s},

@@ -102,6 +102,55 @@ TEST(ResumeTest, AStateOfAnotherConfigOrADamagedStateIsRefused) {
   }
 }
 
+// An oracle file of CartPole's shape, its weights drawn from `seed`.
+void SaveCartPoleOracle(const std::string& path, uint64_t seed) {
+  nn::Mlp net(/*in_dim=*/5, {8}, /*out_dim=*/1);
+  Rng rng(seed);
+  net.InitGlorot(rng, 1.0);
+  SaveOracle(path, MlpOracle(net, Vec::Zero(5), Vec::Ones(5), /*target_mean=*/0.0, /*target_scale=*/1.0, /*horizon=*/500),
+             "CartPole-v1", 0.995, Json::object());
+}
+
+// The oracle file's path names no oracle (it can be refitted in place): a run records the file's
+// checksum, and resumes only while the path holds that oracle.
+TEST(ResumeTest, ARunRecordsItsOraclesChecksumAndResumesOnlyWithThatOracle) {
+  const std::string root = testing::MakeTempDir("thor_resume_oracle_");
+  const std::string oracle = root + "/oracle.json";
+  SaveCartPoleOracle(oracle, 1);
+  const std::string first = ReadOracleFile(oracle).checksum;
+  SaveCartPoleOracle(oracle + ".other", 2);
+  const std::string second = ReadOracleFile(oracle + ".other").checksum;
+  ASSERT_EQ(first.size(), 16u);
+  ASSERT_NE(first, second);
+  PolicySearchConfig c = Small();
+  c.algo = Algo::kThor;
+  c.horizon_k = 5;
+  c.oracle = oracle;
+  const std::string dir = root + "/run";
+  EXPECT_THROW(RunUntil(c, dir, 2), Interrupted);
+  EXPECT_EQ(ReadJsonFile(dir + "/config.json").at("oracle_checksum"), first);
+  // the path now holds another oracle: the run does not go on with it
+  std::filesystem::copy_file(oracle + ".other", oracle, std::filesystem::copy_options::overwrite_existing);
+  try {
+    RunUntil(c, dir, -1);
+    ADD_FAILURE() << "resumed with another oracle";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("shaped by another oracle"));
+    EXPECT_THAT(e.what(), HasSubstr(Str("was '", first, "', now '", second, "'")));
+    EXPECT_THAT(e.what(), HasSubstr(dir));
+  }
+  // its own oracle back: it resumes where it stopped
+  SaveCartPoleOracle(oracle, 1);
+  int resumed = -1;
+  EXPECT_EQ(RunUntil(c, dir, -1, &resumed).curve.size(), 6u);
+  EXPECT_EQ(resumed, 2);
+  EXPECT_EQ(ReadJsonFile(dir + "/config.json").at("oracle_checksum"), first);
+  // without an oracle there is nothing to record
+  RunUntil(Small(), root + "/trpo", -1);
+  EXPECT_FALSE(ReadJsonFile(root + "/trpo/config.json").contains("oracle_checksum"));
+  std::filesystem::remove_all(root);
+}
+
 // A full disk (here: the file size limit of `ulimit -f`, in 512-byte blocks in /bin/sh) while a run
 // writes: a clear error naming the file, exit 2, no temporary file left and no summary, so the run
 // is not taken as finished.

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "testing/run_cli.h"
+#include "thor/algos/oracle_file.h"
 #include "thor/algos/oracle_fit.h"
 #include "thor/algos/policy_search.h"
 #include "thor/core/file_io.h"
@@ -56,6 +57,11 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_THAT(report, HasSubstr("## Provenance\n\n6 of 6 planned runs finished. By commit: "));
   EXPECT_THAT(report, HasSubstr(" core-hours (each run's wall time times its worker threads"));
   EXPECT_THAT(report, HasSubstr("The oracle's expert: "));
+  // which oracle shaped the runs: the four THOR runs record the oracle's checksum, TRPO-GAE none
+  const std::string checksum = algos::ReadOracleFile(dir + "/out/oracle/oracle.json").checksum;
+  EXPECT_THAT(report, HasSubstr(Str("none: no oracle): ", checksum, " (4), none (2).")));
+  EXPECT_THAT(report, HasSubstr(Str("The oracle in oracle/oracle.json has checksum ", checksum,
+                                    "; 4 of the 4 runs shaped by an oracle record it.")));
   // the oracle's error on the random policy's states and on each configuration's learner
   EXPECT_THAT(report, HasSubstr("## Oracle error where the learner goes"));
   const Json check = ReadJsonFile(sweep + "/oracle_check.json");
@@ -107,6 +113,20 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   const std::vector<GroupSummary> after = SummarizeSweep(sweep);
   ASSERT_EQ(before.size(), after.size());
   for (size_t g = 0; g < before.size(); ++g) EXPECT_EQ(before[g].mean, after[g].mean);
+  // a run that records another oracle than the one the output holds is named as such
+  for (const Json& run : plan["runs"]) {
+    if (run["label"] == "trpo") continue;
+    const std::string path = run["dir"].get<std::string>() + "/config.json";
+    Json recorded = ReadJsonFile(path);
+    recorded["oracle_checksum"] = "0123456789abcdef";
+    WriteFileAtomic(path, recorded.dump());
+    break;
+  }
+  const testing::CliResult report_again = testing::RunCli("report " + sweep);
+  ASSERT_EQ(report_again.exit_code, 0) << report_again.err;
+  EXPECT_THAT(ReadFile(sweep + "/report.md"),
+              HasSubstr("; 3 of the 4 runs shaped by an oracle record it, and 1 records another oracle's: not shaped by "
+                        "this one."));
   std::filesystem::remove_all(dir);
 }
 

@@ -23,6 +23,7 @@ struct FakeRun {
   double wall_s = 0;
   std::string commit, isa;  // "" leaves them out, as older runs did
   int rows = 20;
+  std::string oracle_checksum = "";  // "" leaves it out, as runs without an oracle and older runs do
 };
 
 // A sweep of runs of 20 iterations on disk, each as `thor train` leaves it.
@@ -38,6 +39,7 @@ std::string MakeSweep(const std::vector<FakeRun>& runs) {
       WriteFileAtomic(run_dir + "/progress.csv", csv);
       Json config = {{"config", Json::object()}, {"seed", r.seed}};
       if (!r.isa.empty()) config["vector_isa"] = r.isa;
+      if (!r.oracle_checksum.empty()) config["oracle_checksum"] = r.oracle_checksum;
       WriteFileAtomic(run_dir + "/config.json", config.dump());
       if (r.state == "partial") {
         WriteFileAtomic(run_dir + "/state.json", "{}");
@@ -47,9 +49,10 @@ std::string MakeSweep(const std::vector<FakeRun>& runs) {
         WriteFileAtomic(run_dir + "/summary.json", summary.dump());
       }
     }
+    Json config = {{"env", "CartPole-v1"}, {"iterations", 20}, {"num_threads", r.label == "trpo" ? 2 : 1}};
+    if (r.label != "trpo") config["oracle"] = dir + "/oracle.json";
     plan["runs"].push_back({{"label", r.label}, {"legend", r.label == "trpo" ? "TRPO-GAE" : "THOR k=2"}, {"seed", r.seed},
-                            {"dir", run_dir},
-                            {"config", {{"env", "CartPole-v1"}, {"iterations", 20}, {"num_threads", r.label == "trpo" ? 2 : 1}}}});
+                            {"dir", run_dir}, {"config", config}});
   }
   WriteFileAtomic(dir + "/sweep.json", plan.dump());
   return dir;
@@ -65,8 +68,9 @@ TEST(SweepStatusTest, SeedRanges) {
 
 TEST(SweepStatusTest, CountsSeedsCommitsAndTheTimeLeftByHand) {
   const std::string a(40, 'a'), b(40, 'b');
-  const std::string dir = MakeSweep({{"thor_k2", 0, "complete", 100, a, "avx2+fma"},
-                                     {"thor_k2", 1, "complete", 100, a, "avx2+fma"},
+  const std::string o(16, 'c');
+  const std::string dir = MakeSweep({{"thor_k2", 0, "complete", 100, a, "avx2+fma", 20, o},
+                                     {"thor_k2", 1, "complete", 100, a, "avx2+fma", 20, o},
                                      {"thor_k2", 2, "diverged", 300, b, ""},
                                      {"thor_k2", 3, "partial", 0, "", "", 5},
                                      {"trpo", 0, "complete", 200, a, "avx2+fma"},
@@ -89,6 +93,8 @@ TEST(SweepStatusTest, CountsSeedsCommitsAndTheTimeLeftByHand) {
   EXPECT_EQ(s.commits.at(std::string(12, 'b')), 1);
   EXPECT_EQ(s.vector_isas.at("avx2+fma"), 3);
   EXPECT_EQ(s.vector_isas.at("unrecorded"), 1);
+  // seed 2 is shaped by an oracle but, like runs before the field, does not say which; TRPO-GAE has none
+  EXPECT_EQ(s.oracles, (std::map<std::string, int>{{o, 2}, {"unrecorded", 1}, {"none", 1}}));
   EXPECT_DOUBLE_EQ(s.median_wall_s, 150);  // of 100, 100, 300, 200
   EXPECT_DOUBLE_EQ(s.total_wall_s, 700);
   EXPECT_DOUBLE_EQ(s.core_s, 100 + 100 + 300 + 2 * 200);  // TRPO-GAE's run steps its copies on 2 threads
@@ -98,6 +104,7 @@ TEST(SweepStatusTest, CountsSeedsCommitsAndTheTimeLeftByHand) {
   EXPECT_THAT(text, HasSubstr("4 of 8 planned runs finished, median 2m30s a run"));
   EXPECT_THAT(text, HasSubstr("done 0-2 (diverged 2); seed 3 at iteration 5 of 20"));
   EXPECT_THAT(text, HasSubstr("not started 1-3"));
+  EXPECT_THAT(text, HasSubstr("by shaping oracle (its file's checksum): cccccccccccccccc (2), none (1), unrecorded (1)"));
   EXPECT_THAT(text, HasSubstr("left: 4 runs, about 9m23s of one run at a time"));
   EXPECT_THAT(text, HasSubstr("wall time of the finished runs: 11m40s in all, 0.25 core-hours"));
   EXPECT_EQ(SweepStatusToJson(s)["remaining_run_s"], 562.5);

@@ -28,6 +28,7 @@ struct OracleFile {
   std::string env_id;
   double discount = 0.0;
   Json meta;
+  std::string checksum;  // the file's own (16 hex digits): which oracle it is, whatever its path
 };
 OracleFile ReadOracleFile(const std::string& path);
 
@@ -36,6 +37,9 @@ OracleFile ReadOracleFile(const std::string& path);
 // dense one, is accepted: their states are the same), another discount or another horizon.
 void RequireOracleFits(const OracleFile& file, const std::string& path, const std::string& env_id,
                        double discount, int horizon);
+
+// ReadOracleFile, then RequireOracleFits for a run on `env_id` with `discount` and horizon H.
+OracleFile ReadOracleFileForRun(const std::string& path, const std::string& env_id, double discount, int horizon);
 
 }  // namespace thor::algos
 

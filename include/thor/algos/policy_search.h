@@ -311,6 +311,10 @@ struct RunOptions {
   // The ranks the run is split over (null: one rank). Rank 0 reads and writes the run directory
   // (and hands a resumed state to the others); the other ranks write nothing.
   Comm* comm = nullptr;
+  // The checksum of the oracle file that shapes the run ("" for none, or an oracle not read from a
+  // file): config.json records it as "oracle_checksum", and the run state too, so that an interrupted
+  // run resumes only with the oracle it started with, and a report can tell which oracle shaped it.
+  std::string oracle_checksum;
 };
 
 struct RunResult {
@@ -323,18 +327,20 @@ struct RunResult {
 };
 
 // Writes the run state file (state.json) atomically: `search`'s state before iteration
-// `next_iteration`, its config, the wall time so far and where its progress files stood.
+// `next_iteration`, its config, the shaping oracle's checksum, the wall time so far and where its
+// progress files stood.
 void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
-                  const Logger::Offsets& progress);
+                  const Logger::Offsets& progress, const std::string& oracle_checksum = "");
 
 // Runs the loop on `make_env`'s envs, writing `options.out_dir`. `oracle` may be null (V^e = 0).
 // When the directory holds an unfinished run (a state.json and no finished summary.json), the run
 // resumes from it, and its progress.csv ends as that of an uninterrupted run (but for time/wall_s);
-// a state.json of another config is refused, naming the first key that differs.
+// a state.json of another config, or of a run shaped by another oracle file (options.oracle_checksum),
+// is refused, naming the first key that differs.
 RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env,
                           const CostToGoOracle* oracle, const RunOptions& options);
 // The same on the registered task `config.env`, with the oracle file `config.oracle` (if any),
-// loaded and checked against the run (thor/algos/oracle_file.h).
+// loaded and checked against the run (thor/algos/oracle_file.h), its checksum recorded.
 RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOptions& options);
 
 }  // namespace thor::algos

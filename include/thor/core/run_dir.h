@@ -13,8 +13,11 @@ namespace thor {
 
 class RunDir {
  public:
-  // Creates `path` (and parents), clears a previous summary.json, writes config.json.
-  RunDir(const std::string& path, const Json& config, uint64_t seed, const std::string& command_line);
+  // Creates `path` (and parents), clears a previous summary.json, writes config.json: `config`, the
+  // seed, the commit, the vector ISA, the command line and the start time, plus each key of the object
+  // `provenance` (what else made the run what it is, e.g. the shaping oracle's checksum).
+  RunDir(const std::string& path, const Json& config, uint64_t seed, const std::string& command_line,
+         const Json& provenance = Json::object());
 
   // An existing run directory, as it is (a run resuming in it).
   static RunDir Open(const std::string& path);

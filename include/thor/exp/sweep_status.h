@@ -1,7 +1,8 @@
 // Where a sweep stands, from its directory alone (nothing is run): for a sweep that spans sessions or
 // machines, per configuration the seeds finished, those with an interrupted run to resume (and how far
 // it got) and those not started; the commits and vector instructions the finished runs were made with
-// (runs of one commit on other vector instructions are other samples, not the same numbers); and the
+// (runs of one commit on other vector instructions are other samples, not the same numbers), and the
+// oracles they were shaped with; and the
 // median wall time of a finished run, from which the time left is estimated.
 #ifndef THOR_EXP_SWEEP_STATUS_H_
 #define THOR_EXP_SWEEP_STATUS_H_
@@ -35,6 +36,9 @@ struct SweepStatus {
   std::vector<ConfigurationStatus> configurations;  // in the plan's order
   std::map<std::string, int> commits;      // finished runs by commit (12 hex digits)
   std::map<std::string, int> vector_isas;  // finished runs by vector ISA ("unrecorded" before it was)
+  // finished runs by the checksum of the oracle file that shaped them ("none": no oracle, as TRPO-GAE;
+  // "unrecorded": shaped by an oracle, from before config.json recorded it)
+  std::map<std::string, int> oracles;
   double median_wall_s = 0;  // of a finished run (NaN when none records it)
   // of the finished runs that record their wall time: the sum, and the sum of each run's wall time
   // times its worker threads (num_threads), its core-seconds
