@@ -1,5 +1,6 @@
 #include "thor/exp/sweep_oracle_check.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <utility>
@@ -46,6 +47,40 @@ std::string Bins(const Json& row, const char* key, int digits) {
     out += b.at("states").get<int>() > 0 ? FormatFixed(b.at(key).get<double>(), digits) : "–";
   }
   return out;
+}
+
+// Which learners the check's rows are. The check takes each configuration's first seed that had finished with
+// its policy.bin on the machine it ran on, which need not be the sweep's first seed when the runs were spread
+// over machines, so the sentence names the exceptions rather than claiming seed 0 for every row.
+std::string LearnersSentence(const std::string& sweep_dir, const Json& rows) {
+  std::vector<std::string> labels;  // in the plan's order
+  std::map<std::string, int> first_seed;
+  std::map<std::string, std::string> legend;
+  for (const RunSpec& run : ReadPlan(sweep_dir)) {
+    if (!first_seed.count(run.label)) {
+      labels.push_back(run.label);
+      first_seed[run.label] = run.seed;
+      legend[run.label] = run.legend;
+    }
+    first_seed[run.label] = std::min(first_seed[run.label], run.seed);
+  }
+  std::map<std::string, int> checked;
+  for (const Json& r : rows)
+    if (r.contains("seed")) checked[r.at("source").get<std::string>()] = r["seed"].get<int>();
+  std::string later, missing;
+  for (const std::string& label : labels) {
+    const auto c = checked.find(label);
+    if (c == checked.end())
+      missing += Str(missing.empty() ? "" : ", ", legend[label]);
+    else if (c->second != first_seed[label])
+      later += Str(later.empty() ? "" : ", ", legend[label], " (seed ", c->second, ")");
+  }
+  if (later.empty() && missing.empty()) return "Learners: the final policy of each configuration's first seed.";
+  std::string out = "Learners: the final policy of each configuration's first seed that had finished, with its "
+                    "policy, on the machine that ran the check";
+  if (!later.empty()) out += Str("; a later seed than the sweep's first for ", later);
+  if (!missing.empty()) out += Str("; none for ", missing, ", which the table leaves out");
+  return out + ".";
 }
 
 }  // namespace
@@ -106,8 +141,7 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
         "the oracle is ", first.at("oracle_form").get<std::string>(),
         check.at("options").value("oracle_clip", false) ? ", clipped to the task's return range as the runs use it"
                                                        : "",
-        ". Learners: the final policy of each "
-        "configuration's first seed. Step bins: ", bins, ".\n\n"
+        ". ", LearnersSentence(sweep_dir, rows), " Step bins: ", bins, ".\n\n"
         "| states from | seed | episode return | mean abs error | max abs error | bias | mean SE | "
         "mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");
     // each learner's row against the run of its configuration and seed in the sweep now

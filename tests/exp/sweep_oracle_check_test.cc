@@ -83,5 +83,19 @@ TEST(SweepOracleCheckTest, AllRowsOfTheSweepsRunsNeedNoNote) {
               HasSubstr("the oracle is stationary, clipped to the task's return range as the runs use it. Learners"));
 }
 
+TEST(SweepOracleCheckTest, NamesTheConfigurationsCheckedOnALaterSeedOrNotAtAll) {
+  const std::string all = OracleCheckSection(MakeCheckedSweep(
+      Json::array({CheckRow("thor_k2", "THOR k=2", 0), CheckRow("thor_k5", "THOR k=5", 0), CheckRow("trpo", "TRPO-GAE", 0)})));
+  EXPECT_THAT(all, HasSubstr("the oracle is stationary. Learners: the final policy of each configuration's first seed. "
+                             "Step bins: [0, 20)."));
+  // k = 5 checked on seed 3 (its seed 0 finished elsewhere), TRPO-GAE not at all; the plan's legends are its labels
+  const std::string some = OracleCheckSection(
+      MakeCheckedSweep(Json::array({CheckRow("thor_k2", "THOR k=2", 0), CheckRow("thor_k5", "THOR k=5", 3)})));
+  EXPECT_THAT(some, HasSubstr("Learners: the final policy of each configuration's first seed that had finished, with "
+                              "its policy, on the machine that ran the check; a later seed than the sweep's first for "
+                              "thor_k5 (seed 3); none for trpo, which the table leaves out. Step bins: [0, 20)."));
+  EXPECT_THAT(some, Not(HasSubstr("thor_k2 (seed")));
+}
+
 }  // namespace
 }  // namespace thor::exp
