@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
@@ -52,17 +53,17 @@ std::string Bins(const Json& row, const char* key, int digits) {
 // Which learners the check's rows are. The check takes each configuration's first seed that had finished with
 // its policy.bin on the machine it ran on, which need not be the sweep's first seed when the runs were spread
 // over machines, so the sentence names the exceptions rather than claiming seed 0 for every row.
-std::string LearnersSentence(const std::string& sweep_dir, const Json& rows) {
+std::string LearnersSentence(const std::vector<RunSpec>& plan, const Json& rows) {
   std::vector<std::string> labels;  // in the plan's order
   std::map<std::string, int> first_seed;
   std::map<std::string, std::string> legend;
-  for (const RunSpec& run : ReadPlan(sweep_dir)) {
-    if (!first_seed.count(run.label)) {
+  for (const RunSpec& run : plan) {
+    const auto [it, added] = first_seed.emplace(run.label, run.seed);
+    if (added) {
       labels.push_back(run.label);
-      first_seed[run.label] = run.seed;
       legend[run.label] = run.legend;
     }
-    first_seed[run.label] = std::min(first_seed[run.label], run.seed);
+    it->second = std::min(it->second, run.seed);
   }
   std::map<std::string, int> checked;
   for (const Json& r : rows)
@@ -129,6 +130,7 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
     const Json& rows = check.at("rows");
     if (rows.empty()) return "";
     const Json& first = rows[0];
+    const std::vector<RunSpec> plan = ReadPlan(sweep_dir);
     std::string bins;
     for (const Json& b : first.at("bins"))
       bins += Str(bins.empty() ? "" : ", ", "[", b.at("t_begin").get<int>(), ", ", b.at("t_end").get<int>(), ")");
@@ -141,12 +143,12 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
         "the oracle is ", first.at("oracle_form").get<std::string>(),
         check.at("options").value("oracle_clip", false) ? ", clipped to the task's return range as the runs use it"
                                                        : "",
-        ". ", LearnersSentence(sweep_dir, rows), " Step bins: ", bins, ".\n\n"
+        ". ", LearnersSentence(plan, rows), " Step bins: ", bins, ".\n\n"
         "| states from | seed | episode return | mean abs error | max abs error | bias | mean SE | "
         "mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");
     // each learner's row against the run of its configuration and seed in the sweep now
     std::map<std::pair<std::string, int>, std::string> run_dirs;
-    for (const RunSpec& run : ReadPlan(sweep_dir)) run_dirs[{run.label, run.seed}] = run.dir;
+    for (const RunSpec& run : plan) run_dirs[{run.label, run.seed}] = run.dir;
     std::string earlier, unrecorded;
     for (const Json& r : rows) {
       const Json& o = r.at("overall");
