@@ -41,6 +41,18 @@ const GroupSummary* BestFinal(const std::vector<GroupSummary>& groups, KInRange 
   return best;
 }
 
+// No truncated k does both beyond seed noise: each has a significantly smaller area than TRPO-GAE's or
+// a significantly lower final reward than AggreVaTeD's.
+bool EveryKFallsShort(const std::vector<GroupSummary>& groups, const GroupSummary& trpo,
+                      const GroupSummary& aggrevated) {
+  for (const GroupSummary& g : groups) {
+    if (g.runs < 2 || !g.thor || g.k <= 1 || g.k >= g.horizon) continue;
+    const Claim auc = Compare("", "", &g, &trpo, true), fin = Compare("", "", &g, &aggrevated, false);
+    if (!(auc.significant && !auc.holds) && !(fin.significant && !fin.holds)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 double StandardError(double population_std, int n) {
@@ -85,7 +97,8 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
     one.holds = both != nullptr;
     const GroupSummary& g = both ? *both : *best_auc;
     const Claim auc = Compare("", "", &g, trpo, true), fin = Compare("", "", &g, aggrevated, false);
-    one.significant = one.holds && auc.significant && fin.significant;
+    // it fails beyond seed noise only if every truncated k falls significantly short on one of the two
+    one.significant = one.holds ? auc.significant && fin.significant : EveryKFallsShort(groups, *trpo, *aggrevated);
     one.evidence = Str(both ? "" : "no k does both; the best area: ", auc.evidence, "; ", fin.evidence);
   }
   claims.push_back(one);

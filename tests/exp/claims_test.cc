@@ -76,6 +76,22 @@ TEST(ClaimsTest, OneKMustDoBoth) {
   EXPECT_EQ(Verdict(Find(claims, "shaping_final_over_trpo")), "not applicable");
 }
 
+// The combined claim fails beyond seed noise only when every truncated k falls significantly short on
+// one part (Figure 2d at 25 seeds: each k's area is 4-12 SE below TRPO-GAE's). SE of each difference: 1.
+TEST(ClaimsTest, OneKFailsSignificantlyOnlyWhenEveryKFallsShortBeyondNoise) {
+  std::vector<GroupSummary> groups = {
+      Group("AggreVaTeD", true, 1, /*final=*/2.0, 1.0, /*auc=*/0.0, 1.0),
+      Group("THOR k=3", true, 3, 5.0, 1.0, -2.0, 1.0),  // area 3 below TRPO-GAE's
+      Group("THOR k=5", true, 5, -1.0, 1.0, 4.0, 1.0),  // final 3 below AggreVaTeD's
+      Group("TRPO-GAE", false, 10, 0.0, 1.0, 1.0, 1.0),
+  };
+  const Claim both = Find(EvaluateClaims(groups), "one_k_does_both");
+  EXPECT_FALSE(both.holds);
+  EXPECT_EQ(Verdict(both), "does not hold (significant)");
+  groups[1].auc_mean = 0.0;  // k=3's area now 1 below TRPO-GAE's: within noise
+  EXPECT_EQ(Verdict(Find(EvaluateClaims(groups), "one_k_does_both")), "does not hold (within seed noise)");
+}
+
 // An interim sweep's configuration of one seed has no spread: it is never the best k, and a claim
 // whose only side is such a configuration is not decided (its SE would be undefined).
 TEST(ClaimsTest, ConfigurationsOfOneSeedDecideNothing) {
