@@ -29,13 +29,15 @@ Claim Compare(std::string id, std::string statement, const GroupSummary* a, cons
   return c;
 }
 
-// The truncated THOR configuration (1 < k < H, at least 2 seeds) with the best final reward among
-// those whose k `in` accepts.
+// THOR with 1 < k < H over at least 2 seeds: a truncation that a claim across seeds can rest on.
+bool Truncated(const GroupSummary& g) { return g.runs >= 2 && g.thor && g.k > 1 && g.k < g.horizon; }
+
+// The truncated THOR configuration with the best final reward among those whose k `in` accepts.
 template <typename KInRange>
 const GroupSummary* BestFinal(const std::vector<GroupSummary>& groups, KInRange in) {
   const GroupSummary* best = nullptr;
   for (const GroupSummary& g : groups) {
-    if (g.runs < 2 || !g.thor || g.k <= 1 || g.k >= g.horizon || !in(g.k, g.horizon)) continue;
+    if (!Truncated(g) || !in(g.k, g.horizon)) continue;
     if (best == nullptr || g.final_mean > best->final_mean) best = &g;
   }
   return best;
@@ -46,7 +48,7 @@ const GroupSummary* BestFinal(const std::vector<GroupSummary>& groups, KInRange 
 bool EveryKFallsShort(const std::vector<GroupSummary>& groups, const GroupSummary& trpo,
                       const GroupSummary& aggrevated) {
   for (const GroupSummary& g : groups) {
-    if (g.runs < 2 || !g.thor || g.k <= 1 || g.k >= g.horizon) continue;
+    if (!Truncated(g)) continue;
     const Claim auc = Compare("", "", &g, &trpo, true), fin = Compare("", "", &g, &aggrevated, false);
     if (!(auc.significant && !auc.holds) && !(fin.significant && !fin.holds)) return false;
   }
@@ -75,7 +77,7 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
     else if (g.k >= g.horizon) shaping = &g;
   }
   for (const GroupSummary& g : groups) {
-    if (g.runs < 2 || !g.thor || g.k <= 1 || g.k >= g.horizon) continue;
+    if (!Truncated(g)) continue;
     if (best_auc == nullptr || g.auc_mean > best_auc->auc_mean) best_auc = &g;
     // one k that does both, preferring the larger area when several do
     if (trpo && aggrevated && g.auc_mean > trpo->auc_mean && g.final_mean > aggrevated->final_mean &&
