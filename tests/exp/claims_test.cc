@@ -77,7 +77,7 @@ TEST(ClaimsTest, OneKMustDoBoth) {
 }
 
 // The combined claim fails beyond seed noise only when every truncated k falls significantly short on
-// one part (Figure 2d at 25 seeds: each k's area is 4-12 SE below TRPO-GAE's). SE of each difference: 1.
+// one part (Figure 2d at 25 seeds: each k's area is 4-7 SE below TRPO-GAE's). SE of each difference: 1.
 TEST(ClaimsTest, OneKFailsSignificantlyOnlyWhenEveryKFallsShortBeyondNoise) {
   std::vector<GroupSummary> groups = {
       Group("AggreVaTeD", true, 1, /*final=*/2.0, 1.0, /*auc=*/0.0, 1.0),
