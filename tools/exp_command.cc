@@ -1,6 +1,7 @@
 // `thor sweep`, `thor reproduce` (alias `thor pipeline`), `thor plot`, `thor report`: running an
 // experiment's runs and turning them into figures.
 #include <cstdio>
+#include <cstdlib>
 
 #include "commands.h"
 #include "thor/core/comm.h"
@@ -11,6 +12,7 @@
 #include "thor/exp/claims.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/experiment_config.h"
+#include "thor/exp/expert_check.h"
 #include "thor/exp/form_decision.h"
 #include "thor/exp/oracle_pipeline.h"
 #include "thor/exp/plot.h"
@@ -136,24 +138,48 @@ void AddReproduceOptions(CLI::App* app, ReproduceArgs* args) {
 
 // `thor claims DIR...`: the paper's claims decided on each sweep, and how many sweeps each holds on.
 void RunClaims(const std::vector<std::string>& dirs) {
-  std::vector<int> holds;
+  std::vector<int> holds, fails, undecided;
   std::vector<std::string> ids;
   for (const std::string& dir : dirs) {
     const std::vector<exp::Claim> claims = exp::EvaluateClaims(exp::SummarizeSweep(exp::SweepDirOf(dir)));
     std::printf("%s\n", dir.c_str());
     if (holds.empty()) {
       holds.assign(claims.size(), 0);
+      fails.assign(claims.size(), 0);
+      undecided.assign(claims.size(), 0);
       for (const exp::Claim& c : claims) ids.push_back(c.statement);
     }
     for (size_t i = 0; i < claims.size(); ++i) {
-      if (!claims[i].applicable) continue;
-      holds[i] += claims[i].holds ? 1 : 0;
-      std::printf("  %-34s %s\n      %s\n", exp::Verdict(claims[i]).c_str(), claims[i].statement.c_str(),
-                  claims[i].evidence.c_str());
+      const exp::Claim& c = claims[i];
+      if (!c.applicable) continue;
+      ++(!c.decided ? undecided[i] : c.holds ? holds[i] : fails[i]);
+      std::printf("  %-34s %s\n", exp::Verdict(c).c_str(), c.statement.c_str());
+      if (!c.decided) std::printf("      because %s\n", c.undecided_why.c_str());
+      std::printf("      %s\n", c.evidence.c_str());
     }
   }
   std::printf("\nover %zu sweeps:\n", dirs.size());
-  for (size_t i = 0; i < holds.size(); ++i) std::printf("  holds in %d of %zu: %s\n", holds[i], dirs.size(), ids[i].c_str());
+  for (size_t i = 0; i < holds.size(); ++i)
+    std::printf("  holds in %d, does not hold in %d, cannot be decided in %d: %s\n", holds[i], fails[i], undecided[i],
+                ids[i].c_str());
+}
+
+// `thor experts DIR...`: the expert rule on each figure's expert, as a table; exit 1 when one fails.
+void RunExperts(const std::vector<std::string>& dirs, const std::string& out) {
+  std::vector<exp::ExpertCheck> checks;
+  for (const std::string& dir : dirs) checks.push_back(exp::CheckExpert(dir));
+  const std::string md = exp::ExpertTableMarkdown(checks);
+  std::printf("%s", md.c_str());
+  if (!out.empty()) {
+    WriteFileAtomic(out, md);
+    std::printf("\nwrote %s\n", out.c_str());
+  }
+  int failing = 0;
+  for (const exp::ExpertCheck& c : checks) failing += c.passes ? 0 : 1;
+  if (failing > 0) {
+    std::printf("%d of %zu experts do not pass the expert rule\n", failing, checks.size());
+    std::exit(1);
+  }
 }
 
 // `thor compare-forms A B`: which oracle form the task's figure uses, from its sweeps with both.
@@ -256,6 +282,16 @@ void AddExperimentCommands(CLI::App& app) {
   CLI::App* claims = app.add_subcommand("claims", "Decide the paper's claims on one or more sweeps (e.g. one figure at several seed offsets)");
   claims->add_option("dirs", *claim_dirs, "sweep directories or `thor reproduce` output directories")->required();
   claims->callback([claim_dirs] { RunClaims(*claim_dirs); });
+
+  auto expert_dirs = std::make_shared<std::vector<std::string>>();
+  auto expert_out = std::make_shared<std::string>();
+  CLI::App* experts = app.add_subcommand(
+      "experts", "Check the expert rule on figures' results: plateaued, and at least as good as the baseline");
+  experts->add_option("dirs", *expert_dirs, "`thor reproduce` output directories (e.g. docs/results/fig2d)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  experts->add_option("--out", *expert_out, "also write the table (Markdown) here");
+  experts->callback([expert_dirs, expert_out] { RunExperts(*expert_dirs, *expert_out); });
 
   auto form_dirs = std::make_shared<std::vector<std::string>>();
   auto form_json = std::make_shared<std::string>();

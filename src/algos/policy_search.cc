@@ -571,6 +571,14 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
       break;
     }
     if (c.stop_early && stats.ep_reward_mean >= c.stop_reward) break;
+    if (options.should_stop && it + 1 < c.iterations) {
+      std::string stop = lead && options.should_stop(result.curve) ? "1" : "0";
+      comm.Broadcast(&stop);
+      if (stop == "1") {
+        result.stopped_at = it + 1;
+        break;
+      }
+    }
     // the whole state after this iteration, written atomically after its row
     if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
       SaveRunState(run_dir->File("state.json"), search, it + 1, stats.wall_s, logger->offsets(), options.oracle_checksum);
@@ -589,6 +597,7 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
                   {"last10_ep_reward_mean", last10},
                   {"wall_s", result.wall_s}};
   if (result.resumed_at >= 0) summary["resumed_at"] = result.resumed_at;
+  if (result.stopped_at >= 0) summary["stopped_at"] = result.stopped_at;
   run_dir->Finish(summary, result.diverged ? "diverged" : "complete");
   std::error_code ec;
   std::filesystem::remove(run_dir->File("state.json"), ec);  // a finished run has nothing to resume

@@ -2,6 +2,7 @@ target_sources(thor PRIVATE
   claims.cc
   curves.cc
   experiment_config.cc
+  expert_check.cc
   expert_rollout.cc
   form_decision.cc
   iteration_cost.cc
@@ -11,6 +12,7 @@ target_sources(thor PRIVATE
   sweep_comparison.cc
   sweep_status.cc
   sweep_oracle_check.cc
+  plateau.cc
   plot.cc
   sweep.cc
 )

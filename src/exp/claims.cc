@@ -1,5 +1,6 @@
 #include "thor/exp/claims.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "thor/core/error.h"
@@ -12,6 +13,25 @@ std::string Describe(const GroupSummary& g, double mean, double std) {
   return Str(g.legend, " ", FormatFixed(mean, 2), " ± ", FormatFixed(std, 2), " (n = ", g.runs, ")");
 }
 
+// Why a comparison of `g` with anything cannot rest on it ("" when it can).
+std::string FrozenWhy(const GroupSummary& g) {
+  if (g.frozen == 0) return "";
+  return Str(g.legend, " is frozen on ", g.frozen, " of ", g.runs, " seeds (its policy never changed: largest KL ",
+             FormatShort(g.largest_kl, 3), ", below ", FormatShort(kFrozenKl, 3), ")");
+}
+
+bool SameConstant(double mean_a, double std_a, double mean_b, double std_b) {
+  const double scale = std::max({1.0, std::abs(mean_a), std::abs(mean_b)});
+  return std_a <= 1e-12 * scale && std_b <= 1e-12 * scale && std::abs(mean_a - mean_b) <= 1e-12 * scale;
+}
+
+void MarkUndecided(Claim* c, std::string why) {
+  c->decided = false;
+  c->holds = false;
+  c->significant = false;
+  c->undecided_why = std::move(why);
+}
+
 // The claim that `a`'s area (or final reward) exceeds `b`'s.
 Claim Compare(std::string id, std::string statement, const GroupSummary* a, const GroupSummary* b, bool auc) {
   Claim c;
@@ -19,6 +39,7 @@ Claim Compare(std::string id, std::string statement, const GroupSummary* a, cons
   c.statement = std::move(statement);
   if (a == nullptr || b == nullptr || a->runs < 2 || b->runs < 2) return c;
   c.applicable = true;
+  c.decided = true;
   const double ma = auc ? a->auc_mean : a->final_mean, sa = auc ? a->auc_std : a->final_std;
   const double mb = auc ? b->auc_mean : b->final_mean, sb = auc ? b->auc_std : b->final_std;
   const double diff = ma - mb, se = DifferenceSe(sa, a->runs, sb, b->runs);
@@ -26,6 +47,10 @@ Claim Compare(std::string id, std::string statement, const GroupSummary* a, cons
   c.significant = std::isfinite(se) && std::abs(diff) > 2 * se;
   c.evidence = Str(auc ? "area under curve: " : "final reward: ", Describe(*a, ma, sa), " against ",
                    Describe(*b, mb, sb), "; difference ", FormatFixed(diff, 2), " ± ", FormatFixed(se, 2), " (SE)");
+  if (const std::string why = FrozenWhy(*a) + (a->frozen && b->frozen ? "; " : "") + FrozenWhy(*b); !why.empty())
+    MarkUndecided(&c, why);
+  else if (SameConstant(ma, sa, mb, sb))
+    MarkUndecided(&c, Str("both sides are ", FormatShort(ma, 4), " on every seed"));
   return c;
 }
 
@@ -50,7 +75,9 @@ bool EveryKFallsShort(const std::vector<GroupSummary>& groups, const GroupSummar
   for (const GroupSummary& g : groups) {
     if (!Truncated(g)) continue;
     const Claim auc = Compare("", "", &g, &trpo, true), fin = Compare("", "", &g, &aggrevated, false);
-    if (!(auc.significant && !auc.holds) && !(fin.significant && !fin.holds)) return false;
+    const bool auc_short = auc.decided && auc.significant && !auc.holds;
+    const bool fin_short = fin.decided && fin.significant && !fin.holds;
+    if (!auc_short && !fin_short) return false;
   }
   return true;
 }
@@ -96,12 +123,15 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
   one.statement = "one truncated k does both: larger area than TRPO-GAE and better final reward than AggreVaTeD";
   one.applicable = best_auc && trpo && aggrevated;
   if (one.applicable) {
+    one.decided = true;
     one.holds = both != nullptr;
     const GroupSummary& g = both ? *both : *best_auc;
     const Claim auc = Compare("", "", &g, trpo, true), fin = Compare("", "", &g, aggrevated, false);
     // it fails beyond seed noise only if every truncated k falls significantly short on one of the two
     one.significant = one.holds ? auc.significant && fin.significant : EveryKFallsShort(groups, *trpo, *aggrevated);
     one.evidence = Str(both ? "" : "no k does both; the best area: ", auc.evidence, "; ", fin.evidence);
+    if (!auc.decided || !fin.decided)
+      MarkUndecided(&one, Str(auc.undecided_why, !auc.decided && !fin.decided ? "; " : "", fin.undecided_why));
   }
   claims.push_back(one);
   claims.push_back(Compare("shaping_final_over_trpo", "shaping alone (THOR k = H) ends better than TRPO-GAE",
@@ -112,10 +142,16 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
   spread.statement = "truncated THOR (the k with the largest area) varies less over seeds than TRPO-GAE (std of the final reward)";
   spread.applicable = best_auc && trpo;
   if (spread.applicable) {
+    spread.decided = true;
     spread.holds = best_auc->final_std < trpo->final_std;
     spread.evidence = Str("std of the final reward: ", best_auc->legend, " ", FormatFixed(best_auc->final_std, 3),
                           " against ", trpo->legend, " ", FormatFixed(trpo->final_std, 3));
     // a ratio of variances: no SE reported; significance is not claimed
+    const std::string frozen = FrozenWhy(*best_auc) + (best_auc->frozen && trpo->frozen ? "; " : "") + FrozenWhy(*trpo);
+    if (!frozen.empty())
+      MarkUndecided(&spread, frozen);
+    else if (best_auc->final_std == 0 && trpo->final_std == 0)
+      MarkUndecided(&spread, "neither side varies over seeds");
   }
   claims.push_back(spread);
   claims.push_back(Compare("k_20_30_over_smaller_k",
@@ -128,6 +164,7 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
 
 std::string Verdict(const Claim& claim) {
   if (!claim.applicable) return "not applicable";
+  if (!claim.decided) return "cannot be decided";
   std::string v = claim.holds ? "holds" : "does not hold";
   if (claim.id != "truncation_lowers_spread") v += claim.significant ? " (significant)" : " (within seed noise)";
   return v;
@@ -139,6 +176,8 @@ Json ClaimsToJson(const std::vector<Claim>& claims) {
     out.push_back({{"id", c.id},
                    {"statement", c.statement},
                    {"applicable", c.applicable},
+                   {"decided", c.decided},
+                   {"undecided_why", c.undecided_why},
                    {"holds", c.holds},
                    {"significant", c.significant},
                    {"verdict", Verdict(c)},

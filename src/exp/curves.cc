@@ -36,6 +36,7 @@ Curve LoadCurve(const std::string& progress_csv) {
   if (reward_col < 0) throw Error(Str(progress_csv, ": no 'rollout/ep_reward_mean' (or 'ep_reward_mean') column"));
   const int last_k_col = FindColumn(header, {"rollout/shaped_reward_last_k_mean"});
   const int before_col = FindColumn(header, {"rollout/shaped_reward_before_last_k_mean"});
+  const int kl_col = FindColumn(header, {"train/kl", "kl"});
   Curve curve;
   int row = 1;
   while (std::getline(in, line)) {
@@ -48,6 +49,7 @@ Curve LoadCurve(const std::string& progress_csv) {
     curve.reward.push_back(std::strtod(cells[reward_col].c_str(), nullptr));
     if (last_k_col >= 0) curve.shaped_last_k.push_back(std::strtod(cells[last_k_col].c_str(), nullptr));
     if (before_col >= 0) curve.shaped_before_last_k.push_back(std::strtod(cells[before_col].c_str(), nullptr));
+    if (kl_col >= 0) curve.kl.push_back(std::strtod(cells[kl_col].c_str(), nullptr));
   }
   return curve;
 }
@@ -75,6 +77,18 @@ double AreaUnderCurve(const Curve& curve) {
   double sum = 0;
   for (double r : curve.reward) sum += r;
   return curve.reward.empty() ? std::nan("") : sum / static_cast<double>(curve.reward.size());
+}
+
+double LargestKl(const Curve& curve) {
+  double largest = std::nan("");
+  for (double kl : curve.kl)
+    if (std::isfinite(kl) && !(kl <= largest)) largest = kl;
+  return largest;
+}
+
+bool IsFrozen(const Curve& curve) {
+  const double largest = LargestKl(curve);
+  return std::isfinite(largest) && largest < kFrozenKl;
 }
 
 ShapedRewardMeans ShapedRewardOf(const GroupSummary& group) {
@@ -132,6 +146,12 @@ std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* miss
     for (const Curve& c : curves[g]) {
       s.finals.push_back(FinalReward(c));
       s.aucs.push_back(AreaUnderCurve(c));
+    }
+    s.largest_kl = std::nan("");
+    for (const Curve& c : curves[g]) {
+      if (IsFrozen(c)) ++s.frozen;
+      const double kl = LargestKl(c);
+      if (std::isfinite(kl) && !(kl <= s.largest_kl)) s.largest_kl = kl;
     }
     MeanStd(s.finals, &s.final_mean, &s.final_std);
     MeanStd(s.aucs, &s.auc_mean, &s.auc_std);

@@ -270,6 +270,30 @@ OracleErrorStats ErrorStats(const Eigen::Ref<const Vec>& oracle_values, const Ex
   s.mean_se /= count;
   s.oracle_mean /= count;
   s.expert_mean /= count;
+
+  // the Monte-Carlo noise: SE of the mean |error|, the max's bootstrap SE, and what is left of both
+  // once each state's own SE is allowed for
+  std::vector<double> abs_err;
+  double sq_dev = 0, se_sq = 0;
+  for (Index j : which) {
+    const double a = std::abs(oracle_values[j] - expert.mean[j]);
+    abs_err.push_back(a);
+    sq_dev += (a - s.mean_abs) * (a - s.mean_abs);
+    se_sq += expert.se[j] * expert.se[j];
+    s.max_abs_beyond_noise = std::max(s.max_abs_beyond_noise, a - 2 * expert.se[j]);
+  }
+  s.mean_abs_se = abs_err.size() > 1 ? std::sqrt(sq_dev / (count - 1) / count) : 0.0;
+  s.rmse_noise_corrected = std::sqrt(std::max(0.0, sq / count - se_sq / count));
+  Rng rng(DeriveSeed(0, "check/bootstrap_max"));
+  double sum = 0, sum_sq = 0;
+  for (int b = 0; b < kBootstrapDraws; ++b) {
+    double max_b = 0;
+    for (size_t i = 0; i < abs_err.size(); ++i) max_b = std::max(max_b, abs_err[rng.UniformInt(abs_err.size())]);
+    sum += max_b;
+    sum_sq += max_b * max_b;
+  }
+  const double boot_mean = sum / kBootstrapDraws;
+  s.max_abs_se = std::sqrt(std::max(0.0, (sum_sq - kBootstrapDraws * boot_mean * boot_mean) / (kBootstrapDraws - 1)));
   return s;
 }
 
@@ -342,7 +366,9 @@ Json StatsJson(const OracleErrorStats& s) {
   return Json{{"t_begin", s.t_begin},         {"t_end", s.t_end},         {"states", s.states},
               {"mean_abs_error", s.mean_abs}, {"max_abs_error", s.max_abs}, {"bias", s.bias},
               {"rmse", s.rmse},               {"mean_se", s.mean_se},     {"oracle_mean", s.oracle_mean},
-              {"expert_mean", s.expert_mean}};
+              {"expert_mean", s.expert_mean}, {"mean_abs_error_se", s.mean_abs_se},
+              {"max_abs_error_se", s.max_abs_se}, {"max_abs_error_beyond_noise", s.max_abs_beyond_noise},
+              {"rmse_noise_corrected", s.rmse_noise_corrected}};
 }
 
 template <class V>
@@ -504,6 +530,7 @@ std::string FormatOracleCheck(const OracleCheckReport& r) {
   out += "error = V^e_hat - V^e; SE = standard error of the Monte-Carlo V^e\n";
   out += Printf("  %-11s %6s %10s %10s %10s %10s %9s %12s %10s\n", "steps t", "states", "mean|err|", "max|err|", "bias",
                 "RMSE", "mean SE", "mean V^e_hat", "mean V^e");
+
   auto row = [&out](const std::string& name, const OracleErrorStats& s) {
     if (s.states == 0) {
       out += Printf("  %-11s %6d\n", name.c_str(), 0);
@@ -514,7 +541,19 @@ std::string FormatOracleCheck(const OracleCheckReport& r) {
   };
   row("all", r.comparison.overall);
   for (const OracleErrorStats& b : r.comparison.bins) row(Printf("[%d, %d)", b.t_begin, b.t_end), b);
-  out += "Theorem 2's bound 2 gamma^k eps / (1 - gamma^k):\n";
+  out += "the Monte-Carlo noise: SE of mean|err| over the states, bootstrap SE of max|err|, the largest |err| beyond "
+         "2 SE of its state's V^e, and the RMSE with the rollouts' variance taken out\n";
+  out += Printf("  %-11s %12s %12s %16s %14s\n", "steps t", "mean|err| SE", "max|err| SE", "max beyond noise",
+                "RMSE no noise");
+  auto noise = [&out](const std::string& name, const OracleErrorStats& s) {
+    if (s.states == 0) return;
+    out += Printf("  %-11s %12.3g %12.3g %16.4g %14.4g\n", name.c_str(), s.mean_abs_se, s.max_abs_se,
+                  s.max_abs_beyond_noise, s.rmse_noise_corrected);
+  };
+  noise("all", r.comparison.overall);
+  for (const OracleErrorStats& b : r.comparison.bins) noise(Printf("[%d, %d)", b.t_begin, b.t_end), b);
+  out += "Theorem 2's bound 2 gamma^k eps / (1 - gamma^k), eps taken as the error against the expert's V^e on these "
+         "states (a proxy: the theorem's eps is a uniform bound against V*):\n";
   out += Printf("  %6s %18s %18s\n", "k", "eps = mean|err|", "eps = max|err|");
   for (const BoundRow& b : r.comparison.bounds)
     out += Printf("  %6d %18.4g %18.4g\n", b.horizon_k, b.with_mean_abs, b.with_max_abs);

@@ -16,6 +16,7 @@
 #include "thor/core/format.h"
 #include "thor/core/run_dir.h"
 #include "thor/envs/registry.h"
+#include "thor/envs/return_range.h"
 #include "thor/data/demonstrations.h"
 #include "thor/exp/curves.h"
 #include "thor/exp/expert_rollout.h"
@@ -44,18 +45,46 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
   return c;
 }
 
+PlateauRule ExpertPlateauRule(const ExpertOptions& o) {
+  PlateauRule rule = o.plateau;
+  const algos::PolicySearchConfig c = algos::ResolveBuiltin(ExpertConfig(o));
+  const envs::ReturnRange range = envs::TaskReturnRange(envs::FindSpec(c.env), c.horizon, /*discount=*/1.0);
+  if (std::isfinite(range.hi[0])) rule.ceiling = range.hi[0];
+  return rule;
+}
+
 algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_line, const MessageSink& say) {
   const algos::PolicySearchConfig c = ExpertConfig(o);
+  PlateauRule rule;
+  if (o.until_plateau) {
+    rule = ExpertPlateauRule(o);
+    std::string error;
+    if (!rule.Validate(&error)) throw Error("expert: " + error);
+  }
   Say(say, Printf("expert: TRPO-GAE on %s (H %s), gamma %g, lambda %g, %d iterations of %d steps -> %s",
               c.env.c_str(), c.horizon ? std::to_string(c.horizon).c_str() : "default", c.discount,
               c.gae_lambda, c.iterations, c.timesteps_per_batch, o.out.c_str()));
   algos::RunOptions run;
   run.out_dir = o.out;
   run.command_line = command_line;
+  auto rewards_of = [](const std::vector<algos::IterationStats>& curve) {
+    std::vector<double> rewards;
+    for (const algos::IterationStats& s : curve) rewards.push_back(s.ep_reward_mean);
+    return rewards;
+  };
+  if (o.until_plateau)
+    run.should_stop = [rule, rewards_of](const std::vector<algos::IterationStats>& curve) {
+      // at least 2 whole windows before the rule may stop it, so that a slow start is not a plateau
+      return int(curve.size()) >= 2 * rule.window && CheckPlateau(rewards_of(curve), rule).plateaued;
+    };
   algos::RunResult r = algos::RunPolicySearch(c, run);
   if (!r.curve.empty())
     Say(say, Printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s",
                 r.curve.back().ep_reward_mean, r.curve.size(), r.wall_s, r.diverged ? " DIVERGED" : ""));
+  if (o.until_plateau && !r.curve.empty()) {
+    const PlateauCheck p = CheckPlateau(rewards_of(r.curve), rule);
+    Say(say, Str("expert: ", p.plateaued ? "plateaued" : "NOT plateaued at its cap of iterations", " (", p.why, ")"));
+  }
   return r;
 }
 
@@ -272,7 +301,12 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   eo.batch = recipe.expert_batch;
   eo.seed = recipe.expert_seed + uint64_t(attempt);
   eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
+  eo.until_plateau = recipe.expert_until_plateau;
+  eo.plateau.window = recipe.expert_plateau_window;
   a.expert_stamp = ExpertConfig(eo).ToJson();
+  // an expert that trains until it plateaus is another expert than one of a fixed length (the key is
+  // absent otherwise, so that the stamps of fixed-length experts stay as they were)
+  if (eo.until_plateau) a.expert_stamp["until_plateau"] = ExpertPlateauRule(eo).ToJson();
 
   // 2. demonstrations of the stochastic expert on the task itself, with its own rewards
   DemosOptions& d = a.demos;

@@ -187,19 +187,27 @@ std::string WriteReport(const std::string& sweep_dir) {
   md << ".\n\n";
   if (FileExists(sweep_dir + "/figure.png"))
     md << "![learning curves](figure.png)\n\nSolid: mean over seeds; dotted: mean + std.\n\n";
-  int diverged = 0;
-  for (const GroupSummary& s : groups) diverged += s.diverged;
-  md << "| configuration | seeds | final reward (mean ± std) | area under curve (mean ± std) |"
-     << (diverged > 0 ? " diverged |\n|---|---|---|---|---|\n" : "\n|---|---|---|---|\n");
+  int diverged = 0, frozen = 0;
   for (const GroupSummary& s : groups) {
-    const std::string extra = diverged > 0 ? Str(" ", s.diverged, " |") : "";
+    diverged += s.diverged;
+    frozen += s.frozen;
+  }
+  md << "| configuration | seeds | final reward (mean ± std) | area under curve (mean ± std) | largest KL step |"
+     << (frozen > 0 ? " frozen |" : "") << (diverged > 0 ? " diverged |" : "") << "\n|---|---|---|---|---|"
+     << (frozen > 0 ? "---|" : "") << (diverged > 0 ? "---|" : "") << "\n";
+  for (const GroupSummary& s : groups) {
+    const std::string extra = Str(frozen > 0 ? Str(" ", s.frozen, " |") : "", diverged > 0 ? Str(" ", s.diverged, " |") : "");
     if (s.runs == 0) {
-      md << "| " << s.legend << " | 0 | – | – |" << extra << "\n";
+      md << "| " << s.legend << " | 0 | – | – | – |" << extra << "\n";
       continue;
     }
     md << "| " << s.legend << " | " << s.runs << " | " << FormatFixed(s.final_mean, 2) << " ± " << FormatFixed(s.final_std, 2)
-       << " | " << FormatFixed(s.auc_mean, 2) << " ± " << FormatFixed(s.auc_std, 2) << " |" << extra << "\n";
+       << " | " << FormatFixed(s.auc_mean, 2) << " ± " << FormatFixed(s.auc_std, 2) << " | "
+       << (std::isfinite(s.largest_kl) ? FormatShort(s.largest_kl, 3) : "–") << " |" << extra << "\n";
   }
+  if (frozen > 0)
+    md << "\n" << frozen << " runs are frozen: their policy never changed (every KL step below "
+       << FormatShort(kFrozenKl, 3) << "), so their ending says nothing about their method; no claim rests on them.\n";
   if (diverged > 0)
     md << "\n" << diverged << " runs diverged (non-finite parameters, losses or rewards): they are counted in the last "
        << "column and left out of the means.\n";
@@ -208,10 +216,13 @@ std::string WriteReport(const std::string& sweep_dir) {
         "Rewards are the task's own, undiscounted.\n";
   const std::vector<Claim> claims = EvaluateClaims(groups);
   md << "\n## Claims\n\nEach claim of the paper that this sweep can decide, from the table above (SE: standard "
-        "error of the difference of the means over seeds; significant when the difference exceeds 2 SE).\n\n";
+        "error of the difference of the means over seeds; significant when the difference exceeds 2 SE). A "
+        "claim cannot be decided when a side it compares is frozen or both sides are the same constant on "
+        "every seed.\n\n";
   for (const Claim& c : claims) {
     if (!c.applicable) continue;
-    md << "- **" << Verdict(c) << "**: " << c.statement << ". " << c.evidence << ".\n";
+    md << "- **" << Verdict(c) << "**: " << c.statement << ". "
+       << (c.decided ? "" : Str("Because ", c.undecided_why, ". ")) << c.evidence << ".\n";
   }
   WriteFileAtomic(sweep_dir + "/claims.json", ClaimsToJson(claims).dump(2) + "\n");
   WriteCurvesCsv(sweep_dir, groups);

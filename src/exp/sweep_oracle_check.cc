@@ -13,6 +13,7 @@
 #include "thor/core/run_dir.h"
 #include "thor/exp/oracle_check.h"
 #include "thor/exp/sweep.h"
+#include "thor/tabular/k_step.h"
 
 namespace thor::exp {
 namespace {
@@ -84,6 +85,34 @@ std::string LearnersSentence(const std::vector<RunSpec>& plan, const Json& rows)
   return out + ".";
 }
 
+// " ± SE" from a check's statistics, "" for the files written before the key.
+std::string WithSe(const Json& stats, const char* key) {
+  return stats.contains(key) ? Str(" ± ", FormatShort(stats.at(key).get<double>(), 2)) : "";
+}
+
+// Theorem 2's bound with the largest error on the learners' states. The theorem's eps bounds the
+// oracle's error against V* uniformly; the check measures it against the expert's value V^e on sampled
+// states, so the sentence names what it puts in for eps.
+std::string TheoremBoundSentence(const Json& random_row, const Json* worst) {
+  std::vector<int> ks;
+  for (const Json& b : random_row.at("theorem2_bound")) ks.push_back(b.at("k").get<int>());
+  if (worst == nullptr || ks.empty()) return "";
+  const Json& o = worst->at("overall");
+  const double eps = o.at("max_abs_error").get<double>(), discount = worst->at("discount").get<double>();
+  std::string md = Str("\nTheorem 2's bound 2 gamma^k eps / (1 - gamma^k), with eps = ", FormatShort(eps, 4),
+                       WithSe(o, "max_abs_error_se"), " (bootstrap SE), the largest abs error on the learners' states (",
+                       worst->at("legend").get<std::string>(), " seed ", worst->at("seed").get<int>(), ")");
+  if (o.contains("max_abs_error_beyond_noise"))
+    md += Str("; ", FormatShort(o.at("max_abs_error_beyond_noise").get<double>(), 4),
+              " of it lies beyond 2 SE of its state's Monte-Carlo value");
+  md += ". This eps is the oracle's error against the expert's value V^e, not against V*: a proxy for the "
+        "theorem's uniform eps, measured where the learners went. ";
+  std::string bounds;
+  for (int k : ks)
+    bounds += Str(bounds.empty() ? "" : ", ", "k = ", k, ": ", FormatShort(tabular::StationaryBound(discount, k, eps), 3));
+  return md + bounds + ".\n";
+}
+
 }  // namespace
 
 bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_file, const std::string& expert_dir,
@@ -144,8 +173,15 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
         check.at("options").value("oracle_clip", false) ? ", clipped to the task's return range as the runs use it"
                                                        : "",
         ". ", LearnersSentence(plan, rows), " Step bins: ", bins, ".\n\n"
-        "| states from | seed | episode return | mean abs error | max abs error | bias | mean SE | "
-        "mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");
+        "| states from | seed | episode return | mean abs error (± SE) | max abs error (± bootstrap SE) | bias | "
+        "mean SE | mean abs error by t-bin | bias by t-bin |\n|---|---|---|---|---|---|---|---|---|\n");
+    // the largest error on any learner's states, which Theorem 2's bound takes (the random policy's
+    // states are not where a learner goes)
+    const Json* worst = nullptr;
+    for (const Json& r : rows)
+      if (r.contains("seed") && (worst == nullptr || r.at("overall").at("max_abs_error").get<double>() >
+                                                         worst->at("overall").at("max_abs_error").get<double>()))
+        worst = &r;
     // each learner's row against the run of its configuration and seed in the sweep now
     std::map<std::pair<std::string, int>, std::string> run_dirs;
     for (const RunSpec& run : plan) run_dirs[{run.label, run.seed}] = run.dir;
@@ -169,18 +205,12 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
       }
       md += Str("| ", r.at("legend").get<std::string>(), " | ", seed,
                 " | ", FormatFixed(r.at("episode_return_mean").get<double>(), 2), " | ",
-                FormatShort(o.at("mean_abs_error").get<double>(), 3), " | ",
-                FormatShort(o.at("max_abs_error").get<double>(), 3), " | ",
+                FormatShort(o.at("mean_abs_error").get<double>(), 3), WithSe(o, "mean_abs_error_se"), " | ",
+                FormatShort(o.at("max_abs_error").get<double>(), 3), WithSe(o, "max_abs_error_se"), " | ",
                 FormatShort(o.at("bias").get<double>(), 3), " | ", FormatShort(o.at("mean_se").get<double>(), 2),
                 " | ", Bins(r, "mean_abs_error", 3), " | ", Bins(r, "bias", 3), " |\n");
     }
-    md += "\nTheorem 2's bound 2 gamma^k eps / (1 - gamma^k) with eps = the mean abs error on the random policy's "
-          "states: ";
-    std::string bounds;
-    for (const Json& b : first.at("theorem2_bound"))
-      bounds += Str(bounds.empty() ? "" : ", ", "k = ", b.at("k").get<int>(), ": ",
-                    FormatShort(b.at("eps_mean_abs").get<double>(), 3));
-    md += bounds + ".\n";
+    md += TheoremBoundSentence(first, worst);
     if (!earlier.empty())
       md += Str("\nRows marked * were checked on an earlier run of that configuration and seed than the sweep's (",
                 earlier, "). The check runs again only where the expert's policy.bin is.\n");

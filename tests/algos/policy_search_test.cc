@@ -323,6 +323,35 @@ TEST(PolicySearchTest, NonFiniteRewardsStopTheRunMarkedDiverged) {
   EXPECT_FALSE(FileExists(options.out_dir + "/state.json"));
 }
 
+// A run that should_stop ends ends there, finished, with the iteration in its summary; the callback
+// sees the curve so far, and the rows before the stop are the uninterrupted run's.
+TEST(PolicySearchTest, ShouldStopEndsTheRunFinished) {
+  PolicySearchConfig c = SmallConfig();
+  c.iterations = 5;
+  std::vector<size_t> seen;
+  RunOptions options;
+  options.out_dir = testing::MakeTempDir("thor_ps_stop_") + "/run";
+  options.should_stop = [&seen](const std::vector<IterationStats>& curve) {
+    seen.push_back(curve.size());
+    return curve.size() == 2;
+  };
+  const RunResult r = RunPolicySearch(c, BuiltinEnvFactory(c), nullptr, options);
+  EXPECT_EQ(r.curve.size(), 2u);
+  EXPECT_EQ(r.stopped_at, 2);
+  EXPECT_EQ(seen, (std::vector<size_t>{1, 2}));
+  const Json summary = ReadJsonFile(options.out_dir + "/summary.json");
+  EXPECT_EQ(summary["status"], "complete");
+  EXPECT_EQ(summary["iterations"], 2);
+  EXPECT_EQ(summary["stopped_at"], 2);
+  EXPECT_TRUE(RunDir::IsFinished(options.out_dir));
+  EXPECT_FALSE(FileExists(options.out_dir + "/state.json"));
+  PolicySearchConfig two = c;
+  two.iterations = 2;
+  EXPECT_EQ(ProgressWithoutTime(options.out_dir), ProgressWithoutTime(RunSearch(two, "two")));
+  // a run that is never told to stop has no stopped_at
+  EXPECT_FALSE(ReadJsonFile(RunSearch(two, "plain") + "/summary.json").contains("stopped_at"));
+}
+
 TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   PolicySearchConfig c;
   c.policy_hidden = {32, 32};

@@ -1,5 +1,6 @@
 #include "thor/exp/claims.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -150,6 +151,53 @@ TEST(ClaimsTest, KOfTwentyToThirtyPercentIsNotApplicableToFigureOne) {
   groups.push_back(Group("THOR k=40", true, 40, 50.0, 1.0, 0.0, 1.0));  // 0.2 H: now it applies
   groups.back().horizon = 200;
   EXPECT_TRUE(Find(EvaluateClaims(groups), "k_20_30_over_smaller_k").applicable);
+}
+
+// A baseline that never moved decides nothing against it: the claims comparing with TRPO-GAE cannot
+// be decided (not "hold"), while the claims that leave it out are decided as before.
+TEST(ClaimsTest, AFrozenSideDecidesNothing) {
+  std::vector<GroupSummary> groups = {
+      Group("AggreVaTeD", true, 1, /*final=*/0.1, 0.1, /*auc=*/0.1, 0.1),
+      Group("THOR k=5", true, 5, 0.9, 0.1, 0.6, 0.1),
+      Group("THOR k=H", true, 10, 0.8, 0.1, 0.5, 0.1),
+      Group("TRPO-GAE", false, 10, 0.0, 0.0, 0.0, 0.0),
+  };
+  groups[3].frozen = 3;
+  groups[3].largest_kl = 1.2e-16;
+  const std::vector<Claim> claims = EvaluateClaims(groups);
+  for (const char* id : {"truncated_auc_over_trpo", "one_k_does_both", "shaping_final_over_trpo",
+                         "truncation_lowers_spread"}) {
+    const Claim& c = Find(claims, id);
+    EXPECT_TRUE(c.applicable) << id;
+    EXPECT_FALSE(c.decided) << id;
+    EXPECT_FALSE(c.holds) << id;
+    EXPECT_EQ(Verdict(c), "cannot be decided") << id;
+    EXPECT_THAT(c.undecided_why, ::testing::HasSubstr("TRPO-GAE is frozen on 3 of 3 seeds")) << id;
+  }
+  const Claim& fin = Find(claims, "truncated_final_over_aggrevated");
+  EXPECT_TRUE(fin.decided);
+  EXPECT_EQ(Verdict(fin), "holds (significant)");  // 0.9 - 0.1 = 0.8 > 2 SE of 0.1
+  groups[3].frozen = 0;  // the same numbers from a baseline that moved are a loss, and decided
+  EXPECT_EQ(Verdict(Find(EvaluateClaims(groups), "truncated_auc_over_trpo")), "holds (significant)");
+}
+
+// Two sides that are the same constant on every seed cannot be told apart: neither holds nor fails.
+TEST(ClaimsTest, TheSameConstantOnBothSidesDecidesNothing) {
+  const std::vector<GroupSummary> groups = {
+      Group("AggreVaTeD", true, 1, 0.0, 0.0, 0.0, 0.0), Group("THOR k=5", true, 5, 0.0, 0.0, 0.0, 0.0),
+      Group("THOR k=H", true, 10, 0.0, 0.0, 0.0, 0.0), Group("TRPO-GAE", false, 10, 0.0, 0.0, 0.0, 0.0)};
+  const std::vector<Claim> claims = EvaluateClaims(groups);
+  for (const Claim& c : claims) {
+    if (!c.applicable) continue;
+    EXPECT_EQ(Verdict(c), "cannot be decided") << c.id;
+    EXPECT_FALSE(c.undecided_why.empty()) << c.id;
+  }
+  EXPECT_EQ(Find(claims, "truncated_auc_over_trpo").undecided_why, "both sides are 0 on every seed");
+  EXPECT_EQ(Find(claims, "truncation_lowers_spread").undecided_why, "neither side varies over seeds");
+  // one side constant and the other not: decided
+  std::vector<GroupSummary> moved = groups;
+  moved[1] = Group("THOR k=5", true, 5, 0.5, 0.1, 0.4, 0.1);
+  EXPECT_EQ(Verdict(Find(EvaluateClaims(moved), "truncated_auc_over_trpo")), "holds (significant)");
 }
 
 TEST(ClaimsTest, JsonCarriesTheVerdicts) {

@@ -10,6 +10,7 @@
 #include "exp/sweep_fixture.h"
 #include "testing/run_cli.h"
 #include "thor/core/file_io.h"
+#include "thor/core/logger.h"
 #include "thor/exp/plot.h"
 #include "thor/exp/sweep.h"
 
@@ -77,8 +78,37 @@ TEST(CurvesTest, DivergedRunsAreCountedNotAveraged) {
   EXPECT_EQ(groups[1].diverged, 0);
   EXPECT_EQ(groups[0].mean, (std::vector<double>{2, 3, 4}));  // as without the diverged run
   const std::string report = ReadFile(WriteReport(dir));
-  EXPECT_THAT(report, ::testing::HasSubstr("| G0 | 2 | 3.00 ± 1.00 | 3.00 ± 1.00 | 1 |"));
+  EXPECT_THAT(report, ::testing::HasSubstr("| G0 | 2 | 3.00 ± 1.00 | 3.00 ± 1.00 | – | 1 |"));
   EXPECT_THAT(report, ::testing::HasSubstr("1 runs diverged"));
+  std::filesystem::remove_all(dir);
+}
+
+// A run whose every KL step is below kFrozenKl never moved: its configuration counts it as frozen, and
+// the report flags it with the largest KL of the configuration's runs.
+TEST(CurvesTest, FrozenRunsAreCountedAndFlagged) {
+  const std::string dir = MakeSweep();
+  Json plan = ReadJsonFile(dir + "/sweep.json");
+  for (int seed = 0; seed < 2; ++seed) {
+    const std::string run_dir = Str(dir, "/runs/g1_s", seed);
+    // g1's seed 0 ends at 0 with steps of at most 1.2e-16 (a frozen policy); seed 1 moves once
+    const char* kl = seed == 0 ? "1e-18,1.2e-16,3e-17" : "1e-18,0.01,nan";
+    std::string csv = "time/iteration,rollout/ep_reward_mean,train/kl\n";
+    const std::vector<std::string> kls = SplitCsvLine(kl);
+    for (int i = 0; i < 3; ++i) csv += Str(i, ",", seed == 0 ? 0 : 2 * i, ",", kls[i], "\n");
+    WriteFileAtomic(run_dir + "/progress.csv", csv);
+  }
+  const std::vector<GroupSummary> groups = SummarizeSweep(dir);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].frozen, 0);
+  EXPECT_TRUE(std::isnan(groups[0].largest_kl));  // no train/kl column
+  EXPECT_EQ(groups[1].frozen, 1);
+  EXPECT_DOUBLE_EQ(groups[1].largest_kl, 0.01);
+  EXPECT_TRUE(IsFrozen(groups[1].curves[0]));
+  EXPECT_FALSE(IsFrozen(groups[1].curves[1]));
+  EXPECT_DOUBLE_EQ(LargestKl(groups[1].curves[0]), 1.2e-16);
+  const std::string report = ReadFile(WriteReport(dir));
+  EXPECT_THAT(report, ::testing::HasSubstr("| G1 | 2 | 1.00 ± 1.00 | 1.00 ± 1.00 | 0.01 | 1 |"));
+  EXPECT_THAT(report, ::testing::HasSubstr("1 runs are frozen"));
   std::filesystem::remove_all(dir);
 }
 

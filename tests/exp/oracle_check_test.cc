@@ -161,6 +161,19 @@ TEST(OracleCheckTest, ComparisonAgainstHandValues) {
   EXPECT_DOUBLE_EQ(c.bounds[0].with_max_abs, 6.0);
   EXPECT_DOUBLE_EQ(c.bounds[1].with_mean_abs, 4.0 / 3.0);
   EXPECT_DOUBLE_EQ(c.bounds[1].with_max_abs, 2.0);
+  // the noise: |errors| 1 and 3 have a sample std of sqrt(2), so the mean's SE is 1; the max of two
+  // draws from {1, 3} is 1 with probability 1/4, a std of sqrt(0.75); both |errors| are within 2 SE
+  // of their states' V^e (1 - 2 * 0.5, 3 - 2 * 1.5); 5 - (0.25 + 2.25) / 2 is the noise-free MSE
+  EXPECT_DOUBLE_EQ(c.overall.mean_abs_se, 1.0);
+  EXPECT_NEAR(c.overall.max_abs_se, std::sqrt(0.75), 0.05);
+  EXPECT_DOUBLE_EQ(c.overall.max_abs_beyond_noise, 0.0);
+  EXPECT_DOUBLE_EQ(c.overall.rmse_noise_corrected, std::sqrt(3.75));
+  EXPECT_DOUBLE_EQ(c.bins[0].max_abs_se, 0.0);  // one state: every draw is it
+  ExpertValues precise = expert;
+  precise.se = (Vec(2) << 0.1, 0.5).finished();
+  const OracleComparison p = CompareOracle((Vec(2) << -9.0, -7.0).finished(), precise, t, 10, 0.5, 2, {1});
+  EXPECT_DOUBLE_EQ(p.overall.max_abs_beyond_noise, 2.0);  // 3 - 2 * 0.5
+  EXPECT_DOUBLE_EQ(p.overall.rmse_noise_corrected, std::sqrt(5.0 - 0.13));
   // an empty bin is reported empty
   const OracleComparison e = CompareOracle((Vec(2) << -9.0, -7.0).finished(), expert, t, 10, 0.5, /*bins=*/5, {});
   EXPECT_EQ(e.bins[1].states, 0);

@@ -17,6 +17,7 @@ using ::testing::Not;
 // One row of oracle_check.json as CheckOracleOnSweep writes it (one step bin).
 Json CheckRow(const std::string& source, const std::string& legend, int seed) {
   Json row = {{"source", source}, {"legend", legend}, {"episode_return_mean", -80.0}, {"oracle_form", "stationary"},
+              {"discount", 0.5},
               {"overall", {{"mean_abs_error", 1.5}, {"max_abs_error", 4.0}, {"bias", 0.5}, {"mean_se", 0.25}}},
               {"bins", {{{"t_begin", 0}, {"t_end", 20}, {"states", 10}, {"mean_abs_error", 1.5}, {"bias", 0.5}}}},
               {"theorem2_bound", {{{"k", 10}, {"eps_mean_abs", 7.0}}}}};
@@ -95,6 +96,24 @@ TEST(SweepOracleCheckTest, NamesTheConfigurationsCheckedOnALaterSeedOrNotAtAll) 
                               "its policy, on the machine that ran the check; a later seed than the sweep's first for "
                               "thor_k5 (seed 3); none for trpo, which the table leaves out. Step bins: [0, 20)."));
   EXPECT_THAT(some, Not(HasSubstr("thor_k2 (seed")));
+}
+
+// The bound takes the largest error on any learner's states (not the random policy's), with its
+// bootstrap SE when the file has it, and names eps for what it is: the error against V^e.
+TEST(SweepOracleCheckTest, TheBoundTakesTheLargestErrorOnTheLearnersStates) {
+  Json small = CheckRow("thor_k2", "THOR k=2", 0), large = CheckRow("thor_k5", "THOR k=5", 0);
+  large["overall"]["max_abs_error"] = 9.0;
+  large["overall"]["max_abs_error_se"] = 1.5;
+  large["overall"]["mean_abs_error_se"] = 0.5;
+  large["overall"]["max_abs_error_beyond_noise"] = 8.5;
+  const std::string md = OracleCheckSection(MakeCheckedSweep(Json::array({small, large})));
+  // 2 gamma^k eps / (1 - gamma^k) at gamma 0.5, k = 10: 2 * 9 / 1023
+  EXPECT_THAT(md, HasSubstr("with eps = 9 ± 1.5 (bootstrap SE), the largest abs error on the learners' states "
+                            "(THOR k=5 seed 0); 8.5 of it lies beyond 2 SE of its state's Monte-Carlo value."));
+  EXPECT_THAT(md, HasSubstr("not against V*"));
+  EXPECT_THAT(md, HasSubstr(Str("k = 10: ", FormatShort(2 * 9.0 / 1023, 3), ".")));
+  EXPECT_THAT(md, HasSubstr("| THOR k=5 | 0 † | -80.00 | 1.5 ± 0.5 | 9 ± 1.5 |"));
+  EXPECT_THAT(md, HasSubstr("| THOR k=2 | 0 † | -80.00 | 1.5 | 4 |"));  // a file without the SEs
 }
 
 }  // namespace

@@ -305,6 +305,10 @@ struct RunOptions {
   std::string command_line;  // recorded in config.json
   // Called after each iteration's row is written (the CLI draws its progress line with it).
   std::function<void(const IterationStats&)> on_iteration;
+  // Called after each iteration with the run's curve so far (a resumed run's earlier iterations
+  // included): true ends the run there, finished, with "stopped_at" in its summary (an expert trained
+  // until its curve plateaus). Under ranks rank 0 decides and the others follow.
+  std::function<bool(const std::vector<IterationStats>& curve)> should_stop;
   // Called once when the run directory holds an unfinished run of the same config and the run
   // continues from its state.json at `iteration` (0-based, the next one to run).
   std::function<void(int iteration)> on_resume;
@@ -322,6 +326,7 @@ struct RunResult {
   std::vector<IterationStats> curve;  // every iteration, those before a resumption included (on the
                                       // other ranks than 0: this process's iterations only)
   int resumed_at = -1;                // the iteration the run resumed at (-1: started afresh)
+  int stopped_at = -1;                // iterations run when should_stop ended it early (-1: it did not)
   bool diverged = false;
   double wall_s = 0;
 };

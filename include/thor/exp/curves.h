@@ -16,9 +16,20 @@ struct Curve {
   // the shaped reward's mean in the last k steps before the time limit and before them (empty for
   // runs written before those columns; NaN in an iteration without such steps)
   std::vector<double> shaped_last_k, shaped_before_last_k;
+  std::vector<double> kl;  // train/kl of each iteration's step (empty for runs without the column)
 };
 
-// Reads the iteration and ep_reward_mean columns of a progress.csv; errors name file and column.
+// A policy whose largest KL step stays below this never moved: its advantages were all zero (or its
+// every step rejected), so what it ends at says nothing about its method.
+constexpr double kFrozenKl = 1e-12;
+
+// Whether `curve`'s policy never changed (every finite train/kl below kFrozenKl; false without the column).
+bool IsFrozen(const Curve& curve);
+// The largest finite train/kl of `curve` (NaN without the column).
+double LargestKl(const Curve& curve);
+
+// Reads the iteration, ep_reward_mean (and, when present, the shaped-reward and train/kl) columns of a
+// progress.csv; errors name file and column.
 Curve LoadCurve(const std::string& progress_csv);
 
 // Mean of the finite values (NaN when there is none).
@@ -37,6 +48,8 @@ struct GroupSummary {
   int horizon = 0;                // resolved H
   int runs = 0;                   // finished runs found (diverged ones not counted)
   int diverged = 0;               // runs that stopped on non-finite numbers: counted, not averaged
+  int frozen = 0;                 // finished runs whose policy never changed (IsFrozen)
+  double largest_kl = 0;          // the largest train/kl of any of its runs (NaN without the column)
   std::vector<double> mean, std;  // per iteration, over the runs (population std)
   double final_mean = 0, final_std = 0;
   double auc_mean = 0, auc_std = 0;

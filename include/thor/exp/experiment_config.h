@@ -25,6 +25,9 @@ struct OracleRecipe {
   int expert_batch = 10000;    // steps per expert iteration
   double expert_discount = 0.99;
   double expert_lambda = 1.0;
+  bool expert_until_plateau = false;  // train until the curve plateaus (exp/plateau.h), the
+                                      // iterations above the cap
+  int expert_plateau_window = 50;     // the plateau rule's window of iterations
   int demo_steps = 25000;      // at least this many demonstration steps
   algos::OracleFitMethod method = algos::OracleFitMethod::kTdSchedule;  // td-schedule | td0 | mc
   bool time_input = true;      // V^e(s, t) (spec §1) or V^e(s); a config that does not state it gets the
@@ -40,6 +43,8 @@ struct OracleRecipe {
     field("expert_batch", r.expert_batch, AtLeast(1));
     field("expert_discount", r.expert_discount, InRange(0, 1));
     field("expert_lambda", r.expert_lambda, InRange(0, 1));
+    field("expert_until_plateau", r.expert_until_plateau);
+    field("expert_plateau_window", r.expert_plateau_window, AtLeast(2));
     field("demo_steps", r.demo_steps, AtLeast(1));
     field("method", r.method);
     field("time_input", r.time_input);

@@ -14,7 +14,8 @@
 //      standard error per state is the rollouts' sample std / sqrt(rollouts);
 //   3. compares the oracle's V^e_hat(s, t) (or V^e_hat(s) for a stationary oracle): mean and max
 //      |error|, bias (mean signed error), RMSE and the mean standard error, overall and by step-index
-//      bin, and Theorem 2's bound 2 gamma^k eps / (1 - gamma^k) with eps the mean and the max |error|.
+//      bin, with the standard errors that the Monte-Carlo noise calls for (OracleErrorStats), and
+//      Theorem 2's bound 2 gamma^k eps / (1 - gamma^k) with eps the mean and the max |error|.
 // Rewards, as everywhere: V^e is a reward-to-go (the paper's cost is -reward); error = V^e_hat - V^e.
 //
 // Seeds (all from `seed`): the sampling episodes' resets DeriveSeed(seed, "check/sample_reset"), their
@@ -93,9 +94,23 @@ struct OracleErrorStats {
   double mean_se = 0;    // mean standard error of the Monte-Carlo values
   double oracle_mean = 0;  // mean V^e_hat
   double expert_mean = 0;  // mean Monte-Carlo V^e
+  // The Monte-Carlo values carry noise of their own, which |error| takes in: a state's |error| is
+  // biased upward by it, and the max over states most of all. These say how far the figures above
+  // can be trusted.
+  double mean_abs_se = 0;     // standard error of mean_abs over the states (sample std / sqrt(n))
+  double max_abs_se = 0;      // bootstrap standard error of max_abs (states resampled, kBootstrapDraws)
+  double max_abs_beyond_noise = 0;  // max over states of |error| - 2 SE of that state's V^e, at least 0:
+                                    // the largest error that the rollouts' noise cannot explain
+  double rmse_noise_corrected = 0;  // sqrt(max(0, mean error^2 - mean SE^2)): the noise's share taken
+                                    // out of the mean squared error (an unbiased correction)
 };
 
-// Theorem 2's bound 2 gamma^k eps / (1 - gamma^k) (tabular::StationaryBound) for one k.
+// Bootstrap draws of the max |error|'s standard error (fixed seed: the check's numbers repeat).
+constexpr int kBootstrapDraws = 1000;
+
+// Theorem 2's bound 2 gamma^k eps / (1 - gamma^k) (tabular::StationaryBound) for one k. The theorem's
+// eps bounds |V^e_hat - V*| uniformly; the check measures the error against the expert's value V^e on
+// the sampled states, so these rows put a proxy for eps into the bound, not eps itself.
 struct BoundRow {
   int horizon_k = 0;
   double with_mean_abs = 0;  // eps = the mean |error|

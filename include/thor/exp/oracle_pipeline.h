@@ -19,6 +19,7 @@
 #include "thor/data/minari.h"
 #include "thor/envs/env.h"
 #include "thor/exp/experiment_config.h"
+#include "thor/exp/plateau.h"
 #include "thor/exp/sweep.h"
 
 namespace thor::exp {
@@ -31,6 +32,8 @@ struct ExpertOptions {
   int batch = 5000;
   uint64_t seed = 0;
   std::vector<std::string> set;
+  bool until_plateau = false;  // stop once the curve plateaus by `plateau` (`iterations` the cap)
+  PlateauRule plateau;         // its ceiling: the task's largest return, when TrainExpert finds one
 };
 
 struct DemosOptions {
@@ -56,6 +59,10 @@ struct OracleOptions {
 
 // The policy-search config of an expert run (TRPO-GAE, the authors' expert settings).
 algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o);
+// The expert's plateau rule with the ceiling of its task (the largest undiscounted return at its H).
+PlateauRule ExpertPlateauRule(const ExpertOptions& o);
+// Trains the expert; with until_plateau it stops at the first iteration where ExpertPlateauRule holds
+// (its summary's "stopped_at") or at the cap, and says which.
 algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_line, const MessageSink& say);
 
 Json DemosStamp(const DemosOptions& o);
