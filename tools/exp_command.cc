@@ -69,6 +69,7 @@ struct ReproduceArgs {
   std::string method;         // "": the config's
   int seed_offset = 0;        // moves every seed (expert and runs)
   std::vector<std::string> set;
+  bool oracle_only = false;   // expert, demonstrations and oracle; no sweep
 };
 
 // `thor pipeline --task` names the paper's figure config of the task.
@@ -108,6 +109,12 @@ void RunReproduce(const ReproduceArgs& args) {
   run.say = SinkOf(comm);
   run.show_progress = comm.rank() == 0;
   run.comm = &comm;
+  if (args.oracle_only) {
+    if (comm.rank() != 0) return;  // the oracle is made on one rank
+    const std::string oracle = exp::PrepareOracle(config, run.dir + "/oracle", run.command_line, run.say);
+    std::printf("\noracle: %s\n", oracle.c_str());
+    return;
+  }
   const std::string sweep_dir = exp::RunExperiment(config, run);
   if (comm.rank() != 0) return;  // the figure and the report are written once
   const exp::FigurePaths paths = exp::PlotSweep(sweep_dir);
@@ -134,6 +141,8 @@ void AddReproduceOptions(CLI::App* app, ReproduceArgs* args) {
   app->add_option("--seed-offset", args->seed_offset, "add this to every seed: the expert's and the runs'")
       ->check(CLI::NonNegativeNumber);
   app->add_flag("--quick", args->quick, "the config's small version");
+  app->add_flag("--oracle-only", args->oracle_only,
+                "make the expert, its demonstrations and the oracle (resumably), then stop before the sweep");
 }
 
 // `thor claims DIR...`: the paper's claims decided on each sweep, and how many sweeps each holds on.

@@ -35,6 +35,28 @@ Json TinyConfig() {
           {"oracle", {{"expert_iterations", 2}, {"expert_batch", 300}, {"demo_steps", 300}}}};
 }
 
+// --oracle-only makes the expert, its demonstrations and the oracle, and no sweep; the whole chain
+// after it reuses all three.
+TEST(ReproduceCliTest, OracleOnlyStopsBeforeTheSweep) {
+  const std::string dir = testing::MakeTempDir("thor_repro_oracle_");
+  Json config = TinyConfig();
+  config["oracle"]["expert_until_plateau"] = true;  // 2 iterations: the cap comes first
+  WriteFileAtomic(dir + "/tiny.json", config.dump());
+  const testing::CliResult r = testing::RunCli("reproduce " + dir + "/tiny.json --oracle-only --out " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("expert: NOT plateaued at its cap of iterations (too short: 2 iterations"));
+  EXPECT_THAT(r.out, HasSubstr("oracle: " + dir + "/out/oracle/oracle.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/oracle/oracle.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/oracle/demos.h5"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/sweep"));
+  EXPECT_TRUE(ReadJsonFile(dir + "/out/oracle/expert.stamp.json").contains("until_plateau"));
+  const testing::CliResult whole = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out --jobs 2");
+  ASSERT_EQ(whole.exit_code, 0) << whole.out << whole.err;
+  EXPECT_THAT(whole.out, HasSubstr("reusing oracle"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/sweep/report.md"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   const std::string dir = testing::MakeTempDir("thor_repro_");
   WriteFileAtomic(dir + "/tiny.json", TinyConfig().dump());
