@@ -1,5 +1,5 @@
-# Checks that #include arrows between the project's modules point down only (../shared/STYLE.md,
-# "Dependencies point down only"):
+# Checks that #include arrows between the project's modules point down only, so that a
+# lower level never depends on a higher one (docs/architecture.md §1):
 #   core < {data, envs, nn, tabular} < algos < exp < {tools, python, examples, fuzz, bench}
 # An arrow from a module to a higher one, or between two different modules of the same level, fails
 # the check. Prints the module graph with the number of #include lines per arrow.

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The figures' long sweeps, resumable on any machine from what is committed under docs/results, all
 # from one pinned binary so that every panel comes from one commit whatever main has become.
-#   scripts/sweeps.sh decide FIG...    # both oracle forms at 10 seeds (issue 13): FIG and its alternative,
+#   scripts/sweeps.sh decide FIG...    # both oracle forms at 10 seeds (docs/method.md §8.3): FIG and its alternative,
 #                                      # configs/FIG-time.json or configs/FIG-stationary.json
 #   scripts/sweeps.sh final CONFIG...  # e.g. fig1d: the chosen form at 25 seeds
-#   scripts/sweeps.sh parity CONFIG... # its learners in float32 (issue 14), into CONFIG-float32,
+#   scripts/sweeps.sh parity CONFIG... # its learners in float32 (docs/reproducibility.md §3), into CONFIG-float32,
 #                                      # from the float64 sweep's expert
 # Environment: THOR_PIN (the pinned commit, default below), THOR_JOBS (runs at once, default 2),
 # THOR_SEEDS (overrides the mode's seeds), THOR_PIN_ISA (scripts/pinned_build.sh: avx2 on an AVX-512

@@ -1,5 +1,5 @@
 <!-- Hopper (Gymnasium Hopper-v4/v5), authored for THOR-cpp from the physical description in
-     shared/spec/envs.md section 8, in local coordinates: a planar one-legged robot (torso, thigh, leg, foot)
+     docs/tasks.md §9, in local coordinates: a planar one-legged robot (torso, thigh, leg, foot)
      on a floor plane. rootx/rootz/rooty give the torso its planar freedom; rootz has ref 1.25, so qpos[1]
      is the torso height. The thigh, leg and foot hinges turn about (0, -1, 0).
 

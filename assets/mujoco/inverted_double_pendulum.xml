@@ -1,5 +1,5 @@
 <!-- InvertedDoublePendulum (Gymnasium InvertedDoublePendulum-v4/v5), authored for THOR-cpp from the physical
-     description in shared/spec/envs.md section 6: a cart on a slider rail carrying two hinged poles, with a
+     description in docs/tasks.md §7: a cart on a slider rail carrying two hinged poles, with a
      "tip" site on top of the second pole. Note the tiny +x gravity component. Every geom has contype 0: no
      contacts. The custom frame_skip entry mirrors Gymnasium's file; the env ignores it (it uses 5). -->
 <mujoco model="inverted_double_pendulum">

@@ -1,5 +1,5 @@
 <!-- InvertedPendulum (Gymnasium InvertedPendulum-v4/v5), authored for THOR-cpp from the physical description
-     in shared/spec/envs.md section 5: a cart on a slider rail carrying a hinged pole. Every geom has contype 0,
+     in docs/tasks.md §6: a cart on a slider rail carrying a hinged pole. Every geom has contype 0,
      so no contacts are ever generated; the 0.001 tilt of the pole makes it fall without a push. -->
 <mujoco model="inverted_pendulum">
   <compiler angle="degree" inertiafromgeom="true"/>

@@ -1,5 +1,5 @@
 <!-- Swimmer (Gymnasium Swimmer-v4/v5), authored for THOR-cpp from the physical description in
-     shared/spec/envs.md section 7: three capsule segments in a viscous, dense fluid (MuJoCo's inertia-box
+     docs/tasks.md §8: three capsule segments in a viscous, dense fluid (MuJoCo's inertia-box
      fluid model, density 4000, viscosity 0.1), moving in the plane. The torso frame origin is the centre of
      the middle segment. No contacts: body geoms have contype = conaffinity = 0, the floor is visual only. -->
 <mujoco model="swimmer">

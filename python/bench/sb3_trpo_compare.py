@@ -1,4 +1,5 @@
-"""sb3-contrib's TRPO against THOR-cpp's, per training iteration on CartPole-v1 (issue 14).
+"""sb3-contrib's TRPO against THOR-cpp's, per training iteration on CartPole-v1
+(docs/benchmarks.md §3).
 
 Each side runs its library's default TRPO at the same batch (about 5000 steps, one env copy) and the
 same networks (tanh, hidden x hidden for policy and critic), on one thread. Repeats alternate the two

@@ -61,7 +61,7 @@ void EpisodeTargets(const data::Episode& episode, int horizon, const Eigen::Ref<
     return;
   }
   Vec v = values;
-  // the value after step H is 0 (spec §1), and so is the value after a finished path
+  // the value after step H is 0 (docs/method.md §1.2), and so is the value after a finished path
   for (Index j = 0; j <= T; ++j)
     if (episode.time_steps[j] >= horizon) v(j) = 0.0;
   if (episode.Finished(horizon)) v(T) = 0.0;

@@ -253,7 +253,7 @@ class PolicySearchImpl {
         ShapeRewards(batch.rewards.segment(s, L), path_values, config.discount, terms->shaped.segment(s, L));
       }
     }
-    // old critic b(s, t/H), 0 after the end of a path; k-step truncated GAE per path (spec §3)
+    // old critic b(s, t/H), 0 after the end of a path; k-step truncated GAE per path (docs/method.md §4)
     critic.Features(batch.obs, batch.time_steps, features);
     terms->values.resize(T);
     critic.Predict(*features, terms->values);

@@ -46,7 +46,7 @@ Space AcrobotObservationSpace() {
 }
 
 // Gymnasium's _dsdt: derivative of (theta1, theta2, dtheta1, dtheta2) under torque `a`, transcribed
-// term by term in Gymnasium's evaluation order (envs.md §3); `**2` of state values is libm pow.
+// term by term in Gymnasium's evaluation order (docs/tasks.md §4); `**2` of state values is libm pow.
 // `cos2`, `sin2` are cos(s[1]) and sin(s[1]).
 void Derivative(const double* s, double cos2, double sin2, double a, bool book, double* ds) {
   constexpr double m1 = Acrobot::kLinkMass1, m2 = Acrobot::kLinkMass2;

@@ -64,11 +64,11 @@ void AddClassicControl(Registry* r) {
                "-1 every step, 0 on the terminating step"));
   r->Add(acrobot, [acrobot] { return std::make_unique<Acrobot>(acrobot); });
 
-  // THOR spec §7: this project's sparse-reward CartPole (the paper's definition is unpublished)
+  // docs/tasks.md §10: this project's sparse-reward CartPole (the paper's definition is unpublished)
   EnvSpec sr_cartpole = Float32Observations(MakeSpec(
       "SR-CartPole", /*horizon=*/200, /*threshold=*/std::numeric_limits<double>::quiet_NaN(),
       /*reward_min=*/0.0, /*reward_max=*/1.0,
-      "THOR-cpp's definition (thor.md §7) on CartPole-v1 dynamics and failure test",
+      "THOR-cpp's definition (docs/tasks.md §10) on CartPole-v1 dynamics and failure test",
       "0 every step; +1 on the step that reaches H = 200 without the pole having fallen",
       /*dense_twin=*/"CartPole-v1"));
   sr_cartpole.reward_at_horizon_only = true;

@@ -49,7 +49,7 @@ StepResult CartPole::DoStep(const Eigen::Ref<const Vec>& action) {
   const int a = internal::DiscreteAction(action, 2);
   double x = state_[0], x_dot = state_[1], theta = state_[2], theta_dot = state_[3];
 
-  // accelerations (envs.md §1; products left to right as in Gymnasium, np.square(v) = v*v)
+  // accelerations (docs/tasks.md §2; products left to right as in Gymnasium, np.square(v) = v*v)
   const double force = a == 1 ? kForceMag : -kForceMag;
   const double costheta = std::cos(theta);
   const double sintheta = std::sin(theta);

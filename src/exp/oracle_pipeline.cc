@@ -32,7 +32,7 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
   c.env = o.env;
   c.horizon = o.horizon;
   c.algo = algos::Algo::kTrpo;
-  c.discount = 0.99;   // the authors' expert settings (spec §5)
+  c.discount = 0.99;   // the authors' expert settings (docs/method.md §10)
   c.gae_lambda = 1.0;
   // stated, so that an expert (and the oracle fitted from it) stays what it is whatever the learners'
   // default precision becomes
@@ -211,8 +211,8 @@ namespace {
 
 // A stamp recorded by an older binary, read with today's defaults for the config keys it predates (as
 // a sweep reads its runs' configs), so that a key added since, at its default, does not make a
-// committed figure's expert and oracle stale: 8594559's oracle_clip had `thor reproduce fig2a` train
-// Figure 2a's expert and oracle again on a fresh clone. The stamp file itself is left as recorded.
+// committed figure's expert and oracle stale: without it, adding oracle_clip made `thor reproduce fig2a`
+// train Figure 2a's expert and oracle again on a fresh clone. The stamp file itself is left as recorded.
 Json ExpertStampToday(const Json& recorded, const std::string& where) {
   return algos::PolicySearchConfig::FromJson(recorded, where).ToJson();
 }

@@ -93,7 +93,7 @@ FigurePaths PlotSweep(const std::string& sweep_dir) {
 namespace {
 
 // Where the shaped reward goes: its mean in the last k steps before the time limit against the steps
-// before them, per THOR configuration (the oracle's weak point at the horizon, issue 13).
+// before them, per THOR configuration (a stationary oracle cannot know that the value goes to 0 at H, docs/method.md §3).
 std::string ShapedRewardSection(const std::vector<GroupSummary>& groups) {
   std::ostringstream md;
   bool any = false;
@@ -229,7 +229,7 @@ std::string WriteReport(const std::string& sweep_dir) {
   }
   const std::string env = config.value("env", std::string());
   if (env.rfind("SR-", 0) == 0)
-    md << "\nSparse-reward task: this project's definition (spec thor.md §7): reward 0 on every step and +1 "
+    md << "\nSparse-reward task: this project's definition (docs/tasks.md §10): reward 0 on every step and +1 "
           "on the step that reaches H without failure, so an episode's return is its success.\n";
   md << ProvenanceSection(sweep_dir);
   const std::string path = sweep_dir + "/report.md";

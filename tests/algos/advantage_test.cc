@@ -10,7 +10,7 @@
 namespace thor::algos {
 namespace {
 
-// Straight from the definition of spec §3, O(T k): the reference the O(T) recursion must match.
+// Straight from the definition of docs/method.md §4.1, O(T k): the reference the O(T) recursion must match.
 void NaiveTruncatedAdvantage(const Vec& r, const Vec& b, const AdvantageConfig& c, Vec* adv, Vec* ret) {
   const Index T = r.size();
   adv->resize(T);

@@ -1,5 +1,5 @@
 // Integration tests of the one policy-search loop on CartPole-v1: determinism, independence of the
-// thread count, the THOR identities of spec §3 (k >= H with V^e = 0 is TRPO-GAE for both tails), an
+// thread count, the THOR identities of docs/method.md §4.4 (k >= H with V^e = 0 is TRPO-GAE for both tails), an
 // oracle actually changing the run, and the config's JSON round trip and validation.
 #include "thor/algos/policy_search.h"
 
@@ -93,9 +93,9 @@ TEST(PolicySearchTest, Float32NetworksAreDeterministicAndLearn) {
     RunOptions options;
     options.out_dir = testing::MakeTempDir("thor_ps_") + "/learn";
     const RunResult r = RunPolicySearch(l, BuiltinEnvFactory(l), nullptr, options);
-    // a random policy scores about 22; measured at seed 11 (after the critic fix of issue #12): 119 at
-    // iteration 4 for both precisions, then 313 (float64) and 362 (float32) at iteration 7; seeds 12-14
-    // give 131-147 and 340-452. An update that does not learn stays near 22, one that learns slowly (the
+    // a random policy scores about 22; measured at seed 11 (the critic with plain Glorot init and L2 on
+    // its biases): 119 at iteration 4 for both precisions, then 313 (float64) and 362 (float32) at
+    // iteration 7; seeds 12-14 give 131-147 and 340-452. An update that does not learn stays near 22, one that learns slowly (the
     // old bar was 80) fails the second check
     ASSERT_EQ(r.curve.size(), 8u);
     EXPECT_GT(r.curve[4].ep_reward_mean, 90.0) << EnumName(precision);
@@ -330,7 +330,7 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   const PolicySearchConfig back = PolicySearchConfig::FromJson(c.ToJson(), "t");
   EXPECT_EQ(back.ToJson(), c.ToJson());
   EXPECT_EQ(c.ToJson()["algo"], "trpo");  // enums travel by name
-  EXPECT_EQ(c.ToJson()["precision"], "float32");  // the default since the parity sweeps of issue 14
+  EXPECT_EQ(c.ToJson()["precision"], "float32");  // the default since float32 matched float64 on Figures 1a and 1b
   c.ApplyOverrides({"horizon_k=20", "tail=critic", "gae_lambda=1.0", "precision=float64"});
   EXPECT_EQ(c.horizon_k, 20);
   EXPECT_EQ(c.tail, Tail::kCritic);

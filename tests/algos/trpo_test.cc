@@ -101,7 +101,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, TrpoTest, ::testing::Values(nn::PolicyKind::kCat
 // Regression pin: the iteration-0 KL of a short fixed-seed CartPole run (TRPO-GAE, 600-step batch,
 // 16-16 networks, seed 11), read from its progress.csv. It moves with any change to the rollout, the
 // filter, the critic (its initial prediction enters iteration 0's advantages), CG or the line search.
-// Measured after the critic fix of issue #12 (plain Glorot init, L2 on the biases).
+// Measured with the critic's plain Glorot init and L2 on its biases (docs/method.md §5).
 TEST(TrpoRegressionTest, IterationZeroKlOfAShortFixedSeedRunIsPinned) {
   PolicySearchConfig config;
   config.env = "CartPole-v1";

@@ -1,4 +1,4 @@
-// Acrobot one-step checks worked out by hand from envs.md §3, and the libm square.
+// Acrobot one-step checks worked out by hand from docs/tasks.md §4, and the libm square.
 #include "thor/envs/acrobot.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// CartPole one-step physics against values worked out by hand from envs.md §1.
+// CartPole one-step physics against values worked out by hand from docs/tasks.md §2.
 #include "thor/envs/cartpole.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // LQR: a one-dimensional linear-quadratic regulator with a finite horizon, a toy task whose optimal
-// return is known exactly (STYLE.md, Tests). State x, action u (Box(1), unbounded: the dynamics take the
-// action as given), observation x.
+// return is known exactly, so a learning test can set its threshold from it. State x, action u (Box(1),
+// unbounded: the dynamics take the action as given), observation x.
 //   dynamics  x_{t+1} = a x_t + b u_t
 //   reward    r_t = -(q x_t^2 + r u_t^2)          (cost = -reward)
 //   start     x_0 ~ U(-init_range, init_range);   never terminates; time limit H; no terminal cost.

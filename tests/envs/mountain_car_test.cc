@@ -1,4 +1,4 @@
-// MountainCar one-step physics against values worked out by hand from envs.md §2.
+// MountainCar one-step physics against values worked out by hand from docs/tasks.md §3.
 #include "thor/envs/mountain_car.h"
 
 #include <gtest/gtest.h>

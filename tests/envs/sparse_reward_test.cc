@@ -1,4 +1,4 @@
-// SR-CartPole (thor.md §7): CartPole-v1 dynamics, horizon 200, reward +1 only on the step that
+// SR-CartPole (docs/tasks.md §10): CartPole-v1 dynamics, horizon 200, reward +1 only on the step that
 // reaches the horizon without failure.
 #include "thor/envs/sparse_reward.h"
 

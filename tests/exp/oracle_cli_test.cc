@@ -64,7 +64,7 @@ TEST_F(OracleCliTest, DemosThenOracle) {
 }
 
 TEST_F(OracleCliTest, RecordsOnAnotherTaskWithItsOwnRewards) {
-  // the expert of the dense twin recorded on the sparse task (spec §5)
+  // the expert of the dense twin recorded on the sparse task (docs/method.md §10)
   const testing::CliResult r = testing::RunCli("demos --expert " + dir_ + "/expert --env SR-CartPole --horizon 20 "
                                                "--steps 100 --out " + dir_ + "/sr.h5");
   ASSERT_EQ(r.exit_code, 0) << r.err;

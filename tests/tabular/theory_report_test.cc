@@ -100,7 +100,7 @@ TEST_F(TheoryReportTest, VerdictMatchesTheSweepsAndThePrintedCounts) {
   EXPECT_EQ(v.theorem2_violations, recount.theorem2_violations);
   EXPECT_EQ(v.ratio_lookahead_max, recount.ratio_lookahead_max);
   EXPECT_EQ(v.ratio_stationary_max, recount.ratio_stationary_max);
-  // the numbers `thor theory report` printed before the move (cb9ab65)
+  // the numbers `thor theory report` printed before its code moved into the library
   EXPECT_EQ(v.over_lookahead_bound, 0);
   EXPECT_EQ(v.lookahead_over_stationary_bound, 0);
   EXPECT_EQ(v.stationary_over_stationary_bound, 0);

@@ -1,4 +1,4 @@
-// The shared advantage math of THOR (spec thor.md §2-3), written once for every algorithm:
+// The shared advantage math of THOR (docs/method.md §3-4), written once for every algorithm:
 // TRPO-GAE is the k >= H, V^e = 0 limit and AggreVaTeD is k = 1 of the same functions.
 //
 // Paths are whole episodes s_0, a_0, r_0, ..., s_{T-1}, a_{T-1}, r_{T-1}, s_T with rewards (cost = -reward).
@@ -16,7 +16,7 @@
 
 namespace thor::algos {
 
-// How the last term of the k-step window is formed (spec §3).
+// How the last term of the k-step window is formed (docs/method.md §4.2).
 enum class Tail {
   kNone,    // r'_{t+m-1} - b_{t+m-1}: no bootstrap past the window (the paper's Q^{pi,k} - V^{pi,k})
   kCritic,  // the ordinary delta_{t+m-1}, bootstrapping from b(s_{t+m}) (the authors' code)
@@ -37,7 +37,7 @@ struct AdvantageConfig {
 void ShapeRewards(const Eigen::Ref<const Vec>& rewards, const Eigen::Ref<const Vec>& oracle_values,
                   double discount, Eigen::Ref<Vec> shaped);
 
-// Truncated GAE (paper eqs. 5, 12-14; spec §3) over one path, in O(T).
+// Truncated GAE (paper eqs. 5-6, 9, 11, 13; docs/method.md §4) over one path, in O(T).
 // `rewards` are the (shaped) rewards r'_0..r'_{T-1}; `values` the critic b at s_0..s_T (T + 1 entries,
 // from before this iteration's refit). With m_t = min(k, T - t) and delta_t = r'_t + gamma b_{t+1} - b_t:
 //   returns[t]    = G_t = sum_{i<m_t} gamma^i r'_{t+i}                (the critic's regression target)

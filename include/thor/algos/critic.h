@@ -1,4 +1,4 @@
-// The critic b(s, t) of TRPO-GAE and THOR (spec thor.md §4): an MLP on (filtered observation, t/H).
+// The critic b(s, t) of TRPO-GAE and THOR (docs/method.md §5): an MLP on (filtered observation, t/H).
 // Init: Glorot-uniform weights and zero biases, without the policy's output scaling (the reference
 // TRPO-GAE code scales only the policy's output layer; `output_scale` keeps the other choice as an option).
 // Fit: the target is mixed as 0.1 * new + 0.9 * the current prediction (`mix` = 0.1), the loss is the

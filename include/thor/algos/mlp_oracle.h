@@ -11,7 +11,7 @@
 
 namespace thor::algos {
 
-// V^e as a network on standardised (raw observation, t); 0 for t >= horizon (spec §1). Without the
+// V^e as a network on standardised (raw observation, t); 0 for t >= horizon (docs/method.md §1.2). Without the
 // time input (`time_input` false) the t feature is held at 0, so V^e is a function of the state alone,
 // the stationary V^e of the paper: the network keeps its obs_dim + 1 inputs, the last one unused.
 class MlpOracle final : public CostToGoOracle {

@@ -1,5 +1,5 @@
 // The oracle V^e(s, t): an estimate of the expert's reward-to-go from raw observation s at step t
-// (spec thor.md §2 and §6). Reward convention, as everywhere in THOR-cpp: V^e is a reward-to-go, the
+// (docs/method.md §3 and §8). Reward convention, as everywhere in THOR-cpp: V^e is a reward-to-go, the
 // paper's cost-to-go is -V^e. THOR shapes rewards with it (eq. 1); TRPO-GAE is the V^e = 0 limit.
 //
 // The oracle is fixed during policy search and sees RAW observations (never the policy's filtered

@@ -1,4 +1,4 @@
-// Training the oracle V^e from expert demonstrations by TD learning (spec thor.md §6, the authors'
+// Training the oracle V^e from expert demonstrations by TD learning (docs/method.md §9, the authors'
 // procedure); the network oracle it produces is algos/mlp_oracle.h, its file algos/oracle_file.h.
 //
 // Network: input (raw observation, step index t) standardised by the training demonstrations' mean and
@@ -8,11 +8,11 @@
 // lookahead n = 49, 47, ..., 3, 1 (5 epochs each) on the targets
 //   y_t = sum_{i<m} gamma^i r_{t+i} + gamma^m f(s_{t+m}, t+m),   m = min(n, T - t),
 // with f frozen at the start of each stage. The lookahead is cut at the path end; the value there is 0
-// when the path is finished (terminated, or reached the horizon H, after which the value is 0, spec §1),
+// when the path is finished (terminated, or reached the horizon H, after which the value is 0, docs/method.md §1.2),
 // and f(s_T) otherwise (a demonstration cut before H; its Monte-Carlo return takes 0 there).
 // Options: method td0 (stages of n = 1 only, from the initial network) and mc (Monte-Carlo only).
 //
-// Choice of this project (the spec is silent): targets are standardised by the training set's
+// Choice of this project (the authors' procedure does not say): targets are standardised by the training set's
 // Monte-Carlo returns (mean and std, fixed for the whole fit) and the network predicts the standardised
 // value, so that Adam's step size suits tasks whose returns are O(100). `standardize_targets = false`
 // gives the literal procedure.
@@ -90,7 +90,7 @@ namespace thor::algos {
 
 struct OracleFitConfig {
   OracleFitMethod method = OracleFitMethod::kTdSchedule;
-  double discount = 0.995;         // gamma of V^e: use the policy search's (spec §4 default)
+  double discount = 0.995;         // gamma of V^e: use the policy search's (docs/method.md §9)
   int hidden = 64;                 // tanh units of the one hidden layer
   double l2 = 1e-5;                // weight of the sum of squared weights in the loss
   nn::AdamConfig adam;             // Adam (lr 1e-3 default)
@@ -101,7 +101,7 @@ struct OracleFitConfig {
   int lookahead_stride = 2;        // decrease of the lookahead between stages
   int td0_stages = 30;             // number of n = 1 stages of method td0
   bool standardize_targets = true; // predict standardised values (see the file comment)
-  // V^e(s, t) (spec §1, the authors') or V^e(s) (the paper's stationary oracle). Demonstrations that
+  // V^e(s, t) (docs/method.md §8.2, the authors') or V^e(s) (the paper's stationary oracle). Demonstrations that
   // end at the goal tie late t to states near it, and a learner far from the goal at a late t is
   // then credited by t alone: a time-input oracle extrapolates to t the expert never reached.
   bool time_input = true;

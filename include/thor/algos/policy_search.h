@@ -1,4 +1,4 @@
-// The one policy-search loop of THOR-cpp (paper Alg. 1; spec thor.md §2-4). TRPO-GAE, AggreVaTeD and
+// The one policy-search loop of THOR-cpp (paper Alg. 1; docs/method.md §2-6). TRPO-GAE, AggreVaTeD and
 // THOR are settings of it, not separate code:
 //   algo = thor:       k = horizon_k, oracle V^e from `oracle` (none: V^e = 0), tail none|critic
 //   algo = aggrevated: THOR with k = 1 (an oracle is required)
@@ -10,7 +10,7 @@
 // The loop takes any env through a factory; the registry (envs::BuiltinFactory) is one way to make
 // one. A run is described by one resolved PolicySearchConfig (H and k explicit) that travels whole:
 // the CLI, a sweep's child runs and the library hand the same struct (or its JSON file) to
-// RunPolicySearch. Defaults are the TRPO-GAE code base's (spec §4); every one is a config key.
+// RunPolicySearch. Defaults are the TRPO-GAE code base's (docs/method.md §12); every one is a config key.
 //
 // Data-parallel over ranks (a Comm of size N, e.g. `mpirun -np N thor train`): the num_envs copies are
 // split over the ranks, each rank rolls out and differentiates its copies' episodes, and every sum over
@@ -61,10 +61,10 @@ struct PolicySearchConfig {
   int horizon = 0;                     // time limit H; 0 keeps the env's own (resolved: H)
   Algo algo = Algo::kTrpo;             // trpo | thor | aggrevated
   int horizon_k = 0;                   // THOR's truncation k, 0 = not set (k = H); resolved: 1..H
-  Tail tail = Tail::kNone;             // none | critic (spec §3)
+  Tail tail = Tail::kNone;             // none | critic (docs/method.md §4.2)
   std::string oracle;                  // oracle file for thor/aggrevated ("" = V^e = 0)
   bool oracle_clip = false;            // clip V^e(s, t) to the task's return range from step t
-                                       // (envs/return_range.h; false: the spec's oracle as fitted)
+                                       // (envs/return_range.h; false: the oracle as fitted)
   uint64_t seed = 0;                   // run seed
   int iterations = 200;                // policy updates
   int timesteps_per_batch = 5000;      // minimum steps per batch
@@ -246,7 +246,7 @@ void RecordMetrics(const IterationStats& stats, Logger* logger);
 // naming the file and row when it does not parse.
 std::vector<IterationStats> ReadProgress(const std::string& progress_csv);
 
-// The terms of the update computed from one batch with the current critic (spec §2-3).
+// The terms of the update computed from one batch with the current critic (docs/method.md §3-4).
 struct AdvantageTerms {
   Vec shaped;      // r' (eq. 1): r + gamma V^e(s', t+1) - V^e(s, t), V^e = 0 after a path's end
   Vec values;      // b(s, t) of the critic before the refit

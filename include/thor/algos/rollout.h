@@ -1,4 +1,4 @@
-// Rollouts over the vectorised runner (spec thor.md §4): whole episodes with the current stochastic
+// Rollouts over the vectorised runner (docs/method.md §2): whole episodes with the current stochastic
 // policy until the batch holds at least `min_steps` steps. A copy starts a new episode only while the
 // steps recorded so far are below `min_steps`; episodes in progress are always finished, so the batch
 // holds whole episodes only (no truncation by the batch size). The policy acts on all N copies with

@@ -1,4 +1,4 @@
-// One TRPO step (Schulman et al. 2015, as in the TRPO-GAE code base; spec thor.md §4): the surrogate
+// One TRPO step (Schulman et al. 2015, as in the TRPO-GAE code base; docs/method.md §6): the surrogate
 // L(theta) = mean_j exp(log pi_theta(a_j|s_j) - log pi_old(a_j|s_j)) A_j, its gradient g at theta_old,
 // the natural direction s = F^-1 g by conjugate gradient (F: Fisher-vector product of the mean KL plus
 // damping), scaled to the KL bound (full step s / sqrt(s'Fs / (2 max_kl))), then the backtracking line

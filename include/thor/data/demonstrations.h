@@ -1,4 +1,4 @@
-// Expert demonstrations (spec thor.md §5) and their HDF5 file, in Minari's layout so that h5py or
+// Expert demonstrations (docs/method.md §10) and their HDF5 file, in Minari's layout so that h5py or
 // Minari-style loaders read them and users can bring their own demonstrations in the same layout.
 //
 // File layout (format "thor-demonstrations", version 1):

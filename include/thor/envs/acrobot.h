@@ -1,5 +1,5 @@
-// Acrobot: Gymnasium 1.4.0 `AcrobotEnv` (classic_control/acrobot.py), exact to the last bit (shared
-// spec envs.md §3). Two links hanging from a pivot, torque only at the elbow; swing the free end
+// Acrobot: Gymnasium 1.4.0 `AcrobotEnv` (classic_control/acrobot.py), exact to the last bit (docs/tasks.md
+// §4). Two links hanging from a pivot, torque only at the elbow; swing the free end
 // above the height of one link over the pivot.
 //
 // State (float64) theta1, theta2, dtheta1, dtheta2 (theta1 = 0 hangs down; theta2 relative to

@@ -1,5 +1,5 @@
 // CartPole: Gymnasium 1.4.0 `CartPoleEnv` (classic_control/cartpole.py), exact to the last bit
-// (shared spec envs.md §1). A pole hinged on a cart on a frictionless track; push the cart left or
+// (docs/tasks.md §2). A pole hinged on a cart on a frictionless track; push the cart left or
 // right with a force of 10 N to keep the pole upright.
 //
 // State (float64) x, x_dot, theta, theta_dot; theta = 0 is upright. Observation = float32(state),

@@ -1,4 +1,4 @@
-// The environment API, in Gymnasium's shape (Gymnasium 1.4.0 semantics, see shared spec envs.md §0):
+// The environment API, in Gymnasium's shape (Gymnasium 1.4.0 semantics, docs/tasks.md §1):
 // Reset(seed) gives the first observation; Step(action) gives reward, terminated, truncated and the
 // next observation. The time limit H is part of the task (Gymnasium's TimeLimit): Step counts calls
 // since Reset and sets `truncated` when the count reaches the horizon, whether or not the step also

@@ -1,5 +1,5 @@
 // MountainCar: Gymnasium 1.4.0 `MountainCarEnv` (classic_control/mountain_car.py), exact to the last
-// bit (shared spec envs.md §2). An under-powered car in a valley must rock back and forth to reach
+// bit (docs/tasks.md §3). An under-powered car in a valley must rock back and forth to reach
 // the flag on the right hill.
 //
 // State (float64) position, velocity. Observation = float32(state), Box([-1.2, -0.07], [0.6, 0.07]).

@@ -1,4 +1,4 @@
-// Sparse-reward variant of a task (THOR spec §7; this project's definition, since the paper's authors
+// Sparse-reward variant of a task (docs/tasks.md §10; this project's definition, since the paper's authors
 // never published theirs): the same dynamics, termination and horizon as the base task, reward 0 on
 // every step except +1 on the step that reaches the horizon H without the episode having terminated.
 // An episode's return is therefore its success (0 or 1). Used for SR-CartPole, SR-InvertedPendulum

@@ -1,4 +1,4 @@
-// An experiment of the paper (one figure; spec thor.md §8) as a human-editable JSON file under configs/:
+// An experiment of the paper (one figure; docs/tasks.md §11) as a human-editable JSON file under configs/:
 // the task, horizon, k values, baselines, batch size, iterations, seeds, the training settings passed to
 // every run, and how the oracle is obtained. Every key, those of `train` and of the quick variant
 // included, is validated when the file is loaded, before any run starts.
@@ -15,7 +15,7 @@
 
 namespace thor::exp {
 
-// How the oracle of an experiment is made (spec §5-6): expert on the dense twin, demos, TD fit.
+// How the oracle of an experiment is made (docs/method.md §9-10): expert on the dense twin, demos, TD fit.
 struct OracleRecipe {
   std::string expert_env;      // task the expert trains on ("" = the task's dense twin, else the task)
   int expert_horizon = 0;      // horizon the expert trains with (0 = the experiment's)
@@ -27,7 +27,7 @@ struct OracleRecipe {
   double expert_lambda = 1.0;
   int demo_steps = 25000;      // at least this many demonstration steps
   algos::OracleFitMethod method = algos::OracleFitMethod::kTdSchedule;  // td-schedule | td0 | mc
-  bool time_input = true;      // V^e(s, t) (spec §1) or V^e(s); a config that does not state it gets the
+  bool time_input = true;      // V^e(s, t) or V^e(s) (docs/method.md §8.2); a config that does not state it gets the
                                // task's default form (algos::DefaultTimeInput), as `thor oracle` does
 
   template <class Self, class Field>

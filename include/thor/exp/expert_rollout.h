@@ -1,4 +1,4 @@
-// Recording demonstrations from an expert policy (spec thor.md §5, step 2): the *stochastic* expert
+// Recording demonstrations from an expert policy (docs/method.md §10, step 3): the *stochastic* expert
 // acts on its filtered observations (the filter frozen as saved with the policy) for whole episodes
 // until at least `min_steps` steps are recorded; the raw observations s_0 .. s_T, actions, the task's
 // own rewards, terminated/truncated and the step index are kept.

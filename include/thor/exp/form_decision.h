@@ -1,4 +1,4 @@
-// Which oracle form a figure uses, decided from two sweeps of the same task (issue 13 part 2): one
+// Which oracle form a figure uses, decided from two sweeps of the same task (docs/method.md §8.3): one
 // with the time-input oracle V^e(s, t) of the authors' code, one with the stationary V^e(s) of the
 // paper's analysis. The rule: the form whose THOR runs with k > 1 have the larger area under the
 // curve, averaged over the k values both sweeps ran with two or more seeds, when that difference exceeds twice its standard

@@ -1,4 +1,4 @@
-// The oracle's error where the learner goes (spec thor.md §6, issue 13 part 1): Theorem 2's epsilon is
+// The oracle's error where the learner goes (docs/method.md §11): Theorem 2's epsilon is
 // |V^e_hat - V^e| on the states the learner visits, not on the expert's own states that the held-out
 // accuracy of the fit measures. The check
 //   1. samples states with their step index t from a chosen policy's own rollouts in the task: uniformly

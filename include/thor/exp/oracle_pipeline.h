@@ -1,4 +1,4 @@
-// The oracle pipeline of the paper (spec thor.md §5-6) as library functions, each writing a file the
+// The oracle pipeline of the paper (docs/method.md §9-10) as library functions, each writing a file the
 // next one reads and reporting through a MessageSink (the library never prints): TrainExpert (TRPO-GAE, gamma 0.99, lambda 1.0) -> RecordDemos (stochastic expert,
 // HDF5 in Minari's layout) -> FitOracleFile (TD schedule, td0 or mc; held-out accuracy). PrepareOracle
 // chains them for an experiment, reusing every artifact whose stamp (the config it was made with)

@@ -1,4 +1,4 @@
-// The oracle check of a figure (issue 13 part 1): the oracle's error against the expert's Monte-Carlo
+// The oracle check of a figure (docs/method.md §11): the oracle's error against the expert's Monte-Carlo
 // value on the states of a uniformly random policy and of each configuration's learner (the final
 // policy of its first finished seed), so that a figure's report shows Theorem 2's epsilon where the
 // learners went, beside the held-out accuracy on the expert's own states.

@@ -9,7 +9,7 @@
 // Backward gives Fisher-vector products J^T M J v without forming J.
 //
 // Glorot-uniform init (Glorot & Bengio 2010): W ~ U(-s, s), s = sqrt(6 / (in + out)), zero biases, the
-// output layer's weights scaled by `output_scale` (0.1 in the TRPO-GAE code base, spec thor.md §4).
+// output layer's weights scaled by `output_scale` (0.1 in the TRPO-GAE code base, docs/method.md §7).
 #ifndef THOR_NN_MLP_H_
 #define THOR_NN_MLP_H_
 

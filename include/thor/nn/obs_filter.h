@@ -1,4 +1,4 @@
-// Running observation filter (the TRPO-GAE code base's ZFilter, spec thor.md §4): keeps the running
+// Running observation filter (the TRPO-GAE code base's ZFilter, docs/method.md §7): keeps the running
 // mean and variance of every observation seen (Welford's algorithm, updated column by column in order)
 // and maps x to clip((x - mean) / (std + 1e-8), -clip, clip). The std is 1 until two observations
 // were seen. The state is saved with the policy.

@@ -1,4 +1,4 @@
-// Stochastic policies on an MLP (spec thor.md §4):
+// Stochastic policies on an MLP (docs/method.md §7):
 //  * categorical: the network outputs logits over n actions (softmax);
 //  * diagonal Gaussian: the network outputs the mean, with a state-independent log-std vector
 //    (initial value `init_log_std`, 0 by default) as extra parameters.

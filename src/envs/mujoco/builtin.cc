@@ -14,13 +14,13 @@ namespace thor::envs {
 
 namespace {
 
-// THOR spec §7: the sparse task over `dense` (its v4 twin), same horizon 1000.
+// docs/tasks.md §10: the sparse task over `dense` (its v4 twin), same horizon 1000.
 EnvSpec SparseSpec(const std::string& id, const EnvSpec& dense, const std::string& success) {
   EnvSpec spec;
   spec.id = id;
   spec.max_episode_steps = dense.max_episode_steps;
   spec.reward_threshold = std::numeric_limits<double>::quiet_NaN();
-  spec.reference = "THOR-cpp's definition (THOR spec §7; the paper's was never published), dynamics of " + dense.id;
+  spec.reference = "THOR-cpp's definition (docs/tasks.md §10; the paper's was never published), dynamics of " + dense.id;
   spec.reward_summary = "0 on every step; +1 on the step that reaches H " + success;
   spec.dense_twin = dense.id;
   spec.reward_min = 0.0;

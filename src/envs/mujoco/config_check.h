@@ -32,7 +32,7 @@ const Config& Validated(const Config& config, const char* task) {
   return config;
 }
 
-// numpy-scalar `x**2`: libm pow, which GCC would otherwise rewrite as x*x (envs.md pitfall 13).
+// numpy-scalar `x**2`: libm pow, which GCC would otherwise rewrite as x*x (docs/tasks.md §12.13).
 inline double PowSquare(double x) {
   static volatile double two = 2.0;
   return std::pow(x, two);

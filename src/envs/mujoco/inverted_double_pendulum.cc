@@ -33,7 +33,7 @@ EnvSpec InvertedDoublePendulumEnv::MakeSpec(int version) {
   spec.max_episode_steps = 1000;
   spec.reward_threshold = 9100.0;
   spec.reference =
-      Str("Gymnasium 1.4.0 inverted_double_pendulum_v", version, ".py on MuJoCo 2.2.2 (envs.md §6)");
+      Str("Gymnasium 1.4.0 inverted_double_pendulum_v", version, ".py on MuJoCo 2.2.2 (docs/tasks.md §7)");
   spec.reward_summary = version == 4
       ? "10 - 0.01 x^2 - (y - 2)^2 - 1e-3 w1^2 - 5e-3 w2^2 (tip x, y; alive bonus also on the terminating step)"
       : "10 (0 on the terminating step) - 0.01 x^2 - (y - 2)^2 - 1e-3 w1^2 - 5e-3 w2^2 (tip x, y)";

@@ -1,4 +1,4 @@
-// The authored MJCF files compile to the masses, inertias, joints, actuators and options of envs.md §5-8.
+// The authored MJCF files compile to the masses, inertias, joints, actuators and options of docs/tasks.md §6-9.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,7 +67,7 @@ void ExpectCommonOptions(const mjModel* m, double timestep) {
 }
 
 TEST(MujocoModelTest, CapsuleFormulaOfTheSpecMatchesTheCompiledCart) {
-  // envs.md §4: m = ρπ(r²·2h + 4r³/3); hemispheres m_s = m·4r/(4r + 3L), cylinder m_c = m - m_s
+  // docs/tasks.md §5 (capsules): m = ρπ(r²·2h + 4r³/3); hemispheres m_s = m·4r/(4r + 3L), cylinder m_c = m - m_s
   const double rho = 1000.0, r = 0.1, h = 0.1, length = 2 * h;
   const double m = rho * kPi * (r * r * 2 * h + 4 * r * r * r / 3);
   const double ms = m * 4 * r / (4 * r + 3 * length), mc = m - ms;

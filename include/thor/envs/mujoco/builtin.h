@@ -8,7 +8,7 @@
 namespace thor::envs {
 
 // Adds InvertedPendulum-v4/-v5, InvertedDoublePendulum-v4/-v5, Swimmer-v4/-v5, Hopper-v4/-v5,
-// SR-InvertedPendulum and SR-InvertedDoublePendulum (THOR spec §7, over the v4 tasks).
+// SR-InvertedPendulum and SR-InvertedDoublePendulum (docs/tasks.md §10, over the v4 tasks).
 void RegisterMujocoEnvs(Registry* registry);
 
 }  // namespace thor::envs

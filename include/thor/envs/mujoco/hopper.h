@@ -1,4 +1,4 @@
-// Hopper-v4 / -v5 (Gymnasium 1.4.0, hopper_v4.py / _v5.py; shared spec envs.md §8). A planar one-legged
+// Hopper-v4 / -v5 (Gymnasium 1.4.0, hopper_v4.py / _v5.py; docs/tasks.md §9). A planar one-legged
 // robot; the action (3, in [-1, 1]) gives torques 200·u N·m on the thigh, leg and foot joints.
 //   model: assets/mujoco/hopper.xml, frame_skip 4 (dt 0.008 s), time limit 1000
 //   observation: qpos[1:] (5) then clip(qvel, ±10) (6) = 11; all qpos (12) with

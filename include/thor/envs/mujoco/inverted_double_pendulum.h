@@ -1,5 +1,5 @@
-// InvertedDoublePendulum-v4 / -v5 (Gymnasium 1.4.0, inverted_double_pendulum_v4.py / _v5.py; shared spec
-// envs.md §6). A cart on a rail with two hinged poles; the action (1, in [-1, 1]) pushes the cart with 500·u N.
+// InvertedDoublePendulum-v4 / -v5 (Gymnasium 1.4.0, inverted_double_pendulum_v4.py / _v5.py; docs/tasks.md
+// §7). A cart on a rail with two hinged poles; the action (1, in [-1, 1]) pushes the cart with 500·u N.
 //   model: assets/mujoco/inverted_double_pendulum.xml, frame_skip 5 (dt 0.05 s), time limit 1000
 //   observation: x, sin(hinge, hinge2), cos(hinge, hinge2), clip(qvel, ±10) (3), clip(qfrc_constraint, ±10):
 //                v4 all 3 entries (11 in total), v5 only the slider's (9)
@@ -9,7 +9,7 @@
 //           distance_penalty, velocity_penalty, v5 only, penalties negated as in Gymnasium)
 //   terminated: y <= 1
 //   reset: qpos = init + U(-0.1, 0.1), qvel = init + 0.1·N(0, 1) (reset_noise_scale 0.1)
-// The squares of the penalties are libm pow(x, 2.0), as numpy-scalar `x**2` (envs.md pitfall 13).
+// The squares of the penalties are libm pow(x, 2.0), as numpy-scalar `x**2` (docs/tasks.md §12.13).
 #ifndef THOR_ENVS_MUJOCO_INVERTED_DOUBLE_PENDULUM_H_
 #define THOR_ENVS_MUJOCO_INVERTED_DOUBLE_PENDULUM_H_
 

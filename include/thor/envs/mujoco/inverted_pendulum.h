@@ -1,4 +1,4 @@
-// InvertedPendulum-v4 / -v5 (Gymnasium 1.4.0, inverted_pendulum_v4.py / _v5.py; shared spec envs.md §5).
+// InvertedPendulum-v4 / -v5 (Gymnasium 1.4.0, inverted_pendulum_v4.py / _v5.py; docs/tasks.md §6).
 // A cart on a rail with a hinged pole; the action (1, in [-3, 3]) pushes the cart with 100·u N.
 //   model: assets/mujoco/inverted_pendulum.xml, frame_skip 2 (dt 0.04 s), time limit 1000
 //   observation (4): qpos (slider x, hinge angle), qvel

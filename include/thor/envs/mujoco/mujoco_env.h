@@ -1,4 +1,4 @@
-// MujocoEnv: the shared base of the MuJoCo tasks, after Gymnasium 1.4.0's `MujocoEnv` (shared spec envs.md §4)
+// MujocoEnv: the shared base of the MuJoCo tasks, after Gymnasium 1.4.0's `MujocoEnv` (docs/tasks.md §5)
 // on Debian's libmujoco 2.2.2 through its C API.
 //
 // * Model files are MJCF in assets/mujoco/, found by FindMujocoAsset (THOR_ASSET_DIR, then an install's
@@ -13,7 +13,7 @@
 //   of these tasks reads, and costs about 1% (bench/mujoco_bench.cc); set_post_constraint_forces(false)
 //   skips it.
 // * State = qpos followed by qvel (na = 0 for every task here). SetState does mj_resetData (which
-//   clears the solver warm start and the time), copies qpos and qvel, then mj_forward (pitfall 12), so
+//   clears the solver warm start and the time), copies qpos and qvel, then mj_forward (docs/tasks.md §12.12), so
 //   a state set by hand reproduces the trajectory of an env reset to that state bit for bit.
 // * Observations are float64. Reset noise is drawn from the Env's thor::Rng.
 #ifndef THOR_ENVS_MUJOCO_MUJOCO_ENV_H_

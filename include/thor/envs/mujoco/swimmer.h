@@ -1,4 +1,4 @@
-// Swimmer-v4 / -v5 (Gymnasium 1.4.0, swimmer_v4.py / _v5.py; shared spec envs.md §7). Three capsules in a
+// Swimmer-v4 / -v5 (Gymnasium 1.4.0, swimmer_v4.py / _v5.py; docs/tasks.md §8). Three capsules in a
 // viscous fluid; the action (2, in [-1, 1]) gives torques 150·u N·m on the two joints between segments.
 //   model: assets/mujoco/swimmer.xml, frame_skip 4 (dt 0.04 s), time limit 1000
 //   observation: qpos[2:] (3) then qvel (5) = 8; with exclude_current_positions = false, all qpos (10)
