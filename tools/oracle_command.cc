@@ -71,7 +71,8 @@ CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
 void AddOracleCommands(CLI::App& app) {
   // thor expert
   auto expert = std::make_shared<exp::ExpertOptions>();
-  CLI::App* e = app.add_subcommand("expert", "Train an expert with TRPO-GAE (gamma 0.99, lambda 1.0; docs/method.md §10)");
+  CLI::App* e = app.add_subcommand("expert",
+                                   "Train an expert with TRPO-GAE (gamma 0.99, lambda 1.0; docs/method.md §10)");
   e->add_option("--env", expert->env, "Task id (for a sparse task, its dense twin)")->required();
   e->add_option("--horizon", expert->horizon, "Time limit H (0: the task's default)");
   e->add_option("--out", expert->out, "Run directory to write (policy.bin, progress.csv, ...)")->required();
@@ -101,7 +102,8 @@ void AddOracleCommands(CLI::App& app) {
 
   // thor oracle
   auto oracle = std::make_shared<exp::OracleOptions>();
-  CLI::App* o = app.add_subcommand("oracle", "Fit the oracle V^e to demonstrations by TD learning (docs/method.md §9)");
+  CLI::App* o = app.add_subcommand("oracle",
+                                   "Fit the oracle V^e to demonstrations by TD learning (docs/method.md §9)");
   // (not CLI11-required, so that `thor oracle check` needs neither)
   o->add_option("--demos", oracle->demos, "Demonstrations file (.h5) or Minari dataset directory (required)");
   o->add_option("--out", oracle->out, "Oracle file to write (.json) (required)");

@@ -93,7 +93,8 @@ FigurePaths PlotSweep(const std::string& sweep_dir) {
 namespace {
 
 // Where the shaped reward goes: its mean in the last k steps before the time limit against the steps
-// before them, per THOR configuration (a stationary oracle cannot know that the value goes to 0 at H, docs/method.md §3).
+// before them, per THOR configuration (a stationary oracle cannot know that the value goes to 0 at H,
+// docs/method.md §3).
 std::string ShapedRewardSection(const std::vector<GroupSummary>& groups) {
   std::ostringstream md;
   bool any = false;

@@ -95,8 +95,8 @@ TEST(PolicySearchTest, Float32NetworksAreDeterministicAndLearn) {
     const RunResult r = RunPolicySearch(l, BuiltinEnvFactory(l), nullptr, options);
     // a random policy scores about 22; measured at seed 11 (the critic with plain Glorot init and L2 on
     // its biases): 119 at iteration 4 for both precisions, then 313 (float64) and 362 (float32) at
-    // iteration 7; seeds 12-14 give 131-147 and 340-452. An update that does not learn stays near 22, one that learns slowly (the
-    // old bar was 80) fails the second check
+    // iteration 7; seeds 12-14 give 131-147 and 340-452. An update that does not learn stays near 22,
+    // one that learns slowly (the old bar was 80) fails the second check
     ASSERT_EQ(r.curve.size(), 8u);
     EXPECT_GT(r.curve[4].ep_reward_mean, 90.0) << EnumName(precision);
     EXPECT_GT(r.curve.back().ep_reward_mean, 250.0) << EnumName(precision);

@@ -1,7 +1,7 @@
 // Two sweeps of one experiment that differ in some settings (float32 against float64 networks, two
 // critic settings, ...), compared configuration by configuration on the final reward and the area
-// under the curve (whether float32 networks learn as float64 ones do is one use). A configuration's runs of the same seed
-// are paired: they start from the seed's initial weights and first batch in both sweeps, so each
+// under the curve (whether float32 networks learn as float64 ones do is one use). A configuration's
+// runs of the same seed are paired: they start from the seed's initial weights and first batch in both sweeps, so each
 // comparison is a paired t-test over the seeds both sweeps finished, which is more sensitive than
 // comparing two unpaired means. A figure makes a dozen such tests, so "differs" is decided after
 // Holm's correction over all of them: the chance that any "differs" is a false alarm stays at alpha.

@@ -20,7 +20,8 @@ EnvSpec SparseSpec(const std::string& id, const EnvSpec& dense, const std::strin
   spec.id = id;
   spec.max_episode_steps = dense.max_episode_steps;
   spec.reward_threshold = std::numeric_limits<double>::quiet_NaN();
-  spec.reference = "THOR-cpp's definition (docs/tasks.md §10; the paper's was never published), dynamics of " + dense.id;
+  spec.reference =
+      "THOR-cpp's definition (docs/tasks.md §10; the paper's was never published), dynamics of " + dense.id;
   spec.reward_summary = "0 on every step; +1 on the step that reaches H " + success;
   spec.dense_twin = dense.id;
   spec.reward_min = 0.0;
