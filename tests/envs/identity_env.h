@@ -1,7 +1,8 @@
 // Identity: a toy task with a known optimal return, for learning tests: a learner that works must
 // reach it. Each step shows a cue c in {0, ..., n-1} as a one-hot observation; the action
 // (Discrete(n)) earns reward 1 when it equals the cue and 0 otherwise; then a new cue is drawn
-// uniformly from the env's stream, independent of the action. The cue at reset is drawn the same way. Never terminates; the time limit is H.
+// uniformly from the env's stream, independent of the action. The cue at reset is drawn the same way.
+// Never terminates; the time limit is H.
 //
 // Optimal return: H (act with the cue); a uniformly random policy expects H / n.
 // Defaults: n = 2 cues, H = 10. State: the cue, as one double.
