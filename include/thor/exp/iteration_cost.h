@@ -1,8 +1,8 @@
-// The cost of an experiment before it runs, so that a figure's core-hours are known before it starts:
-// one policy-search iteration of a figure's task at its batch size, timed per phase, for THOR with an
-// oracle and for TRPO-GAE, in each network precision and env-copy threading; the bare MuJoCo stepping under it; whether two one-thread
-// runs side by side beat one run stepping its copies on two threads; and from that the core-hours of
-// the figure at its seeds and iterations (expert included).
+// The cost of an experiment before it runs, so that a figure's core-hours are known before it starts: one
+// policy-search iteration of a figure's task at its batch size, timed per phase, for THOR with an oracle and
+// for TRPO-GAE, in each network precision and env-copy threading; the bare MuJoCo stepping under it; whether
+// two one-thread runs side by side beat one run stepping its copies on two threads; and from that the
+// core-hours of the figure at its seeds and iterations (expert included).
 //
 // Phases per iteration (PolicySearch's IterationStats, wall clock): env stepping (env_s), network
 // passes (rollout_s - env_s: the policy's forward pass per step, the observation filter, sampling and
