@@ -35,7 +35,7 @@ EnvSpec HopperEnv::MakeSpec(int version) {
   spec.id = Str("Hopper-v", version);
   spec.max_episode_steps = 1000;
   spec.reward_threshold = 3800.0;
-  spec.reference = Str("Gymnasium 1.4.0 hopper_v", version, ".py on MuJoCo 2.2.2 (envs.md §8)");
+  spec.reference = Str("Gymnasium 1.4.0 hopper_v", version, ".py on MuJoCo 2.2.2 (docs/tasks.md §9)");
   spec.reward_summary = version == 4
       ? "x_velocity + 1 - 1e-3 sum(action^2) (raw action); the healthy bonus also on the terminating step"
       : "x_velocity + 1 (0 on the terminating step) - 1e-3 sum(action^2) (raw action)";

@@ -23,7 +23,7 @@ EnvSpec InvertedPendulumEnv::MakeSpec(int version) {
   spec.id = Str("InvertedPendulum-v", version);
   spec.max_episode_steps = 1000;
   spec.reward_threshold = 950.0;
-  spec.reference = Str("Gymnasium 1.4.0 inverted_pendulum_v", version, ".py on MuJoCo 2.2.2 (envs.md §5)");
+  spec.reference = Str("Gymnasium 1.4.0 inverted_pendulum_v", version, ".py on MuJoCo 2.2.2 (docs/tasks.md §6)");
   spec.reward_summary = version == 4 ? "1 per step, also on the terminating step"
                                      : "1 per step while |angle| <= 0.2, 0 on the terminating step";
   return spec;

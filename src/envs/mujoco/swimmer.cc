@@ -23,7 +23,7 @@ EnvSpec SwimmerEnv::MakeSpec(int version) {
   spec.id = Str("Swimmer-v", version);
   spec.max_episode_steps = 1000;
   spec.reward_threshold = 360.0;
-  spec.reference = Str("Gymnasium 1.4.0 swimmer_v", version, ".py on MuJoCo 2.2.2 (envs.md §7)");
+  spec.reference = Str("Gymnasium 1.4.0 swimmer_v", version, ".py on MuJoCo 2.2.2 (docs/tasks.md §8)");
   spec.reward_summary = "x_velocity - 1e-4 sum(action^2) (raw action); never terminates";
   return spec;
 }
