@@ -1,5 +1,5 @@
 // When a learning curve has stopped rising: the rule that decides how long an expert trains and
-// whether an expert from elsewhere had converged (docs/method.md, "The expert").
+// whether an expert from elsewhere had converged (docs/method.md §10).
 //
 // At iteration n the curve is compared over its last two windows of W = min(window, n / 4) iterations
 // (at least min_window; a curve too short for that has not shown a plateau): A, the iterations
