@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -20,13 +21,20 @@ struct VectorEnv::Impl {
   Vec rewards;
   std::vector<uint8_t> terminated, truncated;
   std::vector<int> time_steps;
+  std::vector<uint8_t> ended;  // the copy's last step ended it and no reset followed
+  std::vector<Info> final_infos;
+  AutoresetMode mode = AutoresetMode::kSameStep;
+  bool keep_final_infos = false;
   bool was_reset = false;
   int first_copy = 0;
 
   // the job of the current round, read by the workers
   Job job = Job::kNone;
   uint64_t reset_seed = 0;
+  const std::vector<std::optional<uint64_t>>* reset_seeds = nullptr;  // per copy, for ResetCopies
+  const std::vector<uint8_t>* reset_mask = nullptr;
   const Eigen::Ref<const Mat>* actions = nullptr;
+  std::vector<std::exception_ptr> block_errors;  // the first failure of each block in this round
 
   // worker pool: round `generation` is posted under `mutex`; `pending` counts unfinished blocks
   std::vector<std::thread> workers;
@@ -36,33 +44,70 @@ struct VectorEnv::Impl {
   uint64_t generation = 0;
   int pending = 0;
 
+  // a failure is kept for the caller's thread, which rethrows it after the round (an exception
+  // leaving a worker thread would terminate the process)
   void RunBlock(int block) {
-    for (int i = block_begin[block]; i < block_begin[block + 1]; ++i) {
-      if (job == Job::kReset) {
-        ResetCopy(i);
-      } else {
-        StepCopy(i);
+    try {
+      for (int i = block_begin[block]; i < block_begin[block + 1]; ++i) {
+        if (job == Job::kReset) {
+          ResetCopy(i);
+        } else {
+          StepCopy(i);
+        }
       }
+    } catch (...) {
+      block_errors[block] = std::current_exception();
     }
   }
 
   void ResetCopy(int i) {
-    envs[i]->Reset(DeriveSeed(reset_seed, static_cast<uint64_t>(first_copy + i)), observations.col(i));
+    if (reset_seeds != nullptr) {
+      if (!reset_mask->empty() && (*reset_mask)[i] == 0) return;
+      const std::optional<uint64_t>& seed = (*reset_seeds)[i];
+      if (seed.has_value()) {
+        envs[i]->Reset(*seed, observations.col(i));
+      } else {
+        envs[i]->Reset(observations.col(i));
+      }
+    } else {
+      envs[i]->Reset(DeriveSeed(reset_seed, static_cast<uint64_t>(first_copy + i)), observations.col(i));
+    }
     final_observations.col(i) = observations.col(i);
     rewards[i] = 0.0;
     terminated[i] = 0;
     truncated[i] = 0;
     time_steps[i] = 0;
+    ended[i] = 0;
   }
 
   void StepCopy(int i) {
     Env& env = *envs[i];
+    if (mode == AutoresetMode::kNextStep && ended[i] != 0) {
+      // next-step autoreset: this step resets the copy that ended at the last one; its action is unused
+      env.Reset(observations.col(i));
+      rewards[i] = 0.0;
+      terminated[i] = 0;
+      truncated[i] = 0;
+      time_steps[i] = 0;
+      ended[i] = 0;
+      return;
+    }
+    if (mode != AutoresetMode::kSameStep) {
+      const StepResult result = env.Step(actions->col(i), observations.col(i));
+      rewards[i] = result.reward;
+      terminated[i] = result.terminated;
+      truncated[i] = result.truncated;
+      ended[i] = result.terminated || result.truncated;
+      time_steps[i] = env.elapsed_steps();
+      return;
+    }
     const StepResult result = env.Step(actions->col(i), final_observations.col(i));
     rewards[i] = result.reward;
     terminated[i] = result.terminated;
     truncated[i] = result.truncated;
     if (result.terminated || result.truncated) {
-      // same-step autoreset: continue the copy's own reset stream
+      // same-step autoreset: keep the last step's info, continue the copy's own reset stream
+      if (keep_final_infos) final_infos[i] = env.info();
       env.Reset(observations.col(i));
       time_steps[i] = 0;
     } else {
@@ -84,6 +129,12 @@ struct VectorEnv::Impl {
     if (num_blocks > 1) {
       std::unique_lock<std::mutex> lock(mutex);
       work_done.wait(lock, [this] { return pending == 0; });
+    }
+    for (std::exception_ptr& error : block_errors) {
+      if (error == nullptr) continue;
+      const std::exception_ptr first = error;
+      std::fill(block_errors.begin(), block_errors.end(), nullptr);
+      std::rethrow_exception(first);
     }
   }
 
@@ -124,11 +175,14 @@ VectorEnv::VectorEnv(const Factory& factory, int num_envs, int num_threads, int 
   m.terminated.assign(num_envs, 0);
   m.truncated.assign(num_envs, 0);
   m.time_steps.assign(num_envs, 0);
+  m.ended.assign(num_envs, 0);
+  m.final_infos.resize(num_envs);
 
   // contiguous blocks of nearly equal size
   const int num_blocks = std::clamp(num_threads, 1, num_envs);
   for (int b = 0; b <= num_blocks; ++b)
     m.block_begin.push_back(static_cast<int>(static_cast<int64_t>(num_envs) * b / num_blocks));
+  m.block_errors.assign(num_blocks, nullptr);
   for (int b = 1; b < num_blocks; ++b) m.workers.emplace_back([&m, b] { m.WorkerLoop(b); });
 }
 
@@ -148,6 +202,27 @@ void VectorEnv::Reset(uint64_t seed) {
   Impl& m = *impl_;
   m.job = Impl::Job::kReset;
   m.reset_seed = seed;
+  m.reset_seeds = nullptr;
+  m.RunRound();
+  m.was_reset = true;
+}
+
+void VectorEnv::ResetCopies(const std::vector<std::optional<uint64_t>>& seeds, const std::vector<uint8_t>& mask) {
+  Impl& m = *impl_;
+  THOR_CHECK_EQ(seeds.size(), m.envs.size());
+  THOR_CHECK(mask.empty() || mask.size() == m.envs.size());
+  THOR_CHECK_MSG(m.was_reset || mask.empty() || std::all_of(mask.begin(), mask.end(), [](uint8_t x) { return x != 0; }),
+                 "VectorEnv: the first reset resets every copy");
+  m.job = Impl::Job::kReset;
+  m.reset_seeds = &seeds;
+  m.reset_mask = &mask;
+  struct Clear {
+    Impl& m;
+    ~Clear() {
+      m.reset_seeds = nullptr;
+      m.reset_mask = nullptr;
+    }
+  } clear{m};
   m.RunRound();
   m.was_reset = true;
 }
@@ -157,11 +232,22 @@ void VectorEnv::Step(const Eigen::Ref<const Mat>& actions) {
   THOR_CHECK_MSG(m.was_reset, "VectorEnv::Step before Reset");
   THOR_CHECK_EQ(actions.rows(), act_dim());
   THOR_CHECK_EQ(actions.cols(), num_envs());
+  if (m.mode == AutoresetMode::kDisabled)
+    for (int i = 0; i < num_envs(); ++i) THOR_CHECK_MSG(m.ended[i] == 0, "VectorEnv: copy " << i << " ended; reset it first");
   m.job = Impl::Job::kStep;
   m.actions = &actions;
+  struct Clear {
+    Impl& m;
+    ~Clear() { m.actions = nullptr; }
+  } clear{m};
   m.RunRound();
-  m.actions = nullptr;
 }
+
+void VectorEnv::set_autoreset_mode(AutoresetMode mode) { impl_->mode = mode; }
+void VectorEnv::set_keep_final_infos(bool keep) { impl_->keep_final_infos = keep; }
+AutoresetMode VectorEnv::autoreset_mode() const { return impl_->mode; }
+const Info& VectorEnv::final_info(int i) const { return impl_->final_infos.at(i); }
+const std::vector<uint8_t>& VectorEnv::ended() const { return impl_->ended; }
 
 int VectorEnv::num_envs() const { return static_cast<int>(impl_->envs.size()); }
 int VectorEnv::obs_dim() const { return impl_->envs.front()->obs_dim(); }

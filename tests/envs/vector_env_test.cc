@@ -1,8 +1,12 @@
-// VectorEnv: equal to N separate envs with same-step autoreset, independent of the thread count.
+// VectorEnv: equal to N separate envs with same-step autoreset, independent of the thread count; the
+// next-step and disabled modes, per-copy resets, and a failure in a worker thread reaching the caller.
 #include "thor/envs/vector_env.h"
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
+#include "thor/core/error.h"
 #include "thor/core/rng.h"
 #include "thor/envs/registry.h"
 
@@ -140,6 +144,95 @@ TEST(VectorEnvTest, AutoresetBookkeeping) {
   EXPECT_EQ(venv.observations()(1, 0), 0.0);  // MountainCar starts at rest
   EXPECT_NE(venv.final_observations(), before);
   EXPECT_EQ(venv.env(0).elapsed_steps(), 0);
+}
+
+TEST(VectorEnvTest, NextStepResetsOnTheStepAfterTheEnd) {
+  VectorEnv venv(Factory("MountainCar-v0", /*horizon=*/3), /*num_envs=*/2, /*num_threads=*/2);
+  venv.set_autoreset_mode(AutoresetMode::kNextStep);
+  venv.Reset(/*seed=*/9);
+  const Mat push = Mat::Ones(1, 2);
+  for (int t = 0; t < 3; ++t) venv.Step(push);
+  // the ending step returns the last observation, not a new episode's
+  EXPECT_EQ(venv.truncated(), (std::vector<uint8_t>{1, 1}));
+  EXPECT_EQ(venv.ended(), (std::vector<uint8_t>{1, 1}));
+  EXPECT_EQ(venv.time_steps(), (std::vector<int>{3, 3}));
+  EXPECT_NE(venv.observations()(1, 0), 0.0);
+  // the next step resets: reward 0, no flag, MountainCar at rest
+  venv.Step(push);
+  EXPECT_EQ(venv.rewards(), Vec::Zero(2));
+  EXPECT_EQ(venv.truncated(), (std::vector<uint8_t>{0, 0}));
+  EXPECT_EQ(venv.ended(), (std::vector<uint8_t>{0, 0}));
+  EXPECT_EQ(venv.time_steps(), (std::vector<int>{0, 0}));
+  EXPECT_EQ(venv.observations()(1, 0), 0.0);
+  EXPECT_EQ(venv.env(0).elapsed_steps(), 0);
+}
+
+TEST(VectorEnvTest, ResetCopiesResetsTheMaskedCopiesFromTheirSeeds) {
+  VectorEnv venv(Factory("CartPole-v1"), /*num_envs=*/3);
+  venv.ResetCopies({5, std::nullopt, 7}, {});
+  auto single = MakeEnv("CartPole-v1");
+  Vec obs(4);
+  single->Reset(/*seed=*/5, obs);
+  EXPECT_EQ(Vec(venv.observations().col(0)), obs);
+  const Mat before = venv.observations();
+  venv.ResetCopies({std::nullopt, 11, std::nullopt}, {0, 1, 0});
+  EXPECT_EQ(Vec(venv.observations().col(0)), Vec(before.col(0)));
+  EXPECT_EQ(Vec(venv.observations().col(2)), Vec(before.col(2)));
+  single->Reset(/*seed=*/11, obs);
+  EXPECT_EQ(Vec(venv.observations().col(1)), obs);
+}
+
+TEST(VectorEnvTest, DisabledModeLeavesEndedCopiesToTheCaller) {
+  VectorEnv venv(Factory("MountainCar-v0", /*horizon=*/2), /*num_envs=*/2);
+  venv.set_autoreset_mode(AutoresetMode::kDisabled);
+  venv.Reset(/*seed=*/1);
+  const Mat push = Mat::Ones(1, 2);
+  venv.Step(push);
+  venv.Step(push);
+  EXPECT_EQ(venv.ended(), (std::vector<uint8_t>{1, 1}));
+  EXPECT_EQ(venv.time_steps(), (std::vector<int>{2, 2}));
+  venv.ResetCopies({std::nullopt, std::nullopt}, {1, 1});
+  EXPECT_EQ(venv.ended(), (std::vector<uint8_t>{0, 0}));
+  venv.Step(push);
+  EXPECT_EQ(venv.time_steps(), (std::vector<int>{1, 1}));
+}
+
+// An env whose step throws for one copy: the error reaches the caller of Step from any thread.
+class ThrowingEnv final : public Env {
+ public:
+  explicit ThrowingEnv(int copy)
+      : Env(Spec(), Space::Box(Vec::Constant(1, -1.0), Vec::Constant(1, 1.0)), Space::Discrete(2)), copy_(copy) {}
+  int state_dim() const override { return 0; }
+  Vec GetState() const override { return Vec(); }
+  void SetState(const Eigen::Ref<const Vec>& /*state*/) override {}
+  void Observe(Eigen::Ref<Vec> obs) const override { obs.setZero(); }
+
+ protected:
+  void DoReset(Rng& /*rng*/) override {}
+  StepResult DoStep(const Eigen::Ref<const Vec>& /*action*/) override {
+    if (copy_ == 5) throw Error("copy 5 failed");
+    return {};
+  }
+
+ private:
+  static EnvSpec Spec() {
+    EnvSpec spec;
+    spec.id = "Throwing-v0";
+    spec.max_episode_steps = 10;
+    return spec;
+  }
+  int copy_;
+};
+
+TEST(VectorEnvTest, AFailureInAWorkerThreadIsRethrownToTheCaller) {
+  for (int threads : {1, 3}) {
+    SCOPED_TRACE(threads);
+    int made = 0;
+    VectorEnv venv([&made] { return std::make_unique<ThrowingEnv>(made++); }, /*num_envs=*/6, threads);
+    venv.Reset(/*seed=*/0);
+    EXPECT_THROW(venv.Step(Mat::Zero(1, 6)), Error);
+    EXPECT_THROW(venv.Step(Mat::Zero(1, 6)), Error);  // the pool survives it
+  }
 }
 
 }  // namespace
