@@ -6,8 +6,11 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <mutex>
 #include <string>
 
+#include "thor/core/check.h"
+#include "thor/core/check_failure.h"
 #include "thor/core/json_config.h"
 #include "thor/core/types.h"
 #include "thor/envs/env.h"
@@ -34,6 +37,25 @@ py::array SamplesToArray(const Mat& m, bool float32);
 // numbers of shape (dim,), finite (ValueError for another shape or a non-finite value).
 void ActionFromPython(const envs::Space& space, const std::string& id, const py::handle& action,
                       Eigen::Ref<Vec> out);
+
+// Holds a handle's mutex for one call from Python. It is taken without the GIL when another thread has
+// it: that thread may be stepping with the GIL released and need the GIL back to finish, so waiting
+// for the mutex while holding the GIL would deadlock.
+class HandleLock {
+ public:
+  explicit HandleLock(std::mutex& mutex) : lock_(mutex, std::try_to_lock) {
+    if (!lock_.owns_lock()) {
+      py::gil_scoped_release release;
+      lock_.lock();
+    }
+  }
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
+
+// The Python message of a failed THOR_CHECK (a bug in THOR-cpp, not in the caller's input).
+std::string CheckFailureMessage(const std::exception& e);
 
 // The observation dtype of a task ("float32" or "float64").
 inline const char* ObsDtype(bool float32) { return float32 ? "float32" : "float64"; }

@@ -2,10 +2,12 @@
 // python/thor builds the spaces and the gymnasium.Env classes on top).
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,7 +46,7 @@ py::dict InfoDict(const envs::Info& info) {
   return d;
 }
 
-// A registered task, stepped one action at a time.
+// A registered task, stepped one action at a time; one call at a time holds the handle's lock.
 class EnvHandle {
  public:
   EnvHandle(const std::string& id, std::optional<int> horizon)
@@ -57,6 +59,7 @@ class EnvHandle {
   }
 
   py::tuple Reset(std::optional<uint64_t> seed) {
+    HandleLock lock(mutex_);
     if (seed.has_value()) {
       env_->Reset(*seed, obs_);
     } else {
@@ -67,6 +70,7 @@ class EnvHandle {
   }
 
   py::tuple Step(const py::handle& action) {
+    HandleLock lock(mutex_);
     if (!started_) throw Error(Str(env_->id(), ": call reset() before step()"));
     ActionFromPython(env_->action_space(), env_->id(), action, action_);
     const envs::StepResult r = env_->Step(action_, obs_);
@@ -74,12 +78,14 @@ class EnvHandle {
                           r.truncated, InfoDict(env_->info()));
   }
 
-  py::array GetState() const {
+  py::array GetState() {
+    HandleLock lock(mutex_);
     const Vec s = env_->GetState();
     return VectorToArray(s.data(), s.size(), false);
   }
 
   void SetState(const py::array_t<double, py::array::c_style | py::array::forcecast>& state) {
+    HandleLock lock(mutex_);
     if (state.ndim() != 1 || state.shape(0) != env_->state_dim())
       throw Error(Str(env_->id(), ": set_state needs ", env_->state_dim(), " values, got an array of ",
                       state.size()));
@@ -90,7 +96,10 @@ class EnvHandle {
     env_->Observe(obs_);
   }
 
-  py::array Observe() const { return VectorToArray(obs_.data(), obs_.size(), float32_); }
+  py::array Observe() {
+    HandleLock lock(mutex_);
+    return VectorToArray(obs_.data(), obs_.size(), float32_);
+  }
   const envs::Env& env() const { return *env_; }
   bool float32() const { return float32_; }
 
@@ -100,13 +109,19 @@ class EnvHandle {
   Vec action_;
   bool float32_;
   bool started_ = false;
+  // ActionFromPython can run Python code (an action's __index__ or __array__), where another thread may
+  // take the GIL and step this env: the lock keeps action_ and obs_ to one call at a time
+  std::mutex mutex_;
 };
 
-// Copies of a registered task stepped together in C++ (same-step autoreset). The outputs of reset and
-// step live in NumPy buffers allocated once: with copy=false step returns those buffers themselves
-// (overwritten by the next step or reset), with copy=true fresh copies of them (Gymnasium's `copy`).
-// The GIL is released while stepping when it pays: `release_gil` true or false forces it; unset, it
-// is released when the previous step took longer than kReleaseGilAboveNs.
+// Copies of a registered task stepped together in C++, with Gymnasium's three autoreset modes. The
+// outputs of reset and step live in NumPy buffers allocated once: with copy=false step returns those
+// buffers themselves (overwritten by the next step or reset), with copy=true fresh copies of them
+// (Gymnasium's `copy`). info is built as SyncVectorEnv's _add_info builds it: each key of a copy's info
+// is an array over the copies with a mask `_key`; in same-step mode the copies that ended add
+// final_obs (an object array, None for the others), final_info and their masks. The GIL is released
+// while stepping when it pays: `release_gil` true or false forces it; unset, it is released when the
+// previous step took longer than kReleaseGilAboveNs. One call at a time holds the handle's lock.
 class VectorEnvHandle {
  public:
   // Releasing and retaking the GIL costs about 0.1 us (1.5% of the profile of 64 CartPoles, whose step
@@ -114,15 +129,26 @@ class VectorEnvHandle {
   static constexpr int64_t kReleaseGilAboveNs = 20000;
 
   VectorEnvHandle(const std::string& id, int num_envs, int threads, std::optional<int> horizon, bool copy,
-                  std::optional<bool> release_gil)
+                  std::optional<bool> release_gil, const std::string& autoreset_mode)
       : copy_(copy), release_gil_(release_gil) {
     if (num_envs < 1 || num_envs > 4096) throw Error(Str("num_envs must be in [1, 4096], got ", num_envs));
     if (threads < 1 || threads > 256) throw Error(Str("threads must be in [1, 256], got ", threads));
     if (horizon.has_value() && *horizon <= 0) throw Error(Str(id, ": horizon must be > 0, got ", *horizon));
+    if (autoreset_mode == "NextStep") {
+      mode_ = envs::AutoresetMode::kNextStep;
+    } else if (autoreset_mode == "SameStep") {
+      mode_ = envs::AutoresetMode::kSameStep;
+    } else if (autoreset_mode == "Disabled") {
+      mode_ = envs::AutoresetMode::kDisabled;
+    } else {
+      throw Error(Str("autoreset_mode must be NextStep, SameStep or Disabled, got '", autoreset_mode, "'"));
+    }
     const envs::EnvOptions options{horizon.value_or(0)};
     envs::MakeEnv(id, options);  // an unknown id throws here, in this thread
     venv_ = std::make_unique<envs::VectorEnv>([id, options] { return envs::MakeEnv(id, options); }, num_envs,
                                               threads);
+    venv_->set_autoreset_mode(mode_);
+    venv_->set_keep_final_infos(true);  // final_info of same-step mode
     const envs::Env& env = venv_->env(0);
     space_ = env.action_space();
     id_ = env.id();
@@ -136,21 +162,48 @@ class VectorEnvHandle {
     rewards_ = py::array_t<double>(num_envs);
     terminated_ = py::array_t<bool>(num_envs);
     truncated_ = py::array_t<bool>(num_envs);
-    final_mask_ = py::array_t<bool>(num_envs);
   }
 
-  py::tuple Reset(uint64_t seed) {
+  // seeds: one int or None per copy; mask: None (every copy) or a bool array of the copies to reset
+  py::tuple Reset(const py::list& seeds, const py::object& mask) {
+    HandleLock lock(mutex_);
+    const int n = venv_->num_envs();
+    if (static_cast<int>(py::len(seeds)) != n)
+      throw Error(Str(id_, ": reset needs one seed per copy (", n, "), got ", py::len(seeds)));
+    std::vector<std::optional<uint64_t>> per_copy(n);
+    for (int i = 0; i < n; ++i)
+      if (!seeds[i].is_none()) per_copy[i] = seeds[i].cast<uint64_t>();
+    std::vector<uint8_t> reset(n, 1), empty;
+    if (!mask.is_none()) {
+      const auto m = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(mask);
+      if (!m || m.ndim() != 1 || m.shape(0) != n) throw Error(Str(id_, ": reset_mask must have shape (", n, ",)"));
+      for (int i = 0; i < n; ++i) reset[i] = m.data()[i] ? 1 : 0;
+      if (!started_ && std::find(reset.begin(), reset.end(), 0) != reset.end())
+        throw Error(Str(id_, ": the first reset resets every copy; reset_mask is for later resets"));
+    }
     {
       py::gil_scoped_release release;
-      venv_->Reset(seed);
+      venv_->ResetCopies(per_copy, mask.is_none() ? empty : reset);
     }
     started_ = true;
     WriteSamples(venv_->observations(), obs_);
-    return py::make_tuple(Output(obs_), py::dict());
+    py::dict info;
+    for (int i = 0; i < n; ++i)
+      if (reset[i]) AddInfo(info, i, venv_->env(i).info());
+    return py::make_tuple(Output(obs_), info);
   }
 
   py::tuple Step(const py::handle& actions) {
+    HandleLock lock(mutex_);
     if (!started_) throw Error(Str(id_, ": call reset() before step()"));
+    const int n = venv_->num_envs();
+    if (mode_ == envs::AutoresetMode::kDisabled) {
+      const std::vector<uint8_t>& ended = venv_->ended();
+      for (int i = 0; i < n; ++i)
+        if (ended[i])
+          throw Error(Str(id_, ": copy ", i, " ended at the last step and autoreset_mode is Disabled: reset it "
+                          "with reset(options={'reset_mask': mask}) before the next step"));
+    }
     ReadActions(actions);
     released_gil_ = release_gil_.value_or(last_step_ns_ > kReleaseGilAboveNs);
     if (released_gil_) {
@@ -160,22 +213,16 @@ class VectorEnvHandle {
       TimedStep();
     }
     // the flags are 0/1 bytes on both sides, so they copy as bytes
-    const int n = venv_->num_envs();
     std::memcpy(rewards_.mutable_data(), venv_->rewards().data(), n * sizeof(double));
     static_assert(sizeof(bool) == sizeof(uint8_t));
     std::memcpy(terminated_.mutable_data(), venv_->terminated().data(), n);
     std::memcpy(truncated_.mutable_data(), venv_->truncated().data(), n);
     WriteSamples(venv_->observations(), obs_);
     py::dict info;
-    if (AnyEnded()) {
-      // Gymnasium's same-step autoreset: the last observation of the copies that ended, and the mask
-      const uint8_t* __restrict terminated = venv_->terminated().data();
-      const uint8_t* __restrict truncated = venv_->truncated().data();
-      bool* __restrict mask = final_mask_.mutable_data();
-      for (int i = 0; i < n; ++i) mask[i] = (terminated[i] | truncated[i]) != 0;
-      WriteSamples(venv_->final_observations(), final_obs_);
-      info[final_obs_key_] = Output(final_obs_);
-      info[final_mask_key_] = Output(final_mask_);
+    if (mode_ == envs::AutoresetMode::kSameStep && AnyEnded()) AddFinal(info);
+    for (int i = 0; i < n; ++i) {
+      const envs::Info copy_info = venv_->env(i).info();
+      if (!copy_info.empty()) AddInfo(info, i, copy_info);
     }
     return py::make_tuple(Output(obs_), Output(rewards_), Output(terminated_), Output(truncated_), info);
   }
@@ -186,7 +233,11 @@ class VectorEnvHandle {
   bool copy() const { return copy_; }
   // whether the last step released the GIL
   bool released_gil() const { return released_gil_; }
-  py::array time_steps() const {
+  std::vector<bool> ended() const {
+    return std::vector<bool>(venv_->ended().begin(), venv_->ended().end());
+  }
+  py::array time_steps() {
+    HandleLock lock(mutex_);
     py::array_t<int64_t> out(venv_->num_envs());
     for (int i = 0; i < venv_->num_envs(); ++i) out.mutable_data()[i] = venv_->time_steps()[i];
     return out;
@@ -215,6 +266,49 @@ class VectorEnvHandle {
     return any != 0;
   }
 
+  // same-step: final_obs as an object array (rows of the final_obs buffer, or copies of them with
+  // copy=true; None for copies that go on), final_info as _add_info makes it of each copy's last info
+  void AddFinal(py::dict& info) {
+    const int n = venv_->num_envs();
+    WriteSamples(venv_->final_observations(), final_obs_);
+    py::array_t<bool> mask(n);
+    py::dict final_info;
+    // np.empty(n, object) holds None everywhere; np.array(rows) would stack the rows into 2-D instead
+    py::array objects = py::module_::import("numpy").attr("empty")(n, py::dtype("O"));
+    const uint8_t* terminated = venv_->terminated().data();
+    const uint8_t* truncated = venv_->truncated().data();
+    for (int i = 0; i < n; ++i) {
+      const bool ended = (terminated[i] | truncated[i]) != 0;
+      mask.mutable_data()[i] = ended;
+      if (!ended) continue;
+      py::object row = final_obs_[py::int_(i)];
+      objects[py::int_(i)] = copy_ ? row.attr("copy")() : row;
+      AddInfo(final_info, i, venv_->final_info(i));
+    }
+    info[final_obs_key_] = objects;
+    info[final_obs_mask_key_] = mask;
+    info[final_info_key_] = final_info;
+    info[final_info_mask_key_] = mask.attr("copy")();
+  }
+
+  // one copy's info into `vector_info`: key -> float64 array over the copies, `_key` -> its mask
+  void AddInfo(py::dict& vector_info, int i, const envs::Info& copy_info) const {
+    const int n = venv_->num_envs();
+    for (const auto& [key, value] : copy_info) {
+      const py::str k(key), mask_key("_" + key);
+      if (!vector_info.contains(k)) {
+        py::array_t<double> values(n);
+        std::fill(values.mutable_data(), values.mutable_data() + n, 0.0);
+        py::array_t<bool> mask(n);
+        std::fill(mask.mutable_data(), mask.mutable_data() + n, false);
+        vector_info[k] = values;
+        vector_info[mask_key] = mask;
+      }
+      vector_info[k].cast<py::array_t<double>>().mutable_data()[i] = value;
+      vector_info[mask_key].cast<py::array_t<bool>>().mutable_data()[i] = true;
+    }
+  }
+
   // the column-major obs_dim x N samples `m` into the row-major (N, obs_dim) buffer `out`
   void WriteSamples(const Mat& m, py::array& out) const {
     if (float32_) {
@@ -225,7 +319,6 @@ class VectorEnvHandle {
       std::copy(m.data(), m.data() + m.size(), static_cast<double*>(out.mutable_data()));
     }
   }
-
   // actions: (N,) integers for a Discrete space, (N, act_dim) reals for a Box
   void ReadActions(const py::handle& obj) {
     const int n = venv_->num_envs();
@@ -279,6 +372,7 @@ class VectorEnvHandle {
   }
 
   std::unique_ptr<envs::VectorEnv> venv_;
+  envs::AutoresetMode mode_ = envs::AutoresetMode::kNextStep;
   envs::Space space_;
   std::string id_;
   bool float32_ = false;
@@ -290,8 +384,11 @@ class VectorEnvHandle {
   Mat actions_;
   py::array obs_, final_obs_;
   py::array_t<double> rewards_;
-  py::array_t<bool> terminated_, truncated_, final_mask_;
-  py::str final_obs_key_{"final_obs"}, final_mask_key_{"_final_obs"};  // made once, not per step
+  py::array_t<bool> terminated_, truncated_;
+  // made once, not per step
+  py::str final_obs_key_{"final_obs"}, final_obs_mask_key_{"_final_obs"};
+  py::str final_info_key_{"final_info"}, final_info_mask_key_{"_final_info"};
+  std::mutex mutex_;
 };
 
 // VectorEnv.step as a plain CPython function (METH_O) bound to a capsule that points at the handle and
@@ -310,6 +407,8 @@ PyObject* VectorStepFunction(PyObject* capsule, PyObject* actions) {
     e.set_error();
   } catch (const Error& e) {
     PyErr_SetString(PyExc_ValueError, e.what());
+  } catch (const CheckFailure& e) {
+    PyErr_SetString(PyExc_RuntimeError, CheckFailureMessage(e).c_str());
   } catch (const std::exception& e) {
     PyErr_SetString(PyExc_RuntimeError, e.what());
   }
@@ -392,7 +491,7 @@ void ActionFromPython(const envs::Space& space, const std::string& id, const py:
 void BindEnvs(py::module_& m) {
   m.def("env_ids", [] { return envs::BuiltinRegistry().Ids(); }, "Ids of the registered tasks.");
   m.def("derive_seed", [](uint64_t parent, uint64_t stream) { return DeriveSeed(parent, stream); },
-        py::arg("parent"), py::arg("stream"), "SplitMix64-derived child seed (copy i of make_vec uses derive_seed(seed, i)).");
+        py::arg("parent"), py::arg("stream"), "SplitMix64-derived child seed (copy i of a C++ VectorEnv reset with seed s uses derive_seed(s, i); make_vec seeds copy i with s + i, as Gymnasium does).");
 
   py::class_<EnvHandle>(m, "Env", "A registered task (thor.make wraps it in Gymnasium's API).")
       .def(py::init<const std::string&, std::optional<int>>(), py::arg("id"), py::arg("horizon") = py::none())
@@ -405,16 +504,19 @@ void BindEnvs(py::module_& m) {
       .def_property_readonly("elapsed_steps", [](const EnvHandle& h) { return h.env().elapsed_steps(); });
 
   py::class_<VectorEnvHandle>(m, "VectorEnv", "Copies of a registered task stepped together in C++.")
-      .def(py::init<const std::string&, int, int, std::optional<int>, bool, std::optional<bool>>(), py::arg("id"),
-           py::arg("num_envs"), py::arg("threads") = 1, py::arg("horizon") = py::none(), py::arg("copy") = true,
-           py::arg("release_gil") = py::none())
-      .def("reset", &VectorEnvHandle::Reset, py::arg("seed"))
+      .def(py::init<const std::string&, int, int, std::optional<int>, bool, std::optional<bool>, const std::string&>(),
+           py::arg("id"), py::arg("num_envs"), py::arg("threads") = 1, py::arg("horizon") = py::none(),
+           py::arg("copy") = true, py::arg("release_gil") = py::none(), py::arg("autoreset_mode") = "NextStep")
+      .def("reset", &VectorEnvHandle::Reset, py::arg("seeds"), py::arg("mask") = py::none(),
+           "reset(seeds: one int or None per copy, mask: None or a bool array of the copies to reset)")
       .def("step", &VectorEnvHandle::Step, py::arg("actions"))
       .def_property_readonly("released_gil", &VectorEnvHandle::released_gil)
       .def_property_readonly("step_function", &MakeStepFunction,
                              "step as a function without pybind11's dispatch (what ThorVectorEnv.step is)")
       .def_property_readonly("num_envs", &VectorEnvHandle::num_envs)
       .def_property_readonly("time_steps", &VectorEnvHandle::time_steps)
+      .def_property_readonly("ended", [](const VectorEnvHandle& h) { return h.ended(); },
+                             "copies whose last step ended them and that were not reset since")
       .def_property_readonly("spec", [](const VectorEnvHandle& h) { return SpecDict(h); });
 }
 

@@ -16,6 +16,11 @@ py::object FromJson(const Json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
+std::string CheckFailureMessage(const std::exception& e) {
+  return std::string("internal error in THOR-cpp (please report it; the object that raised it may be left "
+                     "in an undefined state): ") + e.what();
+}
+
 py::array VectorToArray(const double* data, Index n, bool float32) {
   if (float32) {
     py::array_t<float> out(n);
@@ -47,14 +52,20 @@ py::array SamplesToArray(const Mat& m, bool float32) {
 
 PYBIND11_MODULE(_thor, m) {
   m.doc() = "THOR-cpp: Truncated Horizon Policy Search (Sun, Bagnell, Boots 2018) for Python";
-  // bad input reaches Python as ValueError with the library's message
+  // a failed THOR_CHECK inside a call from Python throws instead of aborting the interpreter
+  thor::SetCheckFailuresThrow(true);
+  // bad input reaches Python as ValueError with the library's message, a failed check as RuntimeError
   pybind11::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const thor::Error& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const thor::CheckFailure& e) {
+      PyErr_SetString(PyExc_RuntimeError, thor::python::CheckFailureMessage(e).c_str());
     }
   });
+  // a hook for the tests: a THOR_CHECK that fails, to see it arrive as an exception
+  m.def("_fail_check_for_test", [](int a, int b) { THOR_CHECK_EQ(a, b); }, pybind11::arg("a"), pybind11::arg("b"));
   thor::python::BindEnvs(m);
   thor::python::BindTrain(m);
   thor::python::BindData(m);

@@ -2,6 +2,7 @@
 
 #include <pybind11/numpy.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <utility>
@@ -59,24 +60,34 @@ class PythonEnv final : public envs::Env {
     const uint64_t seed = rng.NextU64() >> 1;  // a non-negative 63-bit seed for numpy
     const py::object result = env_.attr("reset")(py::arg("seed") = seed);
     const py::tuple t = ResultTuple(result, 2, "reset");
-    ReadObservation(t[0], "reset");
+    episode_step_ = 0;
+    ReadObservation(t[0], "reset()");
   }
 
   envs::StepResult DoStep(const Eigen::Ref<const Vec>& action) override {
     py::gil_scoped_acquire gil;
     if (++steps_ % kSignalCheckSteps == 0 && PyErr_CheckSignals() != 0) throw py::error_already_set();
+    ++episode_step_;
     py::object a;
     if (action_space().is_discrete()) {
       a = py::int_(static_cast<long long>(action[0]));
     } else {
+      // a Gaussian policy's action may leave the box: the env gets it clipped to the box, as SB3 gives
+      // it, while the rollout keeps the unclipped action for the policy's log-probability
+      const envs::Space& space = action_space();
       py::array_t<double> values(action.size());
-      std::copy(action.data(), action.data() + action.size(), values.mutable_data());
+      double* p = values.mutable_data();
+      for (Index i = 0; i < action.size(); ++i) p[i] = std::clamp(action[i], space.low[i], space.high[i]);
       a = action_dtype_.is_none() ? py::object(values) : py::object(values.attr("astype")(action_dtype_));
     }
     const py::tuple t = ResultTuple(env_.attr("step")(a), 5, "step");
-    ReadObservation(t[0], "step");
+    const std::string call = Str("step() at step ", episode_step_, " of the episode");
+    ReadObservation(t[0], call.c_str());
     envs::StepResult r;
     r.reward = py::float_(t[1]).cast<double>();
+    if (!std::isfinite(r.reward))
+      throw Error(Str("the Python env ", id(), ": ", call, " returned the reward ", r.reward,
+                      ": rewards must be finite"));
     r.terminated = py::bool_(t[2]).cast<bool>();
     python_truncated_ = py::bool_(t[3]).cast<bool>();
     return r;
@@ -93,11 +104,17 @@ class PythonEnv final : public envs::Env {
     return result.cast<py::tuple>();
   }
 
+  // a NaN or inf would reach the policy's observation filter and the oracle, and spoil the run silently
   void ReadObservation(const py::handle& obs, const char* call) {
     const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obs);
     if (!a || a.size() != obs_.size())
-      throw Error(Str(id(), ": ", call, "() returned an observation of ", a ? a.size() : 0,
+      throw Error(Str("the Python env ", id(), ": ", call, " returned an observation of ", a ? a.size() : 0,
                       " values; the observation space has ", obs_.size()));
+    for (Index i = 0; i < obs_.size(); ++i) {
+      if (!std::isfinite(a.data()[i]))
+        throw Error(Str("the Python env ", id(), ": ", call, " returned an observation whose component ", i,
+                        " is ", a.data()[i], ": observations must be finite"));
+    }
     std::copy(a.data(), a.data() + a.size(), obs_.data());
   }
 
@@ -106,6 +123,7 @@ class PythonEnv final : public envs::Env {
   Vec obs_;
   bool python_truncated_ = false;
   long long steps_ = 0;
+  long long episode_step_ = 0;  // steps since the last reset, for error messages
 };
 
 }  // namespace

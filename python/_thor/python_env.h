@@ -1,7 +1,9 @@
 // A Python object with Gymnasium's reset/step/spaces API as a thor::envs::Env, so the C++ policy
 // search steps a user's own task through callbacks (each call takes the GIL).
 //   reset(seed=s) with s drawn from the env's C++ stream (so runs are reproducible); step(a) with an
-//   int for a Discrete action space and a NumPy array of the space's dtype for a Box. The C++ time
+//   int for a Discrete action space and a NumPy array of the space's dtype for a Box, clipped to the
+//   box (the rollout keeps the policy's unclipped action for the gradient). A non-finite observation
+//   or reward throws thor::Error naming the env, the call, the step and the value. The C++ time
 //   limit H truncates; the Python env's own truncated flag is kept as well. No simulator state
 //   (state_dim 0): the policy search never needs it.
 #ifndef THOR_PYTHON_PYTHON_ENV_H_

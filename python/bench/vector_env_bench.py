@@ -5,8 +5,12 @@ the ratio of the two within the repeat. Prints the medians over the repeats.
 
     PYTHONPATH=build/python /usr/bin/python3 python/bench/vector_env_bench.py --cpp build/bench/envs_bench
 
-Modes: copy=True (new arrays per step, the default) and copy=False (the preallocated buffers, reused),
-each with the GIL released only for long steps (release_gil=None, the default) or always or never.
+Modes: each autoreset mode (NextStep, the default, SameStep and Disabled) with copy=True (new arrays per
+step, the default) and copy=False (the preallocated buffers, reused), the GIL released only for long
+steps (release_gil=None, the default); and copy=False in the default mode with the GIL released always
+or never. In the Disabled mode the loop resets the copies that ended with reset(options={"reset_mask":
+...}) after the step, as a user of that mode must, and that reset is timed with the step. The C++
+benchmark steps with its same-step autoreset in every case.
 With --before DIR (a build/python directory of another commit), that package's make_vec is timed too,
 in a child process, in every repeat: a before/after comparison within one run.
 """
@@ -23,10 +27,10 @@ import numpy as np
 
 import thor
 
-MODES = [("copy=True", dict(copy=True)),
-         ("copy=False", dict(copy=False)),
-         ("copy=False release_gil=True", dict(copy=False, release_gil=True)),
-         ("copy=False release_gil=False", dict(copy=False, release_gil=False))]
+MODES = [(f"{mode} copy={copy}", dict(autoreset_mode=mode, copy=copy))
+         for mode in ("NextStep", "SameStep", "Disabled") for copy in (True, False)]
+MODES += [("NextStep copy=False release_gil=True", dict(copy=False, release_gil=True)),
+          ("NextStep copy=False release_gil=False", dict(copy=False, release_gil=False))]
 
 
 def python_us_per_step(env_id, num_envs, steps, threads, settings):
@@ -36,9 +40,18 @@ def python_us_per_step(env_id, num_envs, steps, threads, settings):
     actions = [rng.integers(venv.single_action_space.n, size=num_envs) for _ in range(16)]
     venv.reset()
     step = venv.step
+    disabled = settings.get("autoreset_mode") == "Disabled"
     start = time.process_time()  # CPU time, as the C++ benchmark reports (robust to a loaded machine)
-    for t in range(steps):
-        step(actions[t & 15])
+    if disabled:
+        reset = venv.reset
+        for t in range(steps):
+            _, _, terminated, truncated, _ = step(actions[t & 15])
+            ended = terminated | truncated
+            if ended.any():
+                reset(options={"reset_mask": ended})
+    else:
+        for t in range(steps):
+            step(actions[t & 15])
     return (time.process_time() - start) / steps * 1e6
 
 

@@ -59,7 +59,10 @@ def test_spaces_dtypes_and_spec(env_id):
     expected = np.float32 if env_id in FLOAT32_TASKS else np.float64
     assert obs.dtype == expected and env.observation_space.dtype == expected
     assert obs.shape == env.observation_space.shape
-    assert env.spec.max_episode_steps == env.horizon > 0
+    if thor.GYMNASIUM:  # a gymnasium EnvSpec without a TimeLimit: the task truncates itself at H
+        assert env.spec.max_episode_steps is None and env.spec.kwargs["horizon"] == env.horizon > 0
+    else:
+        assert env.spec.max_episode_steps == env.horizon > 0
     if hasattr(env.action_space, "n"):
         assert env.action_space.n >= 2
     else:

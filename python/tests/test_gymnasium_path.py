@@ -1,13 +1,14 @@
 """The Gymnasium path of thor (python/thor/gymnasium_env.py): gymnasium.Env subclasses with
 gymnasium.spaces, the thor/<id> registration, gymnasium.make and gymnasium.make_vec.
 
-Gymnasium is not installable here, so these checks run against a STAND-IN, not Gymnasium:
-python/tests/gymnasium_stand_in/gymnasium, a minimal module written from the facts of Gymnasium 1.4's
-source (see its README). test_the_gymnasium_path_under_the_stand_in runs this file's other tests in a
-child process whose PYTHONPATH puts the stand-in first, so that `import thor` finds it; in this process
-(without Gymnasium) they are skipped.
+With the real Gymnasium importable (its source on PYTHONPATH), these tests run against it in this
+process. Without it, test_the_gymnasium_path_under_the_stand_in runs them (and those of
+test_gymnasium_vector.py) in a child process whose PYTHONPATH puts a STAND-IN first:
+python/tests/gymnasium_stand_in/gymnasium, a minimal module written from the facts of Gymnasium's source
+(see its README), so that `import thor` finds it.
 """
 
+import importlib.util
 import os
 import subprocess
 import sys
@@ -18,26 +19,31 @@ import pytest
 HERE = os.path.dirname(os.path.abspath(__file__))
 STAND_IN = os.path.join(HERE, "gymnasium_stand_in")
 CHILD = os.environ.get("THOR_GYMNASIUM_STAND_IN") == "1"
-under_stand_in = pytest.mark.skipif(not CHILD, reason="runs in the child process with the Gymnasium stand-in")
+REAL_GYMNASIUM = not CHILD and importlib.util.find_spec("gymnasium") is not None
+GYMNASIUM_FILES = [__file__, os.path.join(HERE, "test_gymnasium_vector.py")]
+under_gymnasium = pytest.mark.skipif(not (CHILD or REAL_GYMNASIUM),
+                                     reason="Gymnasium is not importable: runs in the child process with the stand-in")
+under_stand_in = under_gymnasium  # the tests below run under the real Gymnasium or, without it, the stand-in
 
 
 def test_the_gymnasium_path_under_the_stand_in():
-    if CHILD:
-        pytest.skip("the parent's test")
+    if CHILD or REAL_GYMNASIUM:
+        pytest.skip("the real Gymnasium is importable: this file's tests ran against it" if REAL_GYMNASIUM
+                    else "the parent's test")
     env = dict(os.environ, THOR_GYMNASIUM_STAND_IN="1",
                PYTHONPATH=os.pathsep.join([STAND_IN, os.environ.get("PYTHONPATH", "")]))
-    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rs", __file__],
+    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rs", *GYMNASIUM_FILES],
                        capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
     assert " passed" in r.stdout and " failed" not in r.stdout, r.stdout
 
 
 @under_stand_in
-def test_thor_sees_the_stand_in():
+def test_thor_sees_gymnasium():
     import gymnasium
 
     import thor
-    assert gymnasium.STAND_IN and thor.GYMNASIUM
+    assert getattr(gymnasium, "STAND_IN", False) == CHILD and thor.GYMNASIUM
     assert issubclass(thor.ThorEnv, gymnasium.Env)
     assert issubclass(thor.ThorVectorEnv, gymnasium.vector.VectorEnv)
 
@@ -82,7 +88,7 @@ def test_gymnasium_make_steps_as_thor_make():
     assert isinstance(env.unwrapped, thor.ThorEnv)
     assert type(env).__name__ == "OrderEnforcing" and type(env.env).__name__ == "PassiveEnvChecker"
     assert env.spec.id == "thor/Acrobot-v1" and env.spec.kwargs == {"env_id": "Acrobot-v1"}
-    with pytest.raises(RuntimeError, match="before calling env.reset"):
+    with pytest.raises(gymnasium.error.ResetNeeded, match="before calling env.reset"):
         env.step(0)
     direct = thor.make("Acrobot-v1")
     obs, info = env.reset(seed=7)
@@ -116,8 +122,13 @@ def test_gymnasium_make_vec_is_the_cpp_vector_env():
     import thor
     venv = gymnasium.make_vec("thor/CartPole-v1", num_envs=4, seed=3, copy=False)
     assert isinstance(venv, thor.ThorVectorEnv) and venv.num_envs == 4 and venv.copy is False
-    assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.SAME_STEP
+    assert venv.metadata["autoreset_mode"] == thor.AutoresetMode.NEXT_STEP
     assert venv.spec.kwargs["num_envs"] == 4
+    for mode in thor.AutoresetMode:  # a keyword of make_vec reaches the vector entry point
+        other = gymnasium.make_vec("thor/CartPole-v1", 2, autoreset_mode=mode)
+        assert other.metadata["autoreset_mode"] is mode and other.autoreset_mode is mode
+        if hasattr(gymnasium.vector, "AutoresetMode"):
+            assert isinstance(other.metadata["autoreset_mode"], gymnasium.vector.AutoresetMode)
     direct = thor.make_vec("CartPole-v1", 4, seed=3)
     np.testing.assert_array_equal(venv.reset()[0], direct.reset()[0])
     for t in range(25):
@@ -157,3 +168,26 @@ def test_a_gymnasium_env_subclass_trains(tmp_path):
     r = thor.train(Walk, algo="trpo", iterations=2, timesteps_per_batch=200, num_envs=2, out_dir=tmp_path / "run")
     assert r.config["env"] == "Walk-v0" and r.config["horizon"] == 20
     assert len(r.curve["rollout/ep_reward_mean"]) == 2
+
+
+@under_gymnasium
+@pytest.mark.skipif(CHILD, reason="the stand-in has no env checker: checked against the real Gymnasium")
+def test_gymnasiums_env_checker_passes_every_task():
+    """Without a warning but the checker's note on infinite Box bounds, which Gymnasium's own MuJoCo
+    tasks get as well (their observation spaces are unbounded too), the note on Box action spaces not
+    in [-1, 1] (InvertedPendulum's [-3, 3], as Gymnasium's own), and make's note that a v0 has a newer
+    version, as Gymnasium's own CartPole-v0 gets."""
+    expected = ("infinity. This is probably too", "symmetric and normalized space", "is out of date")
+    import warnings
+
+    import gymnasium
+    from gymnasium.utils.env_checker import check_env
+
+    import thor
+    for env_id in thor.env_ids():
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            check_env(gymnasium.make("thor/" + env_id).unwrapped, skip_render_check=True)
+        messages = [str(w.message) for w in caught]
+        unexpected = [m for m in messages if not any(e in m for e in expected)]
+        assert not unexpected, (env_id, unexpected)

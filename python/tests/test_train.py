@@ -63,8 +63,17 @@ def test_bad_settings_raise_value_error_with_the_config_message(tmp_path):
         thor.train("CartPole-v1", algo="aggrevated", iterations=1)
     with pytest.raises(ValueError, match="num_envs = 2 needs a class"):
         thor.train(GoRight(), num_envs=2, iterations=1)
-    with pytest.raises(TypeError, match="has no 'reset'"):
+    with pytest.raises(TypeError, match="thor.train: env must be a registered task id"):
         thor.train(object(), iterations=1)
+
+    class NoReset:
+        observation_space = action_space = None
+
+        def step(self, action):
+            pass
+
+    with pytest.raises(TypeError, match="has no 'reset'"):
+        thor.train(NoReset(), iterations=1)
 
 
 class BrokenObs(GoRight):

@@ -17,7 +17,7 @@ class GoRight:
     the start at x ~ U(-0.5, 0), the always-right policy does in <= 15 steps."""
 
     def __init__(self):
-        self.observation_space = spaces.Box(np.array([-1.0], np.float32), np.array([1.0], np.float32), np.float32)
+        self.observation_space = spaces.Box(np.array([-1.0], np.float32), np.array([1.0], np.float32), dtype=np.float32)
         self.action_space = spaces.Discrete(2)
         self.spec = Spec("GoRight-v0", 40)
         self._rng = np.random.default_rng(0)

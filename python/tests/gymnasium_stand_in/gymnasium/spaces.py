@@ -48,6 +48,10 @@ class Box(Space):
         high = np.where(np.isfinite(self.high), self.high, 1)
         return self.np_random.uniform(low, high).astype(self.dtype)
 
+    def __eq__(self, other):
+        return (isinstance(other, Box) and self.shape == other.shape and self.dtype == other.dtype
+                and np.allclose(self.low, other.low) and np.allclose(self.high, other.high))
+
 
 class Discrete(Space):
     """Discrete(n, seed=None, start=0, dtype=np.int64): {start, ..., start + n - 1}, shape ()."""
@@ -73,6 +77,10 @@ class Discrete(Space):
     def sample(self):
         return self.dtype.type(self.start + self.np_random.integers(self.n))
 
+    def __eq__(self, other):
+        return (isinstance(other, Discrete) and self.n == other.n and self.start == other.start
+                and self.dtype == other.dtype)
+
 
 class MultiDiscrete(Space):
     """MultiDiscrete(nvec, dtype=np.int64, seed=None, start=None): what batch_space makes of a Discrete."""
@@ -85,3 +93,7 @@ class MultiDiscrete(Space):
     def contains(self, x):
         x = np.asarray(x)
         return bool(x.shape == self.shape and np.all(x >= self.start) and np.all(x < self.start + self.nvec))
+
+    def __eq__(self, other):
+        return bool(isinstance(other, MultiDiscrete) and self.dtype == other.dtype and self.shape == other.shape
+                    and np.all(self.nvec == other.nvec) and np.all(self.start == other.start))

@@ -12,6 +12,7 @@ import numpy as np
 
 from gymnasium import spaces
 from gymnasium.core import Env, Wrapper
+from gymnasium.error import ResetNeeded
 
 ENV_ID_RE = re.compile(r"^(?:(?P<namespace>[\w:-]+)\/)?(?:(?P<name>[\w:.-]+?))(?:-v(?P<version>\d+))?$")
 
@@ -130,7 +131,7 @@ class OrderEnforcing(Wrapper):
 
     def step(self, action):
         if not self._has_reset:
-            raise RuntimeError("Cannot call env.step() before calling env.reset()")
+            raise ResetNeeded("Cannot call env.step() before calling env.reset()")
         return self.env.step(action)
 
 

@@ -1,4 +1,5 @@
-"""STAND-IN: gymnasium.vector.utils.batch_space for Box (tiled bounds) and Discrete (a MultiDiscrete)."""
+"""STAND-IN: gymnasium.vector.utils batch_space (Box: tiled bounds; Discrete: a MultiDiscrete), iterate
+and concatenate for those spaces."""
 
 import numpy as np
 
@@ -13,3 +14,16 @@ def batch_space(space, n=1):
         return MultiDiscrete(np.full((n,), space.n, dtype=space.dtype), dtype=space.dtype,
                              start=np.full((n,), space.start, dtype=space.dtype))
     raise NotImplementedError(f"the stand-in batches Box and Discrete only, not {space}")
+
+
+def iterate(space, items):
+    """The batch's elements: rows of a Box batch, NumPy integers of a MultiDiscrete one."""
+    if isinstance(space, (Box, MultiDiscrete)):
+        return iter(items)
+    raise NotImplementedError(f"the stand-in iterates Box and MultiDiscrete only, not {space}")
+
+
+def concatenate(space, items, out=None):
+    if isinstance(space, Box):
+        return np.stack(items, axis=0, out=out)
+    raise NotImplementedError(f"the stand-in concatenates Box only, not {space}")
