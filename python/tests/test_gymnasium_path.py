@@ -191,3 +191,52 @@ def test_gymnasiums_env_checker_passes_every_task():
         messages = [str(w.message) for w in caught]
         unexpected = [m for m in messages if not any(e in m for e in expected)]
         assert not unexpected, (env_id, unexpected)
+
+
+@under_gymnasium
+def test_a_users_day_env_demos_minari_oracle_thor(tmp_path):
+    """A user's gymnasium.Env registered with gymnasium.register, demonstrations by thor.record_demos,
+    a Minari dataset by thor.save_minari (read by minari.load_dataset when Minari is importable), the
+    oracle fitted on the dataset directory, and THOR with it."""
+    import importlib.util
+
+    import gymnasium
+    from gymnasium import spaces
+
+    import thor
+
+    class Corridor(gymnasium.Env):
+        metadata = {"render_modes": []}
+
+        def __init__(self):
+            self.observation_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
+            self.action_space = spaces.Discrete(2)
+            self._x = 0.0
+
+        def reset(self, *, seed=None, options=None):
+            super().reset(seed=seed)
+            self._x = float(self.np_random.uniform(-0.2, 0.0))
+            return np.array([self._x], np.float32), {}
+
+        def step(self, action):
+            self._x = min(1.0, max(-1.0, self._x + (0.1 if int(action) == 1 else -0.1)))
+            done = self._x >= 1.0 - 1e-9
+            return np.array([self._x], np.float32), float(done), done, False, {}
+
+    if "UserCorridor-v0" not in gymnasium.registry:
+        gymnasium.register("UserCorridor-v0", entry_point=Corridor, max_episode_steps=30)
+    env = gymnasium.make("UserCorridor-v0")
+    demos = thor.record_demos(env, lambda obs: 1, episodes=12, seed=0)
+    assert demos["env_id"] == "UserCorridor-v0" and demos["horizon"] == 30 and len(demos["episodes"]) == 12
+    data_dir = thor.save_minari(tmp_path / "minari", "user/corridor/expert-v0", demos, env.observation_space,
+                                env.action_space)
+    if importlib.util.find_spec("minari") is not None:
+        os.environ["MINARI_DATASETS_PATH"] = str(tmp_path / "minari")
+        import minari
+        assert minari.load_dataset("user/corridor/expert-v0").total_episodes == 12
+    oracle, report = thor.fit_oracle(os.path.dirname(data_dir), mc_epochs=2, td_epochs=1, max_lookahead=5)
+    assert isinstance(oracle, thor.Oracle) and isinstance(report, dict)
+    run = thor.train(lambda: gymnasium.make("UserCorridor-v0"), algo="thor", k=3, oracle=oracle, iterations=2,
+                     timesteps_per_batch=300, num_envs=2, out_dir=tmp_path / "run")
+    assert run.config["env"] == "UserCorridor-v0" and run.config["horizon"] == 30 and run.config["horizon_k"] == 3
+    assert len(run.curve["rollout/ep_reward_mean"]) == 2

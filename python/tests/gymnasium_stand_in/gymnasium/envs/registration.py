@@ -145,6 +145,15 @@ class TimeLimit(Wrapper):
         self._elapsed_steps = 0
         return self.env.reset(seed=seed, options=options)
 
+    @property
+    def spec(self):
+        """The wrapped env's spec with max_episode_steps set to this limit."""
+        env_spec = self.env.spec
+        if env_spec is not None:
+            env_spec = copy.deepcopy(env_spec)
+            env_spec.max_episode_steps = self._max_episode_steps
+        return env_spec
+
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
         self._elapsed_steps += 1
