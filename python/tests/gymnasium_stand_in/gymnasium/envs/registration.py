@@ -12,6 +12,7 @@ import numpy as np
 
 from gymnasium import spaces
 from gymnasium.core import Env, Wrapper
+from gymnasium.error import ResetNeeded
 
 ENV_ID_RE = re.compile(r"^(?:(?P<namespace>[\w:-]+)\/)?(?:(?P<name>[\w:.-]+?))(?:-v(?P<version>\d+))?$")
 
@@ -130,7 +131,7 @@ class OrderEnforcing(Wrapper):
 
     def step(self, action):
         if not self._has_reset:
-            raise RuntimeError("Cannot call env.step() before calling env.reset()")
+            raise ResetNeeded("Cannot call env.step() before calling env.reset()")
         return self.env.step(action)
 
 
@@ -143,6 +144,15 @@ class TimeLimit(Wrapper):
     def reset(self, *, seed=None, options=None):
         self._elapsed_steps = 0
         return self.env.reset(seed=seed, options=options)
+
+    @property
+    def spec(self):
+        """The wrapped env's spec with max_episode_steps set to this limit."""
+        env_spec = self.env.spec
+        if env_spec is not None:
+            env_spec = copy.deepcopy(env_spec)
+            env_spec.max_episode_steps = self._max_episode_steps
+        return env_spec
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
