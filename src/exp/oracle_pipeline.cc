@@ -45,6 +45,8 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
   return c;
 }
 
+int ExpertMinIterations(const PlateauRule& rule) { return 4 * rule.window; }
+
 PlateauRule ExpertPlateauRule(const ExpertOptions& o) {
   PlateauRule rule = o.plateau;
   const algos::PolicySearchConfig c = algos::ResolveBuiltin(ExpertConfig(o));
@@ -74,8 +76,7 @@ algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_
   };
   if (o.until_plateau)
     run.should_stop = [rule, rewards_of](const std::vector<algos::IterationStats>& curve) {
-      // at least 2 whole windows before the rule may stop it, so that a slow start is not a plateau
-      return int(curve.size()) >= 2 * rule.window && CheckPlateau(rewards_of(curve), rule).plateaued;
+      return int(curve.size()) >= ExpertMinIterations(rule) && CheckPlateau(rewards_of(curve), rule).plateaued;
     };
   algos::RunResult r = algos::RunPolicySearch(c, run);
   if (!r.curve.empty())
@@ -306,7 +307,11 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   a.expert_stamp = ExpertConfig(eo).ToJson();
   // an expert that trains until it plateaus is another expert than one of a fixed length (the key is
   // absent otherwise, so that the stamps of fixed-length experts stay as they were)
-  if (eo.until_plateau) a.expert_stamp["until_plateau"] = ExpertPlateauRule(eo).ToJson();
+  if (eo.until_plateau) {
+    const PlateauRule rule = ExpertPlateauRule(eo);
+    a.expert_stamp["until_plateau"] = rule.ToJson();
+    a.expert_stamp["until_plateau"]["min_iterations"] = ExpertMinIterations(rule);
+  }
 
   // 2. demonstrations of the stochastic expert on the task itself, with its own rewards
   DemosOptions& d = a.demos;

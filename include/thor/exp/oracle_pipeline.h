@@ -61,8 +61,13 @@ struct OracleOptions {
 algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o);
 // The expert's plateau rule with the ceiling of its task (the largest undiscounted return at its H).
 PlateauRule ExpertPlateauRule(const ExpertOptions& o);
-// Trains the expert; with until_plateau it stops at the first iteration where ExpertPlateauRule holds
-// (its summary's "stopped_at") or at the cap, and says which.
+// The iterations an expert trains before the rule may stop it: 4 windows, so that the two windows the
+// rule compares are whole ones of `rule.window` (a shorter curve's windows shrink to a quarter of it,
+// which is for judging a finished curve, too noisy to stop on) and the curve's first half, where the
+// learning is, stays out of them.
+int ExpertMinIterations(const PlateauRule& rule);
+// Trains the expert; with until_plateau it stops at the first iteration from ExpertMinIterations on
+// where ExpertPlateauRule holds (its summary's "stopped_at") or at the cap, and says which.
 algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_line, const MessageSink& say);
 
 Json DemosStamp(const DemosOptions& o);

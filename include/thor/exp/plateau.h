@@ -12,8 +12,9 @@
 //     not: the SE is then too small, and the rule waits longer, never shorter), or
 //   - by less than min_relative_gain of the reward's scale (max(|mean A|, |mean B|)): a rise that a
 //     window this long resolves, but too small to matter.
-// An expert trains for at least 2 windows, then until the rule holds or its iteration cap; reaching
-// the cap first is recorded as not plateaued, and such an expert does not pass the expert rule.
+// An expert trains for at least 4 windows (exp::ExpertMinIterations), then until the rule holds or its
+// iteration cap; reaching the cap first is recorded as not plateaued, and such an expert does not pass
+// the expert rule.
 #ifndef THOR_EXP_PLATEAU_H_
 #define THOR_EXP_PLATEAU_H_
 
