@@ -79,6 +79,7 @@ void AddOracleCommands(CLI::App& app) {
   e->add_option("--batch", expert->batch, "Minimum steps per batch")->capture_default_str();
   e->add_option("--seed", expert->seed, "Run seed")->capture_default_str();
   e->add_option("--set", expert->set, "Policy-search config override key=value (repeatable)");
+  e->add_flag("--overwrite", expert->overwrite, "replace a finished run in --out (without it it is kept)");
   e->callback([expert] { exp::TrainExpert(*expert, CommandLine(), PrintLines()); });
 
   // thor demos

@@ -50,6 +50,7 @@ struct TrainArgs {
   std::vector<std::string> sets;
   bool quiet = false;
   bool profile = false;
+  bool overwrite = false;
 };
 
 // The config file's keys, the flags given over them, then the --set assignments; read once.
@@ -84,6 +85,7 @@ void RunTrain(const TrainArgs& a) {
   options.out_dir = a.out.empty() ? "runs/" + algos::RunName(c) : a.out;
   options.command_line = CommandLine();
   options.comm = &comm;
+  options.overwrite = a.overwrite;
   ProgressLine progress(c.iterations, lead && !a.quiet && !a.profile && isatty(2));
   options.on_iteration = [&](const algos::IterationStats& s) {
     progress.Update(s.iteration + 1, Str("reward ", FormatFixed(s.ep_reward_mean, 1), "  ",
@@ -104,6 +106,12 @@ void RunTrain(const TrainArgs& a) {
   progress.Finish();
   if (!lead) return;
   const double final_reward = r.curve.empty() ? std::nan("") : r.curve.back().ep_reward_mean;
+  if (r.already_finished) {
+    std::printf("%s holds a finished run of this config (%zu iterations, final ep_reward_mean %.4g%s); left as it "
+                "is (--overwrite to run it again)\n",
+                options.out_dir.c_str(), r.curve.size(), final_reward, r.diverged ? ", diverged" : "");
+    return;
+  }
   std::printf("%s: %zu iterations, %.0f env steps, final ep_reward_mean %.4g, %.1f s%s\n", options.out_dir.c_str(),
               r.curve.size(), r.curve.empty() ? 0.0 : r.curve.back().env_steps, final_reward, r.wall_s,
               r.diverged ? " (diverged)" : "");
@@ -159,6 +167,8 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--out", args->out, "run directory (default runs/<env>__<algo>__k<k>__s<seed>)");
   train->add_option("--set", args->sets, "key=value config override (repeatable)");
   train->add_flag("--quiet", args->quiet, "no progress line");
+  train->add_flag("--overwrite", args->overwrite,
+                  "replace the run the --out directory holds, finished or not (without it a finished run is kept)");
   train->add_flag("--profile", args->profile, "seconds per phase of every iteration on stderr (rank 0's)");
   train->callback([args] { RunTrain(*args); });
 
@@ -188,6 +198,7 @@ void AddTrainCommands(CLI::App& app) {
   check->add_option("--threads", check_options->threads, "threads stepping env copies")->check(kCount);
   check->add_option("--set", check_options->sets,
                     "key=value config override for every run, e.g. precision=float32 (repeatable)");
+  check->add_flag("--overwrite", check_options->overwrite, "run again over finished runs in --out");
   check->callback([=] {
     check_options->on_seed = PrintCheckSeed;
     const int rc = RunCheck(*task, *check_options);

@@ -21,7 +21,7 @@ namespace {
 // settings: the config's keys (validated by PolicySearchConfig::FromJson, as `thor train` does);
 // env: a registered id (str) or a Python env (instance, or `make_env` callable making copies).
 py::dict Train(const py::dict& settings, const py::object& env, const py::object& make_env,
-               const py::object& oracle, const std::string& out_dir, const py::object& progress) {
+               const py::object& oracle, const std::string& out_dir, const py::object& progress, bool overwrite) {
   // an Oracle object stands in the config as "<python>", before FromJson validates (aggrevated needs one)
   Json settings_json = ToJson(settings);
   if (!oracle.is_none() && !py::isinstance<py::str>(oracle)) settings_json["oracle"] = "<python>";
@@ -70,6 +70,7 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
 
   options.out_dir = out_dir.empty() ? "runs/" + algos::RunName(config) : out_dir;
   options.command_line = "thor.train (Python)";
+  options.overwrite = overwrite;
   options.on_iteration = [&](const algos::IterationStats& stats) {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C
@@ -91,6 +92,7 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
   out["config"] = FromJson(result.config.ToJson());
   out["diverged"] = result.diverged;
   out["wall_s"] = result.wall_s;
+  out["already_finished"] = result.already_finished;
   return out;
 }
 
@@ -99,7 +101,9 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
 void BindTrain(py::module_& m) {
   m.def("train", &Train, py::arg("settings"), py::arg("env"), py::arg("make_env") = py::none(),
         py::arg("oracle") = py::none(), py::arg("out_dir") = "", py::arg("progress") = py::none(),
-        "Runs the policy search; returns run_dir, the resolved config, diverged and wall_s.");
+        py::arg("overwrite") = false,
+        "Runs the policy search; returns run_dir, the resolved config, diverged, wall_s and already_finished (the "
+        "directory held a finished run of these settings, returned as it is).");
   m.def("resolve_config",
         [](const py::dict& settings) {
           return FromJson(algos::ResolveBuiltin(algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train")).ToJson());

@@ -82,3 +82,42 @@ def test_errors_inside_the_loop_reach_python(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         thor.train("CartPole-v1", algo="trpo", iterations=5, timesteps_per_batch=200, out_dir=tmp_path / "b",
                    progress=stop)
+
+
+def snapshot(run_dir):
+    """Each file's bytes and modification time: equal only when nothing was written."""
+    return {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in sorted(run_dir.iterdir()) if p.is_file()}
+
+
+def test_a_finished_run_is_returned_as_it_is_refused_for_other_settings_and_replaced_on_request(tmp_path):
+    kw = dict(algo="trpo", seed=1, iterations=2, timesteps_per_batch=300, policy_hidden=[8], critic_hidden=[8])
+    first = thor.train("CartPole-v1", out_dir=tmp_path / "run", **kw)
+    assert not first.already_finished
+    before = snapshot(tmp_path / "run")
+    # the same learner settings (threads and the state interval are bookkeeping): returned, not run
+    seen = []
+    again = thor.train("CartPole-v1", out_dir=tmp_path / "run", progress=seen.append, num_threads=2,
+                       state_every=0, **kw)
+    assert again.already_finished and seen == []
+    np.testing.assert_array_equal(again.curve["rollout/ep_reward_mean"], first.curve["rollout/ep_reward_mean"])
+    assert again.wall_s == first.wall_s and again.config["num_threads"] == 1
+    assert snapshot(tmp_path / "run") == before
+    # other settings: refused, naming each key with both values, and nothing touched
+    with pytest.raises(ValueError, match=r"holds a finished run of another config \(key 'max_kl' is 0.01 there, "
+                                         r"0.02 here; key 'seed' is 1 there, 2 here\)"):
+        thor.train("CartPole-v1", out_dir=tmp_path / "run", **dict(kw, seed=2, max_kl=0.02))
+    assert snapshot(tmp_path / "run") == before
+    # overwrite=True: run again with the new settings
+    replaced = thor.train("CartPole-v1", out_dir=tmp_path / "run", overwrite=True, **dict(kw, max_kl=0.02))
+    assert not replaced.already_finished and replaced.config["max_kl"] == 0.02
+    assert snapshot(tmp_path / "run") != before
+
+
+def test_the_default_run_directory_is_kept_too(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    kw = dict(algo="trpo", iterations=1, timesteps_per_batch=100, policy_hidden=[8], critic_hidden=[8])
+    first = thor.train("CartPole-v1", **kw)
+    assert first.run_dir == "runs/CartPole-v1__trpo__kH__s0"
+    assert thor.train("CartPole-v1", **kw).already_finished
+    with pytest.raises(ValueError, match="key 'gae_lambda' is 0.97 there, 0.9 here"):
+        thor.train("CartPole-v1", gae_lambda=0.9, **kw)

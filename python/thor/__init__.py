@@ -47,12 +47,13 @@ def make_vec(env_id, num_envs, threads=1, seed=None, horizon=None, copy=True, re
 class TrainResult:
     """A finished run: run_dir, the resolved config (dict), curve (progress.csv column -> array)."""
 
-    def __init__(self, run_dir, config, curve, diverged, wall_s):
+    def __init__(self, run_dir, config, curve, diverged, wall_s, already_finished=False):
         self.run_dir = run_dir
         self.config = config
         self.curve = curve
         self.diverged = diverged
         self.wall_s = wall_s
+        self.already_finished = already_finished  # out_dir held this finished run; nothing was run
 
     def __repr__(self):
         r = self.curve.get("rollout/ep_reward_mean", np.array([]))
@@ -70,7 +71,7 @@ def read_progress(path):
     return {key: np.array([float(r[i]) for r in body]) for i, key in enumerate(header)}
 
 
-def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=None, **settings):
+def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=None, overwrite=False, **settings):
     """Policy search: THOR (k, oracle), AggreVaTeD (algo="aggrevated") or TRPO-GAE (algo="trpo").
 
     env: a registered id, a thor.make env, a Python env with Gymnasium's API (one copy), or a class /
@@ -78,6 +79,8 @@ def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=
     settings: any key of `thor train`'s config (iterations, timesteps_per_batch, horizon, discount,
     policy_hidden, ...). progress(stats) is called after each iteration with the progress.csv row as a
     dict. Ctrl-C raises KeyboardInterrupt after the current iteration (or Python env step batch).
+    A finished run in out_dir (default runs/<name>) is never replaced unless overwrite=True: of the
+    same settings it is returned as it is (already_finished), of others ValueError names what differs.
     """
     s = dict(settings)
     s["algo"] = algo
@@ -94,9 +97,10 @@ def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=
         make_env, env = env, None
     if isinstance(oracle, os.PathLike):
         oracle = os.fspath(oracle)
-    r = _thor.train(s, env, make_env, oracle, "" if out_dir is None else os.fspath(out_dir), progress)
+    r = _thor.train(s, env, make_env, oracle, "" if out_dir is None else os.fspath(out_dir), progress,
+                    bool(overwrite))
     curve = read_progress(os.path.join(r["run_dir"], "progress.csv"))
-    return TrainResult(r["run_dir"], r["config"], curve, r["diverged"], r["wall_s"])
+    return TrainResult(r["run_dir"], r["config"], curve, r["diverged"], r["wall_s"], r["already_finished"])
 
 
 def load_oracle(path):

@@ -440,15 +440,15 @@ namespace {
 constexpr const char* kStateFormat = "thor-run-state";
 constexpr int kStateVersion = 1;
 
-// The first key whose value differs between two configs, as "key 'k' is A there, B here".
-std::string FirstDifference(const Json& there, const Json& here) {
-  for (auto it = here.begin(); it != here.end(); ++it)
-    if (!there.contains(it.key()) || there[it.key()] != it.value())
-      return Str("key '", it.key(), "' is ", there.contains(it.key()) ? there[it.key()].dump() : "missing", " there, ",
-                 it.value().dump(), " here");
-  for (auto it = there.begin(); it != there.end(); ++it)
-    if (!here.contains(it.key())) return Str("key '", it.key(), "' is there only");
-  return "";
+// A finished run's files, removed before a run overwrites it so that none of the old run's is read
+// as the new one's (policy_iterNNNN.bin are matched by name).
+constexpr const char* kRunFiles[] = {"summary.json", "state.json", "progress.csv", "progress.jsonl", "policy.bin"};
+
+// "; "-joined, for a message.
+std::string JoinDifferences(const std::vector<std::string>& diffs) {
+  std::string out;
+  for (const std::string& d : diffs) out += Str(out.empty() ? "" : "; ", d);
+  return out;
 }
 
 // The state.json of an unfinished run in `dir` for `config`, or null when there is none to resume.
@@ -468,9 +468,9 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   Json body = state;
   body.erase("checksum");
   Require(checksum == JsonChecksum(body), Str(path, ": checksum mismatch: the run state was modified or damaged"));
-  const std::string diff = FirstDifference(state["config"], config.ToJson());
-  Require(diff.empty(), Str(dir, " holds an unfinished run of another config (", diff,
-                            "); remove the directory or choose another --out"));
+  const std::vector<std::string> diffs = LearnerDifferences(state["config"], config.ToJson());
+  Require(diffs.empty(), Str(dir, " holds an unfinished run of another config (", JoinDifferences(diffs),
+                             "); remove the directory, overwrite it or choose another --out"));
   // the same path may hold another oracle by now (refitted); states before this field cannot tell
   if (state.contains("oracle_checksum")) {
     const std::string was = state["oracle_checksum"].get<std::string>();
@@ -482,7 +482,72 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   return state;
 }
 
+// False when `dir` holds no finished run. A finished run of `config`'s learner settings and oracle
+// goes into `result` as it is (true); one of others throws thor::Error naming what differs.
+bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, const std::string& oracle_checksum,
+                     RunResult* result) {
+  if (dir.empty() || !RunDir::IsFinished(dir)) return false;
+  const std::string keep = "; it is left as it is: overwrite it explicitly (thor train --overwrite, "
+                           "thor.train(..., overwrite=True)) or choose another output directory";
+  Json record;
+  PolicySearchConfig recorded;
+  try {
+    record = ReadJsonFile(dir + "/config.json");
+    Require(record.is_object() && record.contains("config"), "no \"config\" object");
+    // read over today's defaults, so that a key added since the run is not a difference
+    recorded = PolicySearchConfig::FromJson(record["config"], dir + "/config.json");
+  } catch (const Error& e) {
+    throw Error(Str(dir, " holds a finished run whose config cannot be read (", e.what(), ")", keep));
+  }
+  std::vector<std::string> diffs = LearnerDifferences(recorded.ToJson(), config.ToJson());
+  // the same path may hold another oracle by now; runs recorded before the field cannot tell
+  if (record.contains("oracle_checksum")) {
+    const std::string was = record.value("oracle_checksum", "");
+    if (was != oracle_checksum)
+      diffs.push_back(Str("key 'oracle_checksum' is \"", was, "\" there, \"", oracle_checksum, "\" here"));
+  }
+  Require(diffs.empty(), Str(dir, " holds a finished run of another config (", JoinDifferences(diffs), ")", keep));
+  const Json summary = ReadJsonFile(dir + "/summary.json");
+  result->config = recorded;
+  result->curve = ReadProgress(dir + "/progress.csv");
+  result->resumed_at = summary.value("resumed_at", -1);
+  result->diverged = summary.value("status", "") == "diverged";
+  result->wall_s = summary.value("wall_s", 0.0);
+  result->already_finished = true;
+  return true;
+}
+
+// Clears the run `dir` holds (its files, not others the directory may hold) for a fresh run.
+void RemoveRunFiles(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return;
+  for (const char* name : kRunFiles) std::filesystem::remove(dir + "/" + name, ec);
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("policy_iter", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".bin") == 0)
+      std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 }  // namespace
+
+bool IsBookkeepingKey(const std::string& key) {
+  return key == "num_threads" || key == "state_every" || key == "checkpoint_every";
+}
+
+std::vector<std::string> LearnerDifferences(const Json& there, const Json& here) {
+  std::vector<std::string> diffs;
+  for (auto it = here.begin(); it != here.end(); ++it) {
+    if (IsBookkeepingKey(it.key())) continue;
+    if (!there.contains(it.key()) || there[it.key()] != it.value())
+      diffs.push_back(Str("key '", it.key(), "' is ", there.contains(it.key()) ? there[it.key()].dump() : "missing",
+                          " there, ", it.value().dump(), " here"));
+  }
+  for (auto it = there.begin(); it != there.end(); ++it)
+    if (!here.contains(it.key()) && !IsBookkeepingKey(it.key()))
+      diffs.push_back(Str("key '", it.key(), "' is there only"));
+  return diffs;
+}
 
 void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
                   const Logger::Offsets& progress, const std::string& oracle_checksum) {
@@ -511,14 +576,22 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   std::unique_ptr<Logger> logger;
   int first = 0;
   double wall_before = 0;  // seconds the run had spent before it was interrupted
-  // rank 0 opens the run directory (a fresh run, or an interrupted one to resume) and hands the
-  // outcome to the others: "N" fresh, "S<state>" resumed, "E<message>" an error on every rank
+  // rank 0 opens the run directory (a fresh run, a finished one left as it is, or an interrupted one
+  // to resume) and hands the outcome to the others: "N" fresh, "F" finished, "S<state>" resumed,
+  // "E<message>" an error on every rank
   Json state;
   std::string outcome = "N";
   if (lead) {
     try {
-      state = ReadResumableState(options.out_dir, c, options.oracle_checksum);
-      if (state.is_null()) {
+      if (!options.overwrite && ReadFinishedRun(options.out_dir, c, options.oracle_checksum, &result)) {
+        outcome = "F";
+      } else {
+        if (options.overwrite) RemoveRunFiles(options.out_dir);
+        if (!options.overwrite) state = ReadResumableState(options.out_dir, c, options.oracle_checksum);
+      }
+      if (outcome == "F") {
+        // nothing to open: the finished run is returned as it is
+      } else if (state.is_null()) {
         const Json provenance = options.oracle_checksum.empty() ? Json::object()
                                                                 : Json{{"oracle_checksum", options.oracle_checksum}};
         run_dir = std::make_unique<RunDir>(options.out_dir, c.ToJson(), c.seed, options.command_line, provenance);
@@ -542,6 +615,10 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   comm.Broadcast(&outcome);
   const std::string_view body = std::string_view(outcome).substr(1);
   if (outcome[0] == 'E') throw Error(std::string(body));
+  if (outcome[0] == 'F') {
+    result.already_finished = true;
+    return result;
+  }
   if (!lead && outcome[0] == 'S') state = Json::parse(body);
   if (!state.is_null()) {
     search.RestoreState(state["search"]);

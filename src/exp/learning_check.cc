@@ -38,6 +38,7 @@ CheckTaskResult RunLearningCheck(const CheckTask& task, const CheckOptions& opti
     algos::RunOptions run;
     run.out_dir = options.out_root + "/" + algos::RunName(resolved);
     run.command_line = "thor check --task " + task.name;
+    run.overwrite = options.overwrite;
     const algos::RunResult r = algos::RunPolicySearch(resolved, run);
 
     CheckSeedResult sr;

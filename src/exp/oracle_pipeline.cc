@@ -52,6 +52,7 @@ algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_
   algos::RunOptions run;
   run.out_dir = o.out;
   run.command_line = command_line;
+  run.overwrite = o.overwrite;
   algos::RunResult r = algos::RunPolicySearch(c, run);
   if (!r.curve.empty())
     Say(say, Printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s",
@@ -272,6 +273,9 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   eo.batch = recipe.expert_batch;
   eo.seed = recipe.expert_seed + uint64_t(attempt);
   eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
+  // the expert's stamp decides when it is trained again (MakeUnlessStamped): a finished expert of
+  // another recipe in its directory is replaced, as the stamp says
+  eo.overwrite = true;
   a.expert_stamp = ExpertConfig(eo).ToJson();
 
   // 2. demonstrations of the stochastic expert on the task itself, with its own rewards

@@ -10,6 +10,8 @@ thor_add_test(policy_search_test SOURCES policy_search_test.cc LABELS integratio
 thor_add_test(toy_learning_test SOURCES toy_learning_test.cc LABELS integration)
 thor_add_test(resume_test SOURCES resume_test.cc LABELS integration)
 add_dependencies(resume_test thor_cli)
+thor_add_test(overwrite_test SOURCES overwrite_test.cc LABELS integration)
+add_dependencies(overwrite_test thor_cli)
 thor_add_test(kill_slow_test SOURCES kill_slow_test.cc LABELS slow)
 add_dependencies(kill_slow_test thor_cli)
 thor_add_test(mpi_train_test SOURCES mpi_train_test.cc LABELS integration)

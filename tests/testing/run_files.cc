@@ -1,5 +1,6 @@
 #include "testing/run_files.h"
 
+#include <filesystem>
 #include <sstream>
 #include <vector>
 
@@ -21,6 +22,16 @@ std::string ProgressWithoutTime(const std::string& dir) {
     out += "\n";
   }
   return out;
+}
+
+std::map<std::string, std::string> DirectorySnapshot(const std::string& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    const auto mtime = entry.last_write_time().time_since_epoch().count();
+    files[entry.path().filename().string()] = std::to_string(mtime) + "\n" + ReadFile(entry.path().string());
+  }
+  return files;
 }
 
 }  // namespace thor::testing

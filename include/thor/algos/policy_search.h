@@ -315,6 +315,10 @@ struct RunOptions {
   // file): config.json records it as "oracle_checksum", and the run state too, so that an interrupted
   // run resumes only with the oracle it started with, and a report can tell which oracle shaped it.
   std::string oracle_checksum;
+  // Replace whatever run the directory holds (finished or not) with a fresh one. Without it a
+  // finished run is never rewritten: of the same learner settings it is returned as it is, of others
+  // it is refused.
+  bool overwrite = false;
 };
 
 struct RunResult {
@@ -324,7 +328,17 @@ struct RunResult {
   int resumed_at = -1;                // the iteration the run resumed at (-1: started afresh)
   bool diverged = false;
   double wall_s = 0;
+  // the directory held a finished run of the same learner settings, returned as it is (config,
+  // curve, resumed_at, diverged and wall_s are that run's); nothing was run or written
+  bool already_finished = false;
 };
+
+// The config keys that change no number of a run (threads, state and checkpoint intervals): two runs
+// differing only in them are the same run.
+bool IsBookkeepingKey(const std::string& key);
+// The learner settings that differ between the config a run recorded (`there`) and `here`, one
+// "key 'k' is A there, B here" each (bookkeeping keys left out); empty when they are the same run.
+std::vector<std::string> LearnerDifferences(const Json& there, const Json& here);
 
 // Writes the run state file (state.json) atomically: `search`'s state before iteration
 // `next_iteration`, its config, the shaping oracle's checksum, the wall time so far and where its
@@ -336,7 +350,9 @@ void SaveRunState(const std::string& path, const PolicySearch& search, int next_
 // When the directory holds an unfinished run (a state.json and no finished summary.json), the run
 // resumes from it, and its progress.csv ends as that of an uninterrupted run (but for time/wall_s);
 // a state.json of another config, or of a run shaped by another oracle file (options.oracle_checksum),
-// is refused, naming the first key that differs.
+// is refused, naming every learner key that differs. A finished run in the directory is left as it
+// is unless options.overwrite: of the same learner settings (and oracle checksum) it is returned
+// (already_finished), of others refused with thor::Error naming each key that differs and both values.
 RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env,
                           const CostToGoOracle* oracle, const RunOptions& options);
 // The same on the registered task `config.env`, with the oracle file `config.oracle` (if any),

@@ -48,6 +48,7 @@ struct CheckOptions {
   std::string out_root = "runs/check";
   int threads = 1;
   std::vector<std::string> sets;  // key=value overrides of every run
+  bool overwrite = false;         // run again over finished runs in out_root (RunOptions::overwrite)
   std::function<void(const CheckTask&, const CheckSeedResult&)> on_seed;
 };
 

@@ -31,6 +31,7 @@ struct ExpertOptions {
   int batch = 5000;
   uint64_t seed = 0;
   std::vector<std::string> set;
+  bool overwrite = false;  // replace a finished run in `out` (RunOptions::overwrite)
 };
 
 struct DemosOptions {
