@@ -105,6 +105,12 @@ void RunTrain(const TrainArgs& a) {
   const algos::RunResult r = algos::RunPolicySearch(c, options);
   progress.Finish();
   if (!lead) return;
+  if (!r.removed_temporaries.empty()) {
+    std::string names;
+    for (const std::string& n : r.removed_temporaries) names += (names.empty() ? "" : ", ") + n;
+    std::fprintf(stderr, "removed %zu temporary file(s) of a write killed midway from %s: %s\n",
+                 r.removed_temporaries.size(), options.out_dir.c_str(), names.c_str());
+  }
   const double final_reward = r.curve.empty() ? std::nan("") : r.curve.back().ep_reward_mean;
   if (r.already_finished) {
     std::printf("%s holds a finished run of this config (%zu iterations, final ep_reward_mean %.4g%s); left as it "

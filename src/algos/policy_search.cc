@@ -587,6 +587,8 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
         outcome = "F";
       } else {
         if (options.overwrite) RemoveRunFiles(options.out_dir);
+        // a write killed midway left its temporary behind: no state or summary is in it
+        if (!options.out_dir.empty()) result.removed_temporaries = RemoveStaleTemporaries(options.out_dir);
         if (!options.overwrite) state = ReadResumableState(options.out_dir, c, options.oracle_checksum);
       }
       if (outcome == "F") {
@@ -648,12 +650,16 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
       break;
     }
     if (c.stop_early && stats.ep_reward_mean >= c.stop_reward) break;
-    // the whole state after this iteration, written atomically after its row
-    if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
+    // the whole state after this iteration, written atomically after its row; the rows it points
+    // into are synced first, so that a state on disk never counts bytes that are not
+    if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations) {
+      logger->Sync();
       SaveRunState(run_dir->File("state.json"), search, it + 1, stats.wall_s, logger->offsets(), options.oracle_checksum);
+    }
   }
   result.wall_s = wall_before + Seconds(start, Clock::now());
   if (!lead) return result;
+  logger->Sync();  // every row on disk before the summary says the run is finished
   search.Save(run_dir->File("policy.bin"),
               {{"env", c.env}, {"horizon", c.horizon}, {"iteration", int(result.curve.size())}});
   double last10 = 0;

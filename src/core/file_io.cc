@@ -1,6 +1,7 @@
 #include "thor/core/file_io.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -40,6 +41,39 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
     ::unlink(tmp.c_str());
     throw Error(Str("cannot rename '", tmp, "' to '", path, "': ", reason));
   }
+  // the rename lives in the directory: without this a power loss may bring back the old file
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  SyncDirectory(dir.empty() ? "." : dir);
+}
+
+void SyncDirectory(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) throw Error(Str("cannot open directory '", path, "' to sync it: ", std::strerror(errno)));
+  // EINVAL: a file system without directory sync (some network and FUSE ones), nothing more to do
+  if (::fsync(fd) != 0 && errno != EINVAL) {
+    const std::string reason = std::strerror(errno);
+    ::close(fd);
+    throw Error(Str("cannot sync directory '", path, "': ", reason));
+  }
+  ::close(fd);
+}
+
+std::vector<std::string> RemoveStaleTemporaries(const std::string& dir) {
+  std::vector<std::string> removed;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || at + 5 == name.size()) continue;
+    const std::string digits = name.substr(at + 5);
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = pid_t(std::stol(digits));
+    // a writer still running (this process, or another one writing here) keeps its file
+    if (pid > 0 && (::kill(pid, 0) == 0 || errno != ESRCH)) continue;
+    std::error_code remove_ec;
+    if (std::filesystem::remove(entry.path(), remove_ec)) removed.push_back(name);
+  }
+  return removed;
 }
 
 std::string ReadFile(const std::string& path) {

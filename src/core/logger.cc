@@ -1,6 +1,10 @@
 #include "thor/core/logger.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -62,6 +66,20 @@ Logger::Offsets Logger::offsets() const {
   if (csv_) o.csv = std::ftell(csv_);
   if (jsonl_) o.jsonl = std::ftell(jsonl_);
   return o;
+}
+
+namespace {
+
+void SyncFile(std::FILE* f, const std::string& path) {
+  if (f && (std::fflush(f) != 0 || ::fsync(::fileno(f)) != 0))
+    throw Error(Str("cannot write '", path, "': ", std::strerror(errno), " when syncing"));
+}
+
+}  // namespace
+
+void Logger::Sync() {
+  SyncFile(csv_, csv_path_);
+  SyncFile(jsonl_, jsonl_path_);
 }
 
 Logger::~Logger() {

@@ -21,6 +21,10 @@ RunDir::RunDir(const std::string& path, const Json& config, uint64_t seed, const
                const Json& provenance)
     : path_(path) {
   MakeDirs(path_);
+  // the directory's own entry, so that a run that has started is still there after a power loss
+  std::filesystem::path self = std::filesystem::absolute(path_);
+  if (!self.has_filename()) self = self.parent_path();  // "dir/"
+  SyncDirectory(self.parent_path().string());
   std::error_code ec;
   std::filesystem::remove(File("summary.json"), ec);
   Json record = {{"config", config},         {"seed", seed},

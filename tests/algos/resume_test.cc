@@ -1,10 +1,19 @@
 // Resumable runs: a run interrupted at any instant continues from its state.json and ends with the
 // progress.csv of an uninterrupted run (but for time/wall_s), in process (an exception after a row)
-// and across processes (thor train killed with SIGKILL at random instants, then started again).
+// and across processes (thor train killed with SIGKILL, then started again); the state is durable
+// (its progress synced before it, its directory after it) and what a killed write leaves is cleared.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include "testing/kill_harness.h"
 #include "testing/run_cli.h"
@@ -45,6 +54,14 @@ RunResult RunUntil(const PolicySearchConfig& c, const std::string& dir, int stop
     if (resumed) *resumed = it;
   };
   return RunPolicySearch(c, options);
+}
+
+// The lines of a text file.
+std::vector<std::string> Lines(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 TEST(ResumeTest, InterruptedRunContinuesToTheUninterruptedProgress) {
@@ -100,6 +117,125 @@ TEST(ResumeTest, AStateOfAnotherConfigOrADamagedStateIsRefused) {
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("checksum mismatch"));
   }
+}
+
+// A state records where its progress files stood. A resume cuts back what was written after it (the
+// row of the iteration under way, or half of one), resumes as well from files cut exactly there, and
+// refuses files shorter than the state says (their rows were lost).
+TEST(ResumeTest, ProgressFilesCutToTheStateOrLongerResumeAndShorterAreRefused) {
+  const std::string root = testing::MakeTempDir("thor_resume_cut_");
+  RunUntil(Small(), root + "/ref", -1);
+  const std::vector<std::string> ref_jsonl = Lines(root + "/ref/progress.jsonl");
+  for (const std::string cut : {"exact", "extra", "short"}) {
+    const std::string dir = root + "/" + cut;
+    EXPECT_THROW(RunUntil(Small(), dir, 3), Interrupted);
+    const Json state = ReadJsonFile(dir + "/state.json");
+    ASSERT_EQ(state["next_iteration"], 3);
+    const std::string files[2] = {dir + "/progress.csv", dir + "/progress.jsonl"};
+    for (int f = 0; f < 2; ++f) {
+      const auto recorded = state["progress_bytes"][f].get<std::uintmax_t>();
+      // the row of iteration 3 came after the state
+      ASSERT_GT(std::filesystem::file_size(files[f]), recorded) << files[f];
+      std::filesystem::resize_file(files[f], cut == "short" ? recorded - 1 : recorded);
+      if (cut == "extra") {
+        std::ofstream out(files[f], std::ios::app);
+        out << (f == 0 ? "3,4012,21.5,7.2" : "{\"time/iteration\":3,\"time/env");  // half a row
+      }
+    }
+    int resumed = -1;
+    if (cut == "short") {
+      try {
+        RunUntil(Small(), dir, -1, &resumed);
+        ADD_FAILURE() << "resumed from a progress file shorter than its state";
+      } catch (const Error& e) {
+        EXPECT_THAT(e.what(), HasSubstr(Str("cannot resume '", files[0], "': it holds ",
+                                            state["progress_bytes"][0].get<int64_t>() - 1, " bytes, the run state ",
+                                            state["progress_bytes"][0].get<int64_t>())));
+      }
+      EXPECT_FALSE(RunDir::IsFinished(dir));
+      continue;
+    }
+    const RunResult r = RunUntil(Small(), dir, -1, &resumed);
+    EXPECT_EQ(resumed, 3) << cut;
+    EXPECT_EQ(r.resumed_at, 3);
+    EXPECT_EQ(testing::ProgressWithoutTime(dir), testing::ProgressWithoutTime(root + "/ref")) << cut;
+    EXPECT_EQ(ReadFile(dir + "/policy.bin"), ReadFile(root + "/ref/policy.bin")) << cut;
+    // the JSONL rows too, but for their wall time
+    const std::vector<std::string> jsonl = Lines(dir + "/progress.jsonl");
+    ASSERT_EQ(jsonl.size(), ref_jsonl.size()) << cut;
+    for (size_t i = 0; i < jsonl.size(); ++i) {
+      Json row = Json::parse(jsonl[i]), ref_row = Json::parse(ref_jsonl[i]);
+      row.erase("time/wall_s");
+      ref_row.erase("time/wall_s");
+      EXPECT_EQ(row, ref_row) << cut << " row " << i;
+    }
+  }
+  std::filesystem::remove_all(root);
+}
+
+// A write killed midway leaves <name>.tmp.<pid>: the next start removes those of dead processes
+// (and says which), and keeps a running process's.
+TEST(ResumeTest, StaleTemporariesOfKilledWritesAreRemovedOnStart) {
+  const std::string dir = testing::MakeTempDir("thor_resume_tmp_") + "/run";
+  EXPECT_THROW(RunUntil(Small(), dir, 2), Interrupted);
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string stale_state = Str("state.json.tmp.", dead), stale_summary = Str("summary.json.tmp.", dead);
+  const std::string live = "state.json.tmp.1";  // pid 1 runs as long as the machine does
+  for (const std::string& name : {stale_state, stale_summary, live}) WriteFileAtomic(dir + "/" + name, "{\"half\": ");
+  int resumed = -1;
+  const RunResult r = RunUntil(Small(), dir, -1, &resumed);
+  EXPECT_EQ(resumed, 2);
+  EXPECT_THAT(r.removed_temporaries, ::testing::UnorderedElementsAre(stale_state, stale_summary));
+  EXPECT_FALSE(FileExists(dir + "/" + stale_state));
+  EXPECT_FALSE(FileExists(dir + "/" + stale_summary));
+  EXPECT_TRUE(FileExists(dir + "/" + live));
+  EXPECT_TRUE(RunDir::IsFinished(dir));
+  // the command line says what it removed
+  MakeDirs(dir + "/cli_run");
+  WriteFileAtomic(dir + "/cli_run/" + stale_state, "{");
+  const testing::CliResult cli = testing::RunCli("train --env CartPole-v1 --iters 2 --batch 200 --hidden 8,8 --quiet --out " +
+                                                 dir + "/cli_run");
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_THAT(cli.err, HasSubstr("removed 1 temporary file(s) of a write killed midway from " + dir + "/cli_run: " +
+                                   stale_state));
+  std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
+}
+
+// The order that makes a state durable, as the system calls show it: the progress files it points
+// into are fsynced before the state's temporary is renamed, and the directory is fsynced after.
+TEST(DurabilityTest, ProgressIsSyncedBeforeTheStateAndTheDirectoryAfterItsRename) {
+  if (std::system("strace -f -o /dev/null true >/dev/null 2>&1") != 0) GTEST_SKIP() << "strace cannot run here";
+  const std::string root = testing::MakeTempDir("thor_durable_");
+  const std::string dir = root + "/run", log = root + "/strace.txt";
+  const testing::CliResult r = testing::RunCli(
+      Str("--version >/dev/null; strace -f -e trace=openat,fsync,rename,renameat,renameat2 -o ", log, " ", THOR_CLI_PATH,
+          " train --env CartPole-v1 --iters 3 --batch 200 --hidden 8,8 --quiet --out ", dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // fd -> path from the openat lines, then the events in order
+  std::map<std::string, std::string> fds;
+  std::vector<std::string> events;  // "sync <path>" or "rename <path>"
+  for (const std::string& line : Lines(log)) {
+    const size_t q1 = line.find('"'), q2 = q1 == std::string::npos ? q1 : line.find('"', q1 + 1);
+    const size_t eq = line.rfind("= ");
+    if (line.find("openat(") != std::string::npos && q2 != std::string::npos && eq != std::string::npos &&
+        line[eq + 2] != '-')
+      fds[line.substr(eq + 2, line.find_first_not_of("0123456789", eq + 2) - eq - 2)] = line.substr(q1 + 1, q2 - q1 - 1);
+    const size_t fsync = line.find("fsync(");
+    if (fsync != std::string::npos) events.push_back("sync " + fds[line.substr(fsync + 6, line.find(')', fsync) - fsync - 6)]);
+    if (line.find("rename") != std::string::npos && q2 != std::string::npos) {
+      const size_t q3 = line.find('"', q2 + 1), q4 = line.find('"', q3 + 1);
+      events.push_back("rename " + line.substr(q3 + 1, q4 - q3 - 1));
+    }
+  }
+  const auto state = std::find(events.begin(), events.end(), "rename " + dir + "/state.json");
+  ASSERT_NE(state, events.end()) << "no state written";
+  EXPECT_NE(std::find(events.begin(), state, "sync " + dir + "/progress.csv"), state);
+  EXPECT_NE(std::find(events.begin(), state, "sync " + dir + "/progress.jsonl"), state);
+  ASSERT_NE(state + 1, events.end());
+  EXPECT_EQ(*(state + 1), "sync " + dir) << "the directory is not synced right after the rename";
+  std::filesystem::remove_all(root);
 }
 
 // An oracle file of CartPole's shape, its weights drawn from `seed`.

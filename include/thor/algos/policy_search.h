@@ -331,6 +331,9 @@ struct RunResult {
   // the directory held a finished run of the same learner settings, returned as it is (config,
   // curve, resumed_at, diverged and wall_s are that run's); nothing was run or written
   bool already_finished = false;
+  // temporaries of writes killed midway (<name>.tmp.<pid> of a dead process) removed from the
+  // directory before the run started
+  std::vector<std::string> removed_temporaries;
 };
 
 // The config keys that change no number of a run (threads, state and checkpoint intervals): two runs

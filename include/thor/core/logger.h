@@ -26,6 +26,9 @@ class Logger {
   // thor::Error naming the file if it is shorter than the offset or has no header.
   Logger(const std::string& csv_path, const std::string& jsonl_path, const Offsets& resume_at);
   Offsets offsets() const;
+  // Flushes and fsyncs both files, so that what offsets() reports is on disk (a run state records
+  // it); throws thor::Error naming the file on failure.
+  void Sync();
   ~Logger();
   Logger(const Logger&) = delete;
   Logger& operator=(const Logger&) = delete;
