@@ -1,6 +1,7 @@
 // The `thor` command-line tool. Errors in the input exit with status 2 and a message naming the
 // problem; a bug aborts (THOR_CHECK).
 #include <cstdio>
+#include <new>
 #include <string>
 
 #include "commands.h"
@@ -47,6 +48,15 @@ int main(int argc, char** argv) {
   } catch (const thor::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     // one of several ranks: the others may be waiting for this one, so the whole job ends
+    if (thor::LaunchedRanks() > 1 && thor::MpiBuilt()) {
+      std::fflush(stderr);
+      thor::WorldComm().Abort(2);
+    }
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // an allocation no check foresaw: a message and exit 2, like any input the machine cannot serve
+    std::fprintf(stderr, "error: out of memory (std::bad_alloc): a setting asks for more memory than this process can "
+                         "have; lower it (batch, horizon, env copies, network sizes)\n");
     if (thor::LaunchedRanks() > 1 && thor::MpiBuilt()) {
       std::fflush(stderr);
       thor::WorldComm().Abort(2);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <new>
 #include <sstream>
 #include <string_view>
 #include <type_traits>
@@ -14,11 +15,13 @@
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/critic.h"
 #include "thor/algos/oracle_file.h"
+#include "thor/algos/run_memory.h"
 #include "thor/algos/trpo.h"
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/logger.h"
+#include "thor/core/memory.h"
 #include "thor/core/rng.h"
 #include "thor/core/run_dir.h"
 
@@ -204,6 +207,13 @@ class PolicySearchImpl {
       oracle = clipped_oracle.get();
     }
     if (comm == nullptr) comm = &SerialComm();
+    // what the run will hold, against what this process may still allocate (the ranks on one
+    // machine share it), before any of it is allocated
+    const int ranks_here = LocalRanks(comm->size());
+    const std::string shortfall =
+        MemoryShortfall(config, EstimateRunMemory(config, obs_dim, probe->action_space(), comm->size()),
+                        AvailableMemoryBytes() / ranks_here, ranks_here);
+    Require(shortfall.empty(), Str("config: ", shortfall));
     sum = std::make_unique<CopySum>(comm, config.num_envs);
     collector = std::make_unique<RolloutCollector>(WithHorizon(std::move(make_env), config.horizon),
                                                    config.num_envs, config.num_threads,
@@ -563,8 +573,10 @@ void SaveRunState(const std::string& path, const PolicySearch& search, int next_
   WriteFileAtomic(path, body.dump() + "\n");
 }
 
-RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
-                          const RunOptions& options) {
+namespace {
+
+RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
+                  const RunOptions& options) {
   const Clock::time_point start = Clock::now();
   Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
   const bool lead = comm.rank() == 0;  // reads and writes the run directory
@@ -676,6 +688,31 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   std::error_code ec;
   std::filesystem::remove(run_dir->File("state.json"), ec);  // a finished run has nothing to resume
   return result;
+}
+
+// "64,64"
+std::string SizesText(const std::vector<int>& sizes) {
+  std::string out;
+  for (int v : sizes) out += Str(out.empty() ? "" : ",", v);
+  return out;
+}
+
+}  // namespace
+
+RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
+                          const RunOptions& options) {
+  try {
+    return RunLoop(config, std::move(make_env), oracle, options);
+  } catch (const std::bad_alloc&) {
+    // past the check before the run (run_memory.h), which counts the buffers a run is sure to hold
+    // and not every temporary: the same kind of message, not an abort
+    throw Error(Str("out of memory (std::bad_alloc) in the run of ", config.env, " into '", options.out_dir,
+                    "': its settings need more memory than this process can have (timesteps_per_batch ",
+                    config.timesteps_per_batch, ", horizon ",
+                    config.horizon > 0 ? Str(config.horizon) : std::string("the task's"), ", num_envs ", config.num_envs,
+                    ", policy_hidden ", SizesText(config.policy_hidden), ", critic_hidden ",
+                    SizesText(config.critic_hidden), "); lower the largest of them"));
+  }
 }
 
 RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOptions& options) {

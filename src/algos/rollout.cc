@@ -109,7 +109,7 @@ void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, 
   m.env_seconds = 0;
   m.vec.Reset(DeriveSeed(DeriveSeed(m.seed, "reset"), iteration));
   m.Exchange();
-  const Index cap = min_steps / n + 2 * horizon() + 16;
+  const Index cap = min_steps / n + 2 * Index(horizon()) + 16;  // in Index: 2 H can exceed int
   for (int c = 0; c < count; ++c) {
     m.buffers[size_t(c)].Reserve(cap, obs_dim, arows, drows);
     m.buffers[size_t(c)].size = 0;

@@ -7,6 +7,7 @@ target_sources(thor PRIVATE
   format.cc
   json_config.cc
   logger.cc
+  memory.cc
   number_text.cc
   product_blocking.cc
   progress.cc
