@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "testing/kill_harness.h"
 #include "testing/run_cli.h"
 #include "testing/run_files.h"
 #include "thor/algos/mlp_oracle.h"
@@ -72,6 +73,20 @@ TEST(MpiTrainTest, GaussianPolicyProgressIsTheSameOnOneTwoAndThreeRanks) {
   std::filesystem::remove_all(root);
 }
 #endif
+
+// A run killed on 2 ranks resumes on 3 and then on 2 again (its state holds no rank count), and
+// ends as the uninterrupted run on one rank; a finished run is left as it is on any number of ranks.
+TEST(MpiTrainTest, ARunKilledOnTwoRanksResumesOnThree) {
+  THOR_SKIP_WITHOUT_MPI();
+  const std::string root = testing::MakeTempDir("thor_mpi_kill_");
+  const std::string args = "--env CartPole-v1 --algo trpo --iters 6 --batch 600 --hidden 16,16 --seed 5 --num-envs 3";
+  testing::ExpectKillsLeaveTheSameRun(args, root, /*iterations=*/6, /*kills=*/2, /*ranks=*/{2, 3});
+  const testing::CliResult again = testing::RunCliOnRanks(2, "train " + args + " --quiet --out " + root + "/killed");
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(std::count(again.out.begin(), again.out.end(), '\n'), 1) << again.out;
+  EXPECT_THAT(again.out, HasSubstr("holds a finished run of this config (6 iterations"));
+  std::filesystem::remove_all(root);
+}
 
 TEST(MpiTrainTest, FewerEnvCopiesThanRanksIsRefused) {
   THOR_SKIP_WITHOUT_MPI();

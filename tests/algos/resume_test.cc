@@ -332,11 +332,11 @@ std::string SaveToyOracle(const std::string& path, const std::string& env, int h
 TEST(KillTest, TrpoAndThorRunsSurviveSigkill) {
   const std::string root = testing::MakeTempDir("thor_kill_");
   testing::ExpectKillsLeaveTheSameRun("--env CartPole-v1 --algo trpo --iters 12 --batch 1000 --hidden 16,16 --seed 2",
-                             root + "/trpo", 6);
+                                      root + "/trpo", /*iterations=*/12, /*kills=*/6);
   SaveToyOracle(root + "/oracle.json", "CartPole-v1", 500);
   testing::ExpectKillsLeaveTheSameRun("--env CartPole-v1 --algo thor --k 10 --oracle " + root + "/oracle.json" +
-                                 " --iters 12 --batch 1000 --hidden 16,16 --seed 2",
-                             root + "/thor", 6);
+                                          " --iters 12 --batch 1000 --hidden 16,16 --seed 2",
+                                      root + "/thor", /*iterations=*/12, /*kills=*/6);
   std::filesystem::remove_all(root);
 }
 
@@ -344,11 +344,11 @@ TEST(KillTest, TrpoAndThorRunsSurviveSigkill) {
 TEST(KillTest, MujocoTrpoAndThorRunsSurviveSigkill) {
   const std::string root = testing::MakeTempDir("thor_kill_mj_");
   testing::ExpectKillsLeaveTheSameRun("--env InvertedPendulum-v4 --algo trpo --iters 8 --batch 1000 --hidden 16,16 --seed 1",
-                             root + "/trpo", 5);
+                                      root + "/trpo", /*iterations=*/8, /*kills=*/5);
   SaveToyOracle(root + "/oracle.json", "InvertedPendulum-v4", 1000);
   testing::ExpectKillsLeaveTheSameRun("--env InvertedPendulum-v4 --algo thor --k 20 --oracle " + root + "/oracle.json" +
                                           " --iters 8 --batch 1000 --hidden 16,16 --seed 1",
-                                      root + "/thor", 5);
+                                      root + "/thor", /*iterations=*/8, /*kills=*/5);
   std::filesystem::remove_all(root);
 }
 #endif
