@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer and UndefinedBehaviorSanitizer into build-asan and runs
-# the unit tests (label unit). Any sanitizer report fails the run: ASan aborts on its first error,
-# UBSan is made to (halt_on_error), and leaks are reported at exit.
-#   scripts/sanitize.sh            build + unit tests
-#   scripts/sanitize.sh -R Foo     extra ctest arguments
+# the unit tests (label unit), then the integration tests that drive the sanitized `thor` itself:
+# resume and kill -9, durable state, overwrite refusal, memory checks, the command line and runs over
+# MPI ranks (MPI required). Any sanitizer report fails the run: ASan aborts on its first error, UBSan
+# is made to (halt_on_error), and leaks are reported at exit (but Open MPI's own, which it keeps until
+# the process ends: scripts/lsan_suppressions.txt).
+#   scripts/sanitize.sh            build + unit and those integration tests
+#   scripts/sanitize.sh -R Foo     extra ctest arguments (to both runs)
 #   THOR_ASAN_BUILD_DIR=dir        build elsewhere
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,9 +17,12 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -
 # slower (policy_search.cc alone: 198 s of CPU at -O2 -g, 38 s at -O1 -g0)
 if [ ! -f "$build_dir/build.ninja" ]; then
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DTHOR_SANITIZE=address,undefined -DTHOR_WERROR=ON "${launcher[@]}" >/dev/null
+    -DTHOR_SANITIZE=address,undefined -DTHOR_WERROR=ON -DTHOR_MPI=ON "${launcher[@]}" >/dev/null
 fi
 cmake --build "$build_dir" -j"$(nproc)"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan_suppressions.txt:print_suppressions=0"
 ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" -L unit "$@"
+integration='^(ResumeTest|KillTest|WriteFailureTest|DurabilityTest|OverwriteTest|SweepFinishedTest|RunMemoryTest|CliTest|MpiTrainTest)\.'
+ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" -L integration -R "$integration" "$@"
