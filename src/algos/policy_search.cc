@@ -4,13 +4,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <memory>
 #include <new>
 #include <sstream>
 #include <string_view>
+#include <thread>
 #include <type_traits>
+#include <utility>
 
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/critic.h"
@@ -559,8 +562,8 @@ std::vector<std::string> LearnerDifferences(const Json& there, const Json& here)
   return diffs;
 }
 
-void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
-                  const Logger::Offsets& progress, const std::string& oracle_checksum) {
+std::string RunStateText(const PolicySearch& search, int next_iteration, double wall_s, const Logger::Offsets& progress,
+                         const std::string& oracle_checksum) {
   Json body = {{"format", kStateFormat},
                {"format_version", kStateVersion},
                {"config", search.config().ToJson()},
@@ -570,10 +573,55 @@ void SaveRunState(const std::string& path, const PolicySearch& search, int next_
                {"progress_bytes", {progress.csv, progress.jsonl}},
                {"search", search.SaveState()}};
   body["checksum"] = JsonChecksum(body);
-  WriteFileAtomic(path, body.dump() + "\n");
+  return body.dump() + "\n";
+}
+
+void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
+                  const Logger::Offsets& progress, const std::string& oracle_checksum) {
+  WriteFileAtomic(path, RunStateText(search, next_iteration, wall_s, progress, oracle_checksum));
 }
 
 namespace {
+
+// Writes the run's states on a thread of their own. A state is durable only after four fsyncs (both
+// progress files, the state, its directory), tens of milliseconds on some disks, which would add to
+// every iteration; here they overlap the next one. One write at a time and in order: a write waits for
+// the one before, so the state on disk is always a whole one and never ahead of the rows it counts.
+class StateWriter {
+ public:
+  StateWriter() = default;
+  StateWriter(const StateWriter&) = delete;
+  StateWriter& operator=(const StateWriter&) = delete;
+  // a run leaving by an exception still gets the state it handed over on disk
+  ~StateWriter() {
+    if (thread_.joinable()) thread_.join();
+  }
+
+  // After the previous write: syncs `logger`'s files (their rows up to the offsets `text` records are
+  // written and flushed already), then writes `text` to `path` atomically. Rethrows the previous
+  // write's error.
+  void Write(Logger* logger, const std::string& path, std::string text) {
+    Wait();
+    thread_ = std::thread([this, logger, path, text = std::move(text)] {
+      try {
+        logger->Sync();
+        WriteFileAtomic(path, text);
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+    });
+  }
+
+  // Returns once the last write is on disk; rethrows its error (a full disk: thor::Error).
+  void Wait() {
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  std::thread thread_;
+  std::exception_ptr error_;
+};
 
 RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
                   const RunOptions& options) {
@@ -586,6 +634,7 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
   const PolicySearchConfig& c = result.config;
   std::unique_ptr<RunDir> run_dir;
   std::unique_ptr<Logger> logger;
+  StateWriter state_writer;  // after the logger: done with its files before they close
   int first = 0;
   double wall_before = 0;  // seconds the run had spent before it was interrupted
   // rank 0 opens the run directory (a fresh run, a finished one left as it is, or an interrupted one
@@ -664,11 +713,11 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
     if (c.stop_early && stats.ep_reward_mean >= c.stop_reward) break;
     // the whole state after this iteration, written atomically after its row; the rows it points
     // into are synced first, so that a state on disk never counts bytes that are not
-    if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations) {
-      logger->Sync();
-      SaveRunState(run_dir->File("state.json"), search, it + 1, stats.wall_s, logger->offsets(), options.oracle_checksum);
-    }
+    if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
+      state_writer.Write(logger.get(), run_dir->File("state.json"),
+                         RunStateText(search, it + 1, stats.wall_s, logger->offsets(), options.oracle_checksum));
   }
+  state_writer.Wait();
   result.wall_s = wall_before + Seconds(start, Clock::now());
   if (!lead) return result;
   logger->Sync();  // every row on disk before the summary says the run is finished

@@ -348,6 +348,10 @@ std::vector<std::string> LearnerDifferences(const Json& there, const Json& here)
 // progress files stood.
 void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
                   const Logger::Offsets& progress, const std::string& oracle_checksum = "");
+// The text SaveRunState writes (the part of a save that reads the search, so it runs between two
+// iterations; the write and its syncs can follow on another thread).
+std::string RunStateText(const PolicySearch& search, int next_iteration, double wall_s, const Logger::Offsets& progress,
+                         const std::string& oracle_checksum = "");
 
 // Runs the loop on `make_env`'s envs, writing `options.out_dir`. `oracle` may be null (V^e = 0).
 // When the directory holds an unfinished run (a state.json and no finished summary.json), the run
