@@ -13,11 +13,14 @@
 //   ./build-bench/bench/trpo_bench
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
-
 #include <vector>
 
 #include "thor/algos/policy_search.h"
+#include "thor/core/logger.h"
+#include "thor/envs/registry.h"
 #include "thor/nn/mlp.h"
 
 namespace {
@@ -105,22 +108,67 @@ void BM_CriticPasses(benchmark::State& state) {
 }
 BENCHMARK(BM_CriticPasses)->ArgNames({"hidden", "float32"})->ArgsProduct({{32, 64}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
-// The run state written after every iteration (state_every = 1) for resuming: SaveState, the JSON
-// dump with its checksum and the atomic write (fsync included), for the default CartPole run.
+// The run state written after every iteration (state_every = 1) for resuming, for the default run
+// (5000 steps, one copy) of CartPole-v1 (task 0) or Hopper-v4 (task 1). The benchmark's time is a whole
+// save as one thread does it: the fsync of the progress files the state points into, SaveState, the
+// JSON dump with its checksum and the atomic write (fsync of the file and of its directory included).
+// The run itself builds the text between two iterations (text_ms, the part the loop waits for) and
+// leaves the write and its syncs to a thread of their own, which overlaps the next iteration. Counters:
+// the wall time of one iteration of that run (mean of 3, timed first), and both as a share of it in %.
 void BM_RunStateSave(benchmark::State& state) {
-  const int h = int(state.range(0));
+  const char* env = state.range(0) == 0 ? "CartPole-v1" : "Hopper-v4";
+  if (!thor::envs::BuiltinRegistry().Contains(env)) {
+    state.SkipWithError("this build has no MuJoCo tasks");
+    return;
+  }
+  const int h = int(state.range(1));
   thor::algos::PolicySearchConfig c;
-  c.env = "CartPole-v1";
+  c.env = env;
   c.seed = 1;
   c.policy_hidden = c.critic_hidden = {h, h};
   thor::algos::PolicySearch search(c, thor::algos::BuiltinEnvFactory(c), nullptr);
-  search.Iterate(0);
-  const std::string path = std::filesystem::temp_directory_path().string() + "/thor_bench_state.json";
-  for (auto _ : state) thor::algos::SaveRunState(path, search, 1, 0.0, thor::Logger::Offsets{});
-  state.counters["bytes"] = double(std::filesystem::file_size(path));
-  std::filesystem::remove(path);
+  const std::string dir = std::filesystem::temp_directory_path().string() + "/thor_bench_state";
+  std::filesystem::create_directories(dir);
+  thor::Logger logger(dir + "/progress.csv", dir + "/progress.jsonl");
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point from) {
+    return std::chrono::duration<double>(Clock::now() - from).count();
+  };
+  constexpr int kIterations = 3, kTexts = 20;
+  Clock::time_point t0 = Clock::now();
+  for (int it = 0; it < kIterations; ++it) {
+    thor::algos::RecordMetrics(search.Iterate(it), &logger);
+    logger.Dump();
+  }
+  const double iteration_s = seconds_since(t0) / kIterations;
+  t0 = Clock::now();
+  size_t bytes = 0;
+  for (int i = 0; i < kTexts; ++i)
+    bytes += thor::algos::RunStateText(search, kIterations, /*wall_s=*/0.0, logger.offsets()).size();
+  const double text_s = seconds_since(t0) / kTexts;
+  const std::string path = dir + "/state.json";
+  t0 = Clock::now();
+  int64_t saves = 0;
+  for (auto _ : state) {
+    logger.Sync();
+    thor::algos::SaveRunState(path, search, kIterations, /*wall_s=*/0.0, logger.offsets());
+    ++saves;
+  }
+  const double save_s = seconds_since(t0) / double(std::max<int64_t>(saves, 1));
+  state.counters["bytes"] = double(bytes) / kTexts;
+  state.counters["iteration_ms"] = 1e3 * iteration_s;
+  state.counters["text_ms"] = 1e3 * text_s;
+  state.counters["loop_%"] = 100.0 * text_s / iteration_s;
+  state.counters["save_%"] = 100.0 * save_s / iteration_s;
+  std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_RunStateSave)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RunStateSave)
+    ->ArgNames({"task", "hidden"})
+    ->Args({0, 32})
+    ->Args({0, 64})
+    ->Args({1, 64})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK(BM_TrpoIteration)
     ->ArgNames({"hidden", "num_envs", "float32"})
