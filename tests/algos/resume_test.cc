@@ -86,7 +86,7 @@ TEST(ResumeTest, InterruptedRunContinuesToTheUninterruptedProgress) {
       EXPECT_EQ(r.resumed_at, expected);
       ASSERT_EQ(r.curve.size(), 6u);
       EXPECT_EQ(testing::ProgressWithoutTime(dir), testing::ProgressWithoutTime(ref_dir)) << EnumName(tail) << " stop " << stop;
-      EXPECT_EQ(ReadFile(dir + "/policy.bin").size(), ReadFile(ref_dir + "/policy.bin").size());
+      EXPECT_EQ(ReadFile(dir + "/policy.bin"), ReadFile(ref_dir + "/policy.bin"));
       EXPECT_EQ(ReadJsonFile(dir + "/summary.json")["final_ep_reward_mean"],
                 ReadJsonFile(ref_dir + "/summary.json")["final_ep_reward_mean"]);
     }
@@ -275,12 +275,20 @@ TEST(ResumeTest, ARunRecordsItsOraclesChecksumAndResumesOnlyWithThatOracle) {
     EXPECT_THAT(e.what(), HasSubstr(Str("was '", first, "', now '", second, "'")));
     EXPECT_THAT(e.what(), HasSubstr(dir));
   }
-  // its own oracle back: it resumes where it stopped
+  // its own oracle back: it resumes where it stopped, and ends as the uninterrupted run shaped by it
   SaveCartPoleOracle(oracle, 1);
   int resumed = -1;
   EXPECT_EQ(RunUntil(c, dir, -1, &resumed).curve.size(), 6u);
   EXPECT_EQ(resumed, 2);
   EXPECT_EQ(ReadJsonFile(dir + "/config.json").at("oracle_checksum"), first);
+  RunUntil(c, root + "/ref", -1);
+  EXPECT_EQ(testing::ProgressWithoutTime(dir), testing::ProgressWithoutTime(root + "/ref"));
+  EXPECT_EQ(ReadFile(dir + "/policy.bin"), ReadFile(root + "/ref/policy.bin"));
+  // and not as a run without the oracle
+  PolicySearchConfig unshaped = c;
+  unshaped.oracle.clear();
+  RunUntil(unshaped, root + "/unshaped", -1);
+  EXPECT_NE(testing::ProgressWithoutTime(dir), testing::ProgressWithoutTime(root + "/unshaped"));
   // without an oracle there is nothing to record
   RunUntil(Small(), root + "/trpo", -1);
   EXPECT_FALSE(ReadJsonFile(root + "/trpo/config.json").contains("oracle_checksum"));
