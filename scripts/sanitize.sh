@@ -3,8 +3,8 @@
 # the unit tests (label unit), then the integration tests that drive the sanitized `thor` itself:
 # resume and kill -9, durable state, overwrite refusal, memory checks, the command line and runs over
 # MPI ranks (MPI required). Any sanitizer report fails the run: ASan aborts on its first error, UBSan
-# is made to (halt_on_error), and leaks are reported at exit (but Open MPI's own, which it keeps until
-# the process ends: scripts/lsan_suppressions.txt).
+# is made to (halt_on_error), and leaks are reported at exit (but in processes over MPI ranks, whose
+# Open MPI components leave allocations LeakSanitizer cannot attribute: tests/testing/run_cli.cc).
 #   scripts/sanitize.sh            build + unit and those integration tests
 #   scripts/sanitize.sh -R Foo     extra ctest arguments (to both runs)
 #   THOR_ASAN_BUILD_DIR=dir        build elsewhere
@@ -22,7 +22,6 @@ fi
 cmake --build "$build_dir" -j"$(nproc)"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
-export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan_suppressions.txt:print_suppressions=0"
 ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" -L unit "$@"
 integration='^(ResumeTest|KillTest|WriteFailureTest|DurabilityTest|OverwriteTest|SweepFinishedTest|RunMemoryTest|CliTest|MpiTrainTest)\.'
 ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" -L integration -R "$integration" "$@"

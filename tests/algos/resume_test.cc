@@ -210,7 +210,9 @@ TEST(DurabilityTest, ProgressIsSyncedBeforeTheStateAndTheDirectoryAfterItsRename
   const std::string root = testing::MakeTempDir("thor_durable_");
   const std::string dir = root + "/run", log = root + "/strace.txt";
   const testing::CliResult r = testing::RunCli(
-      Str("--version >/dev/null; strace -f -e trace=openat,fsync,rename,renameat,renameat2 -o ", log, " ", THOR_CLI_PATH,
+      // LeakSanitizer cannot run under ptrace: its check off for the traced run
+      Str("--version >/dev/null; ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" strace -f -e ",
+          "trace=openat,fsync,rename,renameat,renameat2 -o ", log, " ", THOR_CLI_PATH,
           " train --env CartPole-v1 --iters 3 --batch 200 --hidden 8,8 --quiet --out ", dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // fd -> path from the openat lines, then the events in order
@@ -352,11 +354,11 @@ TEST(KillTest, TrpoAndThorRunsSurviveSigkill) {
 TEST(KillTest, MujocoTrpoAndThorRunsSurviveSigkill) {
   const std::string root = testing::MakeTempDir("thor_kill_mj_");
   testing::ExpectKillsLeaveTheSameRun("--env InvertedPendulum-v4 --algo trpo --iters 8 --batch 1000 --hidden 16,16 --seed 1",
-                                      root + "/trpo", /*iterations=*/8, /*kills=*/5);
+                                      root + "/trpo", /*iterations=*/8, /*kills=*/4);
   SaveToyOracle(root + "/oracle.json", "InvertedPendulum-v4", 1000);
   testing::ExpectKillsLeaveTheSameRun("--env InvertedPendulum-v4 --algo thor --k 20 --oracle " + root + "/oracle.json" +
                                           " --iters 8 --batch 1000 --hidden 16,16 --seed 1",
-                                      root + "/thor", /*iterations=*/8, /*kills=*/5);
+                                      root + "/thor", /*iterations=*/8, /*kills=*/4);
   std::filesystem::remove_all(root);
 }
 #endif

@@ -79,25 +79,30 @@ std::vector<pid_t> Descendants(pid_t root) {
   return out;
 }
 
-// SIGKILL to `root` and every process under it, stopped first so that it starts no other.
+// SIGKILL to `root` and every process under it. Its process group (Start made one) is stopped first,
+// at once, so that the run goes no further while /proc is read for the processes under it that
+// moved to groups of their own.
 void KillTree(pid_t root) {
-  ::kill(root, SIGSTOP);
+  ::kill(-root, SIGSTOP);
   for (pid_t p : Descendants(root)) ::kill(p, SIGKILL);
-  ::kill(root, SIGKILL);
+  ::kill(-root, SIGKILL);
 }
 
-// Starts `command` through /bin/sh with stdout to /dev/null and stderr to `err_path`.
+// Starts `command` through /bin/sh (the tree KillTree kills: the shell, mpirun, the ranks) with
+// stdout to /dev/null and stderr to `err_path`.
 pid_t Start(const std::string& command, const std::string& err_path) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    ::setpgid(0, 0);
     const int null_fd = ::open("/dev/null", O_RDWR);
     const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(null_fd, STDIN_FILENO);
     ::dup2(null_fd, STDOUT_FILENO);
     ::dup2(err_fd, STDERR_FILENO);
-    ::execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // also here, so that the group exists before the first kill
   return pid;
 }
 
@@ -115,9 +120,13 @@ KillRecord KillAndResume(const std::string& args, const std::string& dir, int it
   std::vector<int> landed_at;
   int resumed_from = 0;  // the state the next start resumes from
   for (int i = 0; i < kills; ++i) {
-    // the i-th kill after a state spread over 1 .. iterations - 1, and past the one resumed from
-    const int target = std::max(1 + i * (iterations - 1) / kills, resumed_from + 1);
-    if (target > iterations - 1) break;
+    // the kills left spread over the states left after the one resumed from (a kill can land a state
+    // later than its target: the state after the row is written on a thread of its own), up to the
+    // state before the last iteration's, whose next row is the last and is followed by the summary
+    // at once
+    const int states_left = iterations - 2 - resumed_from, kills_left = kills - i;
+    if (states_left < 1) break;
+    const int target = resumed_from + std::max(1, states_left / kills_left);
     const bool after_row = i % 2 == 1;  // else as soon as the state is there
     const std::string err_path = Str(dir, ".start", i, ".err");
     const pid_t pid = Start(CliCommand(ranks[size_t(i) % ranks.size()], train), err_path);

@@ -19,8 +19,9 @@ struct KillRecord {
 };
 
 // `thor train <args> --out <dir>` on `ranks[i % ranks.size()]` ranks for the i-th start, killed `kills`
-// times (each kill after a state of an iteration spread over 1 .. iterations - 1, alternately as soon
-// as the state is there and once the next row is written after it), then run to the end.
+// times (each after a state, the kills spread over the states 1 .. iterations - 2 left after the one
+// the start resumed from; alternately as soon as the state is there and once the next row is written
+// after it), then run to the end. Leave room: a kill may land a state after its target.
 KillRecord KillAndResume(const std::string& args, const std::string& dir, int iterations, int kills,
                          const std::vector<int>& ranks = {1});
 

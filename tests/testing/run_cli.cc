@@ -36,8 +36,14 @@ CliResult RunCli(const std::string& args) { return RunCliOnRanks(1, args); }
 bool MpiRunAvailable() { return MpiBuilt() && std::string(THOR_MPIEXEC).size() > 0; }
 
 std::string CliCommand(int ranks, const std::string& args) {
+  // under AddressSanitizer the ranks' leak check is off: Open MPI's components keep allocations
+  // until exit and are unloaded before LeakSanitizer reports, so it can neither attribute nor
+  // suppress them (memory errors and UBSan still stop a rank); through env, so that the command
+  // can follow `exec`
   const std::string launcher =
-      ranks > 1 ? Str(THOR_MPIEXEC, " --allow-run-as-root --oversubscribe -np ", ranks, " ") : std::string();
+      ranks > 1 ? Str("env \"ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0\" ", THOR_MPIEXEC,
+                      " --allow-run-as-root --oversubscribe -np ", ranks, " ")
+                : std::string();
   return launcher + THOR_CLI_PATH + " " + args;
 }
 
