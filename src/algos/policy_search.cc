@@ -4,21 +4,27 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <new>
 #include <sstream>
 #include <string_view>
+#include <thread>
 #include <type_traits>
+#include <utility>
 
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/critic.h"
 #include "thor/algos/oracle_file.h"
+#include "thor/algos/run_memory.h"
 #include "thor/algos/trpo.h"
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/logger.h"
+#include "thor/core/memory.h"
 #include "thor/core/rng.h"
 #include "thor/core/run_dir.h"
 
@@ -204,6 +210,13 @@ class PolicySearchImpl {
       oracle = clipped_oracle.get();
     }
     if (comm == nullptr) comm = &SerialComm();
+    // what the run will hold, against what this process may still allocate (the ranks on one
+    // machine share it), before any of it is allocated
+    const int ranks_here = LocalRanks(comm->size());
+    const std::string shortfall =
+        MemoryShortfall(config, EstimateRunMemory(config, obs_dim, probe->action_space(), comm->size()),
+                        AvailableMemoryBytes() / ranks_here, ranks_here);
+    Require(shortfall.empty(), Str("config: ", shortfall));
     sum = std::make_unique<CopySum>(comm, config.num_envs);
     collector = std::make_unique<RolloutCollector>(WithHorizon(std::move(make_env), config.horizon),
                                                    config.num_envs, config.num_threads,
@@ -440,15 +453,15 @@ namespace {
 constexpr const char* kStateFormat = "thor-run-state";
 constexpr int kStateVersion = 1;
 
-// The first key whose value differs between two configs, as "key 'k' is A there, B here".
-std::string FirstDifference(const Json& there, const Json& here) {
-  for (auto it = here.begin(); it != here.end(); ++it)
-    if (!there.contains(it.key()) || there[it.key()] != it.value())
-      return Str("key '", it.key(), "' is ", there.contains(it.key()) ? there[it.key()].dump() : "missing", " there, ",
-                 it.value().dump(), " here");
-  for (auto it = there.begin(); it != there.end(); ++it)
-    if (!here.contains(it.key())) return Str("key '", it.key(), "' is there only");
-  return "";
+// A finished run's files, removed before a run overwrites it so that none of the old run's is read
+// as the new one's (policy_iterNNNN.bin are matched by name).
+constexpr const char* kRunFiles[] = {"summary.json", "state.json", "progress.csv", "progress.jsonl", "policy.bin"};
+
+// "; "-joined, for a message.
+std::string JoinDifferences(const std::vector<std::string>& diffs) {
+  std::string out;
+  for (const std::string& d : diffs) out += Str(out.empty() ? "" : "; ", d);
+  return out;
 }
 
 // The state.json of an unfinished run in `dir` for `config`, or null when there is none to resume.
@@ -468,9 +481,9 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   Json body = state;
   body.erase("checksum");
   Require(checksum == JsonChecksum(body), Str(path, ": checksum mismatch: the run state was modified or damaged"));
-  const std::string diff = FirstDifference(state["config"], config.ToJson());
-  Require(diff.empty(), Str(dir, " holds an unfinished run of another config (", diff,
-                            "); remove the directory or choose another --out"));
+  const std::vector<std::string> diffs = LearnerDifferences(state["config"], config.ToJson());
+  Require(diffs.empty(), Str(dir, " holds an unfinished run of another config (", JoinDifferences(diffs),
+                             "); remove the directory, overwrite it or choose another --out"));
   // the same path may hold another oracle by now (refitted); states before this field cannot tell
   if (state.contains("oracle_checksum")) {
     const std::string was = state["oracle_checksum"].get<std::string>();
@@ -482,10 +495,75 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   return state;
 }
 
+// False when `dir` holds no finished run. A finished run of `config`'s learner settings and oracle
+// goes into `result` as it is (true); one of others throws thor::Error naming what differs.
+bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, const std::string& oracle_checksum,
+                     RunResult* result) {
+  if (dir.empty() || !RunDir::IsFinished(dir)) return false;
+  const std::string keep = "; it is left as it is: overwrite it explicitly (thor train --overwrite, "
+                           "thor.train(..., overwrite=True)) or choose another output directory";
+  Json record;
+  PolicySearchConfig recorded;
+  try {
+    record = ReadJsonFile(dir + "/config.json");
+    Require(record.is_object() && record.contains("config"), "no \"config\" object");
+    // read over today's defaults, so that a key added since the run is not a difference
+    recorded = PolicySearchConfig::FromJson(record["config"], dir + "/config.json");
+  } catch (const Error& e) {
+    throw Error(Str(dir, " holds a finished run whose config cannot be read (", e.what(), ")", keep));
+  }
+  std::vector<std::string> diffs = LearnerDifferences(recorded.ToJson(), config.ToJson());
+  // the same path may hold another oracle by now; runs recorded before the field cannot tell
+  if (record.contains("oracle_checksum")) {
+    const std::string was = record.value("oracle_checksum", "");
+    if (was != oracle_checksum)
+      diffs.push_back(Str("key 'oracle_checksum' is \"", was, "\" there, \"", oracle_checksum, "\" here"));
+  }
+  Require(diffs.empty(), Str(dir, " holds a finished run of another config (", JoinDifferences(diffs), ")", keep));
+  const Json summary = ReadJsonFile(dir + "/summary.json");
+  result->config = recorded;
+  result->curve = ReadProgress(dir + "/progress.csv");
+  result->resumed_at = summary.value("resumed_at", -1);
+  result->diverged = summary.value("status", "") == "diverged";
+  result->wall_s = summary.value("wall_s", 0.0);
+  result->already_finished = true;
+  return true;
+}
+
+// Clears the run `dir` holds (its files, not others the directory may hold) for a fresh run.
+void RemoveRunFiles(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return;
+  for (const char* name : kRunFiles) std::filesystem::remove(dir + "/" + name, ec);
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("policy_iter", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".bin") == 0)
+      std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 }  // namespace
 
-void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
-                  const Logger::Offsets& progress, const std::string& oracle_checksum) {
+bool IsBookkeepingKey(const std::string& key) {
+  return key == "num_threads" || key == "state_every" || key == "checkpoint_every";
+}
+
+std::vector<std::string> LearnerDifferences(const Json& there, const Json& here) {
+  std::vector<std::string> diffs;
+  for (auto it = here.begin(); it != here.end(); ++it) {
+    if (IsBookkeepingKey(it.key())) continue;
+    if (!there.contains(it.key()) || there[it.key()] != it.value())
+      diffs.push_back(Str("key '", it.key(), "' is ", there.contains(it.key()) ? there[it.key()].dump() : "missing",
+                          " there, ", it.value().dump(), " here"));
+  }
+  for (auto it = there.begin(); it != there.end(); ++it)
+    if (!here.contains(it.key()) && !IsBookkeepingKey(it.key()))
+      diffs.push_back(Str("key '", it.key(), "' is there only"));
+  return diffs;
+}
+
+std::string RunStateText(const PolicySearch& search, int next_iteration, double wall_s, const Logger::Offsets& progress,
+                         const std::string& oracle_checksum) {
   Json body = {{"format", kStateFormat},
                {"format_version", kStateVersion},
                {"config", search.config().ToJson()},
@@ -495,11 +573,58 @@ void SaveRunState(const std::string& path, const PolicySearch& search, int next_
                {"progress_bytes", {progress.csv, progress.jsonl}},
                {"search", search.SaveState()}};
   body["checksum"] = JsonChecksum(body);
-  WriteFileAtomic(path, body.dump() + "\n");
+  return body.dump() + "\n";
 }
 
-RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
-                          const RunOptions& options) {
+void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
+                  const Logger::Offsets& progress, const std::string& oracle_checksum) {
+  WriteFileAtomic(path, RunStateText(search, next_iteration, wall_s, progress, oracle_checksum));
+}
+
+namespace {
+
+// Writes the run's states on a thread of their own. A state is durable only after four fsyncs (both
+// progress files, the state, its directory), tens of milliseconds on some disks, which would add to
+// every iteration; here they overlap the next one. One write at a time and in order: a write waits for
+// the one before, so the state on disk is always a whole one and never ahead of the rows it counts.
+class StateWriter {
+ public:
+  StateWriter() = default;
+  StateWriter(const StateWriter&) = delete;
+  StateWriter& operator=(const StateWriter&) = delete;
+  // a run leaving by an exception still gets the state it handed over on disk
+  ~StateWriter() {
+    if (thread_.joinable()) thread_.join();
+  }
+
+  // After the previous write: syncs `logger`'s files (their rows up to the offsets `text` records are
+  // written and flushed already), then writes `text` to `path` atomically. Rethrows the previous
+  // write's error.
+  void Write(Logger* logger, const std::string& path, std::string text) {
+    Wait();
+    thread_ = std::thread([this, logger, path, text = std::move(text)] {
+      try {
+        logger->Sync();
+        WriteFileAtomic(path, text);
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+    });
+  }
+
+  // Returns once the last write is on disk; rethrows its error (a full disk: thor::Error).
+  void Wait() {
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  std::thread thread_;
+  std::exception_ptr error_;
+};
+
+RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
+                  const RunOptions& options) {
   const Clock::time_point start = Clock::now();
   Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
   const bool lead = comm.rank() == 0;  // reads and writes the run directory
@@ -509,16 +634,27 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   const PolicySearchConfig& c = result.config;
   std::unique_ptr<RunDir> run_dir;
   std::unique_ptr<Logger> logger;
+  StateWriter state_writer;  // after the logger: done with its files before they close
   int first = 0;
   double wall_before = 0;  // seconds the run had spent before it was interrupted
-  // rank 0 opens the run directory (a fresh run, or an interrupted one to resume) and hands the
-  // outcome to the others: "N" fresh, "S<state>" resumed, "E<message>" an error on every rank
+  // rank 0 opens the run directory (a fresh run, a finished one left as it is, or an interrupted one
+  // to resume) and hands the outcome to the others: "N" fresh, "F" finished, "S<state>" resumed,
+  // "E<message>" an error on every rank
   Json state;
   std::string outcome = "N";
   if (lead) {
     try {
-      state = ReadResumableState(options.out_dir, c, options.oracle_checksum);
-      if (state.is_null()) {
+      if (!options.overwrite && ReadFinishedRun(options.out_dir, c, options.oracle_checksum, &result)) {
+        outcome = "F";
+      } else {
+        if (options.overwrite) RemoveRunFiles(options.out_dir);
+        // a write killed midway left its temporary behind: no state or summary is in it
+        if (!options.out_dir.empty()) result.removed_temporaries = RemoveStaleTemporaries(options.out_dir);
+        if (!options.overwrite) state = ReadResumableState(options.out_dir, c, options.oracle_checksum);
+      }
+      if (outcome == "F") {
+        // nothing to open: the finished run is returned as it is
+      } else if (state.is_null()) {
         const Json provenance = options.oracle_checksum.empty() ? Json::object()
                                                                 : Json{{"oracle_checksum", options.oracle_checksum}};
         run_dir = std::make_unique<RunDir>(options.out_dir, c.ToJson(), c.seed, options.command_line, provenance);
@@ -542,6 +678,10 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   comm.Broadcast(&outcome);
   const std::string_view body = std::string_view(outcome).substr(1);
   if (outcome[0] == 'E') throw Error(std::string(body));
+  if (outcome[0] == 'F') {
+    result.already_finished = true;
+    return result;
+  }
   if (!lead && outcome[0] == 'S') state = Json::parse(body);
   if (!state.is_null()) {
     search.RestoreState(state["search"]);
@@ -579,12 +719,16 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
         break;
       }
     }
-    // the whole state after this iteration, written atomically after its row
+    // the whole state after this iteration, written atomically after its row; the rows it points
+    // into are synced first, so that a state on disk never counts bytes that are not
     if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
-      SaveRunState(run_dir->File("state.json"), search, it + 1, stats.wall_s, logger->offsets(), options.oracle_checksum);
+      state_writer.Write(logger.get(), run_dir->File("state.json"),
+                         RunStateText(search, it + 1, stats.wall_s, logger->offsets(), options.oracle_checksum));
   }
+  state_writer.Wait();
   result.wall_s = wall_before + Seconds(start, Clock::now());
   if (!lead) return result;
+  logger->Sync();  // every row on disk before the summary says the run is finished
   search.Save(run_dir->File("policy.bin"),
               {{"env", c.env}, {"horizon", c.horizon}, {"iteration", int(result.curve.size())}});
   double last10 = 0;
@@ -602,6 +746,31 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   std::error_code ec;
   std::filesystem::remove(run_dir->File("state.json"), ec);  // a finished run has nothing to resume
   return result;
+}
+
+// "64,64"
+std::string SizesText(const std::vector<int>& sizes) {
+  std::string out;
+  for (int v : sizes) out += Str(out.empty() ? "" : ",", v);
+  return out;
+}
+
+}  // namespace
+
+RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
+                          const RunOptions& options) {
+  try {
+    return RunLoop(config, std::move(make_env), oracle, options);
+  } catch (const std::bad_alloc&) {
+    // past the check before the run (run_memory.h), which counts the buffers a run is sure to hold
+    // and not every temporary: the same kind of message, not an abort
+    throw Error(Str("out of memory (std::bad_alloc) in the run of ", config.env, " into '", options.out_dir,
+                    "': its settings need more memory than this process can have (timesteps_per_batch ",
+                    config.timesteps_per_batch, ", horizon ",
+                    config.horizon > 0 ? Str(config.horizon) : std::string("the task's"), ", num_envs ", config.num_envs,
+                    ", policy_hidden ", SizesText(config.policy_hidden), ", critic_hidden ",
+                    SizesText(config.critic_hidden), "); lower the largest of them"));
+  }
 }
 
 RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOptions& options) {

@@ -69,6 +69,7 @@ algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_
   algos::RunOptions run;
   run.out_dir = o.out;
   run.command_line = command_line;
+  run.overwrite = o.overwrite;
   auto rewards_of = [](const std::vector<algos::IterationStats>& curve) {
     std::vector<double> rewards;
     for (const algos::IterationStats& s : curve) rewards.push_back(s.ep_reward_mean);
@@ -302,6 +303,9 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   eo.batch = recipe.expert_batch;
   eo.seed = recipe.expert_seed + uint64_t(attempt);
   eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
+  // the expert's stamp decides when it is trained again (MakeUnlessStamped): a finished expert of
+  // another recipe in its directory is replaced, as the stamp says
+  eo.overwrite = true;
   eo.until_plateau = recipe.expert_until_plateau;
   eo.plateau.window = recipe.expert_plateau_window;
   a.expert_stamp = ExpertConfig(eo).ToJson();

@@ -34,6 +34,7 @@ struct ExpertOptions {
   std::vector<std::string> set;
   bool until_plateau = false;  // stop once the curve plateaus by `plateau` (`iterations` the cap)
   PlateauRule plateau;         // its ceiling: the task's largest return, when TrainExpert finds one
+  bool overwrite = false;  // replace a finished run in `out` (RunOptions::overwrite)
 };
 
 struct DemosOptions {
