@@ -174,9 +174,9 @@ void RunClaims(const std::vector<std::string>& dirs) {
 }
 
 // `thor experts DIR...`: the expert rule on each figure's expert, as a table; exit 1 when one fails.
-void RunExperts(const std::vector<std::string>& dirs, const std::string& out) {
+void RunExperts(const std::vector<std::string>& dirs, const std::string& baselines, const std::string& out) {
   std::vector<exp::ExpertCheck> checks;
-  for (const std::string& dir : dirs) checks.push_back(exp::CheckExpert(dir));
+  for (const std::string& dir : dirs) checks.push_back(exp::CheckExpert(dir, baselines));
   const std::string md = exp::ExpertTableMarkdown(checks);
   std::printf("%s", md.c_str());
   if (!out.empty()) {
@@ -299,8 +299,15 @@ void AddExperimentCommands(CLI::App& app) {
   experts->add_option("dirs", *expert_dirs, "`thor reproduce` output directories (e.g. docs/results/fig2d)")
       ->required()
       ->check(CLI::ExistingDirectory);
+  auto expert_baselines = std::make_shared<std::string>();
+  experts->add_option("--baselines-from", *expert_baselines,
+                      "judge against the baselines of this results directory's sweep (e.g. a new expert against the "
+                      "figure's committed TRPO-GAE)")
+      ->check(CLI::ExistingDirectory);
   experts->add_option("--out", *expert_out, "also write the table (Markdown) here");
-  experts->callback([expert_dirs, expert_out] { RunExperts(*expert_dirs, *expert_out); });
+  experts->callback([expert_dirs, expert_baselines, expert_out] {
+    RunExperts(*expert_dirs, *expert_baselines, *expert_out);
+  });
 
   auto form_dirs = std::make_shared<std::vector<std::string>>();
   auto form_json = std::make_shared<std::string>();

@@ -39,7 +39,7 @@ double SparseSuccessRate(const std::string& oracle_dir, int horizon) {
 
 }  // namespace
 
-ExpertCheck CheckExpert(const std::string& dir) {
+ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir) {
   ExpertCheck c;
   c.dir = dir;
   const std::string expert_dir = dir + "/oracle/expert";
@@ -61,7 +61,7 @@ ExpertCheck CheckExpert(const std::string& dir) {
   }
   c.plateau = CheckPlateau(curve.reward, ExpertPlateauRule(o));
 
-  const std::string sweep = dir + "/sweep";
+  const std::string sweep = (baselines_dir.empty() ? dir : baselines_dir) + "/sweep";
   if (FileExists(sweep + "/sweep.json")) {
     Json config;
     ReadPlan(sweep, &config);

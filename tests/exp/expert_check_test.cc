@@ -81,6 +81,12 @@ TEST(ExpertCheckTest, AnExpertBelowTheBaselineOrStillRisingFails) {
   EXPECT_TRUE(b.plateau.plateaued);
   EXPECT_FALSE(b.passes);
   EXPECT_EQ(b.why, "final -83 below TRPO-GAE's -80");
+  // judged against another results directory's baselines instead (its sweep at -90)
+  const std::string other = MakeResults(Converged(-78), /*baseline=*/-90);
+  const ExpertCheck against = CheckExpert(below, other);
+  EXPECT_DOUBLE_EQ(against.baseline_final, -90.0);
+  EXPECT_TRUE(against.passes) << against.why;
+  std::filesystem::remove_all(other);
   std::filesystem::remove_all(below);
   // rising by 1 per iteration to the end: the last window is 25 above the one before
   std::vector<double> rising;

@@ -34,10 +34,11 @@ struct ExpertCheck {
   std::string why;           // the reason it does not pass ("" when it passes)
 };
 
-// The rule on `dir`/oracle/expert (progress.csv, config.json), its demonstrations' return
-// (`dir`/oracle/oracle.json) and the baselines of `dir`/sweep. Throws thor::Error naming a missing or
-// unreadable file.
-ExpertCheck CheckExpert(const std::string& dir);
+// The rule on `dir`/oracle/expert (progress.csv, config.json), its demonstrations' success
+// (`dir`/oracle) and the baselines of `baselines_dir`/sweep (`dir` when empty: a new expert is judged
+// against the figure's committed baseline before its own sweep exists). Throws thor::Error naming a
+// missing or unreadable file.
+ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir = "");
 
 // The table of docs/experts.md: task, expert's final, baseline's final, plateau, verdict.
 std::string ExpertTableMarkdown(const std::vector<ExpertCheck>& checks);
