@@ -3,25 +3,8 @@
 #include <cmath>
 
 #include "thor/core/check.h"
-#include "thor/core/error.h"
 
 namespace thor::algos {
-
-bool AdvantageConfig::Validate(std::string* error) const {
-  if (!(discount >= 0.0 && discount <= 1.0)) {
-    *error = Str("discount must be in [0, 1], got ", discount);
-    return false;
-  }
-  if (!(gae_lambda >= 0.0 && gae_lambda <= 1.0)) {
-    *error = Str("gae_lambda must be in [0, 1], got ", gae_lambda);
-    return false;
-  }
-  if (horizon_k < 1) {
-    *error = Str("horizon_k must be >= 1, got ", horizon_k);
-    return false;
-  }
-  return true;
-}
 
 void ShapeRewards(const Eigen::Ref<const Vec>& rewards, const Eigen::Ref<const Vec>& oracle_values,
                   double discount, Eigen::Ref<Vec> shaped) {

@@ -305,12 +305,6 @@ void Mlp::Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref
   out_tangent = t.cast<double>();
 }
 
-double Mlp::ForwardMacsPerSample() const {
-  double macs = 0.0;
-  for (int l = 0; l < num_layers(); ++l) macs += double(sizes_[l]) * sizes_[l + 1];
-  return macs;
-}
-
 std::string Mlp::ToJsonString() const {
   Json j;
   j["sizes"] = sizes_;

@@ -180,16 +180,7 @@ TEST(StandardizeTest, ZeroMeanUnitStdAndConstantBatch) {
   EXPECT_EQ(c, Vec::Zero(3));
 }
 
-TEST(AdvantageConfigTest, ValidateRejectsOutOfRange) {
-  std::string error;
-  AdvantageConfig c;
-  EXPECT_TRUE(c.Validate(&error));
-  c.horizon_k = 0;
-  EXPECT_FALSE(c.Validate(&error));
-  EXPECT_NE(error.find("horizon_k"), std::string::npos);
-  c = AdvantageConfig();
-  c.discount = 1.5;
-  EXPECT_FALSE(c.Validate(&error));
+TEST(TailTest, ParsesItsNames) {
   EXPECT_THROW(ParseEnum<Tail>("both"), Error);
   EXPECT_EQ(ParseEnum<Tail>("critic"), Tail::kCritic);
 }

@@ -28,8 +28,6 @@ struct AdvantageConfig {
   double gae_lambda = 0.97;  // lambda
   int horizon_k = 1 << 30;   // truncation length k of the planning horizon; k >= T means none
   Tail tail = Tail::kNone;
-
-  bool Validate(std::string* error) const;
 };
 
 // Eq. 1 (paper Alg. 1 line 6): r'_t = r_t + gamma * Ve(s_{t+1}, t+1) - Ve(s_t, t).

@@ -109,9 +109,6 @@ class Mlp {
   void Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref<const Vec>& v,
            Eigen::Ref<Mat> out_tangent) const;
 
-  // Multiply-adds of one sample's forward pass (a FLOP is 2 of them).
-  double ForwardMacsPerSample() const;
-
   // Architecture and parameters as JSON ({"sizes": [...], "activation": ..., "precision": ...,
   // "params": [...]}; a missing precision reads as float64), with doubles written to round-trip exactly.
   std::string ToJsonString() const;

@@ -3,6 +3,7 @@
 
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "thor/envs/mujoco/hopper.h"
 #include "thor/envs/mujoco/inverted_double_pendulum.h"
@@ -30,51 +31,44 @@ EnvSpec SparseSpec(const std::string& id, const EnvSpec& dense, const std::strin
   return spec;
 }
 
+// Registers version `version` of the task `Env` (spec Env::MakeSpec(version)): one line per task
+// version, as EnvPool registers its tasks.
+template <class Env, class Config>
+void AddVersion(Registry* registry, int version) {
+  registry->Add(Env::MakeSpec(version), [version] {
+    Config config;
+    config.version = version;
+    return std::make_unique<Env>(config);
+  });
+}
+
+// Registers the sparse task `id` over version `version` of `Env`, whose episodes succeed on reaching H
+// `success`.
+template <class Env, class Config>
+void AddSparse(Registry* registry, const std::string& id, int version, const std::string& success) {
+  const EnvSpec spec = SparseSpec(id, Env::MakeSpec(version), success);
+  registry->Add(spec, [spec, version] {
+    Config config;
+    config.version = version;
+    return std::make_unique<SparseRewardEnv>(spec, std::make_unique<Env>(config));
+  });
+}
+
 }  // namespace
 
 void RegisterMujocoEnvs(Registry* registry) {
-  for (int version : {4, 5}) {
-    registry->Add(InvertedPendulumEnv::MakeSpec(version), [version] {
-      InvertedPendulumConfig config;
-      config.version = version;
-      return std::make_unique<InvertedPendulumEnv>(config);
-    });
-  }
-  for (int version : {4, 5}) {
-    registry->Add(InvertedDoublePendulumEnv::MakeSpec(version), [version] {
-      InvertedDoublePendulumConfig config;
-      config.version = version;
-      return std::make_unique<InvertedDoublePendulumEnv>(config);
-    });
-  }
-  for (int version : {4, 5}) {
-    registry->Add(SwimmerEnv::MakeSpec(version), [version] {
-      SwimmerConfig config;
-      config.version = version;
-      return std::make_unique<SwimmerEnv>(config);
-    });
-  }
-  for (int version : {4, 5}) {
-    registry->Add(HopperEnv::MakeSpec(version), [version] {
-      HopperConfig config;
-      config.version = version;
-      return std::make_unique<HopperEnv>(config);
-    });
-  }
-
-  const EnvSpec sr_ip = SparseSpec("SR-InvertedPendulum", InvertedPendulumEnv::MakeSpec(4), "without failure");
-  registry->Add(sr_ip, [sr_ip] {
-    InvertedPendulumConfig config;
-    config.version = 4;
-    return std::make_unique<SparseRewardEnv>(sr_ip, std::make_unique<InvertedPendulumEnv>(config));
-  });
-  const EnvSpec sr_idp =
-      SparseSpec("SR-InvertedDoublePendulum", InvertedDoublePendulumEnv::MakeSpec(4), "with the tip still above 1");
-  registry->Add(sr_idp, [sr_idp] {
-    InvertedDoublePendulumConfig config;
-    config.version = 4;
-    return std::make_unique<SparseRewardEnv>(sr_idp, std::make_unique<InvertedDoublePendulumEnv>(config));
-  });
+  AddVersion<InvertedPendulumEnv, InvertedPendulumConfig>(registry, /*version=*/4);
+  AddVersion<InvertedPendulumEnv, InvertedPendulumConfig>(registry, /*version=*/5);
+  AddVersion<InvertedDoublePendulumEnv, InvertedDoublePendulumConfig>(registry, /*version=*/4);
+  AddVersion<InvertedDoublePendulumEnv, InvertedDoublePendulumConfig>(registry, /*version=*/5);
+  AddVersion<SwimmerEnv, SwimmerConfig>(registry, /*version=*/4);
+  AddVersion<SwimmerEnv, SwimmerConfig>(registry, /*version=*/5);
+  AddVersion<HopperEnv, HopperConfig>(registry, /*version=*/4);
+  AddVersion<HopperEnv, HopperConfig>(registry, /*version=*/5);
+  AddSparse<InvertedPendulumEnv, InvertedPendulumConfig>(registry, "SR-InvertedPendulum", /*version=*/4,
+                                                         "without failure");
+  AddSparse<InvertedDoublePendulumEnv, InvertedDoublePendulumConfig>(registry, "SR-InvertedDoublePendulum",
+                                                                     /*version=*/4, "with the tip still above 1");
 }
 
 }  // namespace thor::envs

@@ -69,9 +69,8 @@ class MujocoEnv : public Env {
   // Whether each step ends with mj_rnePostConstraint (Gymnasium's cacc/cfrc_int/cfrc_ext); default on.
   void set_post_constraint_forces(bool on) { post_constraint_forces_ = on; }
   bool post_constraint_forces() const { return post_constraint_forces_; }
-  // model.qpos0 and zeros, the centre of the reset distribution.
+  // model.qpos0, the centre of the qpos reset distribution (qvel's is zero).
   const Vec& init_qpos() const { return init_qpos_; }
-  const Vec& init_qvel() const { return init_qvel_; }
 
  protected:
   MujocoEnv(EnvSpec spec, std::shared_ptr<const mjModel> model, int frame_skip, int obs_dim);
@@ -92,7 +91,7 @@ class MujocoEnv : public Env {
   int frame_skip_ = 1;
   bool post_constraint_forces_ = true;
   Vec init_qpos_;
-  Vec init_qvel_;
+  Vec init_qvel_;   // zeros: the resets add their draws to it, as Gymnasium's MujocoEnv does
   Vec reset_qpos_;  // scratch for the reset draws
   Vec reset_qvel_;
 };
