@@ -1,5 +1,5 @@
 // Oracles and demonstrations for Python: V^e on NumPy batches, the TD fit, demonstrations as dicts of
-// NumPy arrays, their HDF5 file and Minari dataset directories.
+// NumPy arrays, their HDF5 file and Minari dataset directories; a run's progress.csv as NumPy columns.
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 #include "thor/algos/oracle_fit.h"
 #include "thor/algos/oracle_file.h"
 #include "thor/core/error.h"
+#include "thor/core/logger.h"
 #include "thor/data/demonstrations.h"
 #include "thor/data/minari.h"
 #include "thor/envs/registry.h"
@@ -225,6 +226,14 @@ void BindData(py::module_& m) {
     return py::make_tuple(OracleHandle{r.oracle, demos.info.env_id, config.discount, meta}, FromJson(r.ToJson()));
   }, py::arg("demos"), py::arg("settings"));
 
+  m.def("read_progress", [](const std::string& path) {
+    const CsvTable table = ReadCsvTable(path);
+    py::dict out;
+    for (size_t c = 0; c < table.header.size(); ++c)
+      out[py::str(table.header[c])] =
+          VectorToArray(table.columns[c].data(), Index(table.columns[c].size()), /*float32=*/false);
+    return out;
+  }, py::arg("path"), "A progress.csv as {column: float64 array}, in the file's column order.");
   m.def("load_demos", [](const std::string& path) { return DemosToDict(data::ReadDemonstrations(path)); },
         py::arg("path"), "A demonstrations file or a Minari dataset directory, as a dict of NumPy arrays.");
   m.def("save_demos", [](const std::string& path, const py::dict& demos) {

@@ -11,7 +11,6 @@ TypeError naming the argument; a failed internal check of the C++ library (a bug
 instead of aborting the interpreter.
 """
 
-import csv
 import os
 
 import numpy as np
@@ -93,13 +92,8 @@ class TrainResult:
 
 
 def read_progress(path):
-    """A progress.csv as {column: float64 array}."""
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if not rows:
-        return {}
-    header, body = rows[0], rows[1:]
-    return {key: np.array([float(r[i]) for r in body]) for i, key in enumerate(header)}
+    """A progress.csv as {column: float64 array} (read by the library's one reader of it)."""
+    return _thor.read_progress(os.fspath(path))
 
 
 def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=None, overwrite=False, **settings):

@@ -131,22 +131,13 @@ void ShapedRewardWindowMeans(const Eigen::Ref<const Vec>& sums, double* before_m
 }
 
 std::vector<IterationStats> ReadProgress(const std::string& progress_csv) {
-  std::istringstream in(ReadFile(progress_csv));
-  std::string line;
-  std::vector<std::string> header;
-  if (std::getline(in, line)) header = SplitCsvLine(line);
-  std::vector<IterationStats> rows;
-  for (int row = 2; std::getline(in, line); ++row) {
-    const std::vector<std::string> cells = SplitCsvLine(line);
-    Require(cells.size() == header.size(),
-            Str(progress_csv, ": row ", row, " has ", cells.size(), " cells, the header ", header.size()));
-    IterationStats s;
-    IterationStats::Fields(s, [&](const char* key, auto& value, Range = {}) {
-      for (size_t i = 0; i < header.size(); ++i)
-        if (header[i] == key) value = static_cast<std::remove_reference_t<decltype(value)>>(std::strtod(cells[i].c_str(), nullptr));
+  const CsvTable table = ReadCsvTable(progress_csv);
+  std::vector<IterationStats> rows(table.rows());
+  for (size_t r = 0; r < rows.size(); ++r)
+    IterationStats::Fields(rows[r], [&](const char* key, auto& value, Range = {}) {
+      if (const std::vector<double>* column = table.Find(key))
+        value = static_cast<std::remove_reference_t<decltype(value)>>((*column)[r]);
     });
-    rows.push_back(s);
-  }
   return rows;
 }
 

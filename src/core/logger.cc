@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "thor/core/check.h"
 #include "thor/core/error.h"
+#include "thor/core/file_io.h"
 #include "thor/core/format.h"
 
 namespace thor {
@@ -148,6 +150,31 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   while (std::getline(in, cell, ',')) cells.push_back(cell);
   if (!line.empty() && line.back() == ',') cells.emplace_back();
   return cells;
+}
+
+size_t CsvTable::rows() const { return columns.empty() ? 0 : columns[0].size(); }
+
+const std::vector<double>* CsvTable::Find(const std::string& name) const {
+  for (size_t c = 0; c < header.size(); ++c)
+    if (header[c] == name) return &columns[c];
+  return nullptr;
+}
+
+CsvTable ReadCsvTable(const std::string& csv_path) {
+  std::istringstream in(ReadFile(csv_path));
+  CsvTable table;
+  std::string line;
+  if (!std::getline(in, line)) return table;
+  table.header = SplitCsvLine(line);
+  table.columns.resize(table.header.size());
+  for (int row = 2; std::getline(in, line); ++row) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    if (cells.size() != table.header.size())
+      throw Error(Str(csv_path, ": row ", row, " has ", cells.size(), " cells, the header ", table.header.size()));
+    for (size_t c = 0; c < cells.size(); ++c) table.columns[c].push_back(std::strtod(cells[c].c_str(), nullptr));
+  }
+  return table;
 }
 
 }  // namespace thor

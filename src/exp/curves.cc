@@ -1,8 +1,7 @@
 #include "thor/exp/curves.h"
 
 #include <cmath>
-#include <cstdlib>
-#include <sstream>
+#include <initializer_list>
 
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
@@ -15,42 +14,30 @@
 namespace thor::exp {
 namespace {
 
-int FindColumn(const std::vector<std::string>& header, const std::vector<std::string>& names) {
-  for (const std::string& name : names)
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-  return -1;
+// The first of `names` that `table` has a column of (nullptr when none).
+const std::vector<double>* FindColumn(const CsvTable& table, std::initializer_list<const char*> names) {
+  for (const char* name : names)
+    if (const std::vector<double>* column = table.Find(name)) return column;
+  return nullptr;
 }
 
 }  // namespace
 
 Curve LoadCurve(const std::string& progress_csv) {
-  std::stringstream in(ReadFile(progress_csv));
-  std::string line;
-  if (!std::getline(in, line)) throw Error(Str(progress_csv, ": empty file"));
-  const std::vector<std::string> header = SplitCsvLine(line);
+  const CsvTable table = ReadCsvTable(progress_csv);
+  if (table.header.empty()) throw Error(Str(progress_csv, ": empty file"));
   // the namespaced metric keys, or the plain ones of runs written before them
-  const int it_col = FindColumn(header, {"time/iteration", "iteration"});
-  const int reward_col = FindColumn(header, {"rollout/ep_reward_mean", "ep_reward_mean"});
-  if (it_col < 0) throw Error(Str(progress_csv, ": no 'time/iteration' (or 'iteration') column"));
-  if (reward_col < 0) throw Error(Str(progress_csv, ": no 'rollout/ep_reward_mean' (or 'ep_reward_mean') column"));
-  const int last_k_col = FindColumn(header, {"rollout/shaped_reward_last_k_mean"});
-  const int before_col = FindColumn(header, {"rollout/shaped_reward_before_last_k_mean"});
-  const int kl_col = FindColumn(header, {"train/kl", "kl"});
+  const std::vector<double>* iteration = FindColumn(table, {"time/iteration", "iteration"});
+  const std::vector<double>* reward = FindColumn(table, {"rollout/ep_reward_mean", "ep_reward_mean"});
+  if (iteration == nullptr) throw Error(Str(progress_csv, ": no 'time/iteration' (or 'iteration') column"));
+  if (reward == nullptr) throw Error(Str(progress_csv, ": no 'rollout/ep_reward_mean' (or 'ep_reward_mean') column"));
   Curve curve;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = SplitCsvLine(line);
-    if (cells.size() != header.size())
-      throw Error(Str(progress_csv, ": row ", row, " has ", cells.size(), " cells, header has ", header.size()));
-    curve.iteration.push_back(std::strtod(cells[it_col].c_str(), nullptr));
-    curve.reward.push_back(std::strtod(cells[reward_col].c_str(), nullptr));
-    if (last_k_col >= 0) curve.shaped_last_k.push_back(std::strtod(cells[last_k_col].c_str(), nullptr));
-    if (before_col >= 0) curve.shaped_before_last_k.push_back(std::strtod(cells[before_col].c_str(), nullptr));
-    if (kl_col >= 0) curve.kl.push_back(std::strtod(cells[kl_col].c_str(), nullptr));
-  }
+  curve.iteration = *iteration;
+  curve.reward = *reward;
+  if (const std::vector<double>* c = FindColumn(table, {"rollout/shaped_reward_last_k_mean"})) curve.shaped_last_k = *c;
+  if (const std::vector<double>* c = FindColumn(table, {"rollout/shaped_reward_before_last_k_mean"}))
+    curve.shaped_before_last_k = *c;
+  if (const std::vector<double>* c = FindColumn(table, {"train/kl", "kl"})) curve.kl = *c;
   return curve;
 }
 

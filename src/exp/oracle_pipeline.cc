@@ -14,11 +14,11 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
+#include "thor/core/logger.h"
 #include "thor/core/run_dir.h"
 #include "thor/envs/registry.h"
 #include "thor/envs/return_range.h"
 #include "thor/data/demonstrations.h"
-#include "thor/exp/curves.h"
 #include "thor/exp/expert_rollout.h"
 #include "thor/exp/sweep_oracle_check.h"
 
@@ -273,11 +273,15 @@ void MakeUnlessStamped(const MessageSink& say, bool artifact_exists, const std::
 std::string WhyExpertUnlearned(const std::string& expert_dir) {
   const std::string progress = expert_dir + "/progress.csv";
   if (!FileExists(progress)) return "";
-  const Curve curve = LoadCurve(progress);
-  if (curve.reward.size() < 2) return "";
-  for (double r : curve.reward)
-    if (r != curve.reward.front()) return "";
-  return Str("its ep_reward_mean is ", FormatShort(curve.reward.front(), 6), " on all ", curve.reward.size(),
+  const CsvTable table = ReadCsvTable(progress);
+  // the namespaced key, or the plain one of runs written before it
+  const std::vector<double>* rewards = table.Find("rollout/ep_reward_mean");
+  if (rewards == nullptr) rewards = table.Find("ep_reward_mean");
+  if (rewards == nullptr) throw Error(Str(progress, ": no 'rollout/ep_reward_mean' (or 'ep_reward_mean') column"));
+  if (rewards->size() < 2) return "";
+  for (double r : *rewards)
+    if (r != rewards->front()) return "";
+  return Str("its ep_reward_mean is ", FormatShort(rewards->front(), 6), " on all ", rewards->size(),
              " iterations (", progress, ")");
 }
 

@@ -55,6 +55,21 @@ class Logger {
 // The cells of one line of the CSV a Logger writes (no quoting: its cells are numbers and keys).
 std::vector<std::string> SplitCsvLine(const std::string& line);
 
+// The numbers of a CSV that a Logger wrote (a run's progress.csv), by column: the one reader of such
+// files, through which a resumed run's curve, the reports and the Python package read them.
+struct CsvTable {
+  std::vector<std::string> header;           // column names, in the file's order
+  std::vector<std::vector<double>> columns;  // columns[c][r]: row r's cell of column c, as strtod reads it
+  // Rows after the header.
+  size_t rows() const;
+  // The column named `name` (nullptr when the file has none).
+  const std::vector<double>* Find(const std::string& name) const;
+};
+
+// Reads `csv_path`: an empty file gives an empty table, empty lines are skipped. Throws thor::Error
+// naming the file when it cannot be read, and the row when its cells do not match the header's.
+CsvTable ReadCsvTable(const std::string& csv_path);
+
 }  // namespace thor
 
 #endif  // THOR_CORE_LOGGER_H_
