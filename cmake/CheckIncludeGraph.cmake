@@ -1,6 +1,8 @@
 # Checks that #include arrows between the project's modules point down only, so that a
 # lower level never depends on a higher one (docs/architecture.md §1):
-#   core < {data, envs, nn, tabular} < algos < exp < {tools, python, examples, fuzz, bench}
+#   core < {data, envs, nn, tabular} < algos < exp < report < {tools, python, examples, fuzz, bench}
+# exp runs experiments and report reads what they wrote, so an arrow from exp to report (an experiment
+# that needs a report to run) fails like any other arrow up.
 # An arrow from a module to a higher one, or between two different modules of the same level, fails
 # the check. Prints the module graph with the number of #include lines per arrow.
 #   cmake -DSOURCE_DIR=<tree> -P cmake/CheckIncludeGraph.cmake
@@ -23,11 +25,12 @@ set(level_nn 1)
 set(level_tabular 1)
 set(level_algos 2)
 set(level_exp 3)
+set(level_report 4)
 set(top_modules tools python examples fuzz bench)
 foreach(top IN LISTS top_modules)
-  set(level_${top} 4)
+  set(level_${top} 5)
 endforeach()
-set(library_modules core data envs nn tabular algos exp)
+set(library_modules core data envs nn tabular algos exp report)
 
 # the module of the file at `rel` (relative to SOURCE_DIR) in ${out}, empty when not scanned
 function(file_module rel out)
@@ -121,7 +124,7 @@ endforeach()
 # the graph, by level of the including module, then by name
 list(SORT edges)
 set(report "include graph of ${scanned} files (arrow: #include lines)")
-foreach(lvl 0 1 2 3 4)
+foreach(lvl 0 1 2 3 4 5)
   foreach(pair IN LISTS edges)
     string(REPLACE "|" ";" ends "${pair}")
     list(GET ends 0 a)

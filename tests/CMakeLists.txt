@@ -31,6 +31,7 @@ endif()
 add_subdirectory(nn)
 add_subdirectory(algos)
 add_subdirectory(exp)
+add_subdirectory(report)
 add_subdirectory(tabular)
 add_subdirectory(fuzz)
 
@@ -39,12 +40,13 @@ add_test(NAME include_graph
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckIncludeGraph.cmake)
 set_tests_properties(include_graph PROPERTIES LABELS unit)
-# the check itself fails on a tree with an upward arrow and a same-level arrow, naming both
+# the check itself fails on a tree with upward arrows (algos -> exp, exp -> report) and a same-level
+# arrow, naming each
 add_test(NAME include_graph_rejects_violations
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/include_graph/violations
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckIncludeGraph.cmake)
 set_tests_properties(include_graph_rejects_violations PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "2 forbidden arrow.*algos -> exp points up.*nn -> envs joins two modules of level 1")
+  PASS_REGULAR_EXPRESSION "3 forbidden arrow.*algos -> exp points up.*exp -> report points up.*nn -> envs joins two modules of level 1")
 
 # the analysis scripts of scripts/ that the results' documents quote (pytest, Debian's python)
 if(Python_FOUND)

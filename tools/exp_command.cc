@@ -9,16 +9,16 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/json_config.h"
-#include "thor/exp/claims.h"
-#include "thor/exp/curves.h"
+#include "thor/report/claims.h"
+#include "thor/report/curves.h"
 #include "thor/exp/experiment_config.h"
-#include "thor/exp/expert_check.h"
-#include "thor/exp/form_decision.h"
+#include "thor/report/expert_check.h"
+#include "thor/report/form_decision.h"
 #include "thor/exp/oracle_pipeline.h"
-#include "thor/exp/plot.h"
+#include "thor/report/plot.h"
 #include "thor/exp/sweep.h"
-#include "thor/exp/sweep_comparison.h"
-#include "thor/exp/sweep_status.h"
+#include "thor/report/sweep_comparison.h"
+#include "thor/report/sweep_status.h"
 
 namespace thor::cli {
 namespace {
@@ -117,8 +117,8 @@ void RunReproduce(const ReproduceArgs& args) {
   }
   const std::string sweep_dir = exp::RunExperiment(config, run);
   if (comm.rank() != 0) return;  // the figure and the report are written once
-  const exp::FigurePaths paths = exp::PlotSweep(sweep_dir);
-  const std::string report = exp::WriteReport(sweep_dir);
+  const report::FigurePaths paths = report::PlotSweep(sweep_dir);
+  const std::string report = report::WriteReport(sweep_dir);
   std::printf("\n%s (%s, H = %d), %d seeds, %d iterations of >= %d steps\n", config.title.c_str(),
               config.env.c_str(), config.EffectiveHorizon(), run.seeds, config.iterations, config.batch);
   PrintSummaryTable(sweep_dir);
@@ -150,19 +150,19 @@ void RunClaims(const std::vector<std::string>& dirs) {
   std::vector<int> holds, fails, undecided;
   std::vector<std::string> ids;
   for (const std::string& dir : dirs) {
-    const std::vector<exp::Claim> claims = exp::EvaluateClaims(exp::SummarizeSweep(exp::SweepDirOf(dir)));
+    const std::vector<report::Claim> claims = report::EvaluateClaims(report::SummarizeSweep(exp::SweepDirOf(dir)));
     std::printf("%s\n", dir.c_str());
     if (holds.empty()) {
       holds.assign(claims.size(), 0);
       fails.assign(claims.size(), 0);
       undecided.assign(claims.size(), 0);
-      for (const exp::Claim& c : claims) ids.push_back(c.statement);
+      for (const report::Claim& c : claims) ids.push_back(c.statement);
     }
     for (size_t i = 0; i < claims.size(); ++i) {
-      const exp::Claim& c = claims[i];
+      const report::Claim& c = claims[i];
       if (!c.applicable) continue;
       ++(!c.decided ? undecided[i] : c.holds ? holds[i] : fails[i]);
-      std::printf("  %-34s %s\n", exp::Verdict(c).c_str(), c.statement.c_str());
+      std::printf("  %-34s %s\n", report::Verdict(c).c_str(), c.statement.c_str());
       if (!c.decided) std::printf("      because %s\n", c.undecided_why.c_str());
       std::printf("      %s\n", c.evidence.c_str());
     }
@@ -175,16 +175,16 @@ void RunClaims(const std::vector<std::string>& dirs) {
 
 // `thor experts DIR...`: the expert rule on each figure's expert, as a table; exit 1 when one fails.
 void RunExperts(const std::vector<std::string>& dirs, const std::string& baselines, const std::string& out) {
-  std::vector<exp::ExpertCheck> checks;
-  for (const std::string& dir : dirs) checks.push_back(exp::CheckExpert(dir, baselines));
-  const std::string md = exp::ExpertTableMarkdown(checks);
+  std::vector<report::ExpertCheck> checks;
+  for (const std::string& dir : dirs) checks.push_back(report::CheckExpert(dir, baselines));
+  const std::string md = report::ExpertTableMarkdown(checks);
   std::printf("%s", md.c_str());
   if (!out.empty()) {
     WriteFileAtomic(out, md);
     std::printf("\nwrote %s\n", out.c_str());
   }
   int failing = 0;
-  for (const exp::ExpertCheck& c : checks) failing += c.passes ? 0 : 1;
+  for (const report::ExpertCheck& c : checks) failing += c.passes ? 0 : 1;
   if (failing > 0) {
     std::printf("%d of %zu experts do not pass the expert rule\n", failing, checks.size());
     std::exit(1);
@@ -193,14 +193,14 @@ void RunExperts(const std::vector<std::string>& dirs, const std::string& baselin
 
 // `thor compare-forms A B`: which oracle form the task's figure uses, from its sweeps with both.
 void RunCompareForms(const std::vector<std::string>& dirs, const std::string& json_path) {
-  const exp::FormDecision d = exp::DecideOracleForm(exp::LoadFormSweep(dirs[0]), exp::LoadFormSweep(dirs[1]));
-  const std::string md = exp::FormDecisionMarkdown(d);
-  const std::string json = exp::FormDecisionToJson(d).dump(2) + "\n";
+  const report::FormDecision d = report::DecideOracleForm(report::LoadFormSweep(dirs[0]), report::LoadFormSweep(dirs[1]));
+  const std::string md = report::FormDecisionMarkdown(d);
+  const std::string json = report::FormDecisionToJson(d).dump(2) + "\n";
   // both sweeps' reports show the table that decided between them
   for (const std::string& dir : {d.time_dir, d.stationary_dir}) {
     WriteFileAtomic(dir + "/sweep/oracle_form.md", md);
     WriteFileAtomic(dir + "/sweep/oracle_form.json", json);
-    exp::WriteReport(dir + "/sweep");
+    report::WriteReport(dir + "/sweep");
   }
   if (!json_path.empty()) WriteFileAtomic(json_path, json);
   std::printf("%s\nwrote oracle_form.md and oracle_form.json into %s/sweep and %s/sweep, and their reports\n",
@@ -209,13 +209,13 @@ void RunCompareForms(const std::vector<std::string>& dirs, const std::string& js
 
 // `thor compare-sweeps A B`: whether two sweeps of one experiment that differ in some settings learn alike.
 void RunCompareSweeps(const std::vector<std::string>& dirs, double alpha, const std::string& out) {
-  const exp::SweepComparison c = exp::CompareSweeps(exp::LoadSweepSide(dirs[0]), exp::LoadSweepSide(dirs[1]), alpha);
-  const std::string md = exp::SweepComparisonMarkdown(c);
+  const report::SweepComparison c = report::CompareSweeps(report::LoadSweepSide(dirs[0]), report::LoadSweepSide(dirs[1]), alpha);
+  const std::string md = report::SweepComparisonMarkdown(c);
   std::printf("%s", md.c_str());
   if (out.empty()) return;
   const std::string stem = out.ends_with(".md") ? out.substr(0, out.size() - 3) : out;
   WriteFileAtomic(stem + ".md", md);
-  WriteFileAtomic(stem + ".json", exp::SweepComparisonToJson(c).dump(2) + "\n");
+  WriteFileAtomic(stem + ".json", report::SweepComparisonToJson(c).dump(2) + "\n");
   std::printf("\nwrote %s.md and %s.json\n", stem.c_str(), stem.c_str());
 }
 
@@ -228,9 +228,9 @@ std::string ExperimentConfigPath(const std::string& figure) {
 
 void PrintSummaryTable(const std::string& sweep_dir) {
   int missing = 0;
-  const std::vector<exp::GroupSummary> groups = exp::SummarizeSweep(sweep_dir, &missing);
+  const std::vector<report::GroupSummary> groups = report::SummarizeSweep(sweep_dir, &missing);
   std::printf("%-34s %5s %24s %24s\n", "configuration", "seeds", "final reward (mean±std)", "AUC (mean±std)");
-  for (const exp::GroupSummary& s : groups) {
+  for (const report::GroupSummary& s : groups) {
     if (s.runs == 0) {
       std::printf("%-34s %5d %24s %24s\n", s.legend.c_str(), 0, "-", "-");
       continue;
@@ -240,7 +240,7 @@ void PrintSummaryTable(const std::string& sweep_dir) {
   }
   if (missing > 0) std::printf("(%d planned runs not finished)\n", missing);
   int diverged = 0;
-  for (const exp::GroupSummary& s : groups) diverged += s.diverged;
+  for (const report::GroupSummary& s : groups) diverged += s.diverged;
   if (diverged > 0) std::printf("(%d runs diverged: counted, not averaged)\n", diverged);
 }
 
@@ -283,7 +283,7 @@ void AddExperimentCommands(CLI::App& app) {
   CLI::App* plot = app.add_subcommand("plot", "Plot a sweep's learning curves (PNG and SVG)");
   plot->add_option("sweep_dir", *dir, "sweep directory")->required();
   plot->callback([dir] {
-    const exp::FigurePaths paths = exp::PlotSweep(*dir);
+    const report::FigurePaths paths = report::PlotSweep(*dir);
     std::printf("wrote %s and %s\n", paths.png.c_str(), paths.svg.c_str());
   });
 
@@ -350,11 +350,11 @@ void AddExperimentCommands(CLI::App& app) {
   status->callback([status_dirs, status_json] {
     Json all = Json::array();
     for (const std::string& status_dir : *status_dirs) {
-      const exp::SweepStatus s = exp::ReadSweepStatus(status_dir);
+      const report::SweepStatus s = report::ReadSweepStatus(status_dir);
       if (*status_json)
-        all.push_back(exp::SweepStatusToJson(s));
+        all.push_back(report::SweepStatusToJson(s));
       else
-        std::printf("%s", exp::SweepStatusText(s).c_str());
+        std::printf("%s", report::SweepStatusText(s).c_str());
     }
     if (*status_json) std::printf("%s\n", all.dump(2).c_str());
   });
@@ -363,8 +363,8 @@ void AddExperimentCommands(CLI::App& app) {
   CLI::App* report = app.add_subcommand("report", "Write a sweep's Markdown report (figure and table)");
   report->add_option("sweep_dir", *report_dir, "sweep directory")->required();
   report->callback([report_dir] {
-    exp::PlotSweep(*report_dir);
-    const std::string path = exp::WriteReport(*report_dir);
+    report::PlotSweep(*report_dir);
+    const std::string path = report::WriteReport(*report_dir);
     PrintSummaryTable(*report_dir);
     std::printf("wrote %s\n", path.c_str());
   });

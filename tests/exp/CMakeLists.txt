@@ -1,10 +1,7 @@
 thor_add_test(exp_test
-  SOURCES claims_test.cc curves_test.cc experiment_config_test.cc expert_check_test.cc expert_rollout_test.cc form_decision_test.cc
-          iteration_cost_test.cc oracle_check_test.cc
-          plateau_test.cc plot_test.cc sweep_oracle_check_test.cc sweep_status_test.cc sweep_test.cc
+  SOURCES experiment_config_test.cc expert_rollout_test.cc expert_until_plateau_test.cc iteration_cost_test.cc
+          oracle_check_test.cc plateau_test.cc sweep_test.cc
   LABELS unit)
-thor_add_test(sweep_comparison_test SOURCES sweep_comparison_test.cc LABELS integration)
-add_dependencies(sweep_comparison_test thor_cli)
 thor_add_test(cost_cli_test SOURCES cost_cli_test.cc LABELS integration)
 add_dependencies(cost_cli_test thor_cli)
 thor_add_test(oracle_cli_test SOURCES oracle_cli_test.cc LABELS integration)

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "testing/run_cli.h"
 #include "thor/algos/oracle_file.h"
@@ -12,7 +14,6 @@
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
-#include "thor/exp/curves.h"
 
 namespace thor::exp {
 namespace {
@@ -108,7 +109,13 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
     EXPECT_EQ(recorded["oracle"].get<std::string>().empty(), run["label"] == "trpo") << run["dir"];
     EXPECT_EQ(recorded["horizon"], 50);
   }
-  const std::vector<GroupSummary> before = SummarizeSweep(sweep);
+  // every run's numbers, to hold against those after the calls that must change none
+  auto progress_of_runs = [&] {
+    std::vector<std::string> progress;
+    for (const Json& run : plan["runs"]) progress.push_back(ReadFile(run["dir"].get<std::string>() + "/progress.csv"));
+    return progress;
+  };
+  const std::vector<std::string> before = progress_of_runs();
   const testing::CliResult status = testing::RunCli("status " + dir + "/out");
   ASSERT_EQ(status.exit_code, 0) << status.err;
   EXPECT_THAT(status.out, HasSubstr("6 of 6 planned runs finished"));
@@ -132,9 +139,7 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_THAT(third.out, HasSubstr("oracle check: skipped"));  // no expert policy: the committed check stays
   EXPECT_EQ(ReadJsonFile(sweep + "/oracle_check.json"), check);
   EXPECT_EQ(ReadFile(dir + "/out/oracle/oracle.json"), oracle_before);
-  const std::vector<GroupSummary> after = SummarizeSweep(sweep);
-  ASSERT_EQ(before.size(), after.size());
-  for (size_t g = 0; g < before.size(); ++g) EXPECT_EQ(before[g].mean, after[g].mean);
+  EXPECT_EQ(progress_of_runs(), before);
   // a run that records another oracle than the one the output holds is named as such
   for (const Json& run : plan["runs"]) {
     if (run["label"] == "trpo") continue;

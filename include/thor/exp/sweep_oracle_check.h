@@ -1,12 +1,14 @@
 // The oracle check of a figure (docs/method.md §11): the oracle's error against the expert's Monte-Carlo
 // value on the states of a uniformly random policy and of each configuration's learner (the final
 // policy of its first finished seed), so that a figure's report shows Theorem 2's epsilon where the
-// learners went, beside the held-out accuracy on the expert's own states.
+// learners went, beside the held-out accuracy on the expert's own states. It runs the expert in the
+// simulator, so it is part of an experiment; report/oracle_check_section.h reads what it wrote.
 #ifndef THOR_EXP_SWEEP_ORACLE_CHECK_H_
 #define THOR_EXP_SWEEP_ORACLE_CHECK_H_
 
 #include <string>
 
+#include "thor/core/json_config.h"
 #include "thor/core/messages.h"
 
 namespace thor::exp {
@@ -26,8 +28,10 @@ struct SweepOracleCheckOptions {
 bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_file, const std::string& expert_dir,
                         const SweepOracleCheckOptions& options, const MessageSink& say);
 
-// The report's Markdown section from <sweep_dir>/oracle_check.json ("" when there is none).
-std::string OracleCheckSection(const std::string& sweep_dir);
+// Which run a learner's row checked: its commit and the time it finished, from its summary.json. A
+// sweep's run can be run again after the check (e.g. on another machine), and the check can be run
+// again only where the expert's policy is, so a report compares this with the run there now.
+Json RunIdentity(const std::string& run_dir);
 
 }  // namespace thor::exp
 

@@ -8,16 +8,16 @@
 // cannot be decided when a side it compares never moved (a run whose largest KL step is below
 // kFrozenKl: its ending says nothing about its method) or when both sides are the same constant on
 // every seed (nothing separates them); such a claim neither holds nor fails.
-#ifndef THOR_EXP_CLAIMS_H_
-#define THOR_EXP_CLAIMS_H_
+#ifndef THOR_REPORT_CLAIMS_H_
+#define THOR_REPORT_CLAIMS_H_
 
 #include <string>
 #include <vector>
 
 #include "thor/core/json_config.h"
-#include "thor/exp/curves.h"
+#include "thor/report/curves.h"
 
-namespace thor::exp {
+namespace thor::report {
 
 struct Claim {
   std::string id;         // "truncated_auc_over_trpo", ...
@@ -44,6 +44,6 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups);
 std::string Verdict(const Claim& claim);
 Json ClaimsToJson(const std::vector<Claim>& claims);
 
-}  // namespace thor::exp
+}  // namespace thor::report
 
-#endif  // THOR_EXP_CLAIMS_H_
+#endif  // THOR_REPORT_CLAIMS_H_

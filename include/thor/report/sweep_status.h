@@ -4,8 +4,8 @@
 // (runs of one commit on other vector instructions are other samples, not the same numbers), and the
 // oracles they were shaped with; and the
 // median wall time of a finished run, from which the time left is estimated.
-#ifndef THOR_EXP_SWEEP_STATUS_H_
-#define THOR_EXP_SWEEP_STATUS_H_
+#ifndef THOR_REPORT_SWEEP_STATUS_H_
+#define THOR_REPORT_SWEEP_STATUS_H_
 
 #include <map>
 #include <string>
@@ -13,7 +13,7 @@
 
 #include "thor/core/json_config.h"
 
-namespace thor::exp {
+namespace thor::report {
 
 struct PartialRun {
   int seed = 0;
@@ -58,6 +58,6 @@ std::string RunCounts(const std::map<std::string, int>& counts);
 std::string SweepStatusText(const SweepStatus& s);
 Json SweepStatusToJson(const SweepStatus& s);
 
-}  // namespace thor::exp
+}  // namespace thor::report
 
-#endif  // THOR_EXP_SWEEP_STATUS_H_
+#endif  // THOR_REPORT_SWEEP_STATUS_H_

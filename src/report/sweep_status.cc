@@ -1,4 +1,4 @@
-#include "thor/exp/sweep_status.h"
+#include "thor/report/sweep_status.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "thor/core/stats.h"
 #include "thor/exp/sweep.h"
 
-namespace thor::exp {
+namespace thor::report {
 
 namespace {
 
@@ -62,10 +62,10 @@ std::string RunCounts(const std::map<std::string, int>& counts) {
 
 SweepStatus ReadSweepStatus(const std::string& dir) {
   SweepStatus s;
-  s.sweep_dir = SweepDirOf(dir);
+  s.sweep_dir = exp::SweepDirOf(dir);
   std::vector<double> walls;
   std::vector<double> unfinished_fraction;  // of each run not finished, the share of its iterations left
-  for (const RunSpec& run : ReadPlan(s.sweep_dir)) {
+  for (const exp::RunSpec& run : exp::ReadPlan(s.sweep_dir)) {
     auto it = std::find_if(s.configurations.begin(), s.configurations.end(),
                            [&](const ConfigurationStatus& c) { return c.label == run.label; });
     if (it == s.configurations.end()) {
@@ -161,4 +161,4 @@ Json SweepStatusToJson(const SweepStatus& s) {
               {"remaining_run_s", NumberOrNull(s.remaining_run_s)}};
 }
 
-}  // namespace thor::exp
+}  // namespace thor::report

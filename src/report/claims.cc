@@ -1,4 +1,4 @@
-#include "thor/exp/claims.h"
+#include "thor/report/claims.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "thor/core/error.h"
 #include "thor/core/format.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 std::string Describe(const GroupSummary& g, double mean, double std) {
@@ -185,4 +185,4 @@ Json ClaimsToJson(const std::vector<Claim>& claims) {
   return out;
 }
 
-}  // namespace thor::exp
+}  // namespace thor::report

@@ -1,4 +1,4 @@
-#include "thor/exp/sweep_oracle_check.h"
+#include "thor/report/oracle_check_section.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,13 +8,13 @@
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-// One row of oracle_check.json as CheckOracleOnSweep writes it (one step bin).
+// One row of oracle_check.json as exp::CheckOracleOnSweep writes it (one step bin).
 Json CheckRow(const std::string& source, const std::string& legend, int seed) {
   Json row = {{"source", source}, {"legend", legend}, {"episode_return_mean", -80.0}, {"oracle_form", "stationary"},
               {"discount", 0.5},
@@ -51,7 +51,7 @@ std::string MakeCheckedSweep(const Json& learner_rows, bool oracle_clip = false)
   return dir;
 }
 
-TEST(SweepOracleCheckTest, MarksRowsOfEarlierRunsAndRowsThatDoNotSayWhichRun) {
+TEST(OracleCheckSectionTest, MarksRowsOfEarlierRunsAndRowsThatDoNotSayWhichRun) {
   const std::string now = std::string(40, 'a');
   Json current = CheckRow("thor_k2", "THOR k=2", 0);
   current["run"] = Identity(now, "2026-12-17T10:00:00Z");
@@ -70,7 +70,7 @@ TEST(SweepOracleCheckTest, MarksRowsOfEarlierRunsAndRowsThatDoNotSayWhichRun) {
   EXPECT_THAT(md, HasSubstr("Rows marked † do not record which run they checked (the check predates that record): TRPO-GAE seed 0."));
 }
 
-TEST(SweepOracleCheckTest, AllRowsOfTheSweepsRunsNeedNoNote) {
+TEST(OracleCheckSectionTest, AllRowsOfTheSweepsRunsNeedNoNote) {
   const std::string now = std::string(40, 'a');
   Json row = CheckRow("thor_k2", "THOR k=2", 0);
   row["run"] = Identity(now, "2026-12-17T10:00:00Z");
@@ -84,7 +84,7 @@ TEST(SweepOracleCheckTest, AllRowsOfTheSweepsRunsNeedNoNote) {
               HasSubstr("the oracle is stationary, clipped to the task's return range as the runs use it. Learners"));
 }
 
-TEST(SweepOracleCheckTest, NamesTheConfigurationsCheckedOnALaterSeedOrNotAtAll) {
+TEST(OracleCheckSectionTest, NamesTheConfigurationsCheckedOnALaterSeedOrNotAtAll) {
   const std::string all = OracleCheckSection(MakeCheckedSweep(
       Json::array({CheckRow("thor_k2", "THOR k=2", 0), CheckRow("thor_k5", "THOR k=5", 0), CheckRow("trpo", "TRPO-GAE", 0)})));
   EXPECT_THAT(all, HasSubstr("the oracle is stationary. Learners: the final policy of each configuration's first seed. "
@@ -100,7 +100,7 @@ TEST(SweepOracleCheckTest, NamesTheConfigurationsCheckedOnALaterSeedOrNotAtAll) 
 
 // The bound takes the largest error on any learner's states (not the random policy's), with its
 // bootstrap SE when the file has it, and names eps for what it is: the error against V^e.
-TEST(SweepOracleCheckTest, TheBoundTakesTheLargestErrorOnTheLearnersStates) {
+TEST(OracleCheckSectionTest, TheBoundTakesTheLargestErrorOnTheLearnersStates) {
   Json small = CheckRow("thor_k2", "THOR k=2", 0), large = CheckRow("thor_k5", "THOR k=5", 0);
   large["overall"]["max_abs_error"] = 9.0;
   large["overall"]["max_abs_error_se"] = 1.5;
@@ -117,4 +117,4 @@ TEST(SweepOracleCheckTest, TheBoundTakesTheLargestErrorOnTheLearnersStates) {
 }
 
 }  // namespace
-}  // namespace thor::exp
+}  // namespace thor::report

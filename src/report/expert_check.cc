@@ -1,4 +1,4 @@
-#include "thor/exp/expert_check.h"
+#include "thor/report/expert_check.h"
 
 #include <cmath>
 
@@ -8,11 +8,11 @@
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/data/demonstrations.h"
-#include "thor/exp/curves.h"
+#include "thor/report/curves.h"
 #include "thor/exp/oracle_pipeline.h"
 #include "thor/exp/sweep.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 // The share of the expert's demonstration episodes that succeeded on the sparse task (whose return is
@@ -31,7 +31,7 @@ double SparseSuccessRate(const std::string& oracle_dir, int horizon) {
   }
   const std::string oracle = oracle_dir + "/oracle.json";
   if (!FileExists(oracle)) return std::nan("");
-  const Json a = OracleAccuracySummary(oracle);
+  const Json a = exp::OracleAccuracySummary(oracle);
   const double episodes = a.value("train episodes", 0.0) + a.value("held-out episodes", 0.0);
   const double states = a.value("train states", 0.0) + a.value("held-out states", 0.0);
   return episodes > 0 && states == episodes * horizon ? 1.0 : std::nan("");
@@ -49,7 +49,7 @@ ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir
   const Curve curve = LoadCurve(expert_dir + "/progress.csv");
   c.iterations = int(curve.reward.size());
   c.expert_final = FinalReward(curve);
-  ExpertOptions o;
+  exp::ExpertOptions o;
   o.env = expert.env;
   o.horizon = expert.horizon;
   o.set = {Str("discount=", expert.discount), Str("gae_lambda=", expert.gae_lambda)};
@@ -59,12 +59,12 @@ ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir
     const Json j = ReadJsonFile(stamp);
     if (j.contains("until_plateau")) o.plateau.window = j["until_plateau"].value("window", o.plateau.window);
   }
-  c.plateau = CheckPlateau(curve.reward, ExpertPlateauRule(o));
+  c.plateau = exp::CheckPlateau(curve.reward, exp::ExpertPlateauRule(o));
 
   const std::string sweep = (baselines_dir.empty() ? dir : baselines_dir) + "/sweep";
   if (FileExists(sweep + "/sweep.json")) {
     Json config;
-    ReadPlan(sweep, &config);
+    exp::ReadPlan(sweep, &config);
     c.task = config.value("env", std::string());
     for (const GroupSummary& g : SummarizeSweep(sweep)) {
       if (g.thor || g.runs == 0) continue;
@@ -118,4 +118,4 @@ std::string ExpertTableMarkdown(const std::vector<ExpertCheck>& checks) {
   return md;
 }
 
-}  // namespace thor::exp
+}  // namespace thor::report

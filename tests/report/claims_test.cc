@@ -1,11 +1,11 @@
-#include "thor/exp/claims.h"
+#include "thor/report/claims.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 GroupSummary Group(const char* legend, bool thor, int k, double final_mean, double final_std, double auc_mean,
@@ -211,4 +211,4 @@ TEST(ClaimsTest, JsonCarriesTheVerdicts) {
 }
 
 }  // namespace
-}  // namespace thor::exp
+}  // namespace thor::report

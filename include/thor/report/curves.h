@@ -2,13 +2,13 @@
 // seeds (mean and std, as the paper's figures), the final reward (mean of the last 10 iterations) and
 // the area under the curve (here: the mean over all iterations of the reward, i.e. the area divided by
 // the number of iterations, so that it reads in reward units).
-#ifndef THOR_EXP_CURVES_H_
-#define THOR_EXP_CURVES_H_
+#ifndef THOR_REPORT_CURVES_H_
+#define THOR_REPORT_CURVES_H_
 
 #include <string>
 #include <vector>
 
-namespace thor::exp {
+namespace thor::report {
 
 struct Curve {
   std::vector<double> iteration;
@@ -75,6 +75,6 @@ std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* miss
 // seed, iteration, ep_reward_mean), so that the report's table can be recomputed from one small file.
 std::string WriteCurvesCsv(const std::string& sweep_dir, const std::vector<GroupSummary>& groups);
 
-}  // namespace thor::exp
+}  // namespace thor::report
 
-#endif  // THOR_EXP_CURVES_H_
+#endif  // THOR_REPORT_CURVES_H_

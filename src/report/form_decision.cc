@@ -1,4 +1,4 @@
-#include "thor/exp/form_decision.h"
+#include "thor/report/form_decision.h"
 
 #include <cmath>
 #include <sstream>
@@ -7,9 +7,9 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
-#include "thor/exp/claims.h"
+#include "thor/report/claims.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 bool Truncating(const GroupSummary& g) { return g.thor && g.k > 1; }
@@ -207,4 +207,4 @@ Json FormDecisionToJson(const FormDecision& d) {
               {"reason", d.reason}};
 }
 
-}  // namespace thor::exp
+}  // namespace thor::report

@@ -1,4 +1,4 @@
-#include "thor/exp/form_decision.h"
+#include "thor/report/form_decision.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 using ::testing::HasSubstr;
@@ -211,4 +211,4 @@ TEST(FormDecisionTest, LoadNamesWhatIsMissing) {
 }
 
 }  // namespace
-}  // namespace thor::exp
+}  // namespace thor::report

@@ -1,4 +1,4 @@
-#include "thor/exp/curves.h"
+#include "thor/report/curves.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,10 +11,10 @@
 #include "testing/run_cli.h"
 #include "thor/core/file_io.h"
 #include "thor/core/logger.h"
-#include "thor/exp/plot.h"
+#include "thor/report/plot.h"
 #include "thor/exp/sweep.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 using testing::MakeSweep;
@@ -126,4 +126,4 @@ TEST(CurvesTest, BrokenProgressFileNamesFileAndColumn) {
 }
 
 }  // namespace
-}  // namespace thor::exp
+}  // namespace thor::report

@@ -4,15 +4,15 @@
 // task (the share of its demonstration episodes there that succeeded, as recorded on that task): at least
 // kMinSparseSuccess and at least the best baseline's final success rate. An expert that fails the
 // rule gives an oracle that cannot show what THOR does with a good one.
-#ifndef THOR_EXP_EXPERT_CHECK_H_
-#define THOR_EXP_EXPERT_CHECK_H_
+#ifndef THOR_REPORT_EXPERT_CHECK_H_
+#define THOR_REPORT_EXPERT_CHECK_H_
 
 #include <string>
 #include <vector>
 
 #include "thor/exp/plateau.h"
 
-namespace thor::exp {
+namespace thor::report {
 
 constexpr double kMinSparseSuccess = 0.9;
 
@@ -23,7 +23,7 @@ struct ExpertCheck {
   int horizon = 0;           // the expert's H
   int iterations = 0;        // it trained for
   double expert_final = 0;   // mean of its last 10 iterations' ep_reward_mean, on expert_env
-  PlateauCheck plateau;      // the rule at the end of its curve
+  exp::PlateauCheck plateau;      // the rule at the end of its curve
   bool sparse = false;       // the figure's task is not the expert's (a sparse task's dense twin)
   double success = 0;        // sparse: its demonstrations' success rate on the task (NaN: unknown)
   int baselines = 0;         // baseline configurations with finished runs in the sweep
@@ -43,6 +43,6 @@ ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir
 // The table of docs/experts.md: task, expert's final, baseline's final, plateau, verdict.
 std::string ExpertTableMarkdown(const std::vector<ExpertCheck>& checks);
 
-}  // namespace thor::exp
+}  // namespace thor::report
 
-#endif  // THOR_EXP_EXPERT_CHECK_H_
+#endif  // THOR_REPORT_EXPERT_CHECK_H_

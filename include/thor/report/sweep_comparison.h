@@ -5,22 +5,22 @@
 // comparison is a paired t-test over the seeds both sweeps finished, which is more sensitive than
 // comparing two unpaired means. A figure makes a dozen such tests, so "differs" is decided after
 // Holm's correction over all of them: the chance that any "differs" is a false alarm stays at alpha.
-#ifndef THOR_EXP_SWEEP_COMPARISON_H_
-#define THOR_EXP_SWEEP_COMPARISON_H_
+#ifndef THOR_REPORT_SWEEP_COMPARISON_H_
+#define THOR_REPORT_SWEEP_COMPARISON_H_
 
 #include <string>
 #include <vector>
 
 #include "thor/core/json_config.h"
 #include "thor/core/stats.h"
-#include "thor/exp/curves.h"
+#include "thor/report/curves.h"
 #include "thor/exp/sweep.h"
 
-namespace thor::exp {
+namespace thor::report {
 
 struct SweepSide {
   std::string dir;  // the sweep directory (the one holding sweep.json)
-  std::vector<RunSpec> plan;
+  std::vector<exp::RunSpec> plan;
   std::vector<GroupSummary> groups;
   double median_wall_s = 0;  // over the finished runs (NaN without any)
 };
@@ -60,6 +60,6 @@ SweepComparison CompareSweeps(const SweepSide& a, const SweepSide& b, double alp
 std::string SweepComparisonMarkdown(const SweepComparison& comparison);
 Json SweepComparisonToJson(const SweepComparison& comparison);
 
-}  // namespace thor::exp
+}  // namespace thor::report
 
-#endif  // THOR_EXP_SWEEP_COMPARISON_H_
+#endif  // THOR_REPORT_SWEEP_COMPARISON_H_

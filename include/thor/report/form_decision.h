@@ -4,17 +4,17 @@
 // curve, averaged over the k values both sweeps ran with two or more seeds, when that difference exceeds twice its standard
 // error; within seed noise, the form with the smaller oracle error on the learners' states (the oracle
 // check's Theorem 2 epsilon), else on the random policy's, decides; without checks, the larger area.
-#ifndef THOR_EXP_FORM_DECISION_H_
-#define THOR_EXP_FORM_DECISION_H_
+#ifndef THOR_REPORT_FORM_DECISION_H_
+#define THOR_REPORT_FORM_DECISION_H_
 
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "thor/core/json_config.h"
-#include "thor/exp/curves.h"
+#include "thor/report/curves.h"
 
-namespace thor::exp {
+namespace thor::report {
 
 // One sweep as the decision reads it. NaN for a check that is absent.
 struct FormSweep {
@@ -68,6 +68,6 @@ FormDecision DecideOracleForm(const FormSweep& a, const FormSweep& b);
 std::string FormDecisionMarkdown(const FormDecision& decision);
 Json FormDecisionToJson(const FormDecision& decision);
 
-}  // namespace thor::exp
+}  // namespace thor::report
 
-#endif  // THOR_EXP_FORM_DECISION_H_
+#endif  // THOR_REPORT_FORM_DECISION_H_

@@ -1,4 +1,4 @@
-#include "thor/exp/plot.h"
+#include "thor/report/plot.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 using ::testing::HasSubstr;
@@ -104,4 +104,4 @@ TEST(PlotTest, ReportTablesEveryConfigurationAndLinksTheFigure) {
 }
 
 }  // namespace
-}  // namespace thor::exp
+}  // namespace thor::report

@@ -1,4 +1,4 @@
-#include "thor/exp/sweep_comparison.h"
+#include "thor/report/sweep_comparison.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +10,11 @@
 #include "thor/core/format.h"
 #include "thor/core/run_dir.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
-const RunSpec* FindRun(const std::vector<RunSpec>& plan, const std::string& label, int seed) {
-  for (const RunSpec& r : plan)
+const exp::RunSpec* FindRun(const std::vector<exp::RunSpec>& plan, const std::string& label, int seed) {
+  for (const exp::RunSpec& r : plan)
     if (r.label == label && r.seed == seed) return &r;
   return nullptr;
 }
@@ -34,7 +34,7 @@ std::string OracleContent(const std::string& path) {
 
 // The settings of paired runs that differ, each key once with its first differing values. The
 // oracle is a path, different in every output directory, so its file contents are compared instead.
-std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<const RunSpec*, const RunSpec*>>& pairs) {
+std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<const exp::RunSpec*, const exp::RunSpec*>>& pairs) {
   std::vector<SettingDifference> out;
   std::set<std::string> seen;
   bool oracle_compared = false;
@@ -78,11 +78,11 @@ Json TestJson(const PairedTTest& t, double p_holm) {
 
 SweepSide LoadSweepSide(const std::string& dir) {
   SweepSide s;
-  s.dir = SweepDirOf(dir);
-  s.plan = ReadPlan(s.dir);
+  s.dir = exp::SweepDirOf(dir);
+  s.plan = exp::ReadPlan(s.dir);
   s.groups = SummarizeSweep(s.dir);
   std::vector<double> walls;
-  for (const RunSpec& run : s.plan) {
+  for (const exp::RunSpec& run : s.plan) {
     if (!RunDir::IsFinished(run.dir) || RunDir::IsDiverged(run.dir)) continue;
     const Json summary = ReadJsonFile(run.dir + "/summary.json");
     if (summary.contains("wall_s") && summary["wall_s"].is_number()) walls.push_back(summary["wall_s"].get<double>());
@@ -108,7 +108,7 @@ SweepComparison CompareSweeps(const SweepSide& a, const SweepSide& b, double alp
   c.a_median_wall_s = a.median_wall_s;
   c.b_median_wall_s = b.median_wall_s;
 
-  std::vector<std::pair<const RunSpec*, const RunSpec*>> pairs;
+  std::vector<std::pair<const exp::RunSpec*, const exp::RunSpec*>> pairs;
   for (const GroupSummary& ga : a.groups) {
     const auto gb = std::find_if(b.groups.begin(), b.groups.end(),
                                  [&ga](const GroupSummary& g) { return g.label == ga.label; });
@@ -122,7 +122,7 @@ SweepComparison CompareSweeps(const SweepSide& a, const SweepSide& b, double alp
       b_final.push_back(gb->finals[jb]);
       a_auc.push_back(ga.aucs[i]);
       b_auc.push_back(gb->aucs[jb]);
-      const RunSpec *ra = FindRun(a.plan, ga.label, ga.seeds[i]), *rb = FindRun(b.plan, ga.label, ga.seeds[i]);
+      const exp::RunSpec *ra = FindRun(a.plan, ga.label, ga.seeds[i]), *rb = FindRun(b.plan, ga.label, ga.seeds[i]);
       if (ra && rb) pairs.emplace_back(ra, rb);
     }
     if (a_final.size() < 2) continue;
@@ -230,4 +230,4 @@ Json SweepComparisonToJson(const SweepComparison& c) {
               {"verdict", c.verdict}};
 }
 
-}  // namespace thor::exp
+}  // namespace thor::report

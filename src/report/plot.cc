@@ -1,4 +1,4 @@
-#include "thor/exp/plot.h"
+#include "thor/report/plot.h"
 
 #include <cmath>
 #include <cstdio>
@@ -15,13 +15,13 @@
 #include "thor/core/logger.h"
 #include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
-#include "thor/exp/claims.h"
-#include "thor/exp/curves.h"
+#include "thor/report/claims.h"
+#include "thor/report/curves.h"
 #include "thor/exp/sweep.h"
-#include "thor/exp/sweep_status.h"
-#include "thor/exp/sweep_oracle_check.h"
+#include "thor/report/sweep_status.h"
+#include "thor/report/oracle_check_section.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 // The colour cycle of the figures (colour-blind friendly, Okabe-Ito).
@@ -41,7 +41,7 @@ std::string QuoteGnuplot(const std::string& s) {
 
 FigurePaths PlotSweep(const std::string& sweep_dir) {
   Json config;
-  ReadPlan(sweep_dir, &config);
+  exp::ReadPlan(sweep_dir, &config);
   const std::vector<GroupSummary> groups = SummarizeSweep(sweep_dir);
   const std::string plot_dir = sweep_dir + "/plot";
   MakeDirs(plot_dir);
@@ -162,7 +162,7 @@ std::string ProvenanceSection(const std::string& sweep_dir) {
     md << " Cost as measured: " << FormatDuration(s.total_wall_s) << " of wall time in all, "
        << FormatFixed(s.core_s / 3600, 2) << " core-hours (each run's wall time times its worker threads; runs "
        << "that shared the machine with others count their slower wall time).";
-  const std::filesystem::path oracle_dir = std::filesystem::path(SweepDirOf(sweep_dir)).parent_path() / "oracle";
+  const std::filesystem::path oracle_dir = std::filesystem::path(exp::SweepDirOf(sweep_dir)).parent_path() / "oracle";
   md << OracleProvenance(s, oracle_dir / "oracle.json");
   md << ExpertCost(oracle_dir / "expert");
   md << "\n";
@@ -175,7 +175,7 @@ std::string WriteReport(const std::string& sweep_dir) {
   Json config;
   // the plan, not the config, knows the seeds: `--seeds N` overrides the config's count
   std::set<int> seeds;
-  for (const RunSpec& run : ReadPlan(sweep_dir, &config)) seeds.insert(run.seed);
+  for (const exp::RunSpec& run : exp::ReadPlan(sweep_dir, &config)) seeds.insert(run.seed);
   int missing = 0;
   const std::vector<GroupSummary> groups = SummarizeSweep(sweep_dir, &missing);
   std::ostringstream md;
@@ -249,4 +249,4 @@ std::string WriteReport(const std::string& sweep_dir) {
   return path;
 }
 
-}  // namespace thor::exp
+}  // namespace thor::report

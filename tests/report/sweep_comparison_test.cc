@@ -1,4 +1,4 @@
-#include "thor/exp/sweep_comparison.h"
+#include "thor/report/sweep_comparison.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 using ::testing::HasSubstr;
@@ -179,4 +179,4 @@ TEST(SweepComparisonTest, CommandWritesTheTableAndFailsClearly) {
 }
 
 }  // namespace
-}  // namespace thor::exp
+}  // namespace thor::report

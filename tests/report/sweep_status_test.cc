@@ -1,4 +1,4 @@
-#include "thor/exp/sweep_status.h"
+#include "thor/report/sweep_status.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 using ::testing::ElementsAre;
@@ -141,4 +141,4 @@ TEST(SweepStatusTest, NotASweepIsAnErrorNamingIt) {
 }
 
 }  // namespace
-}  // namespace thor::exp
+}  // namespace thor::report

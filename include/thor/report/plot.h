@@ -1,12 +1,12 @@
 // Figures and reports of a sweep. Figures follow the paper's Figures 1-2: reward against iteration,
 // the mean over seeds as a solid line and mean + std dotted, one colour per configuration; written as
 // PNG and SVG with gnuplot (Debian's gnuplot-nox).
-#ifndef THOR_EXP_PLOT_H_
-#define THOR_EXP_PLOT_H_
+#ifndef THOR_REPORT_PLOT_H_
+#define THOR_REPORT_PLOT_H_
 
 #include <string>
 
-namespace thor::exp {
+namespace thor::report {
 
 struct FigurePaths {
   std::string png;
@@ -21,6 +21,6 @@ FigurePaths PlotSweep(const std::string& sweep_dir);
 // curve per configuration (mean and std over seeds). Returns its path.
 std::string WriteReport(const std::string& sweep_dir);
 
-}  // namespace thor::exp
+}  // namespace thor::report
 
-#endif  // THOR_EXP_PLOT_H_
+#endif  // THOR_REPORT_PLOT_H_

@@ -1,4 +1,4 @@
-#include "thor/exp/curves.h"
+#include "thor/report/curves.h"
 
 #include <cmath>
 #include <initializer_list>
@@ -11,7 +11,7 @@
 #include "thor/core/stats.h"
 #include "thor/exp/sweep.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 // The first of `names` that `table` has a column of (nullptr when none).
@@ -88,11 +88,11 @@ ShapedRewardMeans ShapedRewardOf(const GroupSummary& group) {
 }
 
 std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* missing) {
-  const std::vector<RunSpec> runs = ReadPlan(sweep_dir);
+  const std::vector<exp::RunSpec> runs = exp::ReadPlan(sweep_dir);
   std::vector<GroupSummary> groups;
   std::vector<std::vector<Curve>> curves;
   if (missing) *missing = 0;
-  for (const RunSpec& run : runs) {
+  for (const exp::RunSpec& run : runs) {
     size_t g = 0;
     while (g < groups.size() && groups[g].label != run.label) ++g;
     if (g == groups.size()) {
@@ -159,4 +159,4 @@ std::string WriteCurvesCsv(const std::string& sweep_dir, const std::vector<Group
   return path;
 }
 
-}  // namespace thor::exp
+}  // namespace thor::report
