@@ -4,6 +4,7 @@ target_sources(thor_cli PRIVATE
   exp_command.cc
   main.cc
   oracle_command.cc
+  report_command.cc
   theory_command.cc
   train_command.cc
 )

@@ -21,10 +21,11 @@ const std::string& CommandLine();
 // The library's messages, printed to stdout one line each.
 MessageSink PrintLines();
 
-// `thor sweep`, `thor plot`, `thor report`.
+// `thor sweep`, `thor reproduce`, `thor pipeline` (tools/exp_command.cc).
 void AddExperimentCommands(CLI::App& app);
-// Prints the final-reward / AUC table of a sweep directory.
-void PrintSummaryTable(const std::string& sweep_dir);
+// `thor plot`, `thor report`, `thor claims`, `thor experts`, `thor compare-forms`, `thor compare-sweeps`,
+// `thor status` (tools/report_command.cc).
+void AddReportCommands(CLI::App& app);
 // `thor theory ...` (tools/theory_command.cc).
 void AddTheoryCommands(CLI::App& app);
 // `thor env list|info|replay` (tools/env_command.cc).

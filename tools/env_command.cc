@@ -1,5 +1,5 @@
 // `thor env list | info ID | replay`: the registered tasks, their description, and a replay of the
-// dynamics from a given full state, generic over the Env API (any task with GetState/SetState).
+// dynamics from a given full state (envs/replay.h).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +13,7 @@
 #include "thor/core/error.h"
 #include "thor/core/number_text.h"
 #include "thor/envs/registry.h"
+#include "thor/envs/replay.h"
 
 namespace thor::cli {
 namespace {
@@ -74,58 +75,9 @@ std::vector<Vec> ReadActions(const ReplayOptions& options) {
 void ReplayCommand(const ReplayOptions& options) {
   std::unique_ptr<envs::Env> env = envs::MakeEnv(options.env_id, envs::EnvOptions{options.horizon});
   const Vec state = ParseNumberList(options.state, "--state");
-  if (state.size() != env->state_dim()) {
-    throw Error(Str("--state has ", state.size(), " values; ", env->id(), " needs ",
-                    env->state_dim(), " (", JoinNames(env->state_names()), ")"));
-  }
   const std::vector<Vec> actions = ReadActions(options);
-  // every action has the space's length; a discrete action must be one of its values, while a Box action
-  // may be any finite vector (finiteness is checked when parsing), as Gymnasium's MuJoCo tasks accept it:
-  // the physics clamps the control to the actuator range
-  const envs::Space& action_space = env->action_space();
-  for (size_t i = 0; i < actions.size(); ++i) {
-    std::string given;
-    for (Index j = 0; j < actions[i].size(); ++j) {
-      if (j > 0) given += ',';
-      given += FormatDouble(actions[i][j]);
-    }
-    if (actions[i].size() != action_space.dim()) {
-      throw Error(Str("action ", i + 1, " (", given, ") has ", actions[i].size(), " components; the action space ",
-                      action_space.ToString(), " of ", env->id(), " needs ", action_space.dim()));
-    }
-    if (action_space.is_discrete() && !action_space.Contains(actions[i])) {
-      throw Error(Str("action ", i + 1, " (", given, ") is not in the action space ", action_space.ToString(),
-                      " of ", env->id()));
-    }
-  }
-
-  // start: a reset (clears episode bookkeeping and the step count), then the given state
-  Vec obs(env->obs_dim());
-  env->Reset(/*seed=*/0, obs);
-  env->SetState(state);
-  env->Observe(obs);
-
-  const int act_dim = env->act_dim();
-  std::string out = "step";
-  for (int i = 0; i < act_dim; ++i) out += ",a" + std::to_string(i);
-  for (int i = 0; i < env->state_dim(); ++i) out += ",s" + std::to_string(i);
-  for (int i = 0; i < env->obs_dim(); ++i) out += ",o" + std::to_string(i);
-  out += ",reward,terminated,truncated\n";
-  auto row = [&](size_t step, const Vec* action, const envs::StepResult& r) {
-    out += std::to_string(step);
-    for (int i = 0; i < act_dim; ++i) out += "," + (action ? FormatDouble((*action)[i]) : std::string());
-    const Vec s = env->GetState();
-    for (Index i = 0; i < s.size(); ++i) out += "," + FormatDouble(s[i]);
-    for (Index i = 0; i < obs.size(); ++i) out += "," + FormatDouble(obs[i]);
-    out += "," + FormatDouble(r.reward) + (r.terminated ? ",1" : ",0") + (r.truncated ? ",1\n" : ",0\n");
-  };
-  row(0, nullptr, envs::StepResult{});
-  for (size_t t = 0; t < actions.size(); ++t) {
-    const envs::StepResult r = options.raw ? env->StepRaw(actions[t], obs) : env->Step(actions[t], obs);
-    row(t + 1, &actions[t], r);
-    if (!options.raw && (r.terminated || r.truncated)) break;
-  }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  const std::string csv = envs::ReplayCsv(*env, state, actions, options.raw);
+  std::fwrite(csv.data(), 1, csv.size(), stdout);
 }
 
 }  // namespace

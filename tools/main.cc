@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("thor ") + thor::GitCommit());
   thor::cli::AddEnvCommands(app);
   thor::cli::AddExperimentCommands(app);
+  thor::cli::AddReportCommands(app);
   thor::cli::AddTheoryCommands(app);
   thor::cli::AddTrainCommands(app);
   thor::cli::AddOracleCommands(app);

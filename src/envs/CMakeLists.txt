@@ -5,6 +5,7 @@ target_sources(thor PRIVATE
   env.cc
   mountain_car.cc
   registry.cc
+  replay.cc
   return_range.cc
   sparse_reward.cc
   vector_env.cc

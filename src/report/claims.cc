@@ -5,6 +5,7 @@
 
 #include "thor/core/error.h"
 #include "thor/core/format.h"
+#include "thor/exp/sweep.h"
 
 namespace thor::report {
 namespace {
@@ -182,6 +183,41 @@ Json ClaimsToJson(const std::vector<Claim>& claims) {
                    {"significant", c.significant},
                    {"verdict", Verdict(c)},
                    {"evidence", c.evidence}});
+  return out;
+}
+
+ClaimsOverSweeps DecideClaimsOverSweeps(const std::vector<std::string>& dirs) {
+  ClaimsOverSweeps over;
+  over.dirs = dirs;
+  for (const std::string& dir : dirs) {
+    over.claims.push_back(EvaluateClaims(SummarizeSweep(exp::SweepDirOf(dir))));
+    const std::vector<Claim>& claims = over.claims.back();
+    // the claims come in one fixed order, so claim i of every sweep is the same claim
+    for (size_t i = over.tallies.size(); i < claims.size(); ++i) over.tallies.push_back({claims[i].statement});
+    for (size_t i = 0; i < claims.size(); ++i) {
+      const Claim& c = claims[i];
+      if (!c.applicable) continue;
+      ++(!c.decided ? over.tallies[i].undecided : c.holds ? over.tallies[i].holds : over.tallies[i].fails);
+    }
+  }
+  return over;
+}
+
+std::string ClaimsOverSweepsText(const ClaimsOverSweeps& over) {
+  std::string out;
+  for (size_t d = 0; d < over.dirs.size(); ++d) {
+    out += over.dirs[d] + "\n";
+    for (const Claim& c : over.claims[d]) {
+      if (!c.applicable) continue;
+      out += Printf("  %-34s %s\n", Verdict(c).c_str(), c.statement.c_str());
+      if (!c.decided) out += "      because " + c.undecided_why + "\n";
+      out += "      " + c.evidence + "\n";
+    }
+  }
+  out += Printf("\nover %zu sweeps:\n", over.dirs.size());
+  for (const ClaimTally& t : over.tallies)
+    out += Printf("  holds in %d, does not hold in %d, cannot be decided in %d: ", t.holds, t.fails, t.undecided) +
+           t.statement + "\n";
   return out;
 }
 

@@ -159,4 +159,23 @@ std::string WriteCurvesCsv(const std::string& sweep_dir, const std::vector<Group
   return path;
 }
 
+std::string SummaryTableText(const std::string& sweep_dir) {
+  int missing = 0;
+  const std::vector<GroupSummary> groups = SummarizeSweep(sweep_dir, &missing);
+  std::string out = Printf("%-34s %5s %24s %24s\n", "configuration", "seeds", "final reward (mean±std)", "AUC (mean±std)");
+  for (const GroupSummary& s : groups) {
+    if (s.runs == 0) {
+      out += Printf("%-34s %5d %24s %24s\n", s.legend.c_str(), 0, "-", "-");
+      continue;
+    }
+    out += Printf("%-34s %5d %14.2f ± %-7.2f %14.2f ± %-7.2f\n", s.legend.c_str(), s.runs, s.final_mean, s.final_std,
+                  s.auc_mean, s.auc_std);
+  }
+  if (missing > 0) out += Printf("(%d planned runs not finished)\n", missing);
+  int diverged = 0;
+  for (const GroupSummary& s : groups) diverged += s.diverged;
+  if (diverged > 0) out += Printf("(%d runs diverged: counted, not averaged)\n", diverged);
+  return out;
+}
+
 }  // namespace thor::report

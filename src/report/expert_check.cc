@@ -118,4 +118,12 @@ std::string ExpertTableMarkdown(const std::vector<ExpertCheck>& checks) {
   return md;
 }
 
+ExpertTable CheckExperts(const std::vector<std::string>& dirs, const std::string& baselines_dir) {
+  ExpertTable table;
+  for (const std::string& dir : dirs) table.checks.push_back(CheckExpert(dir, baselines_dir));
+  table.markdown = ExpertTableMarkdown(table.checks);
+  for (const ExpertCheck& c : table.checks) table.failing += c.passes ? 0 : 1;
+  return table;
+}
+
 }  // namespace thor::report

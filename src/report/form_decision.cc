@@ -8,6 +8,7 @@
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 #include "thor/report/claims.h"
+#include "thor/report/plot.h"
 
 namespace thor::report {
 namespace {
@@ -205,6 +206,21 @@ Json FormDecisionToJson(const FormDecision& d) {
               {"random_mean_abs_error", {NumberOrNull(d.time_random_error), NumberOrNull(d.stationary_random_error)}},
               {"chosen", algos::OracleFormName(d.chosen_time_input)},
               {"reason", d.reason}};
+}
+
+FormDecision RecordOracleFormDecision(const std::string& dir_a, const std::string& dir_b,
+                                      const std::string& json_path) {
+  const FormDecision d = DecideOracleForm(LoadFormSweep(dir_a), LoadFormSweep(dir_b));
+  const std::string md = FormDecisionMarkdown(d);
+  const std::string json = FormDecisionToJson(d).dump(2) + "\n";
+  // both sweeps' reports show the table that decided between them
+  for (const std::string& dir : {d.time_dir, d.stationary_dir}) {
+    WriteFileAtomic(dir + "/sweep/oracle_form.md", md);
+    WriteFileAtomic(dir + "/sweep/oracle_form.json", json);
+    WriteReport(dir + "/sweep");
+  }
+  if (!json_path.empty()) WriteFileAtomic(json_path, json);
+  return d;
 }
 
 }  // namespace thor::report

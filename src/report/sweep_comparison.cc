@@ -230,4 +230,11 @@ Json SweepComparisonToJson(const SweepComparison& c) {
               {"verdict", c.verdict}};
 }
 
+std::string WriteSweepComparison(const SweepComparison& comparison, const std::string& out) {
+  const std::string stem = out.ends_with(".md") ? out.substr(0, out.size() - 3) : out;
+  WriteFileAtomic(stem + ".md", SweepComparisonMarkdown(comparison));
+  WriteFileAtomic(stem + ".json", SweepComparisonToJson(comparison).dump(2) + "\n");
+  return stem;
+}
+
 }  // namespace thor::report

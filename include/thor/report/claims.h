@@ -44,6 +44,23 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups);
 std::string Verdict(const Claim& claim);
 Json ClaimsToJson(const std::vector<Claim>& claims);
 
+// The claims decided on each of several sweeps (e.g. one figure at several seed offsets) and, per
+// claim, on how many of them it holds, fails or cannot be decided.
+struct ClaimTally {
+  std::string statement;
+  int holds = 0, fails = 0, undecided = 0;  // sweeps where it is applicable
+};
+struct ClaimsOverSweeps {
+  std::vector<std::string> dirs;          // as given
+  std::vector<std::vector<Claim>> claims;  // per dir, EvaluateClaims of its sweep
+  std::vector<ClaimTally> tallies;         // per claim, in EvaluateClaims' order
+};
+// `dirs` are sweep directories or `thor reproduce` outputs; throws thor::Error naming one that is not.
+ClaimsOverSweeps DecideClaimsOverSweeps(const std::vector<std::string>& dirs);
+// Each sweep's applicable claims with their verdict and evidence, then the tallies, as `thor claims`
+// prints them.
+std::string ClaimsOverSweepsText(const ClaimsOverSweeps& over);
+
 }  // namespace thor::report
 
 #endif  // THOR_REPORT_CLAIMS_H_

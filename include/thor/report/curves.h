@@ -75,6 +75,10 @@ std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* miss
 // seed, iteration, ep_reward_mean), so that the report's table can be recomputed from one small file.
 std::string WriteCurvesCsv(const std::string& sweep_dir, const std::vector<GroupSummary>& groups);
 
+// The final-reward and area table of the sweep in `sweep_dir`, one line per configuration, with the
+// counts of unfinished and diverged runs, as `thor report` and `thor reproduce` print it.
+std::string SummaryTableText(const std::string& sweep_dir);
+
 }  // namespace thor::report
 
 #endif  // THOR_REPORT_CURVES_H_

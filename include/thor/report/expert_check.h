@@ -43,6 +43,15 @@ ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir
 // The table of docs/experts.md: task, expert's final, baseline's final, plateau, verdict.
 std::string ExpertTableMarkdown(const std::vector<ExpertCheck>& checks);
 
+// The rule on several figures' results, as `thor experts` shows it.
+struct ExpertTable {
+  std::vector<ExpertCheck> checks;  // CheckExpert of each directory, in the order given
+  std::string markdown;             // ExpertTableMarkdown(checks)
+  int failing = 0;                  // checks that do not pass
+};
+// `baselines_dir` as CheckExpert takes it, for every directory.
+ExpertTable CheckExperts(const std::vector<std::string>& dirs, const std::string& baselines_dir = "");
+
 }  // namespace thor::report
 
 #endif  // THOR_REPORT_EXPERT_CHECK_H_

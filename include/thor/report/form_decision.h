@@ -68,6 +68,13 @@ FormDecision DecideOracleForm(const FormSweep& a, const FormSweep& b);
 std::string FormDecisionMarkdown(const FormDecision& decision);
 Json FormDecisionToJson(const FormDecision& decision);
 
+// Decides between the sweeps of the `thor reproduce` outputs `dir_a` and `dir_b` (either order) and
+// records the decision where the reports show it: oracle_form.md and oracle_form.json into both
+// sweeps, whose report.md is written again (WriteReport), and the JSON also to `json_path` unless it
+// is empty. Throws as DecideOracleForm does.
+FormDecision RecordOracleFormDecision(const std::string& dir_a, const std::string& dir_b,
+                                      const std::string& json_path = "");
+
 }  // namespace thor::report
 
 #endif  // THOR_REPORT_FORM_DECISION_H_

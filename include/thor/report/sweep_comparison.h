@@ -59,6 +59,9 @@ SweepComparison CompareSweeps(const SweepSide& a, const SweepSide& b, double alp
 
 std::string SweepComparisonMarkdown(const SweepComparison& comparison);
 Json SweepComparisonToJson(const SweepComparison& comparison);
+// Writes the comparison to <stem>.md and <stem>.json, the stem being `out` without a trailing ".md";
+// returns the stem.
+std::string WriteSweepComparison(const SweepComparison& comparison, const std::string& out);
 
 }  // namespace thor::report
 
