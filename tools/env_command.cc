@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "thor/core/format.h"
 #include "thor/core/error.h"
+#include "thor/core/format.h"
 #include "thor/core/number_text.h"
 #include "thor/envs/registry.h"
 #include "thor/envs/replay.h"

@@ -8,9 +8,9 @@
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/data/demonstrations.h"
-#include "thor/report/curves.h"
 #include "thor/exp/oracle_pipeline.h"
 #include "thor/exp/sweep.h"
+#include "thor/report/curves.h"
 
 namespace thor::report {
 namespace {

@@ -10,8 +10,8 @@
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/core/run_dir.h"
-#include "thor/exp/sweep_oracle_check.h"
 #include "thor/exp/sweep.h"
+#include "thor/exp/sweep_oracle_check.h"
 #include "thor/tabular/k_step.h"
 
 namespace thor::report {

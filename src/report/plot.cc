@@ -15,11 +15,11 @@
 #include "thor/core/logger.h"
 #include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
+#include "thor/exp/sweep.h"
 #include "thor/report/claims.h"
 #include "thor/report/curves.h"
-#include "thor/exp/sweep.h"
-#include "thor/report/sweep_status.h"
 #include "thor/report/oracle_check_section.h"
+#include "thor/report/sweep_status.h"
 
 namespace thor::report {
 namespace {

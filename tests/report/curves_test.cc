@@ -11,8 +11,8 @@
 #include "testing/run_cli.h"
 #include "thor/core/file_io.h"
 #include "thor/core/logger.h"
-#include "thor/report/plot.h"
 #include "thor/exp/sweep.h"
+#include "thor/report/plot.h"
 
 namespace thor::report {
 namespace {

@@ -13,8 +13,8 @@
 
 #include "thor/core/json_config.h"
 #include "thor/core/stats.h"
-#include "thor/report/curves.h"
 #include "thor/exp/sweep.h"
+#include "thor/report/curves.h"
 
 namespace thor::report {
 
