@@ -1,8 +1,7 @@
-#include "thor/exp/curves.h"
+#include "thor/report/curves.h"
 
 #include <cmath>
-#include <cstdlib>
-#include <sstream>
+#include <initializer_list>
 
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
@@ -12,45 +11,33 @@
 #include "thor/core/stats.h"
 #include "thor/exp/sweep.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
-int FindColumn(const std::vector<std::string>& header, const std::vector<std::string>& names) {
-  for (const std::string& name : names)
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-  return -1;
+// The first of `names` that `table` has a column of (nullptr when none).
+const std::vector<double>* FindColumn(const CsvTable& table, std::initializer_list<const char*> names) {
+  for (const char* name : names)
+    if (const std::vector<double>* column = table.Find(name)) return column;
+  return nullptr;
 }
 
 }  // namespace
 
 Curve LoadCurve(const std::string& progress_csv) {
-  std::stringstream in(ReadFile(progress_csv));
-  std::string line;
-  if (!std::getline(in, line)) throw Error(Str(progress_csv, ": empty file"));
-  const std::vector<std::string> header = SplitCsvLine(line);
+  const CsvTable table = ReadCsvTable(progress_csv);
+  if (table.header.empty()) throw Error(Str(progress_csv, ": empty file"));
   // the namespaced metric keys, or the plain ones of runs written before them
-  const int it_col = FindColumn(header, {"time/iteration", "iteration"});
-  const int reward_col = FindColumn(header, {"rollout/ep_reward_mean", "ep_reward_mean"});
-  if (it_col < 0) throw Error(Str(progress_csv, ": no 'time/iteration' (or 'iteration') column"));
-  if (reward_col < 0) throw Error(Str(progress_csv, ": no 'rollout/ep_reward_mean' (or 'ep_reward_mean') column"));
-  const int last_k_col = FindColumn(header, {"rollout/shaped_reward_last_k_mean"});
-  const int before_col = FindColumn(header, {"rollout/shaped_reward_before_last_k_mean"});
-  const int kl_col = FindColumn(header, {"train/kl", "kl"});
+  const std::vector<double>* iteration = FindColumn(table, {"time/iteration", "iteration"});
+  const std::vector<double>* reward = FindColumn(table, {"rollout/ep_reward_mean", "ep_reward_mean"});
+  if (iteration == nullptr) throw Error(Str(progress_csv, ": no 'time/iteration' (or 'iteration') column"));
+  if (reward == nullptr) throw Error(Str(progress_csv, ": no 'rollout/ep_reward_mean' (or 'ep_reward_mean') column"));
   Curve curve;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = SplitCsvLine(line);
-    if (cells.size() != header.size())
-      throw Error(Str(progress_csv, ": row ", row, " has ", cells.size(), " cells, header has ", header.size()));
-    curve.iteration.push_back(std::strtod(cells[it_col].c_str(), nullptr));
-    curve.reward.push_back(std::strtod(cells[reward_col].c_str(), nullptr));
-    if (last_k_col >= 0) curve.shaped_last_k.push_back(std::strtod(cells[last_k_col].c_str(), nullptr));
-    if (before_col >= 0) curve.shaped_before_last_k.push_back(std::strtod(cells[before_col].c_str(), nullptr));
-    if (kl_col >= 0) curve.kl.push_back(std::strtod(cells[kl_col].c_str(), nullptr));
-  }
+  curve.iteration = *iteration;
+  curve.reward = *reward;
+  if (const std::vector<double>* c = FindColumn(table, {"rollout/shaped_reward_last_k_mean"})) curve.shaped_last_k = *c;
+  if (const std::vector<double>* c = FindColumn(table, {"rollout/shaped_reward_before_last_k_mean"}))
+    curve.shaped_before_last_k = *c;
+  if (const std::vector<double>* c = FindColumn(table, {"train/kl", "kl"})) curve.kl = *c;
   return curve;
 }
 
@@ -101,11 +88,11 @@ ShapedRewardMeans ShapedRewardOf(const GroupSummary& group) {
 }
 
 std::vector<GroupSummary> SummarizeSweep(const std::string& sweep_dir, int* missing) {
-  const std::vector<RunSpec> runs = ReadPlan(sweep_dir);
+  const std::vector<exp::RunSpec> runs = exp::ReadPlan(sweep_dir);
   std::vector<GroupSummary> groups;
   std::vector<std::vector<Curve>> curves;
   if (missing) *missing = 0;
-  for (const RunSpec& run : runs) {
+  for (const exp::RunSpec& run : runs) {
     size_t g = 0;
     while (g < groups.size() && groups[g].label != run.label) ++g;
     if (g == groups.size()) {
@@ -172,4 +159,23 @@ std::string WriteCurvesCsv(const std::string& sweep_dir, const std::vector<Group
   return path;
 }
 
-}  // namespace thor::exp
+std::string SummaryTableText(const std::string& sweep_dir) {
+  int missing = 0;
+  const std::vector<GroupSummary> groups = SummarizeSweep(sweep_dir, &missing);
+  std::string out = Printf("%-34s %5s %24s %24s\n", "configuration", "seeds", "final reward (mean±std)", "AUC (mean±std)");
+  for (const GroupSummary& s : groups) {
+    if (s.runs == 0) {
+      out += Printf("%-34s %5d %24s %24s\n", s.legend.c_str(), 0, "-", "-");
+      continue;
+    }
+    out += Printf("%-34s %5d %14.2f ± %-7.2f %14.2f ± %-7.2f\n", s.legend.c_str(), s.runs, s.final_mean, s.final_std,
+                  s.auc_mean, s.auc_std);
+  }
+  if (missing > 0) out += Printf("(%d planned runs not finished)\n", missing);
+  int diverged = 0;
+  for (const GroupSummary& s : groups) diverged += s.diverged;
+  if (diverged > 0) out += Printf("(%d runs diverged: counted, not averaged)\n", diverged);
+  return out;
+}
+
+}  // namespace thor::report

@@ -1,4 +1,4 @@
-#include "thor/exp/form_decision.h"
+#include "thor/report/form_decision.h"
 
 #include <cmath>
 #include <sstream>
@@ -7,9 +7,10 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
-#include "thor/exp/claims.h"
+#include "thor/report/claims.h"
+#include "thor/report/plot.h"
 
-namespace thor::exp {
+namespace thor::report {
 namespace {
 
 bool Truncating(const GroupSummary& g) { return g.thor && g.k > 1; }
@@ -207,4 +208,19 @@ Json FormDecisionToJson(const FormDecision& d) {
               {"reason", d.reason}};
 }
 
-}  // namespace thor::exp
+FormDecision RecordOracleFormDecision(const std::string& dir_a, const std::string& dir_b,
+                                      const std::string& json_path) {
+  const FormDecision d = DecideOracleForm(LoadFormSweep(dir_a), LoadFormSweep(dir_b));
+  const std::string md = FormDecisionMarkdown(d);
+  const std::string json = FormDecisionToJson(d).dump(2) + "\n";
+  // both sweeps' reports show the table that decided between them
+  for (const std::string& dir : {d.time_dir, d.stationary_dir}) {
+    WriteFileAtomic(dir + "/sweep/oracle_form.md", md);
+    WriteFileAtomic(dir + "/sweep/oracle_form.json", json);
+    WriteReport(dir + "/sweep");
+  }
+  if (!json_path.empty()) WriteFileAtomic(json_path, json);
+  return d;
+}
+
+}  // namespace thor::report

@@ -8,16 +8,16 @@
 // cannot be decided when a side it compares never moved (a run whose largest KL step is below
 // kFrozenKl: its ending says nothing about its method) or when both sides are the same constant on
 // every seed (nothing separates them); such a claim neither holds nor fails.
-#ifndef THOR_EXP_CLAIMS_H_
-#define THOR_EXP_CLAIMS_H_
+#ifndef THOR_REPORT_CLAIMS_H_
+#define THOR_REPORT_CLAIMS_H_
 
 #include <string>
 #include <vector>
 
 #include "thor/core/json_config.h"
-#include "thor/exp/curves.h"
+#include "thor/report/curves.h"
 
-namespace thor::exp {
+namespace thor::report {
 
 struct Claim {
   std::string id;         // "truncated_auc_over_trpo", ...
@@ -44,6 +44,23 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups);
 std::string Verdict(const Claim& claim);
 Json ClaimsToJson(const std::vector<Claim>& claims);
 
-}  // namespace thor::exp
+// The claims decided on each of several sweeps (e.g. one figure at several seed offsets) and, per
+// claim, on how many of them it holds, fails or cannot be decided.
+struct ClaimTally {
+  std::string statement;
+  int holds = 0, fails = 0, undecided = 0;  // sweeps where it is applicable
+};
+struct ClaimsOverSweeps {
+  std::vector<std::string> dirs;          // as given
+  std::vector<std::vector<Claim>> claims;  // per dir, EvaluateClaims of its sweep
+  std::vector<ClaimTally> tallies;         // per claim, in EvaluateClaims' order
+};
+// `dirs` are sweep directories or `thor reproduce` outputs; throws thor::Error naming one that is not.
+ClaimsOverSweeps DecideClaimsOverSweeps(const std::vector<std::string>& dirs);
+// Each sweep's applicable claims with their verdict and evidence, then the tallies, as `thor claims`
+// prints them.
+std::string ClaimsOverSweepsText(const ClaimsOverSweeps& over);
 
-#endif  // THOR_EXP_CLAIMS_H_
+}  // namespace thor::report
+
+#endif  // THOR_REPORT_CLAIMS_H_
