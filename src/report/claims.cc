@@ -21,6 +21,11 @@ std::string FrozenWhy(const GroupSummary& g) {
              FormatShort(g.largest_kl, 3), ", below ", FormatShort(kFrozenKl, 3), ")");
 }
 
+// Why a comparison of `a` with `b` cannot rest on them: each frozen side's reason ("" when neither is).
+std::string FrozenWhy(const GroupSummary& a, const GroupSummary& b) {
+  return FrozenWhy(a) + (a.frozen && b.frozen ? "; " : "") + FrozenWhy(b);
+}
+
 bool SameConstant(double mean_a, double std_a, double mean_b, double std_b) {
   const double scale = std::max({1.0, std::abs(mean_a), std::abs(mean_b)});
   return std_a <= 1e-12 * scale && std_b <= 1e-12 * scale && std::abs(mean_a - mean_b) <= 1e-12 * scale;
@@ -48,7 +53,7 @@ Claim Compare(std::string id, std::string statement, const GroupSummary* a, cons
   c.significant = std::isfinite(se) && std::abs(diff) > 2 * se;
   c.evidence = Str(auc ? "area under curve: " : "final reward: ", Describe(*a, ma, sa), " against ",
                    Describe(*b, mb, sb), "; difference ", FormatFixed(diff, 2), " ± ", FormatFixed(se, 2), " (SE)");
-  if (const std::string why = FrozenWhy(*a) + (a->frozen && b->frozen ? "; " : "") + FrozenWhy(*b); !why.empty())
+  if (const std::string why = FrozenWhy(*a, *b); !why.empty())
     MarkUndecided(&c, why);
   else if (SameConstant(ma, sa, mb, sb))
     MarkUndecided(&c, Str("both sides are ", FormatShort(ma, 4), " on every seed"));
@@ -148,7 +153,7 @@ std::vector<Claim> EvaluateClaims(const std::vector<GroupSummary>& groups) {
     spread.evidence = Str("std of the final reward: ", best_auc->legend, " ", FormatFixed(best_auc->final_std, 3),
                           " against ", trpo->legend, " ", FormatFixed(trpo->final_std, 3));
     // a ratio of variances: no SE reported; significance is not claimed
-    const std::string frozen = FrozenWhy(*best_auc) + (best_auc->frozen && trpo->frozen ? "; " : "") + FrozenWhy(*trpo);
+    const std::string frozen = FrozenWhy(*best_auc, *trpo);
     if (!frozen.empty())
       MarkUndecided(&spread, frozen);
     else if (best_auc->final_std == 0 && trpo->final_std == 0)
