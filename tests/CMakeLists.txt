@@ -8,7 +8,8 @@ function(thor_add_test name)
 endfunction()
 
 # Shared test harnesses (tests/testing/).
-add_library(thor_testing STATIC testing/run_cli.cc testing/run_files.cc testing/kill_harness.cc envs/identity_env.cc
+add_library(thor_testing STATIC testing/run_cli.cc testing/run_files.cc testing/kill_harness.cc testing/thread_ranks.cc
+                                envs/identity_env.cc
                                 envs/lqr_env.cc)
 target_include_directories(thor_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(thor_testing PUBLIC thor GTest::gtest PRIVATE thor_options)

@@ -93,9 +93,11 @@ void RunTrain(const TrainArgs& a) {
     if (a.profile && lead)
       std::fprintf(stderr,
                    "profile: iteration %d, %d rank(s), %lld steps: rollout %.4f s (env stepping %.4f s), advantages "
-                   "%.4f s, critic %.4f s, policy %.4f s, of which exchanges and reductions %.4f s\n",
+                   "%.4f s, critic %.4f s, policy %.4f s, of which exchanges and reductions %.4f s (%lld reductions, "
+                   "%lld doubles sent)\n",
                    s.iteration, comm.size(), static_cast<long long>(s.steps), s.rollout_s, s.env_s, s.advantage_s,
-                   s.critic_s, s.policy_s, s.comm_s);
+                   s.critic_s, s.policy_s, s.comm_s, static_cast<long long>(s.reductions),
+                   static_cast<long long>(s.doubles_sent));
   };
   options.on_resume = [&](int iteration) {
     if (lead)
@@ -169,7 +171,7 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--hidden", args->hidden, "hidden sizes of policy and critic, e.g. 64,64");
   train->add_option("--seed", args->seed, "run seed")->check(kNonNegative);
   train->add_option("--num-envs", args->num_envs, "env copies stepped together")->check(kCount);
-  train->add_option("--threads", args->threads, "threads stepping the copies (results do not depend on it)")->check(kCount);
+  train->add_option("--threads", args->threads, "threads running the copies' work (results do not depend on it)")->check(kCount);
   train->add_option("--out", args->out, "run directory (default runs/<env>__<algo>__k<k>__s<seed>)");
   train->add_option("--set", args->sets, "key=value config override (repeatable)");
   train->add_flag("--quiet", args->quiet, "no progress line");

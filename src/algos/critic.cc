@@ -24,8 +24,12 @@ void Critic::Features(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const I
 
 void Critic::Predict(const Eigen::Ref<const Mat>& features, Eigen::Ref<Vec> out) {
   if (ws_.empty()) ws_.resize(1);
-  net_.Forward(features, &ws_[0]);
-  out = ws_[0].output().row(0).transpose();
+  Predict(features, out, &ws_[0]);
+}
+
+void Critic::Predict(const Eigen::Ref<const Mat>& features, Eigen::Ref<Vec> out, nn::MlpWorkspace* ws) const {
+  net_.Forward(features, ws);
+  out = ws->output().row(0).transpose();
 }
 
 namespace {
@@ -48,16 +52,20 @@ double Critic::Loss(const std::vector<Mat>& features, const std::vector<Vec>& y,
 double Critic::LossValue(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
                          CopySum* sum, double n) {
   THOR_CHECK_EQ(features.size(), y.size());
-  // per piece: its squared error, its activations kept in its own workspace for LossGradient
+  // per piece, over the threads: its squared error, its activations kept in its own workspace for
+  // LossGradient
   net_.set_params(p);
   if (ws_.size() < features.size()) ws_.resize(features.size());
+  grad_out_.resize(features.size());
+  piece_.resize(features.size());
   squared_errors_.resize(Index(features.size()));
-  for (size_t c = 0; c < features.size(); ++c) {
-    net_.Forward(features[c], &ws_[c]);
-    grad_out_.resize(1, features[c].cols());
-    grad_out_ = ws_[c].output() - y[c].transpose();
-    squared_errors_[Index(c)] = grad_out_.squaredNorm();
-  }
+  sum->ForEach([&](int c) {
+    const size_t i = size_t(c);
+    net_.Forward(features[i], &ws_[i]);
+    grad_out_[i].resize(1, features[i].cols());
+    grad_out_[i] = ws_[i].output() - y[i].transpose();
+    squared_errors_[c] = grad_out_[i].squaredNorm();
+  });
   // the pieces added in copy order; l2 * |params|^2, weights and biases
   return sum->Sum(squared_errors_) / n + options_.l2 * p.squaredNorm();
 }
@@ -65,17 +73,18 @@ double Critic::LossValue(const std::vector<Mat>& features, const std::vector<Vec
 void Critic::LossGradient(const std::vector<Mat>& features, const std::vector<Vec>& y, Eigen::Ref<Vec> grad,
                           CopySum* sum, double n) {
   const Index np = net_.num_params();
-  // per piece: the gradient of its share of the MSE, by backpropagation from LossValue's activations
+  // per piece, over the threads: the gradient of its share of the MSE, by backpropagation from
+  // LossValue's activations
   partials_.resize(np, Index(features.size()));
-  for (size_t c = 0; c < features.size(); ++c) {
-    grad_out_.resize(1, features[c].cols());
-    grad_out_ = ws_[c].output() - y[c].transpose();
-    grad_out_ *= 2.0 / n;
+  sum->ForEach([&](int c) {
+    const size_t i = size_t(c);
+    grad_out_[i] = ws_[i].output() - y[i].transpose();
+    grad_out_[i] *= 2.0 / n;
     // into an own buffer first, as the alignment of a column of partials_ would change the rounding
-    piece_.resize(np);
-    net_.Backward(features[c], &ws_[c], grad_out_, piece_);
-    partials_.col(Index(c)) = piece_;
-  }
+    piece_[i].resize(np);
+    net_.Backward(features[i], &ws_[i], grad_out_[i], piece_[i]);
+    partials_.col(c) = piece_[i];
+  });
   sum->Sum(partials_, grad);
   grad += 2.0 * options_.l2 * net_.params();
 }

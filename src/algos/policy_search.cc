@@ -208,10 +208,10 @@ class PolicySearchImpl {
         MemoryShortfall(config, EstimateRunMemory(config, obs_dim, probe->action_space(), comm->size()),
                         AvailableMemoryBytes() / ranks_here, ranks_here);
     Require(shortfall.empty(), Str("config: ", shortfall));
-    sum = std::make_unique<CopySum>(comm, config.num_envs);
-    collector = std::make_unique<RolloutCollector>(WithHorizon(std::move(make_env), config.horizon),
-                                                   config.num_envs, config.num_threads,
-                                                   DeriveSeed(config.seed, "rollout"), comm);
+    // the copies of this rank, every phase of the iteration over the run's threads
+    sum = std::make_unique<CopySum>(comm, config.num_envs, config.num_threads);
+    collector = std::make_unique<RolloutCollector>(WithHorizon(std::move(make_env), config.horizon), sum.get(),
+                                                   DeriveSeed(config.seed, "rollout"));
     // policy, filter and critic, each initialised from its own stream
     const envs::Space& aspace = probe->action_space();
     policy = nn::Policy(aspace.is_discrete() ? nn::PolicyKind::kCategorical : nn::PolicyKind::kGaussian, obs_dim,
@@ -240,15 +240,21 @@ class PolicySearchImpl {
                        /*deterministic=*/false, out);
   }
 
-  // `features` receives the critic's inputs of the copy (the refit reuses them)
-  void ComputeAdvantages(const Batch& batch, AdvantageTerms* terms, Mat* features) {
+  // V^e(s, t) of every step of the copy (empty without an oracle)
+  void OracleValues(const Batch& batch, Vec* ve) const {
+    ve->resize(oracle != nullptr ? batch.num_steps() : 0);
+    if (oracle != nullptr) oracle->Values(batch.raw_obs, batch.time_steps, *ve);
+  }
+
+  // `ve` from OracleValues; `features` receives the critic's inputs of the copy (the refit reuses
+  // them); `ws` is the copy's own, so that copies may run on several threads at once
+  void ComputeAdvantages(const Batch& batch, const Vec& ve, AdvantageTerms* terms, Mat* features,
+                         nn::MlpWorkspace* ws) const {
     const Index T = batch.num_steps();
     // eq. 1: shaped rewards r' = r + gamma Ve(s', t+1) - Ve(s, t), Ve = 0 after a path's end
     terms->shaped = batch.rewards;
     Vec path_values;
     if (oracle != nullptr) {
-      Vec ve(T);
-      oracle->Values(batch.raw_obs, batch.time_steps, ve);
       for (int p = 0; p < batch.num_paths(); ++p) {
         const Index s = batch.path_start[p], L = batch.path_length[p];
         path_values.resize(L + 1);
@@ -260,7 +266,7 @@ class PolicySearchImpl {
     // old critic b(s, t/H), 0 after the end of a path; k-step truncated GAE per path (docs/method.md §4)
     critic.Features(batch.obs, batch.time_steps, features);
     terms->values.resize(T);
-    critic.Predict(*features, terms->values);
+    critic.Predict(*features, terms->values, ws);
     terms->advantages.resize(T);
     terms->returns.resize(T);
     for (int p = 0; p < batch.num_paths(); ++p) {
@@ -283,19 +289,26 @@ class PolicySearchImpl {
     advantages_.resize(pieces);
     returns_.resize(pieces);
     pred_after_.resize(pieces);
-    // per copy: eq. 1 and the truncated GAE; then the batch's moments over all copies
+    terms_.resize(pieces);
+    ve_.resize(pieces);
+    critic_ws_.resize(pieces);
+    // the oracle's values copy by copy on this thread (an oracle need not be safe to call from several)
+    for (size_t c = 0; c < pieces; ++c) OracleValues(rollout.copies[c], &ve_[c]);
+    // per copy, over the threads: eq. 1 and the truncated GAE; then the batch's moments over all copies
     Vec shaped_sums = Vec::Zero(Index(pieces));
     Mat window_sums(4, Index(pieces));  // the shaped reward before / in the last k steps: sums, counts
-    for (size_t c = 0; c < pieces; ++c) {
-      ComputeAdvantages(rollout.copies[c], &terms_, &features_[c]);
-      shaped_[c] = terms_.shaped;
-      values_[c] = terms_.values;
-      advantages_[c] = terms_.advantages;
-      returns_[c] = terms_.returns;
-      shaped_sums[Index(c)] = shaped_[c].sum();
-      window_sums.col(Index(c)) = ShapedRewardWindowSums(rollout.copies[c].time_steps, shaped_[c],
-                                                         config.horizon - config.horizon_k);
-    }
+    sum->ForEach([&](int c) {
+      const size_t i = size_t(c);
+      AdvantageTerms& terms = terms_[i];
+      ComputeAdvantages(rollout.copies[i], ve_[i], &terms, &features_[i], &critic_ws_[i]);
+      shaped_[i] = terms.shaped;
+      values_[i] = terms.values;
+      advantages_[i] = terms.advantages;
+      returns_[i] = terms.returns;
+      shaped_sums[c] = shaped_[i].sum();
+      window_sums.col(c) =
+          ShapedRewardWindowSums(rollout.copies[i].time_steps, shaped_[i], config.horizon - config.horizon_k);
+    });
     stats->explained_variance_before = ExplainedVariance(values_, returns_, sum.get(), n);
     stats->shaped_reward_mean = sum->Sum(shaped_sums) / n;
     Vec window(4);
@@ -313,10 +326,10 @@ class PolicySearchImpl {
     const Clock::time_point t3 = Clock::now();
 
     // explained variance after the fit (a diagnostic outside the timed phases)
-    for (size_t c = 0; c < pieces; ++c) {
-      pred_after_[c].resize(features_[c].cols());
-      critic.Predict(features_[c], pred_after_[c]);
-    }
+    sum->ForEach([&](int c) {
+      pred_after_[size_t(c)].resize(features_[size_t(c)].cols());
+      critic.Predict(features_[size_t(c)], pred_after_[size_t(c)], &critic_ws_[size_t(c)]);
+    });
     stats->explained_variance_after = ExplainedVariance(pred_after_, returns_, sum.get(), n);
     stats->kl = step.kl;
     stats->entropy = step.entropy;
@@ -340,23 +353,25 @@ class PolicySearchImpl {
     IterationStats stats;
     stats.iteration = it;
     const double comm_before = sum->comm_seconds();
+    const int64_t reductions_before = sum->reductions(), sent_before = sum->doubles_sent();
     const Clock::time_point t0 = Clock::now();
     Collect(it, &rollout_);
     stats.rollout_s = Seconds(t0, Clock::now());
     stats.env_s = collector->last_env_seconds();
-    const Vec& ep = rollout_.episode_returns;
     env_steps += double(rollout_.num_steps);
     stats.env_steps = env_steps;
     stats.steps = rollout_.num_steps;
-    stats.ep_count = rollout_.num_paths();
-    stats.ep_reward_mean = ep.mean();
-    stats.ep_reward_std = std::sqrt((ep.array() - stats.ep_reward_mean).square().mean());
-    stats.ep_reward_min = ep.minCoeff();
-    stats.ep_reward_max = ep.maxCoeff();
+    stats.ep_count = rollout_.num_paths;
+    stats.ep_reward_mean = rollout_.return_mean;
+    stats.ep_reward_std = rollout_.return_std;
+    stats.ep_reward_min = rollout_.return_min;
+    stats.ep_reward_max = rollout_.return_max;
     stats.ep_len_mean = double(stats.steps) / stats.ep_count;
     stats.policy_columns = collector->last_forward_columns();
     Update(rollout_, &stats);
-    stats.comm_s = sum->comm_seconds() - comm_before + collector->last_comm_seconds();
+    stats.comm_s = sum->comm_seconds() - comm_before;
+    stats.reductions = sum->reductions() - reductions_before;
+    stats.doubles_sent = sum->doubles_sent() - sent_before;
     return stats;
   }
 
@@ -365,7 +380,6 @@ class PolicySearchImpl {
     return Json{{"policy", list(policy.GetParams())},
                 {"critic", list(critic.net().params())},
                 {"filter", {{"count", filter.count()}, {"mean", list(filter.mean())}, {"m2", list(filter.m2())}}},
-                {"action_stream", collector->SaveRngState()},
                 {"env_steps", env_steps}};
   }
 
@@ -378,16 +392,13 @@ class PolicySearchImpl {
       return Vec(Eigen::Map<const Vec>(v.data(), size));
     };
     Require(state.is_object() && state.contains("filter") && state["filter"].is_object() &&
-                state.contains("action_stream") && state.contains("env_steps"),
+                state.contains("env_steps"),
             where + ": missing keys");
     policy.SetParams(vec(state, "policy", policy.num_params()));
     critic.set_params(vec(state, "critic", critic.net().num_params()));
     int64_t count = 0;
     ReadKey(state["filter"], "count", &count, where + " filter");
     filter.SetState(count, vec(state["filter"], "mean", obs_dim), vec(state["filter"], "m2", obs_dim));
-    std::string stream;
-    ReadKey(state, "action_stream", &stream, where);
-    collector->RestoreRngState(stream);
     ReadKey(state, "env_steps", &env_steps, where);
   }
 
@@ -395,17 +406,20 @@ class PolicySearchImpl {
   const CostToGoOracle* oracle;
   std::unique_ptr<ClippedOracle> clipped_oracle;  // what `oracle` points to with oracle_clip
   int obs_dim = 0;
-  std::unique_ptr<CopySum> sum;  // the copies' split over the ranks, and the sums over them
+  std::unique_ptr<CopySum> sum;  // the copies' split over the ranks and threads, and the sums over them
   std::unique_ptr<RolloutCollector> collector;
   nn::Policy policy;
   nn::ObsFilter filter;
   Critic critic;
   std::unique_ptr<TrpoUpdater> trpo;
   AdvantageConfig adv_config;
-  Rollout rollout_;       // Iterate's batch
-  AdvantageTerms terms_;  // one copy's terms
+  Rollout rollout_;  // Iterate's batch
+  // per copy of this rank: its terms, the oracle's values, the critic's workspace
   // per copy of this rank: critic inputs, shaped rewards, old values, advantages, returns G, and the
   // values after the refit
+  std::vector<AdvantageTerms> terms_;
+  std::vector<Vec> ve_;
+  std::vector<nn::MlpWorkspace> critic_ws_;
   std::vector<Mat> features_;
   std::vector<Vec> shaped_, values_, advantages_, returns_, pred_after_;
   double env_steps = 0;
@@ -417,8 +431,11 @@ PolicySearch::PolicySearch(const PolicySearchConfig& config, envs::EnvFactory ma
 PolicySearch::~PolicySearch() = default;
 void PolicySearch::Collect(int iteration, Rollout* rollout) { impl_->Collect(iteration, rollout); }
 void PolicySearch::ComputeAdvantages(const Batch& copy, AdvantageTerms* terms) {
+  Vec ve;
   Mat features;
-  impl_->ComputeAdvantages(copy, terms, &features);
+  nn::MlpWorkspace ws;
+  impl_->OracleValues(copy, &ve);
+  impl_->ComputeAdvantages(copy, ve, terms, &features, &ws);
 }
 void PolicySearch::Update(const Rollout& rollout, IterationStats* stats) { impl_->Update(rollout, stats); }
 IterationStats PolicySearch::Iterate(int iteration) { return impl_->Iterate(iteration); }
@@ -442,7 +459,7 @@ std::vector<int> PolicySearch::critic_sizes() const { return impl_->critic.net()
 namespace {
 
 constexpr const char* kStateFormat = "thor-run-state";
-constexpr int kStateVersion = 1;
+constexpr int kStateVersion = 2;  // 2: no action stream (every copy's streams derive from the iteration)
 
 // A finished run's files, removed before a run overwrites it so that none of the old run's is read
 // as the new one's (policy_iterNNNN.bin are matched by name).

@@ -8,12 +8,11 @@ namespace thor::algos {
 
 template <class PerSample>
 double TrpoUpdater::Mean(PerSample&& f) {
-  const size_t pieces = ws_.size();
-  piece_sums_.resize(Index(pieces));
-  for (size_t c = 0; c < pieces; ++c) {
-    f(c, scratch_[c]);
-    piece_sums_[Index(c)] = scratch_[c].sum();
-  }
+  piece_sums_.resize(Index(ws_.size()));
+  sum_->ForEach([&](int c) {
+    f(size_t(c), scratch_[size_t(c)]);
+    piece_sums_[c] = scratch_[size_t(c)].sum();
+  });
   return sum_->Sum(piece_sums_) / n_;
 }
 
@@ -29,32 +28,36 @@ TrpoStepSummary TrpoUpdater::Step(const std::vector<Batch>& copies, const std::v
   logp_.resize(pieces);
   weights_.resize(pieces);
   scratch_.resize(pieces);
+  pieces_.resize(pieces);
   TrpoStepSummary summary;
   theta_ = policy->GetParams();
   const Index np = theta_.size();
   // the batch's size, and log pi_old per piece
   piece_sums_.resize(Index(pieces));
-  for (size_t c = 0; c < pieces; ++c) {
-    const Index n = copies[c].num_steps();
-    piece_sums_[Index(c)] = double(n);
-    logp_old_[c].resize(n);
-    logp_[c].resize(n);
-    scratch_[c].resize(n);
-    policy->LogProb(copies[c].dist, copies[c].actions, logp_old_[c]);
-  }
+  sum->ForEach([&](int c) {
+    const size_t i = size_t(c);
+    const Index n = copies[i].num_steps();
+    piece_sums_[c] = double(n);
+    logp_old_[i].resize(n);
+    logp_[i].resize(n);
+    scratch_[i].resize(n);
+    policy->LogProb(copies[i].dist, copies[i].actions, logp_old_[i]);
+  });
   n_ = sum->Sum(piece_sums_);
 
-  // surrogate gradient at theta_old: g = mean_j A_j grad log pi(a_j|s_j) (the ratio is 1 there)
+  // surrogate gradient at theta_old: g = mean_j A_j grad log pi(a_j|s_j) (the ratio is 1 there); the
+  // pieces over the threads
   partials_.resize(np, Index(pieces));
-  for (size_t c = 0; c < pieces; ++c) {
-    policy->Forward(copies[c].obs, &ws_[c]);
-    weights_[c] = advantages[c] / n_;
+  sum->ForEach([&](int c) {
+    const size_t i = size_t(c);
+    policy->Forward(copies[i].obs, &ws_[i]);
+    weights_[i] = advantages[i] / n_;
     // into an own buffer first: Eigen's vectorised sums round by the output's alignment, and a
     // copy's column of partials_ sits elsewhere for another number of ranks
-    piece_.resize(np);
-    policy->LogProbGradient(copies[c].obs, &ws_[c], copies[c].actions, weights_[c], piece_);
-    partials_.col(Index(c)) = piece_;
-  }
+    pieces_[i].resize(np);
+    policy->LogProbGradient(copies[i].obs, &ws_[i], copies[i].actions, weights_[i], pieces_[i]);
+    partials_.col(c) = pieces_[i];
+  });
   g_.resize(np);
   sum->Sum(partials_, g_);
   summary.surrogate_before = Mean([&](size_t c, Vec& out) { out = advantages[c]; });
@@ -62,10 +65,10 @@ TrpoStepSummary TrpoUpdater::Step(const std::vector<Batch>& copies, const std::v
   // natural direction by CG on (F + damping I) s = g
   stepdir_.resize(np);
   nn::LinearOperator fvp = [&](const Eigen::Ref<const Vec>& v, Eigen::Ref<Vec> y) {
-    for (size_t c = 0; c < pieces; ++c) {
-      policy->FisherDataTerm(copies[c].obs, &ws_[c], v, n_, piece_);
-      partials_.col(Index(c)) = piece_;
-    }
+    sum->ForEach([&](int c) {
+      policy->FisherDataTerm(copies[size_t(c)].obs, &ws_[size_t(c)], v, n_, pieces_[size_t(c)]);
+      partials_.col(c) = pieces_[size_t(c)];
+    });
     sum->Sum(partials_, y);
     policy->FinishFisherVectorProduct(v, options_.cg_damping, y);
   };

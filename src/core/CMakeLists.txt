@@ -14,6 +14,7 @@ target_sources(thor PRIVATE
   rng.cc
   run_dir.cc
   stats.cc
+  thread_pool.cc
 )
 # the MPI communicator only when the build has MPI; nothing above core/comm.cc sees mpi.h
 # (MPI's headers on comm_mpi.cc alone, so that the rest compiles as in a build without MPI)

@@ -25,6 +25,9 @@ class SerialCommImpl final : public Comm {
     if (counts[0] > 0 && all != mine) std::memmove(all, mine, sizeof(double) * size_t(counts[0]));
   }
   void Broadcast(std::string*) override {}
+  void Broadcast(double*, int, int root) override { THOR_CHECK_EQ(root, 0); }
+  void SendDoubles(int, const double*, int) override { THOR_CHECK_MSG(false, "a one-rank job has no other rank"); }
+  void ReceiveDoubles(int, double*, int) override { THOR_CHECK_MSG(false, "a one-rank job has no other rank"); }
   void Barrier() override {}
   void Send(int dest, const std::vector<int64_t>& message) override {
     THOR_CHECK_EQ(dest, 0);

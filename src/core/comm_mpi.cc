@@ -13,6 +13,7 @@ namespace thor {
 namespace {
 
 constexpr int kMessageTag = 7;
+constexpr int kChainTag = 8;  // SendDoubles: never taken by the dispatcher's Receive
 
 class MpiComm final : public Comm {
  public:
@@ -20,7 +21,7 @@ class MpiComm final : public Comm {
     int initialized = 0;
     MPI_Initialized(&initialized);
     if (!initialized) {
-      // MPI is called from the main thread only (the env copies' worker threads never call it)
+      // MPI is called from the main thread only (the worker threads of a run never call it)
       int provided = 0;
       MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
       owns_ = true;
@@ -54,6 +55,16 @@ class MpiComm final : public Comm {
     MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
     text->resize(size_t(n));
     if (n > 0) MPI_Bcast(text->data(), int(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+  }
+
+  void Broadcast(double* data, int n, int root) override { MPI_Bcast(data, n, MPI_DOUBLE, root, MPI_COMM_WORLD); }
+
+  void SendDoubles(int dest, const double* data, int n) override {
+    MPI_Send(data, n, MPI_DOUBLE, dest, kChainTag, MPI_COMM_WORLD);
+  }
+
+  void ReceiveDoubles(int source, double* data, int n) override {
+    MPI_Recv(data, n, MPI_DOUBLE, source, kChainTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   }
 
   void Barrier() override { MPI_Barrier(MPI_COMM_WORLD); }

@@ -1,20 +1,17 @@
 #include "thor/envs/vector_env.h"
 
 #include <algorithm>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "thor/core/check.h"
 #include "thor/core/rng.h"
+#include "thor/core/thread_pool.h"
 
 namespace thor::envs {
 
-// Copies are split into contiguous blocks, one per thread (block 0 runs in the caller). Each copy
-// owns its state and RNG stream, so the split changes nothing in the results.
+// Copies are split into contiguous blocks, one per thread of the pool. Each copy owns its state and
+// RNG stream, so the split changes nothing in the results.
 struct VectorEnv::Impl {
-  enum class Job { kNone, kReset, kStep, kQuit };
+  enum class Job { kNone, kReset, kStep };
 
   std::vector<std::unique_ptr<Env>> envs;
   Mat observations, final_observations;
@@ -34,29 +31,17 @@ struct VectorEnv::Impl {
   const std::vector<std::optional<uint64_t>>* reset_seeds = nullptr;  // per copy, for ResetCopies
   const std::vector<uint8_t>* reset_mask = nullptr;
   const Eigen::Ref<const Mat>* actions = nullptr;
-  std::vector<std::exception_ptr> block_errors;  // the first failure of each block in this round
 
-  // worker pool: round `generation` is posted under `mutex`; `pending` counts unfinished blocks
-  std::vector<std::thread> workers;
+  std::unique_ptr<ThreadPool> pool;
   std::vector<int> block_begin;  // block b covers copies [block_begin[b], block_begin[b + 1])
-  std::mutex mutex;
-  std::condition_variable work_ready, work_done;
-  uint64_t generation = 0;
-  int pending = 0;
 
-  // a failure is kept for the caller's thread, which rethrows it after the round (an exception
-  // leaving a worker thread would terminate the process)
   void RunBlock(int block) {
-    try {
-      for (int i = block_begin[block]; i < block_begin[block + 1]; ++i) {
-        if (job == Job::kReset) {
-          ResetCopy(i);
-        } else {
-          StepCopy(i);
-        }
+    for (int i = block_begin[block]; i < block_begin[block + 1]; ++i) {
+      if (job == Job::kReset) {
+        ResetCopy(i);
+      } else {
+        StepCopy(i);
       }
-    } catch (...) {
-      block_errors[block] = std::current_exception();
     }
   }
 
@@ -116,43 +101,10 @@ struct VectorEnv::Impl {
     }
   }
 
-  // runs the posted job over every block and waits for all of them
+  // runs the posted job over every block and waits for all of them; the pool rethrows a failure in
+  // the caller's thread after the round
   void RunRound() {
-    const int num_blocks = static_cast<int>(block_begin.size()) - 1;
-    if (num_blocks > 1) {
-      std::lock_guard<std::mutex> lock(mutex);
-      pending = num_blocks - 1;
-      ++generation;
-    }
-    if (num_blocks > 1) work_ready.notify_all();
-    RunBlock(0);
-    if (num_blocks > 1) {
-      std::unique_lock<std::mutex> lock(mutex);
-      work_done.wait(lock, [this] { return pending == 0; });
-    }
-    for (std::exception_ptr& error : block_errors) {
-      if (error == nullptr) continue;
-      const std::exception_ptr first = error;
-      std::fill(block_errors.begin(), block_errors.end(), nullptr);
-      std::rethrow_exception(first);
-    }
-  }
-
-  void WorkerLoop(int block) {
-    uint64_t seen = 0;
-    while (true) {
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        work_ready.wait(lock, [&] { return generation != seen; });
-        seen = generation;
-        if (job == Job::kQuit) return;
-      }
-      RunBlock(block);
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (--pending == 0) work_done.notify_one();
-      }
-    }
+    pool->Run(static_cast<int>(block_begin.size()) - 1, [this](int block) { RunBlock(block); });
   }
 };
 
@@ -182,21 +134,10 @@ VectorEnv::VectorEnv(const Factory& factory, int num_envs, int num_threads, int 
   const int num_blocks = std::clamp(num_threads, 1, num_envs);
   for (int b = 0; b <= num_blocks; ++b)
     m.block_begin.push_back(static_cast<int>(static_cast<int64_t>(num_envs) * b / num_blocks));
-  m.block_errors.assign(num_blocks, nullptr);
-  for (int b = 1; b < num_blocks; ++b) m.workers.emplace_back([&m, b] { m.WorkerLoop(b); });
+  m.pool = std::make_unique<ThreadPool>(num_blocks);
 }
 
-VectorEnv::~VectorEnv() {
-  Impl& m = *impl_;
-  if (m.workers.empty()) return;
-  {
-    std::lock_guard<std::mutex> lock(m.mutex);
-    m.job = Impl::Job::kQuit;
-    ++m.generation;
-  }
-  m.work_ready.notify_all();
-  for (std::thread& worker : m.workers) worker.join();
-}
+VectorEnv::~VectorEnv() = default;
 
 void VectorEnv::Reset(uint64_t seed) {
   Impl& m = *impl_;

@@ -35,6 +35,21 @@ void ObsFilter::Update(const Eigen::Ref<const Mat>& x) {
   Refresh();
 }
 
+void ObsFilter::Merge(const ObsFilter& other) {
+  THOR_CHECK_EQ(other.dim(), dim());
+  if (other.count_ == 0) return;
+  if (count_ == 0) {
+    SetState(other.count_, other.mean_, other.m2_);
+    return;
+  }
+  const double na = double(count_), nb = double(other.count_), n = na + nb;
+  const Vec delta = other.mean_ - mean_;
+  mean_ += delta * (nb / n);
+  m2_ += other.m2_ + delta.cwiseProduct(delta) * (na * nb / n);
+  count_ += other.count_;
+  Refresh();
+}
+
 void ObsFilter::Apply(const Eigen::Ref<const Mat>& x, Eigen::Ref<Mat> out) const {
   THOR_CHECK_EQ(x.rows(), dim());
   for (Index j = 0; j < x.cols(); ++j)

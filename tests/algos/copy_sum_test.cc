@@ -2,38 +2,14 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <atomic>
+#include <cmath>
 
+#include "testing/thread_ranks.h"
 #include "thor/core/error.h"
 
 namespace thor::algos {
 namespace {
-
-// Rank `rank` of `size` ranks in one process: the other ranks' parts of a gather come from `world`
-// (every copy's partials, m x copies), as the real ranks would send them.
-class FakeRank final : public Comm {
- public:
-  FakeRank(int rank, int size, const Mat& world) : rank_(rank), size_(size), world_(world) {}
-  int rank() const override { return rank_; }
-  int size() const override { return size_; }
-  void AllGather(const double* mine, const std::vector<int>& counts, double* all) override {
-    int at = 0;
-    for (int r = 0; r < size_; ++r) {
-      const double* from = r == rank_ ? mine : world_.data() + at;
-      std::memcpy(all + at, from, sizeof(double) * size_t(counts[size_t(r)]));
-      at += counts[size_t(r)];
-    }
-  }
-  void Broadcast(std::string*) override {}
-  void Barrier() override {}
-  void Send(int, const std::vector<int64_t>&) override {}
-  bool Receive(std::vector<int64_t>*, int*, bool) override { return false; }
-  [[noreturn]] void Abort(int) override { std::abort(); }
-
- private:
-  int rank_, size_;
-  const Mat& world_;
-};
 
 // Partials whose sum depends on the order of the additions: in copy order
 // ((1e16 + 1) - 1e16) + 1 + 0.5 = 1.5, while a sum per rank first gives 0.5 or 1 for two ranks.
@@ -44,27 +20,55 @@ Mat Partials() {
   return p;
 }
 
-TEST(CopySumTest, SumsInCopyOrderOnEveryRankForEveryNumberOfRanks) {
+TEST(CopySumTest, SumsInCopyOrderOnEveryRankForEveryNumberOfRanksAndThreads) {
   const Mat world = Partials();
   for (int size = 1; size <= 5; ++size) {
-    for (int rank = 0; rank < size; ++rank) {
-      SCOPED_TRACE(::testing::Message() << "rank " << rank << " of " << size);
-      FakeRank comm(rank, size, world);
-      CopySum sum(&comm, 5);
-      EXPECT_EQ(sum.first(), BlockBegin(5, size, rank));
-      EXPECT_EQ(sum.count(), BlockBegin(5, size, rank + 1) - sum.first());
-      Vec out(2);
-      sum.Sum(world.middleCols(sum.first(), sum.count()), out);
-      EXPECT_EQ(out[0], 1.5);
-      EXPECT_TRUE(std::signbit(out[1])) << "a sum of -0.0 stays -0.0";
-      EXPECT_EQ(sum.Gather(world.middleCols(sum.first(), sum.count())), world);
-      // one value per copy
-      const Mat row = world.topRows(1);
-      FakeRank scalar_comm(rank, size, row);
-      CopySum scalar(&scalar_comm, 5);
-      EXPECT_EQ(scalar.Sum(Vec(row.row(0).segment(sum.first(), sum.count()).transpose())), 1.5);
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(::testing::Message() << size << " ranks, " << threads << " threads");
+      testing::RunOnThreadRanks(size, [&](Comm& comm) {
+        CopySum sum(&comm, 5, threads);
+        EXPECT_EQ(sum.first(), BlockBegin(5, size, comm.rank()));
+        EXPECT_EQ(sum.count(), BlockBegin(5, size, comm.rank() + 1) - sum.first());
+        // the partials as a rank forms them: over its threads, each copy into its own column
+        Mat mine(2, sum.count());
+        sum.ForEach([&](int c) { mine.col(c) = world.col(sum.first() + c); });
+        Vec out(2);
+        sum.Sum(mine, out);
+        EXPECT_EQ(out[0], 1.5);
+        EXPECT_TRUE(std::signbit(out[1])) << "a sum of -0.0 stays -0.0";
+        // one value per copy
+        EXPECT_EQ(sum.Sum(Vec(mine.row(0).transpose())), 1.5);
+        // one message of m doubles along the chain per rank but the last, which broadcasts
+        EXPECT_EQ(sum.reductions(), size > 1 ? 2 : 0);
+        EXPECT_EQ(sum.doubles_sent(), size > 1 ? 3 : 0);
+      });
     }
   }
+}
+
+TEST(CopySumTest, FoldCombinesInCopyOrder) {
+  // a combination that is not associative: x <- 2 x + next, from copy 0's value: 2 (2 (2 1 + 2) + 3) + 4
+  Mat world(1, 4);
+  world << 1, 2, 3, 4;
+  for (int size = 1; size <= 4; ++size)
+    testing::RunOnThreadRanks(size, [&](Comm& comm) {
+      CopySum sum(&comm, 4);
+      Vec out(1);
+      sum.Fold(
+          world.middleCols(sum.first(), sum.count()),
+          [](Eigen::Ref<Vec> so_far, const Eigen::Ref<const Vec>& next) { so_far = 2 * so_far + next; }, out);
+      EXPECT_EQ(out[0], 2 * (2 * (2 * 1 + 2) + 3) + 4) << size << " ranks";
+    });
+}
+
+TEST(CopySumTest, ForEachRunsEveryCopyOnceOverTheThreads) {
+  CopySum sum(&SerialComm(), 7, /*num_threads=*/3);
+  EXPECT_EQ(sum.num_threads(), 3);
+  std::vector<std::atomic<int>> runs(7);
+  sum.ForEach([&](int c) { ++runs[size_t(c)]; });
+  for (int c = 0; c < 7; ++c) EXPECT_EQ(runs[size_t(c)], 1) << "copy " << c;
+  // never more threads than copies
+  EXPECT_EQ(CopySum(&SerialComm(), 2, /*num_threads=*/8).num_threads(), 2);
 }
 
 TEST(CopySumTest, OneCopyIsItsOwnPartialAndFewerCopiesThanRanksIsRefused) {
@@ -73,13 +77,14 @@ TEST(CopySumTest, OneCopyIsItsOwnPartialAndFewerCopiesThanRanksIsRefused) {
   Vec out(2);
   one.Sum(world, out);
   EXPECT_EQ(out, world.col(0));
-  FakeRank third(0, 3, world);
-  try {
-    CopySum sum(&third, 2);
-    FAIL() << "2 copies on 3 ranks were accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("num_envs (2) is smaller than the number of ranks (3)"), std::string::npos);
-  }
+  testing::RunOnThreadRanks(3, [&](Comm& comm) {
+    try {
+      CopySum sum(&comm, 2);
+      FAIL() << "2 copies on 3 ranks were accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("num_envs (2) is smaller than the number of ranks (3)"), std::string::npos);
+    }
+  });
 }
 
 }  // namespace

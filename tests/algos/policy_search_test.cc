@@ -46,8 +46,17 @@ TEST(PolicySearchTest, SameSeedSameProgressAndThreadCountDoesNotMatter) {
   const std::string a = ProgressWithoutTime(RunSearch(c, "a"));
   const std::string b = ProgressWithoutTime(RunSearch(c, "b"));
   EXPECT_EQ(a, b);
-  c.num_threads = 3;
-  EXPECT_EQ(ProgressWithoutTime(RunSearch(c, "c")), a);
+  // every phase over 1, 2 or 3 threads: the same progress and the same final policy
+  c.num_envs = 5;
+  const std::string one_thread = RunSearch(c, "t1");
+  for (int threads : {2, 3}) {
+    c.num_threads = threads;
+    const std::string dir = RunSearch(c, Str("t", threads));
+    EXPECT_EQ(ProgressWithoutTime(dir), ProgressWithoutTime(one_thread)) << threads << " threads";
+    EXPECT_EQ(ReadFile(dir + "/policy.bin"), ReadFile(one_thread + "/policy.bin")) << threads << " threads";
+  }
+  EXPECT_NE(ProgressWithoutTime(one_thread), a);
+  c.num_envs = 1;
   c.num_threads = 1;
   c.seed = 12;
   EXPECT_NE(ProgressWithoutTime(RunSearch(c, "d")), a);
@@ -94,12 +103,13 @@ TEST(PolicySearchTest, Float32NetworksAreDeterministicAndLearn) {
     options.out_dir = testing::MakeTempDir("thor_ps_") + "/learn";
     const RunResult r = RunPolicySearch(l, BuiltinEnvFactory(l), nullptr, options);
     // a random policy scores about 22; measured at seed 11 (the critic with plain Glorot init and L2 on
-    // its biases): 119 at iteration 4 for both precisions, then 313 (float64) and 362 (float32) at
-    // iteration 7; seeds 12-14 give 131-147 and 340-452. An update that does not learn stays near 22,
-    // one that learns slowly (the old bar was 80) fails the second check
+    // its biases, each copy rolled out alone on the filter of the iteration's start): 132 at iteration 4
+    // for both precisions, then 212 (float64) and 359 (float32) at iteration 7; seeds 12-14 give
+    // 135-170 and 290-451. An update that does not learn stays near 22, one that learns slowly (the old
+    // bar was 80) fails the second check
     ASSERT_EQ(r.curve.size(), 8u);
     EXPECT_GT(r.curve[4].ep_reward_mean, 90.0) << EnumName(precision);
-    EXPECT_GT(r.curve.back().ep_reward_mean, 250.0) << EnumName(precision);
+    EXPECT_GT(r.curve.back().ep_reward_mean, 190.0) << EnumName(precision);
   }
 }
 

@@ -305,7 +305,7 @@ TEST(WriteFailureTest, FullDiskNamesTheFileAndLeavesNoHalfWrittenResult) {
   struct Case {
     std::string limit_kb, sets, file;
   };
-  for (const Case& c : {Case{"16", "", "state.json"}, Case{"3", "--set state_every=0", "progress."}}) {
+  for (const Case& c : {Case{"8", "", "state.json"}, Case{"3", "--set state_every=0", "progress."}}) {
     const std::string dir = root + "/run" + c.limit_kb;
     const testing::CliResult r = testing::RunCli(
         "--version >/dev/null; trap '' XFSZ; ulimit -f " + c.limit_kb + "; exec " + THOR_CLI_PATH +

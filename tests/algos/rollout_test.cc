@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "testing/thread_ranks.h"
 #include "thor/envs/registry.h"
 
 namespace thor::algos {
@@ -24,34 +25,27 @@ nn::Policy MakePolicy(uint64_t seed) {
   return policy;
 }
 
-// clip((x - mean) / (std + 1e-8)) with the two-pass mean and sample std (1 below two samples) of the
-// columns 0..last of `raw`: the filter's output after it has seen exactly those columns.
-Vec Standardised(const Mat& raw, Index last, double clip) {
-  const Index count = last + 1;
-  const Vec mean = raw.leftCols(count).rowwise().mean();
-  Vec std = Vec::Ones(raw.rows());
-  if (count >= 2) std = ((raw.leftCols(count).colwise() - mean).array().square().rowwise().sum() / double(count - 1)).sqrt();
-  return ((raw.col(last) - mean).array() / (std.array() + 1e-8)).max(-clip).min(clip).matrix();
-}
-
-TEST(RolloutCollectorTest, FilterIsUpdatedWithAnObservationBeforeItIsApplied) {
-  RolloutCollector collector(CartPoleFactory(), /*num_envs=*/1, /*num_threads=*/1, /*seed=*/3);
-  const nn::Policy policy = MakePolicy(1);
-  nn::ObsFilter filter(4, /*clip=*/1.5);
-  Batch batch;
-  collector.Collect(policy, &filter, /*filter_update=*/true, /*min_steps=*/100, /*iteration=*/0,
-                    /*deterministic=*/false, &batch);
-  ASSERT_GE(batch.num_steps(), 100);
-  // one copy: the batch is the filter's update order, and the first filtered observation is exactly 0
-  EXPECT_EQ(batch.obs.col(0), Vec::Zero(4));
-  EXPECT_GT(batch.raw_obs.col(0).cwiseAbs().minCoeff(), 0.0);
-  for (Index j = 0; j < batch.num_steps(); ++j) {
-    const Vec expected = Standardised(batch.raw_obs, j, 1.5);
-    for (int i = 0; i < 4; ++i) ASSERT_NEAR(batch.obs(i, j), expected[i], 1e-9) << "column " << j << " row " << i;
+// The filter acts during the rollout as it stood at its start, and learns the rollout's observations
+// after it: a fresh filter (mean 0, std 1) only clips, and then holds the mean and the sample variance
+// of every observation acted on, whichever copy saw it.
+TEST(RolloutCollectorTest, TheFilterLearnsTheRolloutAfterIt) {
+  for (int copies : {1, 3}) {
+    SCOPED_TRACE(::testing::Message() << copies << " copies");
+    RolloutCollector collector(CartPoleFactory(), copies, /*num_threads=*/2, /*seed=*/3);
+    const nn::Policy policy = MakePolicy(1);
+    nn::ObsFilter filter(4, /*clip=*/0.2);
+    Batch batch;
+    collector.Collect(policy, &filter, /*filter_update=*/true, /*min_steps=*/100, /*iteration=*/0,
+                      /*deterministic=*/false, &batch);
+    ASSERT_GE(batch.num_steps(), 100);
+    EXPECT_EQ(batch.obs, batch.raw_obs.cwiseMax(-0.2).cwiseMin(0.2));
+    EXPECT_EQ(batch.obs.cwiseAbs().maxCoeff(), 0.2) << "the clip is exercised";
+    EXPECT_EQ(filter.count(), batch.num_steps());
+    const Vec mean = batch.raw_obs.rowwise().mean();
+    const Vec var = (batch.raw_obs.colwise() - mean).array().square().rowwise().sum() / double(batch.num_steps() - 1);
+    EXPECT_LT((filter.mean() - mean).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((filter.Std().array().square() - var.array()).abs().maxCoeff(), 1e-12);
   }
-  EXPECT_EQ(filter.count(), batch.num_steps());
-  // the clip (1.5 here) is reached on some columns, so it is exercised
-  EXPECT_EQ(batch.obs.cwiseAbs().maxCoeff(), 1.5);
 }
 
 TEST(RolloutCollectorTest, AFrozenFilterIsAppliedAndLeftUnchanged) {
@@ -81,12 +75,12 @@ TEST(RolloutCollectorTest, WholeEpisodesReplayStepByStep) {
   const nn::Policy policy = MakePolicy(3);
   nn::ObsFilter filter(4);
   Batch batch;
-  const Index min_steps = 150;
+  const Index min_steps = 600;
   collector.Collect(policy, &filter, /*filter_update=*/true, min_steps, /*iteration=*/2,
                     /*deterministic=*/false, &batch);
   ASSERT_GE(batch.num_steps(), min_steps);
   EXPECT_EQ(batch.env_steps, batch.num_steps());
-  EXPECT_EQ(collector.last_forward_columns() % 3, 0);
+  EXPECT_EQ(collector.last_forward_columns(), batch.num_steps());
   // the policy's stored distribution is the one it acted with on the filtered observations
   nn::PolicyWorkspace ws;
   policy.Forward(batch.obs, &ws);
@@ -130,18 +124,72 @@ TEST(RolloutCollectorTest, WholeEpisodesReplayStepByStep) {
   EXPECT_GT(truncated, 0);
 }
 
-TEST(RolloutCollectorTest, NewEpisodesStartOnlyWhileTheBatchIsShort) {
-  // one copy: every episode but the last started below min_steps, and the last one ended at or past it
-  RolloutCollector collector(CartPoleFactory(), /*num_envs=*/1, /*num_threads=*/1, /*seed=*/6);
+// Every copy starts episodes only while its own steps are below its share of min_steps (45 over 4
+// copies: 11, 11, 11, 12), and finishes the last one it started.
+TEST(RolloutCollectorTest, NewEpisodesStartOnlyWhileTheCopysShareIsShort) {
+  RolloutCollector collector(CartPoleFactory(), /*num_envs=*/4, /*num_threads=*/1, /*seed=*/6);
   const nn::Policy policy = MakePolicy(4);
   nn::ObsFilter filter(4);
-  Batch batch;
-  const Index min_steps = 45;
-  collector.Collect(policy, &filter, /*filter_update=*/true, min_steps, /*iteration=*/0,
-                    /*deterministic=*/false, &batch);
-  const int last = batch.num_paths() - 1;
-  EXPECT_LT(batch.path_start[last], min_steps);
-  EXPECT_GE(batch.path_start[last] + batch.path_length[last], min_steps);
+  Rollout rollout;
+  collector.Collect(policy, &filter, /*filter_update=*/true, /*min_steps=*/45, /*iteration=*/0,
+                    /*deterministic=*/false, &rollout);
+  ASSERT_EQ(rollout.copies.size(), 4u);
+  Index steps = 0;
+  int paths = 0;
+  for (int c = 0; c < 4; ++c) {
+    SCOPED_TRACE(::testing::Message() << "copy " << c);
+    const Batch& b = rollout.copies[size_t(c)];
+    const Index share = c < 3 ? 11 : 12;
+    const int last = b.num_paths() - 1;
+    ASSERT_GE(last, 0);
+    EXPECT_LT(b.path_start[size_t(last)], share);
+    EXPECT_EQ(b.path_start[size_t(last)] + b.path_length[size_t(last)], b.num_steps());
+    EXPECT_GE(b.num_steps(), share);
+    steps += b.num_steps();
+    paths += b.num_paths();
+  }
+  EXPECT_EQ(rollout.num_steps, steps);
+  EXPECT_EQ(rollout.num_paths, paths);
+}
+
+// A copy's episodes are a function of the seed, the iteration and its index alone: the same with 1 or
+// 3 threads, among 2 copies or 4 (with the same share of the batch), and held by rank 1 of 2 ranks.
+TEST(RolloutCollectorTest, ACopysEpisodesDependOnItsIndexAlone) {
+  const nn::Policy policy = MakePolicy(6);
+  auto collect = [&](int copies, int threads, Comm* comm) {
+    nn::ObsFilter filter(4);
+    Rollout rollout;
+    CopySum split(comm != nullptr ? comm : &SerialComm(), copies, threads);
+    RolloutCollector collector(CartPoleFactory(), &split, /*seed=*/9);
+    collector.Collect(policy, &filter, /*filter_update=*/true, /*min_steps=*/40 * copies, /*iteration=*/3,
+                      /*deterministic=*/false, &rollout);
+    return rollout;
+  };
+  auto expect_same = [](const Batch& a, const Batch& b) {
+    EXPECT_EQ(a.raw_obs, b.raw_obs);
+    EXPECT_EQ(a.actions, b.actions);
+    EXPECT_EQ(a.dist, b.dist);
+    EXPECT_EQ(a.rewards, b.rewards);
+    EXPECT_EQ(a.path_length, b.path_length);
+  };
+  const Rollout four = collect(4, 1, nullptr);
+  const Rollout threaded = collect(4, 3, nullptr);
+  for (int c = 0; c < 4; ++c) expect_same(four.copies[size_t(c)], threaded.copies[size_t(c)]);
+  const Rollout two = collect(2, 1, nullptr);
+  for (int c = 0; c < 2; ++c) expect_same(two.copies[size_t(c)], four.copies[size_t(c)]);
+  EXPECT_NE(four.copies[0].raw_obs, four.copies[1].raw_obs);
+  testing::RunOnThreadRanks(2, [&](Comm& comm) {
+    const Rollout mine = collect(4, 1, &comm);
+    ASSERT_EQ(mine.copies.size(), 2u);
+    for (int c = 0; c < 2; ++c) expect_same(mine.copies[size_t(c)], four.copies[size_t(mine.first_copy + c)]);
+    // the batch's totals on every rank
+    EXPECT_EQ(mine.num_steps, four.num_steps);
+    EXPECT_EQ(mine.num_paths, four.num_paths);
+    EXPECT_EQ(mine.return_mean, four.return_mean);
+    EXPECT_EQ(mine.return_std, four.return_std);
+    EXPECT_EQ(mine.return_min, four.return_min);
+    EXPECT_EQ(mine.return_max, four.return_max);
+  });
 }
 
 TEST(RolloutCollectorTest, DeterministicModeActsWithTheModeAndSameSeedsRepeat) {

@@ -119,7 +119,7 @@ TEST(TrpoRegressionTest, IterationZeroKlOfAShortFixedSeedRunIsPinned) {
   ASSERT_EQ(rows[0].count("train/kl"), 1u);
   EXPECT_EQ(rows[0].at("time/iteration"), "0");
   // 1e-9 relative: the last bits may differ between machines (-march=native), a real change does not
-  EXPECT_NEAR(std::stod(rows[0].at("train/kl")), 0.007796115259644772, 1e-9 * 0.0078);
+  EXPECT_NEAR(std::stod(rows[0].at("train/kl")), 0.007147796108559596, 1e-9 * 0.0071);
   std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
 

@@ -1,48 +1,70 @@
-// Sums over the env copies of one batch that give the same rounding for every number of ranks: each
-// rank computes a partial result per copy it steps, every rank gathers all of them and adds them up
-// in copy order 0, 1, ..., N-1 (not a tree whose shape depends on the ranks). With one rank the
-// gather is skipped; with one copy the sum is that copy's partial, bit for bit.
+// The env copies of one batch, as the ranks and threads of a run hold them, and the sums over them.
 //
 // The copies are split over the ranks in contiguous blocks (BlockBegin): rank r holds copies
-// [first(), first() + count()).
+// [first(), first() + count()). Within a rank, ForEach runs a task per copy on the run's threads;
+// each task writes that copy's results only, so nothing depends on the number of threads.
+//
+// A sum over the copies gives the same bits for every number of ranks and threads: each copy's
+// partial result is added in copy order 0, 1, ..., N-1, left to right, as one process adding them
+// all would. Over ranks the running sum is passed along the chain of ranks: rank r receives the sum
+// of copies [0, first()) from rank r-1, adds its own copies in order and passes it on; the last rank
+// broadcasts the total. A sum therefore sends m doubles per rank, whatever the number of copies and
+// the batch. With one copy the sum is that copy's partial, bit for bit. Fold is the same chain for
+// other ways of combining per-copy results (the observation filter's statistics, minima and maxima).
 #ifndef THOR_ALGOS_COPY_SUM_H_
 #define THOR_ALGOS_COPY_SUM_H_
 
-#include <vector>
+#include <cstdint>
+#include <functional>
+#include <memory>
 
 #include "thor/core/comm.h"
+#include "thor/core/thread_pool.h"
 #include "thor/core/types.h"
 
 namespace thor::algos {
 
 class CopySum {
  public:
-  // `comm` must outlive this; throws thor::Error when there are fewer copies than ranks.
-  CopySum(Comm* comm, int num_copies);
+  // `comm` must outlive this; ForEach runs on num_threads threads (at most one per copy of this rank,
+  // the caller's among them). Throws thor::Error when there are fewer copies than ranks.
+  CopySum(Comm* comm, int num_copies, int num_threads = 1);
 
   Comm& comm() const { return *comm_; }
   int num_copies() const { return num_copies_; }
   int first() const { return first_; }  // the first copy this rank holds
   int count() const { return count_; }  // how many it holds
   int FirstOf(int rank) const;          // the first copy of `rank`
+  int num_threads() const { return pool_->num_threads(); }
+
+  // Runs task(c) for every copy c in [0, count()) of this rank (local index: batch-wide first() + c),
+  // over the threads; returns when all are done.
+  void ForEach(const std::function<void(int c)>& task);
 
   // out (m) = the sum over all copies of the columns of `partials` (m x count(): column c is copy
-  // first() + c's), added in copy order on every rank.
+  // first() + c's), added in copy order, on every rank.
   void Sum(const Eigen::Ref<const Mat>& partials, Eigen::Ref<Vec> out);
   // The same for one value per copy.
   double Sum(const Eigen::Ref<const Vec>& partials);
-  // every copy's column of `partials` (m x count()) on every rank: m x num_copies()
-  const Mat& Gather(const Eigen::Ref<const Mat>& partials);
-  // Seconds spent exchanging with the other ranks so far (0 on one rank).
+  // out = p_0, then out = add(out, p_c) for c = 1, ..., N-1 in copy order, on every rank: `add`
+  // combines the result so far with copy c's column (both m long) into its first argument.
+  using Combine = std::function<void(Eigen::Ref<Vec> so_far, const Eigen::Ref<const Vec>& next)>;
+  void Fold(const Eigen::Ref<const Mat>& partials, const Combine& add, Eigen::Ref<Vec> out);
+
+  // What this rank has exchanged so far: seconds inside the exchanges (0 on one rank, waiting for
+  // the other ranks included), the reductions (Sum and Fold calls over several ranks), and the
+  // doubles it sent in them.
   double comm_seconds() const { return comm_seconds_; }
+  int64_t reductions() const { return reductions_; }
+  int64_t doubles_sent() const { return doubles_sent_; }
 
  private:
   Comm* comm_;
+  std::unique_ptr<ThreadPool> pool_;
   int num_copies_, first_, count_;
-  std::vector<int> counts_;
-  Mat mine_, all_;
-  Vec one_;
+  Vec one_, scalar_;
   double comm_seconds_ = 0;
+  int64_t reductions_ = 0, doubles_sent_ = 0;
 };
 
 }  // namespace thor::algos

@@ -56,9 +56,12 @@ class Critic {
   // Features [obs; t / H] (obs_dim + 1 rows).
   void Features(const Eigen::Ref<const Mat>& obs, const Eigen::Ref<const IVec>& time_steps, Mat* features) const;
   void Predict(const Eigen::Ref<const Mat>& features, Eigen::Ref<Vec> out);
+  // The same in the caller's workspace, safe to call from several threads at once.
+  void Predict(const Eigen::Ref<const Mat>& features, Eigen::Ref<Vec> out, nn::MlpWorkspace* ws) const;
   // Fits to `targets` (mixed with the current predictions `current`, which are Predict(features)) on
   // a batch held in pieces, one per env copy of this rank (features[c], targets[c], current[c]);
-  // `sum` adds the pieces' terms of the loss and its gradient over all ranks in copy order.
+  // `sum` runs the pieces' passes over its threads and adds their terms of the loss and its gradient
+  // over all ranks in copy order.
   CriticFitSummary Fit(const std::vector<Mat>& features, const std::vector<Vec>& targets,
                        const std::vector<Vec>& current, CopySum* sum);
   // The fit's objective: MSE to the (already mixed) target y plus l2 * |p|^2, at parameters p, which
@@ -76,8 +79,10 @@ class Critic {
   std::vector<nn::MlpWorkspace> ws_;  // one per piece, as LossGradient backpropagates LossValue's passes
   int horizon_ = 1;
   CriticOptions options_;
-  Mat grad_out_, partials_;
-  Vec squared_errors_, piece_;
+  std::vector<Mat> grad_out_;  // per piece
+  std::vector<Vec> piece_;     // per piece: its gradient, in a buffer of its own
+  Mat partials_;
+  Vec squared_errors_;
   // The loss at p, with the batch's size n given; leaves p set in the network and each piece's
   // activations in ws_.
   double LossValue(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,

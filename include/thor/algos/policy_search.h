@@ -12,11 +12,13 @@
 // the CLI, a sweep's child runs and the library hand the same struct (or its JSON file) to
 // RunPolicySearch. Defaults are the TRPO-GAE code base's (docs/method.md §12); every one is a config key.
 //
-// Data-parallel over ranks (a Comm of size N, e.g. `mpirun -np N thor train`): the num_envs copies are
-// split over the ranks, each rank rolls out and differentiates its copies' episodes, and every sum over
-// the batch (gradient, Fisher-vector products, surrogate, KL, entropy, critic loss and gradient,
-// advantage and explained-variance moments, episode statistics) is a per-copy sum added in copy order
-// (CopySum), so the run's progress.csv is the same for every N; only rank 0 writes the run directory.
+// Data-parallel over ranks (a Comm of size N, e.g. `mpirun -np N thor train`) and threads
+// (num_threads): the num_envs copies are split over the ranks, each rank rolls out and differentiates
+// its copies' episodes over its threads, and every sum over the batch (gradient, Fisher-vector
+// products, surrogate, KL, entropy, critic loss and gradient, advantage and explained-variance
+// moments, episode statistics, the filter's statistics) is a per-copy sum added in copy order
+// (CopySum), so the run's progress.csv is the same for every N and thread count; only rank 0 writes
+// the run directory.
 #ifndef THOR_ALGOS_POLICY_SEARCH_H_
 #define THOR_ALGOS_POLICY_SEARCH_H_
 
@@ -68,9 +70,10 @@ struct PolicySearchConfig {
   uint64_t seed = 0;                   // run seed
   int iterations = 200;                // policy updates
   int timesteps_per_batch = 5000;      // minimum steps per batch
-  int num_envs = 1;                    // env copies stepped together; 1 gives the serial batches of
-                                       // the TRPO-GAE code (more copies overshoot the batch by more)
-  int num_threads = 1;                 // threads stepping the copies (never changes the batch)
+  int num_envs = 1;                    // env copies, each running its share of the batch alone (more
+                                       // copies overshoot the batch by more: each finishes its episodes)
+  int num_threads = 1;                 // threads running every phase over the copies (never changes
+                                       // the numbers; at most num_envs are used)
   double discount = 0.995;             // gamma
   double gae_lambda = 0.97;            // lambda
   std::vector<int> policy_hidden{64, 64};  // policy MLP hidden sizes
@@ -201,6 +204,7 @@ struct IterationStats {
   double rollout_s = 0, advantage_s = 0, critic_s = 0, policy_s = 0;
   double env_s = 0;   // of rollout_s: stepping this rank's env copies
   double comm_s = 0;  // exchanges and reductions between ranks (inside the other phases)
+  int64_t reductions = 0, doubles_sent = 0;  // this rank's reductions over the ranks, and the doubles it sent
 
   // The progress.csv columns, namespaced (rollout/, train/, time/), in order.
   template <class Self, class Field>
@@ -280,8 +284,9 @@ class PolicySearch {
 
   const PolicySearchConfig& config() const;  // resolved
 
-  // The whole state between two iterations (policy, critic, observation filter, the action stream,
-  // env steps so far): restoring it into a search of the same config continues the run exactly.
+  // The whole state between two iterations (policy, critic, observation filter, env steps so far; the
+  // rollout's random streams derive from the seed and the iteration): restoring it into a search of
+  // the same config continues the run exactly.
   Json SaveState() const;
   // Throws thor::Error when `state` does not fit this search (another size or a corrupt entry).
   void RestoreState(const Json& state);

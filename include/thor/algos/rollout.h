@@ -1,20 +1,20 @@
-// Rollouts over the vectorised runner (docs/method.md §2): whole episodes with the current stochastic
-// policy until the batch holds at least `min_steps` steps. A copy starts a new episode only while the
-// steps recorded so far are below `min_steps`; episodes in progress are always finished, so the batch
-// holds whole episodes only (no truncation by the batch size). The policy acts on all N copies with
-// one batched forward pass per step. Each step keeps its raw observation (for the oracle), its filtered
-// observation, action, the old policy's distribution, reward and time index t.
+// Rollouts (docs/method.md §2): whole episodes of the current stochastic policy from N env copies
+// until the batch holds at least `min_steps` steps, every copy running alone. Copy i has a step budget
+// of its own, its share of min_steps (min_steps split into N nearly equal parts, at least 1): it starts
+// a new episode only while its own steps are below its budget, and finishes every episode it starts,
+// so the batch holds whole episodes only (no truncation by the batch size). Each step keeps its raw
+// observation (for the oracle), its filtered observation, action, the old policy's distribution,
+// reward and time index t.
 //
-// The batch depends on the seed and the number of copies only, never on the thread count or the
-// number of ranks: copies are stepped in lock step, the filter takes the observations in copy order,
-// actions are drawn in copy order from one stream and episodes are ordered by (end step, copy).
-//
-// Over several ranks (a Comm of size > 1) each rank steps a contiguous block of the copies (CopySum's
-// split) and runs the policy on those only; after every step the ranks exchange their copies' new
-// observations and ends, so that every rank updates the filter, draws the action stream (skipping
-// the other ranks' draws by drawing them too) and applies the batch's stopping rule exactly as one
-// rank stepping all copies would. The policy acts on one copy's column at a time, so that an
-// action never depends on which other copies share its forward pass.
+// A copy's episodes are a function of the seed, the iteration, the copy's batch-wide index, and the
+// policy and observation filter as they were when Collect began: copy i resets from
+// DeriveSeed(DeriveSeed(DeriveSeed(seed, "reset"), iteration), i) (later episodes continue its own
+// reset stream), draws its actions from its own stream DeriveSeed(DeriveSeed(DeriveSeed(seed,
+// "actions"), iteration), i), and acts on observations filtered with the filter as it stood at the
+// start. The filter learns from the rollout only after it: each copy's observations form statistics of
+// their own, merged into the filter in copy order (CopySum::Fold). So a copy's episodes do not depend
+// on which other copies exist, on the thread that ran it or on the rank that holds it; threads and
+// ranks run their copies to the end alone and exchange only the rollout's few totals.
 #ifndef THOR_ALGOS_ROLLOUT_H_
 #define THOR_ALGOS_ROLLOUT_H_
 
@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "thor/core/comm.h"
+#include "thor/algos/copy_sum.h"
 #include "thor/core/rng.h"
 #include "thor/core/types.h"
 #include "thor/envs/vector_env.h"
@@ -49,48 +49,42 @@ struct Batch {
   int num_paths() const { return static_cast<int>(path_start.size()); }
 };
 
-// One Collect's batch as the ranks hold it: per env copy that this rank steps, that copy's episodes
-// (a Batch each, in the order they ended), and what every rank knows of the whole batch.
+// One Collect's batch as the ranks hold it: per env copy that this rank runs, that copy's episodes
+// (a Batch each, in the order it ran them), and the totals of the whole batch that every rank knows.
 struct Rollout {
-  int num_copies = 0;          // env copies of the whole batch (all ranks)
-  int first_copy = 0;          // batch-wide index of copies[0]
-  std::vector<Batch> copies;   // this rank's copies, in copy order
-  Index num_steps = 0;         // steps of the whole batch
-  std::vector<int> episode_copy;  // the copy of every episode of the batch, in order of completion
-                                  // (end step, copy): copy c's k-th entry is its k-th path
-  Vec episode_returns;         // every episode's undiscounted task reward, in the same order
-
-  int num_paths() const { return static_cast<int>(episode_copy.size()); }
+  int num_copies = 0;         // env copies of the whole batch (all ranks)
+  int first_copy = 0;         // batch-wide index of copies[0]
+  std::vector<Batch> copies;  // this rank's copies, in copy order
+  Index num_steps = 0;        // steps of the whole batch
+  int num_paths = 0;          // episodes of the whole batch
+  // the episodes' undiscounted task rewards over the whole batch: mean, population std, extremes
+  double return_mean = 0, return_std = 0, return_min = 0, return_max = 0;
 };
 
 class RolloutCollector {
  public:
-  // N = num_envs copies made by `factory`; actions are drawn from DeriveSeed(seed, "actions"), each
-  // iteration resets the copies from DeriveSeed(seed, "reset") and the iteration number.
-  // `comm` (null: one rank) splits the copies over ranks and must outlive the collector; throws
-  // thor::Error when there are fewer copies than ranks.
-  RolloutCollector(const envs::VectorEnv::Factory& factory, int num_envs, int num_threads, uint64_t seed,
-                   Comm* comm = nullptr);
+  // The run's copies: this rank's share of `copies` (which must outlive the collector), made by
+  // `factory` and run over its threads.
+  RolloutCollector(const envs::VectorEnv::Factory& factory, CopySum* copies, uint64_t seed);
+  // num_envs copies on one rank, over num_threads threads of the collector's own.
+  RolloutCollector(const envs::VectorEnv::Factory& factory, int num_envs, int num_threads, uint64_t seed);
   ~RolloutCollector();
 
   int obs_dim() const;
   int horizon() const;  // time limit H of the copies
-  // Columns the policy's forward pass ran on in the last Collect (this rank's copies per step, idle
-  // copies included).
+  // Columns the policy's forward pass ran on in the last Collect (this rank's steps: one per step).
   Index last_forward_columns() const;
-  // Seconds of the last Collect spent stepping this rank's copies, and exchanging with other ranks.
+  // Seconds of the last Collect spent stepping this rank's copies, summed over the copies (on several
+  // threads more than the wall time it took), and exchanging with other ranks.
   double last_env_seconds() const;
   double last_comm_seconds() const;
-  // The action stream's state (the only state that carries over between Collects: every Collect
-  // resets the copies from the seed and the iteration), for resuming a run.
-  std::string SaveRngState() const;
-  void RestoreRngState(const std::string& state);
 
-  // Fills `rollout`. If `filter_update`, every observation acted on is added to `filter` first (in
-  // copy order, at each step). `deterministic` acts with the policy's mode instead of sampling.
+  // Fills `rollout`. If `filter_update`, every observation acted on is added to `filter` after the
+  // rollout (each copy's in its order, the copies in copy order). `deterministic` acts with the
+  // policy's mode instead of sampling.
   void Collect(const nn::Policy& policy, nn::ObsFilter* filter, bool filter_update, Index min_steps,
                uint64_t iteration, bool deterministic, Rollout* rollout);
-  // The same on one rank, as one Batch: the episodes of every copy in order of completion.
+  // The same on one rank, as one Batch: the episodes of copy 0, then copy 1's, and so on.
   void Collect(const nn::Policy& policy, nn::ObsFilter* filter, bool filter_update, Index min_steps,
                uint64_t iteration, bool deterministic, Batch* batch);
 

@@ -4,9 +4,10 @@
 // damping), scaled to the KL bound (full step s / sqrt(s'Fs / (2 max_kl))), then the backtracking line
 // search on L; the old parameters are kept when no fraction is accepted.
 //
-// The batch may be held in pieces, one per env copy (over ranks: this rank's copies): every mean over
-// the batch (L, g, the Fisher-vector products, the KL and entropy) is a sum of per-copy terms that
-// CopySum adds in copy order, so the step is the same for every number of ranks.
+// The batch may be held in pieces, one per env copy (over ranks: this rank's copies): every pass over
+// the batch runs piece by piece over CopySum's threads, and every mean over the batch (L, g, the
+// Fisher-vector products, the KL and entropy) is a sum of per-copy terms that CopySum adds in copy
+// order, so the step is the same for every number of ranks and threads.
 #ifndef THOR_ALGOS_TRPO_H_
 #define THOR_ALGOS_TRPO_H_
 
@@ -63,8 +64,9 @@ class TrpoUpdater {
   std::vector<Vec> logp_old_, logp_, weights_, scratch_;
   nn::CgWorkspace cg_ws_;
   nn::Policy trial_;
-  Mat partials_;  // per-piece terms of a sum in parameter space
-  Vec piece_, piece_sums_, g_, stepdir_, fstep_, theta_, theta_new_;
+  Mat partials_;              // per-piece terms of a sum in parameter space
+  std::vector<Vec> pieces_;  // per piece: its term, in a buffer of its own
+  Vec piece_sums_, g_, stepdir_, fstep_, theta_, theta_new_;
 };
 
 }  // namespace thor::algos

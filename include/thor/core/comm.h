@@ -25,6 +25,12 @@ class Comm {
   virtual void AllGather(const double* mine, const std::vector<int>& counts, double* all) = 0;
   // Rank 0's `text` on every rank.
   virtual void Broadcast(std::string* text) = 0;
+  // Rank `root`'s `n` doubles at `data` on every rank.
+  virtual void Broadcast(double* data, int n, int root) = 0;
+  // A chain from rank to rank (a running sum passed on): `n` doubles to rank `dest`, which takes them
+  // with ReceiveDoubles(this rank, ...); kept apart from the dispatcher's messages below.
+  virtual void SendDoubles(int dest, const double* data, int n) = 0;
+  virtual void ReceiveDoubles(int source, double* data, int n) = 0;
   virtual void Barrier() = 0;
   // Point to point, for a dispatcher: sends `message` to rank `dest`; Receive takes the next message
   // from any rank (blocking when `wait`, else returning false when none has arrived).

@@ -27,6 +27,9 @@ class ObsFilter {
 
   // Adds every column of `x` (dim x n) to the statistics, in column order.
   void Update(const Eigen::Ref<const Mat>& x);
+  // Adds another filter's statistics to these, as if its observations had been added after this
+  // one's (Chan et al.'s pairwise update: the same bits whichever thread or rank computed either).
+  void Merge(const ObsFilter& other);
   // Writes the filtered x to out (dim x n), with the current statistics.
   void Apply(const Eigen::Ref<const Mat>& x, Eigen::Ref<Mat> out) const;
 
