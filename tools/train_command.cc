@@ -93,10 +93,10 @@ void RunTrain(const TrainArgs& a) {
     if (a.profile && lead)
       std::fprintf(stderr,
                    "profile: iteration %d, %d rank(s), %lld steps: rollout %.4f s (env stepping %.4f s), advantages "
-                   "%.4f s, critic %.4f s, policy %.4f s, of which exchanges and reductions %.4f s (%lld reductions, "
-                   "%lld doubles sent)\n",
+                   "%.4f s, critic %.4f s, policy %.4f s, of which per-copy work over the threads %.4f s, exchanges and "
+                   "reductions %.4f s (%lld reductions, %lld doubles sent)\n",
                    s.iteration, comm.size(), static_cast<long long>(s.steps), s.rollout_s, s.env_s, s.advantage_s,
-                   s.critic_s, s.policy_s, s.comm_s, static_cast<long long>(s.reductions),
+                   s.critic_s, s.policy_s, s.per_copy_s, s.comm_s, static_cast<long long>(s.reductions),
                    static_cast<long long>(s.doubles_sent));
   };
   options.on_resume = [&](int iteration) {

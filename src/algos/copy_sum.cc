@@ -21,7 +21,9 @@ CopySum::CopySum(Comm* comm, int num_copies, int num_threads) : comm_(comm), num
 int CopySum::FirstOf(int rank) const { return BlockBegin(num_copies_, comm_->size(), rank); }
 
 void CopySum::ForEach(const std::function<void(int c)>& task) {
+  const auto t0 = std::chrono::steady_clock::now();
   pool_->Run(count_, task);
+  for_each_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void CopySum::Fold(const Eigen::Ref<const Mat>& partials, const Combine& add, Eigen::Ref<Vec> out) {

@@ -354,6 +354,7 @@ class PolicySearchImpl {
     stats.iteration = it;
     const double comm_before = sum->comm_seconds();
     const int64_t reductions_before = sum->reductions(), sent_before = sum->doubles_sent();
+    const double per_copy_before = sum->for_each_seconds();
     const Clock::time_point t0 = Clock::now();
     Collect(it, &rollout_);
     stats.rollout_s = Seconds(t0, Clock::now());
@@ -370,6 +371,7 @@ class PolicySearchImpl {
     stats.policy_columns = collector->last_forward_columns();
     Update(rollout_, &stats);
     stats.comm_s = sum->comm_seconds() - comm_before;
+    stats.per_copy_s = sum->for_each_seconds() - per_copy_before;
     stats.reductions = sum->reductions() - reductions_before;
     stats.doubles_sent = sum->doubles_sent() - sent_before;
     return stats;

@@ -51,6 +51,8 @@ class CopySum {
   using Combine = std::function<void(Eigen::Ref<Vec> so_far, const Eigen::Ref<const Vec>& next)>;
   void Fold(const Eigen::Ref<const Mat>& partials, const Combine& add, Eigen::Ref<Vec> out);
 
+  // Seconds spent inside ForEach so far (the per-copy work, over the threads).
+  double for_each_seconds() const { return for_each_seconds_; }
   // What this rank has exchanged so far: seconds inside the exchanges (0 on one rank, waiting for
   // the other ranks included), the reductions (Sum and Fold calls over several ranks), and the
   // doubles it sent in them.
@@ -62,8 +64,8 @@ class CopySum {
   Comm* comm_;
   std::unique_ptr<ThreadPool> pool_;
   int num_copies_, first_, count_;
-  Vec one_, scalar_;
-  double comm_seconds_ = 0;
+  Vec one_;
+  double comm_seconds_ = 0, for_each_seconds_ = 0;
   int64_t reductions_ = 0, doubles_sent_ = 0;
 };
 
