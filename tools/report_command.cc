@@ -1,4 +1,4 @@
-// `thor plot`, `thor report`, `thor claims`, `thor experts`, `thor compare-forms`, `thor compare-sweeps`,
+// `thor plot`, `thor report`, `thor claims`, `thor experts`, `thor compare-forms`, `thor compare-sweeps`, `thor grid`,
 // `thor status`: the figures, reports, claims and checks made from what experiments wrote (include/thor/report/).
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +14,7 @@
 #include "thor/report/expert_check.h"
 #include "thor/report/form_decision.h"
 #include "thor/report/plot.h"
+#include "thor/report/setting_grid.h"
 #include "thor/report/sweep_comparison.h"
 #include "thor/report/sweep_status.h"
 
@@ -48,6 +49,17 @@ void RunCompareSweeps(const std::vector<std::string>& dirs, double alpha, const 
   std::printf("%s", report::SweepComparisonMarkdown(c).c_str());
   if (out.empty()) return;
   const std::string stem = report::WriteSweepComparison(c, out);
+  std::printf("\nwrote %s.md and %s.json\n", stem.c_str(), stem.c_str());
+}
+
+// `thor grid DIR...`: each configuration's best cell of a grid of settings, by its area under the curve.
+void RunGrid(const std::vector<std::string>& dirs, const std::string& out) {
+  std::vector<report::SweepSide> cells;
+  for (const std::string& d : dirs) cells.push_back(report::LoadSweepSide(d));
+  const report::SettingGrid grid = report::BuildSettingGrid(cells);
+  std::printf("%s", report::SettingGridMarkdown(grid).c_str());
+  if (out.empty()) return;
+  const std::string stem = report::WriteSettingGrid(grid, out);
   std::printf("\nwrote %s.md and %s.json\n", stem.c_str(), stem.c_str());
 }
 
@@ -114,6 +126,17 @@ void AddReportCommands(CLI::App& app) {
   compare->callback([compare_dirs, compare_alpha, compare_out] {
     RunCompareSweeps(*compare_dirs, *compare_alpha, *compare_out);
   });
+
+  auto grid_dirs = std::make_shared<std::vector<std::string>>();
+  auto grid_out = std::make_shared<std::string>();
+  CLI::App* grid = app.add_subcommand(
+      "grid", "Each configuration's best cell of a grid of settings (one sweep per cell, the same seeds), by its "
+              "mean area under the curve, never a cell where all its runs are frozen");
+  grid->add_option("dirs", *grid_dirs, "two or more sweep directories or `thor reproduce` output directories")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  grid->add_option("--out", *grid_out, "also write the table to OUT.md and OUT.json");
+  grid->callback([grid_dirs, grid_out] { RunGrid(*grid_dirs, *grid_out); });
 
   auto status_dirs = std::make_shared<std::vector<std::string>>();
   auto status_json = std::make_shared<bool>(false);

@@ -5,6 +5,7 @@ target_sources(thor PRIVATE
   form_decision.cc
   oracle_check_section.cc
   plot.cc
+  setting_grid.cc
   sweep_comparison.cc
   sweep_status.cc
 )

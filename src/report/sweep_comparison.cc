@@ -32,8 +32,26 @@ std::string OracleContent(const std::string& path) {
   return j.dump();
 }
 
-// The settings of paired runs that differ, each key once with its first differing values. The
-// oracle is a path, different in every output directory, so its file contents are compared instead.
+std::string Number(double v, int digits) { return std::isfinite(v) ? FormatFixed(v, digits) : std::string("–"); }
+
+std::string P(double p) {
+  if (!std::isfinite(p)) return "–";
+  return p < 0.001 ? std::string("< 0.001") : FormatFixed(p, 3);
+}
+
+std::string Interval(const PairedTTest& t) {
+  return Str(Number(t.mean_difference, 2), " [", Number(t.ci_low, 2), ", ", Number(t.ci_high, 2), "]");
+}
+
+Json TestJson(const PairedTTest& t, double p_holm) {
+  return {{"seeds", t.n},        {"mean_difference", NumberOrNull(t.mean_difference)},
+          {"se", NumberOrNull(t.se)}, {"t", NumberOrNull(t.t)},
+          {"p", NumberOrNull(t.p)},  {"p_holm", NumberOrNull(p_holm)},
+          {"ci95", {NumberOrNull(t.ci_low), NumberOrNull(t.ci_high)}}};
+}
+
+}  // namespace
+
 std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<const exp::RunSpec*, const exp::RunSpec*>>& pairs) {
   std::vector<SettingDifference> out;
   std::set<std::string> seen;
@@ -55,26 +73,6 @@ std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<con
   }
   return out;
 }
-
-std::string Number(double v, int digits) { return std::isfinite(v) ? FormatFixed(v, digits) : std::string("–"); }
-
-std::string P(double p) {
-  if (!std::isfinite(p)) return "–";
-  return p < 0.001 ? std::string("< 0.001") : FormatFixed(p, 3);
-}
-
-std::string Interval(const PairedTTest& t) {
-  return Str(Number(t.mean_difference, 2), " [", Number(t.ci_low, 2), ", ", Number(t.ci_high, 2), "]");
-}
-
-Json TestJson(const PairedTTest& t, double p_holm) {
-  return {{"seeds", t.n},        {"mean_difference", NumberOrNull(t.mean_difference)},
-          {"se", NumberOrNull(t.se)}, {"t", NumberOrNull(t.t)},
-          {"p", NumberOrNull(t.p)},  {"p_holm", NumberOrNull(p_holm)},
-          {"ci95", {NumberOrNull(t.ci_low), NumberOrNull(t.ci_high)}}};
-}
-
-}  // namespace
 
 SweepSide LoadSweepSide(const std::string& dir) {
   SweepSide s;

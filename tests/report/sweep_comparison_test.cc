@@ -1,4 +1,5 @@
 #include "thor/report/sweep_comparison.h"
+#include "thor/report/setting_grid.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,6 +23,7 @@ struct RunValues {
   int seed;
   double reward;      // on every iteration, so that final = area = reward
   double wall_s;
+  double kl = NAN;    // train/kl on every iteration (no such column when NaN)
 };
 
 // A sweep on disk: CartPole-v1, H = 20, float64 unless `precision` says otherwise, THOR runs with an
@@ -35,8 +37,9 @@ std::string MakeSide(const std::vector<RunValues>& runs, const std::string& prec
     const bool thor = r.label != "trpo";
     const std::string run_dir = Str(dir, "/runs/", r.label, "_s", r.seed);
     MakeDirs(run_dir);
-    std::string csv = "iteration,env_steps,ep_reward_mean\n";
-    for (int i = 0; i < 4; ++i) csv += Str(i, ",", 10 * (i + 1), ",", r.reward, "\n");
+    const bool kl = std::isfinite(r.kl);
+    std::string csv = Str("iteration,env_steps,ep_reward_mean", kl ? ",train/kl" : "", "\n");
+    for (int i = 0; i < 4; ++i) csv += Str(i, ",", 10 * (i + 1), ",", r.reward, kl ? Str(",", r.kl) : "", "\n");
     WriteFileAtomic(run_dir + "/progress.csv", csv);
     WriteFileAtomic(run_dir + "/summary.json", Json{{"status", "complete"}, {"wall_s", r.wall_s}}.dump());
     Json config = {{"env", env}, {"horizon", 20}, {"seed", r.seed}, {"precision", precision},
@@ -176,6 +179,76 @@ TEST(SweepComparisonTest, CommandWritesTheTableAndFailsClearly) {
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_THAT(missing.err, HasSubstr("/nonexistent/dir"));
   EXPECT_THAT(r.out, Not(HasSubstr("nan")));
+}
+
+std::vector<RunValues> GridRuns(const std::vector<double>& thor, double trpo, double trpo_kl) {
+  std::vector<RunValues> out = Runs(thor, {}, 10);
+  for (int s = 0; s < 3; ++s) out.push_back({"trpo", s, trpo, 10, trpo_kl});
+  return out;
+}
+
+TEST(SettingGridTest, EachConfigurationGetsItsBestCellThatIsNotFrozen) {
+  // THOR's areas: A 1, 2, 3 (mean 2, SE 1/sqrt(3)), B 4, 5, 6 (5), C 5, 6, 7 (6): C, with B within
+  // 2 SE of the difference (6 - 5 = 1 <= 2 sqrt(2/3) = 1.63). TRPO-GAE: A frozen at 0, B 1, C frozen
+  // at 9: B, although C's area is larger, and no runner-up.
+  const std::string a = MakeSide(GridRuns({1, 2, 3}, 0, 1e-17));
+  const std::string b = MakeSide(GridRuns({4, 5, 6}, 1, 0.01), "float32");
+  const std::string c = MakeSide(GridRuns({5, 6, 7}, 9, 0), "float64", "{\"other\": 2}");
+  const SettingGrid g = BuildSettingGrid({LoadSweepSide(a), LoadSweepSide(b), LoadSweepSide(c)});
+  EXPECT_EQ(g.env, "CartPole-v1");
+  EXPECT_EQ(g.seeds, (std::vector<int>{0, 1, 2}));
+  ASSERT_EQ(g.keys, (std::vector<std::string>{"precision", "oracle"}));
+  EXPECT_EQ(g.values[1][0], "\"float32\"");
+  EXPECT_EQ(g.values[2][0], "\"float64\"");
+  ASSERT_EQ(g.rows.size(), 2u);
+  const GridRow& thor = g.rows[0];
+  EXPECT_DOUBLE_EQ(thor.cells[0].auc_mean, 2.0);
+  EXPECT_NEAR(thor.cells[0].auc_se, 1 / std::sqrt(3.0), 1e-12);
+  EXPECT_EQ(thor.chosen, 2);
+  EXPECT_EQ(thor.runner_up, 1);
+  EXPECT_TRUE(thor.within_noise);
+  const GridRow& trpo = g.rows[1];
+  EXPECT_EQ(trpo.cells[0].frozen, 3);
+  EXPECT_FALSE(trpo.cells[0].eligible());
+  EXPECT_EQ(trpo.cells[2].frozen, 3);  // a KL of exactly 0 is frozen too
+  EXPECT_EQ(trpo.chosen, 1);
+  EXPECT_EQ(trpo.runner_up, -1);
+  const std::string md = SettingGridMarkdown(g);
+  EXPECT_THAT(md, HasSubstr("*frozen 3/3*"));
+  EXPECT_THAT(md, HasSubstr("| C (B within 2 SE) |"));
+  EXPECT_THAT(md, HasSubstr("**6.000 ± 0.577**"));
+  const Json j = SettingGridToJson(g);
+  EXPECT_EQ(j["rows"][1]["chosen"].get<std::string>(), g.dirs[1]);
+  EXPECT_EQ(j["rows"][1]["chosen_settings"]["precision"].get<std::string>(), "float32");
+
+  // every cell frozen: nothing is chosen
+  const SettingGrid frozen = BuildSettingGrid({LoadSweepSide(a), LoadSweepSide(c)});
+  EXPECT_EQ(frozen.rows[1].chosen, -1);
+  EXPECT_THAT(SettingGridMarkdown(frozen), HasSubstr("none: frozen in every cell"));
+  // beyond noise: A (2) against B (5), 3 > 1.63
+  const SettingGrid ab = BuildSettingGrid({LoadSweepSide(a), LoadSweepSide(b)});
+  EXPECT_EQ(ab.rows[0].chosen, 1);
+  EXPECT_FALSE(ab.rows[0].within_noise);
+}
+
+TEST(SettingGridTest, RefusesWhatIsNotAGridAndTheCommandWritesIt) {
+  const std::string a = MakeSide(GridRuns({1, 2, 3}, 0, 1e-17));
+  const std::string b = MakeSide(GridRuns({4, 5, 6}, 1, 0.01), "float32");
+  EXPECT_THROW(BuildSettingGrid({LoadSweepSide(a)}), Error);
+  try {
+    BuildSettingGrid({LoadSweepSide(a), LoadSweepSide(MakeSide(GridRuns({1, 2, 3}, 0, 0.1), "float64", "{}", "Acrobot-v1"))});
+    ADD_FAILURE() << "a grid over two tasks was accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("is not the task of"));
+  }
+  const std::string out = testing::MakeTempDir("thor_grid_out_") + "/grid";
+  const testing::CliResult r = testing::RunCli(Str("grid ", a, " ", b, " --out ", out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| TRPO-GAE |"));
+  EXPECT_EQ(ReadJsonFile(out + ".json")["rows"][0]["chosen"].get<std::string>(), b);
+  const testing::CliResult one = testing::RunCli(Str("grid ", a));
+  EXPECT_NE(one.exit_code, 0);
+  EXPECT_THAT(one.err, HasSubstr("at least 2 sweeps"));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #define THOR_REPORT_SWEEP_COMPARISON_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "thor/core/json_config.h"
@@ -52,6 +53,12 @@ struct SweepComparison {
   double a_median_wall_s = 0, b_median_wall_s = 0;
   std::string verdict;  // one sentence with the numbers
 };
+
+// The resolved settings in which each pair's two runs (A, B) differ, each key once with its first
+// differing values; the oracles by their files' contents (their paths differ in every output
+// directory), "oracle" when they compute different values.
+std::vector<SettingDifference> DifferingSettings(
+    const std::vector<std::pair<const exp::RunSpec*, const exp::RunSpec*>>& pairs);
 
 // Throws when the sweeps are of different tasks or horizons, or share no configuration with two or
 // more seeds finished in both.

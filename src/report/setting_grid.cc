@@ -1,0 +1,201 @@
+#include "thor/report/setting_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "thor/core/error.h"
+#include "thor/core/file_io.h"
+#include "thor/core/format.h"
+#include "thor/core/stats.h"
+
+namespace thor::report {
+namespace {
+
+const GroupSummary* FindGroup(const SweepSide& side, const std::string& label) {
+  for (const GroupSummary& g : side.groups)
+    if (g.label == label) return &g;
+  return nullptr;
+}
+
+const exp::RunSpec* FirstRun(const SweepSide& side, const std::string& label, int seed) {
+  for (const exp::RunSpec& r : side.plan)
+    if (r.label == label && (seed < 0 || r.seed == seed)) return &r;
+  return nullptr;
+}
+
+GridEntry EntryOf(const GroupSummary& g) {
+  GridEntry e;
+  e.runs = g.runs;
+  e.frozen = g.frozen;
+  e.largest_kl = g.largest_kl;
+  double std = 0;
+  MeanStd(g.aucs, &e.auc_mean, &std);
+  const double n = static_cast<double>(g.aucs.size());
+  e.auc_se = n > 1 ? std * std::sqrt(n / (n - 1)) / std::sqrt(n) : NAN;  // the sample std's SE
+  MeanStd(g.finals, &e.final_mean, &std);
+  return e;
+}
+
+std::string Number(double v, int digits) { return std::isfinite(v) ? FormatFixed(v, digits) : std::string("–"); }
+
+std::string Joined(const std::vector<std::string>& parts) {
+  std::string out;
+  for (const std::string& p : parts) out += (out.empty() ? "" : ", ") + p;
+  return out;
+}
+
+std::string Kl(double v) { return std::isfinite(v) ? FormatShort(v, 2) : std::string("–"); }
+
+}  // namespace
+
+SettingGrid BuildSettingGrid(const std::vector<SweepSide>& cells) {
+  if (cells.size() < 2) throw Error(Str("a setting grid needs at least 2 sweeps, got ", cells.size()));
+  for (const SweepSide& c : cells)
+    if (c.plan.empty()) throw Error(Str("'", c.dir, "' plans no runs"));
+  SettingGrid grid;
+  grid.env = cells[0].plan.front().config.env;
+  grid.horizon = cells[0].plan.front().config.horizon;
+  for (const SweepSide& c : cells) {
+    const algos::PolicySearchConfig& first = c.plan.front().config;
+    if (first.env != grid.env || first.horizon != grid.horizon)
+      throw Error(Str("'", c.dir, "' (", first.env, ", H = ", first.horizon, ") is not the task of '", cells[0].dir,
+                      "' (", grid.env, ", H = ", grid.horizon, ")"));
+    grid.dirs.push_back(c.dir);
+  }
+
+  std::set<int> seeds;
+  for (const GroupSummary& g0 : cells[0].groups) {
+    bool everywhere = true;
+    for (const SweepSide& c : cells) everywhere = everywhere && FindGroup(c, g0.label);
+    if (!everywhere) continue;
+    GridRow row;
+    row.label = g0.label;
+    row.legend = g0.legend;
+    for (const SweepSide& c : cells) {
+      const GroupSummary& g = *FindGroup(c, g0.label);
+      row.cells.push_back(EntryOf(g));
+      seeds.insert(g.seeds.begin(), g.seeds.end());
+    }
+    for (int i = 0; i < static_cast<int>(row.cells.size()); ++i) {
+      const GridEntry& e = row.cells[i];
+      if (!e.eligible()) continue;
+      if (row.chosen < 0 || e.auc_mean > row.cells[row.chosen].auc_mean) {
+        row.runner_up = row.chosen;
+        row.chosen = i;
+      } else if (row.runner_up < 0 || e.auc_mean > row.cells[row.runner_up].auc_mean) {
+        row.runner_up = i;
+      }
+    }
+    if (row.chosen >= 0 && row.runner_up >= 0) {
+      const GridEntry &a = row.cells[row.chosen], &b = row.cells[row.runner_up];
+      const double se = std::hypot(a.auc_se, b.auc_se);
+      row.within_noise = std::isfinite(se) && a.auc_mean - b.auc_mean <= 2 * se;
+    }
+    grid.rows.push_back(std::move(row));
+  }
+  if (grid.rows.empty()) throw Error(Str("the sweeps ", Joined(grid.dirs), " share no configuration"));
+  grid.seeds.assign(seeds.begin(), seeds.end());
+
+  // the settings in which some cell's runs differ from the first cell's, paired by configuration and seed
+  for (size_t c = 1; c < cells.size(); ++c) {
+    std::vector<std::pair<const exp::RunSpec*, const exp::RunSpec*>> pairs;
+    for (const exp::RunSpec& r : cells[0].plan)
+      if (const exp::RunSpec* other = FirstRun(cells[c], r.label, r.seed)) pairs.emplace_back(&r, other);
+    for (const SettingDifference& d : DifferingSettings(pairs))
+      if (std::find(grid.keys.begin(), grid.keys.end(), d.key) == grid.keys.end()) grid.keys.push_back(d.key);
+  }
+  for (const SweepSide& c : cells) {
+    // a THOR run names every key a baseline's does, and the oracle besides
+    const exp::RunSpec* run = FirstRun(c, grid.rows.back().label, -1);
+    for (const GridRow& r : grid.rows)
+      if (r.label != "trpo") run = FirstRun(c, r.label, -1);
+    const Json config = run->config.ToJson();
+    std::vector<std::string> values;
+    for (const std::string& key : grid.keys) values.push_back(config.contains(key) ? config[key].dump() : "–");
+    grid.values.push_back(std::move(values));
+  }
+  return grid;
+}
+
+std::string SettingGridMarkdown(const SettingGrid& g) {
+  std::ostringstream md;
+  std::vector<std::string> seeds;
+  for (int s : g.seeds) seeds.push_back(std::to_string(s));
+  md << "\n## Setting grid: `" << g.env << "`, H = " << g.horizon << ", seeds " << Joined(seeds) << "\n\n"
+     << "The cells (the run settings in which they differ";
+  if (g.keys.empty()) md << ": none";
+  md << "):\n\n";
+  for (size_t c = 0; c < g.dirs.size(); ++c) {
+    md << "- **" << char('A' + c) << "** `" << g.dirs[c] << "`";
+    for (size_t k = 0; k < g.keys.size(); ++k) md << (k ? ", " : ": ") << "`" << g.keys[k] << "` " << g.values[c][k];
+    md << "\n";
+  }
+  md << "\nEach entry is the mean area under the curve (mean reward over all iterations) ± its standard error "
+        "over the seeds, then the final reward (mean of the last 10 iterations) and the largest KL step of any "
+        "run; *frozen n/m* marks runs whose policy never moved (every KL step below 1e-12). A configuration is "
+        "given the cell of its largest mean area among the cells where not all its runs are frozen.\n\n"
+     << "| configuration |";
+  for (size_t c = 0; c < g.dirs.size(); ++c) md << " " << char('A' + c) << " |";
+  md << " chosen |\n|---|";
+  for (size_t c = 0; c < g.dirs.size(); ++c) md << "---|";
+  md << "---|\n";
+  for (const GridRow& r : g.rows) {
+    md << "| " << r.legend << " |";
+    for (size_t c = 0; c < r.cells.size(); ++c) {
+      const GridEntry& e = r.cells[c];
+      md << " " << (static_cast<int>(c) == r.chosen ? "**" : "") << Number(e.auc_mean, 3) << " ± "
+         << Number(e.auc_se, 3) << (static_cast<int>(c) == r.chosen ? "**" : "") << " (final " << Number(e.final_mean, 3)
+         << ", KL ≤ " << Kl(e.largest_kl) << ")";
+      if (e.frozen > 0) md << " *frozen " << e.frozen << "/" << e.runs << "*";
+      md << " |";
+    }
+    if (r.chosen < 0) {
+      md << " none: frozen in every cell |\n";
+      continue;
+    }
+    md << " " << char('A' + r.chosen);
+    if (r.runner_up >= 0)
+      md << (r.within_noise ? Str(" (", char('A' + r.runner_up), " within 2 SE)") : Str(" (beyond 2 SE of ", char('A' + r.runner_up), ")"));
+    md << " |\n";
+  }
+  return md.str();
+}
+
+Json SettingGridToJson(const SettingGrid& g) {
+  Json cells = Json::array();
+  for (size_t c = 0; c < g.dirs.size(); ++c) {
+    Json settings = Json::object();
+    for (size_t k = 0; k < g.keys.size(); ++k)
+      settings[g.keys[k]] = Json::parse(g.values[c][k], nullptr, /*allow_exceptions=*/false);
+    cells.push_back({{"dir", g.dirs[c]}, {"settings", settings}});
+  }
+  Json rows = Json::array();
+  for (const GridRow& r : g.rows) {
+    Json entries = Json::array();
+    for (const GridEntry& e : r.cells)
+      entries.push_back({{"runs", e.runs},
+                         {"frozen", e.frozen},
+                         {"largest_kl", NumberOrNull(e.largest_kl)},
+                         {"auc_mean", NumberOrNull(e.auc_mean)},
+                         {"auc_se", NumberOrNull(e.auc_se)},
+                         {"final_mean", NumberOrNull(e.final_mean)}});
+    rows.push_back({{"label", r.label},
+                    {"configuration", r.legend},
+                    {"cells", entries},
+                    {"chosen", r.chosen < 0 ? Json(nullptr) : Json(g.dirs[r.chosen])},
+                    {"chosen_settings", r.chosen < 0 ? Json(nullptr) : cells[r.chosen]["settings"]},
+                    {"runner_up_within_2se", r.within_noise}});
+  }
+  return Json{{"env", g.env}, {"horizon", g.horizon}, {"seeds", g.seeds}, {"keys", g.keys}, {"cells", cells}, {"rows", rows}};
+}
+
+std::string WriteSettingGrid(const SettingGrid& grid, const std::string& out) {
+  const std::string stem = out.ends_with(".md") ? out.substr(0, out.size() - 3) : out;
+  WriteFileAtomic(stem + ".md", SettingGridMarkdown(grid));
+  WriteFileAtomic(stem + ".json", SettingGridToJson(grid).dump(2) + "\n");
+  return stem;
+}
+
+}  // namespace thor::report
