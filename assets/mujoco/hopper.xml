@@ -20,9 +20,15 @@
 <mujoco model="hopper">
   <compiler angle="degree" coordinate="local" inertiafromgeom="true"/>
   <option timestep="0.002" integrator="RK4"/>
-  <!-- MuJoCo's default stack, sized for 500 constraints, is 10 MB of every mjData; these models use at most a few
-       hundred numbers of it, and running out is MuJoCo's hard error, never a silent change of the dynamics -->
-  <size nstack="100000"/>
+  <!-- Sized from what the model can use: at most 14 contacts (the floor against each of the four capsules
+       and the three capsule pairs that are neither one body nor parent and child, two points each), up
+       to 4 rows each (the floor's condim 3, pyramidal cone) and 3 joint limits: 41 constraint rows.
+       MuJoCo's defaults (500 constraint rows, 100 contacts) make every mjData 3.2 MB,
+       almost all of it the 500 x 500 constraint matrix, which the oracle check's thousands of copies
+       hold at once. A full contact or constraint buffer would drop contacts silently, so MujocoEnv aborts
+       on MuJoCo's warning; a full stack is MuJoCo's hard error. tests/envs/mujoco/model_sizes_test.cc
+       fails when the rows, contacts or stack a model uses come within half of these sizes. -->
+  <size njmax="100" nconmax="32" nstack="2000"/>
   <default>
     <joint armature="1" damping="1" limited="true"/>
     <geom contype="1" conaffinity="1" condim="1" margin="0.001" solimp="0.8 0.8 0.01" solref="0.02 1"

@@ -8,9 +8,14 @@
     <numeric name="frame_skip" data="2"/>
   </custom>
   <option timestep="0.01" gravity="1e-5 0 -9.81" integrator="RK4"/>
-  <!-- MuJoCo's default stack, sized for 500 constraints, is 10 MB of every mjData; these models use at most a few
-       hundred numbers of it, and running out is MuJoCo's hard error, never a silent change of the dynamics -->
-  <size nstack="100000"/>
+  <!-- Sized from what the model can use: no contacts (contype 0 everywhere), one limited joint of at
+       most a row.
+       MuJoCo's defaults (500 constraint rows, 100 contacts) make every mjData 3.2 MB,
+       almost all of it the 500 x 500 constraint matrix, which the oracle check's thousands of copies
+       hold at once. A full contact or constraint buffer would drop contacts silently, so MujocoEnv aborts
+       on MuJoCo's warning; a full stack is MuJoCo's hard error. tests/envs/mujoco/model_sizes_test.cc
+       fails when the rows, contacts or stack a model uses come within half of these sizes. -->
+  <size njmax="16" nconmax="4" nstack="500"/>
   <default>
     <joint damping="0.05"/>
     <geom contype="0" friction="1 0.1 0.1" rgba="0.7 0.7 0 1"/>

@@ -5,9 +5,14 @@
 <mujoco model="swimmer">
   <compiler angle="degree" coordinate="local" inertiafromgeom="true"/>
   <option timestep="0.01" density="4000" viscosity="0.1" integrator="RK4"/>
-  <!-- MuJoCo's default stack, sized for 500 constraints, is 10 MB of every mjData; these models use at most a few
-       hundred numbers of it, and running out is MuJoCo's hard error, never a silent change of the dynamics -->
-  <size nstack="100000"/>
+  <!-- Sized from what the model can use: no contacts (contype = conaffinity = 0), two limited joints of
+       at most a row each.
+       MuJoCo's defaults (500 constraint rows, 100 contacts) make every mjData 3.2 MB,
+       almost all of it the 500 x 500 constraint matrix, which the oracle check's thousands of copies
+       hold at once. A full contact or constraint buffer would drop contacts silently, so MujocoEnv aborts
+       on MuJoCo's warning; a full stack is MuJoCo's hard error. tests/envs/mujoco/model_sizes_test.cc
+       fails when the rows, contacts or stack a model uses come within half of these sizes. -->
+  <size njmax="16" nconmax="4" nstack="1000"/>
   <default>
     <joint armature="0.1"/>
     <geom contype="0" conaffinity="0" condim="1" rgba="0.8 0.6 0.4 1"/>

@@ -144,6 +144,12 @@ void MujocoEnv::DoSimulation(const Eigen::Ref<const Vec>& action) {
   for (int i = 0; i < model_->nu; ++i) data_->ctrl[i] = action[i];
   for (int i = 0; i < frame_skip_; ++i) mj_step(model_.get(), data_);
   if (post_constraint_forces_) mj_rnePostConstraint(model_.get(), data_);
+  // MuJoCo drops the contacts or constraints that do not fit its buffers with a warning only: the
+  // dynamics would change without a word, so a model whose <size> is too small is a bug here
+  THOR_CHECK_MSG(data_->warning[mjWARN_CONTACTFULL].number == 0 && data_->warning[mjWARN_CNSTRFULL].number == 0,
+                 id() << ": MuJoCo's contact or constraint buffer is full (" << data_->ncon << " contacts of nconmax "
+                      << model_->nconmax << ", " << data_->nefc << " rows of njmax " << model_->njmax
+                      << "): raise <size> in its MJCF file");
 }
 
 void MujocoEnv::ResetUniform(Rng& rng, double scale) {
