@@ -1,8 +1,10 @@
 #include "thor/core/memory.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -88,6 +90,50 @@ std::string FormatBytes(double bytes) {
   char text[32];
   std::snprintf(text, sizeof(text), u == 0 ? "%.0f %s" : "%.1f %s", bytes, units[u]);
   return text;
+}
+
+double ResidentBytes() {
+  std::ifstream in("/proc/self/statm");
+  double size = 0, resident = 0;
+  if (!(in >> size >> resident)) return std::nan("");
+  return resident * double(::sysconf(_SC_PAGESIZE));
+}
+
+double PeakResidentBytes() {
+  const double peak = ReadProcKb("/proc/self/status", "VmHWM");
+  return peak == kUnknown ? std::nan("") : peak;
+}
+
+PeakResidentSampler::PeakResidentSampler(std::chrono::milliseconds period)
+    : period_(period), kernel_peak_at_start_(PeakResidentBytes()), peak_(ResidentBytes()) {
+  thread_ = std::thread([this] {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, period_, [this] { return stop_; })) Sample();
+  });
+}
+
+PeakResidentSampler::~PeakResidentSampler() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  thread_.join();
+}
+
+void PeakResidentSampler::Sample() const {
+  const double now = ResidentBytes();
+  double seen = peak_.load();
+  while (now > seen && !peak_.compare_exchange_weak(seen, now)) {
+  }
+}
+
+double PeakResidentSampler::PeakBytes() const {
+  Sample();
+  // a kernel peak above the one at the start was reached during the work: the exact figure
+  const double kernel_peak = PeakResidentBytes();
+  if (kernel_peak > kernel_peak_at_start_) return kernel_peak;
+  return peak_.load();
 }
 
 }  // namespace thor
