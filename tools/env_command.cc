@@ -1,5 +1,6 @@
-// `thor env list | info ID | replay`: the registered tasks, their description, and a replay of the
-// dynamics from a given full state (envs/replay.h).
+// `thor env list | info ID | replay | memory ID`: the registered tasks, their description, a replay of
+// the dynamics from a given full state (envs/replay.h), and the memory one copy of a task holds
+// (envs/copy_memory.h).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,7 +12,9 @@
 #include "commands.h"
 #include "thor/core/error.h"
 #include "thor/core/format.h"
+#include "thor/core/memory.h"
 #include "thor/core/number_text.h"
+#include "thor/envs/copy_memory.h"
 #include "thor/envs/registry.h"
 #include "thor/envs/replay.h"
 
@@ -80,10 +83,25 @@ void ReplayCommand(const ReplayOptions& options) {
   std::fwrite(csv.data(), 1, csv.size(), stdout);
 }
 
+struct MemoryOptions {
+  std::string env_id;
+  int copies = 1600;  // the oracle check's 200 states x 8 rollouts
+  int steps = 100;
+};
+
+void MemoryCommand(const MemoryOptions& options) {
+  const std::string id = options.env_id;
+  const envs::CopyMemory m =
+      envs::MeasureCopyMemory([id] { return envs::MakeEnv(id); }, options.copies, options.steps);
+  std::printf("%s: %d copies, %d steps each: %s resident per copy once made and reset, %s once stepped (%s in all)\n",
+              m.env.c_str(), m.copies, options.steps, FormatBytes(m.MadePerCopy()).c_str(),
+              FormatBytes(m.PerCopy()).c_str(), FormatBytes(m.stepped_bytes).c_str());
+}
+
 }  // namespace
 
 void AddEnvCommands(CLI::App& app) {
-  CLI::App* env = app.add_subcommand("env", "List, describe and replay the environments");
+  CLI::App* env = app.add_subcommand("env", "List, describe and replay the environments, and measure their memory");
   env->require_subcommand(1);
 
   env->add_subcommand("list", "List the registered tasks with their horizon")->callback(ListCommand);
@@ -113,6 +131,16 @@ void AddEnvCommands(CLI::App& app) {
       throw Error("env replay: give --actions or --actions-file");
     ReplayCommand(*options);
   });
+
+  CLI::App* memory = env->add_subcommand(
+      "memory", "Resident memory per copy of a task: many copies made, reset and stepped in this process");
+  auto memory_options = std::make_shared<MemoryOptions>();
+  memory->add_option("id", memory_options->env_id, "Task id, e.g. Hopper-v5")->required();
+  memory->add_option("--copies", memory_options->copies, "Copies held at once")->capture_default_str()->check(kCount);
+  memory->add_option("--steps", memory_options->steps, "Random-action steps of each copy")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  memory->callback([memory_options] { MemoryCommand(*memory_options); });
 }
 
 }  // namespace thor::cli

@@ -2,6 +2,7 @@ target_sources(thor PRIVATE
   acrobot.cc
   builtin.cc
   cartpole.cc
+  copy_memory.cc
   env.cc
   mountain_car.cc
   registry.cc

@@ -191,6 +191,16 @@ TEST(EnvCliTest, ReplayAcceptsAnyFiniteBoxActionAndThePhysicsClampsIt) {
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
 }
+
+TEST(EnvCliTest, MemoryMeasuresACopyOfATask) {
+  const testing::CliResult r = testing::RunCli("env memory Hopper-v5 --copies 200 --steps 20");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, StartsWith("Hopper-v5: 200 copies, 20 steps each: "));
+  // the model's <size> keeps an mjData at kilobytes (MuJoCo's default sizes: 3.2 MB)
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("[0-9.]+ kB resident per copy once made and reset, [0-9.]+ kB once "
+                                              "stepped"));
+  EXPECT_EQ(testing::RunCli("env memory Hopper-v5 --copies 0").exit_code, 2);
+}
 #endif
 
 }  // namespace
