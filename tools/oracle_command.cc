@@ -15,6 +15,7 @@
 #include "thor/core/data_files.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
+#include "thor/core/progress.h"
 #include "thor/exp/experiment_config.h"
 #include "thor/exp/oracle_check.h"
 #include "thor/exp/oracle_pipeline.h"
@@ -56,7 +57,12 @@ CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
       ->check(CLI::Range(1, 256));
   k->add_option("--json", *json_out, "Also write the report, per-state values included, to this JSON file");
   k->callback([c, json_out] {
-    const exp::OracleCheckReport report = exp::CheckOracle(*c, PrintLines());
+    ProgressLine line(long(c->states) * c->rollouts);
+    const exp::OracleCheckReport report =
+        exp::CheckOracle(*c, PrintLines(), [&line](Index done, Index total) {
+          line.Update(long(done), Str("oracle check: expert rollouts (", done, " of ", total, ")"));
+        });
+    line.Finish();
     std::printf("%s", exp::FormatOracleCheck(report).c_str());
     if (!json_out->empty()) {
       WriteFileAtomic(*json_out, report.ToJson().dump(1) + "\n");

@@ -18,6 +18,7 @@
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 #include "thor/core/format.h"
+#include "thor/core/memory.h"
 #include "thor/core/rng.h"
 #include "thor/envs/registry.h"
 #include "thor/envs/vector_env.h"
@@ -27,10 +28,6 @@
 namespace thor::exp {
 
 namespace {
-
-// At most this many env copies are stepped together for the expert's rollouts (the states are taken
-// in chunks of whole states), which bounds the memory of the MuJoCo tasks' copies.
-constexpr int kMaxCopies = 2048;
 
 // Acts for the copies that are still running: a policy on its filtered observations (one batched
 // forward pass over those copies, actions drawn in copy order), or uniformly random actions.
@@ -87,12 +84,14 @@ Mat RestingActions(const envs::Space& space, int copies) {
 }
 
 // Steps the copies of `vec`, acting on `obs` first, until every copy marked in `running` has ended its
-// episode once: before each step `before(i, obs.col(i))`, after it `after(i, reward)` for each running copy.
-template <class Before, class After>
+// episode once: before each step `before(i, obs.col(i))`, after it `after(i, reward)` for each running
+// copy, then `ended(n)` with the number of copies that have ended so far.
+template <class Before, class After, class Ended>
 void RunUntilEnded(envs::VectorEnv& vec, Mat obs, std::vector<uint8_t> running, Actor& actor, Rng& rng,
-                   Before&& before, After&& after) {
+                   Before&& before, After&& after, Ended&& ended) {
   Mat actions = RestingActions(vec.env(0).action_space(), vec.num_envs());
-  int num_running = int(std::count(running.begin(), running.end(), 1));
+  const int num_started = int(std::count(running.begin(), running.end(), 1));
+  int num_running = num_started;
   while (num_running > 0) {
     for (int i = 0; i < vec.num_envs(); ++i)
       if (running[i]) before(i, obs.col(i));
@@ -106,6 +105,7 @@ void RunUntilEnded(envs::VectorEnv& vec, Mat obs, std::vector<uint8_t> running, 
         --num_running;
       }
     }
+    ended(num_started - num_running);
     obs = vec.observations();
   }
 }
@@ -155,7 +155,7 @@ SampledStates SampleStates(const envs::EnvFactory& make_env, const StatePolicy& 
         pool_obs.emplace_back(obs);
         pool_t.push_back(vec.time_steps()[i]);
       },
-      [&](int i, double reward) { out.episode_returns[i] += reward; });
+      [&](int i, double reward) { out.episode_returns[i] += reward; }, [](int) {});
   out.pool_steps = Index(pool_t.size());
   Require(out.pool_steps >= states,
           Str("oracle check: ", episodes, " episodes made ", out.pool_steps, " steps, fewer than the ", states,
@@ -182,7 +182,8 @@ SampledStates SampleStates(const envs::EnvFactory& make_env, const StatePolicy& 
 
 ExpertValues EstimateExpertValues(const envs::EnvFactory& make_env, const nn::Policy& expert,
                                   const nn::ObsFilter& expert_filter, const SampledStates& at, double discount,
-                                  int horizon, int rollouts, uint64_t seed, int num_threads) {
+                                  int horizon, int rollouts, uint64_t seed, int num_threads,
+                                  const RolloutProgress& progress) {
   const Index n = at.time_steps.size();
   Require(rollouts >= 2, Str("oracle check: rollouts must be >= 2 (for a standard error), got ", rollouts));
   Require(n >= 1 && at.states.cols() == n && at.obs.cols() == n, "oracle check: no states to estimate values at");
@@ -190,7 +191,7 @@ ExpertValues EstimateExpertValues(const envs::EnvFactory& make_env, const nn::Po
   for (Index j = 0; j < n; ++j)
     Require(at.time_steps[j] >= 0 && at.time_steps[j] < horizon,
             Str("oracle check: state ", j, " has step index ", at.time_steps[j], ", outside [0, H = ", horizon, ")"));
-  const Index states_per_chunk = std::min<Index>(n, std::max(1, kMaxCopies / rollouts));
+  const Index states_per_chunk = std::min<Index>(n, std::max(1, kOracleCheckMaxCopies / rollouts));
   const int copies = int(states_per_chunk) * rollouts;
   envs::VectorEnv vec(make_env, copies, num_threads);
   RequirePolicyFits(vec.env(0), expert, expert_filter, "the expert policy");
@@ -229,6 +230,9 @@ ExpertValues EstimateExpertValues(const envs::EnvFactory& make_env, const nn::Po
           returns[c] += power[c] * reward;
           power[c] *= discount;
           ++out.env_steps;
+        },
+        [&](int ended) {
+          if (progress) progress(first * rollouts + ended, n * rollouts);
         });
     // mean and standard error over each state's rollouts
     for (Index j = 0; j < m_states; ++j) {
@@ -380,8 +384,10 @@ Json List(const V& v) {
 
 }  // namespace
 
-OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink& say) {
+OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink& say,
+                              const RolloutProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
+  const PeakResidentSampler memory;
   std::string error;
   if (!config.Validate(&error)) throw Error("oracle check: " + error);
   OracleCheckReport report;
@@ -460,7 +466,7 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
   const envs::EnvFactory make_value_env = [value_id, env_options] { return envs::MakeEnv(value_id, env_options); };
   try {
     report.expert = EstimateExpertValues(make_value_env, expert.policy, expert.filter, report.sampled, report.discount,
-                                         horizon, config.rollouts, config.seed, config.num_threads);
+                                         horizon, config.rollouts, config.seed, config.num_threads, progress);
   } catch (const Error& e) {
     throw Error(Str(expert_path, ": ", e.what()));
   }
@@ -478,6 +484,7 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
   report.comparison = CompareOracle(report.oracle_values, report.expert, report.sampled.time_steps, horizon,
                                     report.discount, config.bins, report.config.k_values);
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.peak_resident_bytes = memory.PeakBytes();
   return report;
 }
 
@@ -511,7 +518,8 @@ Json OracleCheckReport::ToJson() const {
                 {"expert", List(expert.mean)},
                 {"expert_se", List(expert.se)},
                 {"state", states_json}}},
-              {"wall_s", wall_s}};
+              {"wall_s", wall_s},
+              {"peak_resident_bytes", std::isfinite(peak_resident_bytes) ? Json(peak_resident_bytes) : Json()}};
 }
 
 std::string FormatOracleCheck(const OracleCheckReport& r) {
@@ -524,9 +532,10 @@ std::string FormatOracleCheck(const OracleCheckReport& r) {
                 r.sampled.episode_returns.size() ? r.sampled.episode_returns.mean() : 0.0, r.policy_desc.c_str(),
                 r.env.c_str());
   out += Printf("V^e: mean of %d rollouts of the expert from each (s, t) to H in %s's rewards (%lld steps), seed %llu, "
-                "%.1f s\n",
+                "%.1f s, peak resident %s\n",
                 c.rollouts, r.value_env.c_str(), static_cast<long long>(r.expert.env_steps),
-                static_cast<unsigned long long>(c.seed), r.wall_s);
+                static_cast<unsigned long long>(c.seed), r.wall_s,
+                std::isfinite(r.peak_resident_bytes) ? FormatBytes(r.peak_resident_bytes).c_str() : "unknown");
   out += "error = V^e_hat - V^e; SE = standard error of the Monte-Carlo V^e\n";
   out += Printf("  %-11s %6s %10s %10s %10s %10s %9s %12s %10s\n", "steps t", "states", "mean|err|", "max|err|", "bias",
                 "RMSE", "mean SE", "mean V^e_hat", "mean V^e");

@@ -505,6 +505,7 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
     OnRankZero(comm, [&] {
       SweepOracleCheckOptions check;
       check.oracle_clip = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oracle).oracle_clip;
+      check.show_progress = options.show_progress;
       CheckOracleOnSweep(sweep_dir, oracle, options.dir + "/oracle/expert", check, options.say);
       return std::string();
     });

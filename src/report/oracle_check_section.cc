@@ -9,6 +9,8 @@
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
+#include "thor/core/memory.h"
+#include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
 #include "thor/exp/sweep.h"
 #include "thor/exp/sweep_oracle_check.h"
@@ -92,6 +94,20 @@ std::string TheoremBoundSentence(const Json& random_row, const Json* worst) {
   return md + bounds + ".\n";
 }
 
+// The check's wall time and peak memory as a sentence, from the cost file beside oracle_check.json (""
+// when there is none: the checks written before it, or a check that did not run here).
+std::string CostSentence(const std::string& sweep_dir) {
+  const std::string path = Str(sweep_dir, "/", exp::kOracleCheckCostFile);
+  if (!FileExists(path)) return "";
+  const Json cost = ReadJsonFile(path);
+  const Json& peak = cost.at("peak_resident_bytes");
+  return Str("\nThe check took ", FormatDuration(cost.at("wall_s").get<double>()), " of wall time for ",
+             cost.at("policies").get<int>(), " policies (", cost.at("env_copies").get<int>(), " env copies at a time, ",
+             cost.at("expert_env_steps").get<long long>(), " expert steps in all), and the process's resident set peaked at ",
+             peak.is_number() ? FormatBytes(peak.get<double>()) : std::string("an unknown size"), " during it (binary ",
+             cost.value("commit", "unknown").substr(0, 12), ").\n");
+}
+
 }  // namespace
 
 std::string OracleCheckSection(const std::string& sweep_dir) {
@@ -154,6 +170,7 @@ std::string OracleCheckSection(const std::string& sweep_dir) {
                 " | ", Bins(r, "mean_abs_error", 3), " | ", Bins(r, "bias", 3), " |\n");
     }
     md += TheoremBoundSentence(first, worst);
+    md += CostSentence(sweep_dir);
     if (!earlier.empty())
       md += Str("\nRows marked * were checked on an earlier run of that configuration and seed than the sweep's (",
                 earlier, "). The check runs again only where the expert's policy.bin is.\n");

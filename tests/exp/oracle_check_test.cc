@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -112,6 +113,33 @@ TEST(OracleCheckTest, ResultsDoNotDependOnThreadsAndFollowTheSeed) {
   EXPECT_EQ(a.mean, b.mean);
   EXPECT_EQ(a.se, b.se);
   EXPECT_NE(a.mean, d.mean);
+}
+
+TEST(OracleCheckTest, ProgressCountsEveryRolloutOverChunksAndChangesNothing) {
+  const testing::LqrConfig c;
+  const SampledStates at = HandStates({-1.5, 0.3, 1.0, 2.0, 0.0}, {0, 7, 15, 19, 3});
+  // 1024 rollouts a state: two states per chunk of kOracleCheckMaxCopies copies, so three chunks
+  const int rollouts = kOracleCheckMaxCopies / 2;
+  std::vector<Index> seen;
+  Index total_seen = 0;
+  const ExpertValues with = EstimateExpertValues(LqrFactory(c), LinearExpert(1.0, 0.5), nn::ObsFilter(1), at, 0.9,
+                                                 c.horizon, rollouts, /*seed=*/1, /*num_threads=*/1,
+                                                 [&](Index done, Index total) {
+                                                   seen.push_back(done);
+                                                   total_seen = total;
+                                                 });
+  const ExpertValues without =
+      EstimateExpertValues(LqrFactory(c), LinearExpert(1.0, 0.5), nn::ObsFilter(1), at, 0.9, c.horizon, rollouts, 1);
+  EXPECT_EQ(with.mean, without.mean);
+  EXPECT_EQ(with.se, without.se);
+  EXPECT_EQ(total_seen, 5 * rollouts);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_EQ(seen.back(), 5 * rollouts);
+  // the first chunk's rollouts from t = 0 and 7 end after 20 and 13 steps: none has ended after one
+  EXPECT_EQ(seen.front(), 0);
+  // the second chunk starts from the first chunk's count: its rollouts from t = 19 end after one step
+  EXPECT_NE(std::find(seen.begin(), seen.end(), 3 * rollouts), seen.end());
 }
 
 TEST(OracleCheckTest, RestoresTheStepIndexOnASparseTask) {

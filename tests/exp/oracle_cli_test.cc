@@ -140,7 +140,9 @@ TEST_F(OracleCheckCliTest, ReportsBothFormsAndWritesJson) {
   EXPECT_THAT(r.out, HasSubstr("uniformly random actions on CartPole-v1"));
   EXPECT_THAT(r.out, HasSubstr("[25, 50)"));
   EXPECT_THAT(r.out, HasSubstr("eps = mean|err|"));
+  EXPECT_THAT(r.out, ::testing::ContainsRegex(" s, peak resident [0-9.]+ (kB|MB)\n"));
   const Json j = ReadJsonFile(dir_ + "/check.json");
+  EXPECT_GT(j["peak_resident_bytes"].get<double>(), 1e6);
   EXPECT_EQ(j["oracle_form"], "time-input");
   EXPECT_EQ(j["per_state"]["t"].size(), 20u);
   EXPECT_EQ(j["per_state"]["state"][0].size(), 4u);

@@ -93,6 +93,17 @@ TEST(ReproduceCliTest, WholeChainOnATinyConfigThenResumesWithNothingToDo) {
   EXPECT_EQ(check["rows"][3]["source"], "trpo");
   EXPECT_EQ(check["rows"][1]["oracle_form"], "time-input");
   EXPECT_FALSE(check["rows"][1].contains("per_state"));
+  // what the check cost sits beside it, so that oracle_check.json stays the same from one check to the next
+  EXPECT_FALSE(check["rows"][1].contains("wall_s"));
+  EXPECT_FALSE(check["rows"][1].contains("peak_resident_bytes"));
+  const Json cost = ReadJsonFile(sweep + "/oracle_check_cost.json");
+  EXPECT_EQ(cost["policies"], 4);
+  EXPECT_GT(cost["wall_s"].get<double>(), 0.0);
+  EXPECT_GT(cost["peak_resident_bytes"].get<double>(), 1e6);
+  EXPECT_GT(cost["expert_env_steps"].get<long long>(), 0);
+  EXPECT_THAT(report, HasSubstr("The check took "));
+  EXPECT_THAT(report, HasSubstr(" of wall time for 4 policies ("));
+  EXPECT_THAT(first.out, HasSubstr("oracle check: 4 policies in "));
   EXPECT_THAT(report, Not(HasSubstr("earlier run of that configuration")));
   // every THOR run was given the oracle, the baseline was not
   const Json plan = ReadJsonFile(sweep + "/sweep.json");

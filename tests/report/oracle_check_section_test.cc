@@ -70,6 +70,28 @@ TEST(OracleCheckSectionTest, MarksRowsOfEarlierRunsAndRowsThatDoNotSayWhichRun) 
   EXPECT_THAT(md, HasSubstr("Rows marked † do not record which run they checked (the check predates that record): TRPO-GAE seed 0."));
 }
 
+TEST(OracleCheckSectionTest, StatesTheChecksTimeAndPeakMemoryFromItsCostFile) {
+  Json row = CheckRow("thor_k2", "THOR k=2", 0);
+  row["run"] = Identity(std::string(40, 'a'), "2026-12-17T10:00:00Z");
+  const std::string dir = MakeCheckedSweep(Json::array({row}));
+  // the checks written before the cost file: no sentence
+  EXPECT_THAT(OracleCheckSection(dir), Not(HasSubstr("The check took")));
+  WriteFileAtomic(dir + "/oracle_check_cost.json",
+                  Json{{"wall_s", 65.2}, {"peak_resident_bytes", 123.4e6}, {"policies", 2}, {"env_copies", 1600},
+                       {"expert_env_steps", 987654}, {"commit", "0123456789abcdef0123"}}
+                      .dump());
+  EXPECT_THAT(OracleCheckSection(dir),
+              HasSubstr("\nThe check took 1m05s of wall time for 2 policies (1600 env copies at a time, 987654 expert "
+                        "steps in all), and the process's resident set peaked at 123.4 MB during it (binary "
+                        "0123456789ab).\n"));
+  // a system that does not show the resident set
+  WriteFileAtomic(dir + "/oracle_check_cost.json",
+                  Json{{"wall_s", 5.0}, {"peak_resident_bytes", nullptr}, {"policies", 2}, {"env_copies", 16},
+                       {"expert_env_steps", 10}, {"commit", "abc"}}
+                      .dump());
+  EXPECT_THAT(OracleCheckSection(dir), HasSubstr("peaked at an unknown size during it (binary abc)"));
+}
+
 TEST(OracleCheckSectionTest, AllRowsOfTheSweepsRunsNeedNoNote) {
   const std::string now = std::string(40, 'a');
   Json row = CheckRow("thor_k2", "THOR k=2", 0);

@@ -26,6 +26,7 @@
 #define THOR_EXP_ORACLE_CHECK_H_
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,15 @@ struct StatePolicy {
 SampledStates SampleStates(const envs::EnvFactory& make_env, const StatePolicy& source, int episodes,
                            int states, uint64_t seed, int num_threads = 1);
 
+// At most this many env copies are stepped together for the expert's rollouts (the states are taken in
+// chunks of whole states), which bounds the memory the copies hold.
+inline constexpr int kOracleCheckMaxCopies = 2048;
+
+// How far the expert's rollouts have got: `done` of `total` (states x rollouts) have ended, at H or by
+// termination. Called after every step of the copies, so keep it cheap (ProgressLine redraws at most
+// every 0.2 s).
+using RolloutProgress = std::function<void(Index done, Index total)>;
+
 // Monte-Carlo estimate of the expert's value at each sampled (s, t).
 struct ExpertValues {
   Vec mean;        // n: mean discounted return to H of the rollouts from (s, t)
@@ -77,11 +87,11 @@ struct ExpertValues {
 // `rollouts` (>= 2) rollouts of the stochastic `expert` (acting on `expert_filter`, frozen) from each
 // state of `at`, on copies made by `make_env` whose time limit is `horizon` from step 0: copy state j
 // is restored with the time limit horizon - t_j. Discounted by `discount`. Throws thor::Error when
-// the expert or the states do not fit the env.
+// the expert or the states do not fit the env. `progress`, when given, follows the rollouts.
 ExpertValues EstimateExpertValues(const envs::EnvFactory& make_env, const nn::Policy& expert,
                                   const nn::ObsFilter& expert_filter, const SampledStates& at,
                                   double discount, int horizon, int rollouts, uint64_t seed,
-                                  int num_threads = 1);
+                                  int num_threads = 1, const RolloutProgress& progress = {});
 
 // The oracle's error on a set of states (error = oracle - expert).
 struct OracleErrorStats {
@@ -185,13 +195,16 @@ struct OracleCheckReport {
   ExpertValues expert;
   OracleComparison comparison;
   double wall_s = 0;
+  double peak_resident_bytes = 0;  // the process's resident set at its peak during the check (NaN: unknown)
 
   // Everything, per-state values included (keys: config, env, value_env, policy, oracle_form, ...).
   Json ToJson() const;
 };
 
 // Runs the check; throws thor::Error for bad input (file, key, value and expected range named).
-OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink& say = {});
+// `progress`, when given, follows the expert's rollouts (the bulk of the check's time).
+OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink& say = {},
+                              const RolloutProgress& progress = {});
 
 // The report as the CLI's text: a header naming the oracle's form, the error table overall and by
 // step-index bin, and the bound table.

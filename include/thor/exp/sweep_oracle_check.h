@@ -19,12 +19,19 @@ struct SweepOracleCheckOptions {
   int episodes = 50;   // sampling episodes per policy
   uint64_t seed = 0;
   bool oracle_clip = false;  // the learners' oracle_clip (OracleCheckConfig)
+  bool show_progress = false;  // a progress line on stderr over every policy's rollouts, when it is a terminal
 };
+
+// What the check cost, beside its results (<sweep_dir>/kOracleCheckCostFile): its wall time and the
+// process's peak resident set during it, which change from one run of the check to the next while
+// oracle_check.json does not.
+inline constexpr char kOracleCheckCostFile[] = "oracle_check_cost.json";
 
 // Checks `oracle_file` (whose expert run is `expert_dir`) on the random policy and on the learners of
 // the sweep in `sweep_dir`; writes <sweep_dir>/oracle_check.json (the per-policy tables, no per-state
-// values). Returns false, writing nothing, when the expert's policy is not on this machine (a
-// results directory from the repository holds no checkpoints): a committed oracle_check.json stays.
+// values) and <sweep_dir>/oracle_check_cost.json (wall_s, peak_resident_bytes, policies, env_copies,
+// expert_env_steps, commit). Returns false, writing nothing, when the expert's policy is not on this
+// machine (a results directory from the repository holds no checkpoints): a committed check stays.
 bool CheckOracleOnSweep(const std::string& sweep_dir, const std::string& oracle_file, const std::string& expert_dir,
                         const SweepOracleCheckOptions& options, const MessageSink& say);
 
