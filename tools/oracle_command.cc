@@ -59,8 +59,8 @@ CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
   k->callback([c, json_out] {
     ProgressLine line(long(c->states) * c->rollouts);
     const exp::OracleCheckReport report =
-        exp::CheckOracle(*c, PrintLines(), [&line](Index done, Index total) {
-          line.Update(long(done), Str("oracle check: expert rollouts (", done, " of ", total, ")"));
+        exp::CheckOracle(*c, PrintLines(), [&line](Index done, Index /*total*/) {
+          line.Update(long(done), "oracle check: the expert's rollouts ended");
         });
     line.Finish();
     std::printf("%s", exp::FormatOracleCheck(report).c_str());
