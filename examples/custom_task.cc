@@ -14,6 +14,7 @@
 
 #include "thor/algos/oracle.h"
 #include "thor/algos/policy_search.h"
+#include "thor/algos/run_oracle.h"
 #include "thor/envs/env.h"
 
 namespace {
@@ -62,7 +63,7 @@ class WalkRightOracle final : public thor::algos::CostToGoOracle {
   int obs_dim() const override { return 1; }
 };
 
-double Train(thor::algos::PolicySearchConfig config, const thor::algos::CostToGoOracle* oracle,
+double Train(thor::algos::PolicySearchConfig config, const thor::algos::RunOracle& oracle,
              const std::string& out_dir) {
   thor::algos::RunOptions options;
   options.out_dir = out_dir + "/" + thor::algos::RunName(thor::algos::Resolve(config, kHorizon));
@@ -88,12 +89,14 @@ int main(int argc, char** argv) {
   config.policy_hidden = config.critic_hidden = {16, 16};
   try {
     config.algo = thor::algos::Algo::kTrpo;
-    const double trpo = Train(config, nullptr, out_dir);
+    const double trpo = Train(config, /*oracle=*/{}, out_dir);
     config.algo = thor::algos::Algo::kThor;
     config.horizon_k = 5;
-    config.oracle = "walk-right (in memory)";  // recorded in config.json; the object is passed below
-    const WalkRightOracle oracle;
-    const double thor = Train(config, &oracle, out_dir);
+    // the object with a label for config.json and the task it is exact for, which the run checks
+    const WalkRightOracle walk_right;
+    const thor::algos::RunOracle oracle = thor::algos::RunOracle::Object(
+        &walk_right, "walk-right", thor::algos::OracleTask{"Corridor-v0", kDiscount, kHorizon});
+    const double thor = Train(config, oracle, out_dir);
     return thor > trpo ? 0 : 1;
   } catch (const thor::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -53,14 +53,25 @@ struct TrainArgs {
   bool overwrite = false;
 };
 
-// The config file's keys, the flags given over them, then the --set assignments; read once.
-algos::PolicySearchConfig BuildConfig(const TrainArgs& a) {
-  Json j = a.config_file.empty() ? algos::PolicySearchConfig().ToJson()
-                                 : algos::ReadRunConfigFile(a.config_file).ToJson();
+// The run: the config file's keys, the flags given over them, then the --set assignments, read once;
+// and the oracle's file, the --oracle flag over the config file's "oracle".
+struct TrainRun {
+  algos::PolicySearchConfig config;  // resolved
+  std::string oracle_file;           // "" for none
+};
+
+TrainRun BuildRun(const TrainArgs& a) {
+  algos::RunConfigFile file;
+  if (!a.config_file.empty()) file = algos::ReadRunConfigFile(a.config_file);
+  if (!a.oracle.empty()) file.oracle_file = a.oracle;
+  // an oracle object is not on disk: its run repeats only with its file given
+  Require(file.oracle_object.empty() || !a.oracle.empty(),
+          Str(a.config_file, ": the run was shaped by the oracle object '", file.oracle_object,
+              "', which no file holds; pass its file with --oracle"));
+  Json j = file.config.ToJson();
   if (!a.env.empty()) j["env"] = a.env;
   if (!a.algo.empty()) j["algo"] = a.algo;
   if (!a.tail.empty()) j["tail"] = a.tail;
-  if (!a.oracle.empty()) j["oracle"] = a.oracle;
   if (a.horizon > 0) j["horizon"] = a.horizon;
   if (a.iters > 0) j["iterations"] = a.iters;
   if (a.batch > 0) j["timesteps_per_batch"] = a.batch;
@@ -71,16 +82,19 @@ algos::PolicySearchConfig BuildConfig(const TrainArgs& a) {
   if (!a.hidden.empty()) j["policy_hidden"] = j["critic_hidden"] = ParseHidden(a.hidden);
   for (const std::string& s : a.sets) ApplyOverride(&j, s);
   const algos::PolicySearchConfig c = algos::PolicySearchConfig::FromJson(j, "thor train");
-  if (c.algo == algos::Algo::kThor && c.horizon_k == 0 && c.oracle.empty())
+  if (c.algo == algos::Algo::kThor && c.horizon_k == 0 && file.oracle_file.empty())
     std::fprintf(stderr, "note: algo thor without --k and --oracle is TRPO-GAE\n");
-  return algos::ResolveBuiltin(c);
+  return {algos::ResolveBuiltin(c), file.oracle_file};
 }
 
 void RunTrain(const TrainArgs& a) {
   // under mpirun or srun the run is split over the ranks; rank 0 writes and prints
   Comm& comm = WorldComm();
   const bool lead = comm.rank() == 0;
-  const algos::PolicySearchConfig c = BuildConfig(a);
+  const TrainRun run = BuildRun(a);
+  const algos::PolicySearchConfig& c = run.config;
+  // read and verified once; the search checks it against the run's task, discount and H
+  const algos::RunOracle oracle = run.oracle_file.empty() ? algos::RunOracle() : algos::RunOracle::File(run.oracle_file);
   algos::RunOptions options;
   options.out_dir = a.out.empty() ? "runs/" + algos::RunName(c) : a.out;
   options.command_line = CommandLine();
@@ -102,7 +116,7 @@ void RunTrain(const TrainArgs& a) {
       std::fprintf(stderr, "resuming the unfinished run in %s at iteration %d (from its state.json)\n",
                    options.out_dir.c_str(), iteration);
   };
-  const algos::RunResult r = algos::RunPolicySearch(c, options);
+  const algos::RunResult r = algos::RunPolicySearch(c, oracle, options);
   progress.Finish();
   if (!lead) return;
   if (!r.removed_temporaries.empty()) {

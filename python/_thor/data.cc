@@ -208,7 +208,8 @@ void BindData(py::module_& m) {
 
   m.def("load_oracle", [](const std::string& path) {
     algos::OracleFile file = algos::ReadOracleFile(path);
-    return OracleHandle{std::move(file.oracle), file.env_id, file.discount, file.meta};
+    return OracleHandle{std::move(file.oracle), file.env_id, file.discount, file.meta,
+                        Str("thor.load_oracle('", path, "')"), file.checksum};
   }, py::arg("path"));
 
   m.def("fit_oracle", [](const py::dict& demos_dict, const py::dict& settings) {
@@ -223,7 +224,9 @@ void BindData(py::module_& m) {
       r = algos::FitOracle(demos, config);
     }
     Json meta{{"fit_config", config.ToJson()}, {"fit", r.ToJson()}};
-    return py::make_tuple(OracleHandle{r.oracle, demos.info.env_id, config.discount, meta}, FromJson(r.ToJson()));
+    return py::make_tuple(OracleHandle{r.oracle, demos.info.env_id, config.discount, meta,
+                                       Str("thor.fit_oracle on ", demos.info.env_id), /*checksum=*/""},
+                          FromJson(r.ToJson()));
   }, py::arg("demos"), py::arg("settings"));
 
   m.def("read_progress", [](const std::string& path) {

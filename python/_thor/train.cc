@@ -10,9 +10,8 @@
 #include "bindings.h"
 #include "oracle_handle.h"
 #include "python_env.h"
-#include "thor/algos/oracle.h"
-#include "thor/algos/oracle_file.h"
 #include "thor/algos/policy_search.h"
+#include "thor/algos/run_oracle.h"
 #include "thor/core/error.h"
 
 namespace thor::python {
@@ -22,10 +21,7 @@ namespace {
 // env: a registered id (str) or a Python env (instance, or `make_env` callable making copies).
 py::dict Train(const py::dict& settings, const py::object& env, const py::object& make_env,
                const py::object& oracle, const std::string& out_dir, const py::object& progress, bool overwrite) {
-  // an Oracle object stands in the config as "<python>", before FromJson validates (aggrevated needs one)
-  Json settings_json = ToJson(settings);
-  if (!oracle.is_none() && !py::isinstance<py::str>(oracle)) settings_json["oracle"] = "<python>";
-  algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(settings_json, "thor.train");
+  algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train");
   const bool python_env = !py::isinstance<py::str>(env) || !make_env.is_none();
 
   // the env factory and the resolved config
@@ -45,28 +41,16 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
     factory = algos::BuiltinEnvFactory(config);
   }
 
-  // V^e: an Oracle object, or a file (checked against the run's task, discount and H)
-  std::unique_ptr<algos::CostToGoOracle> loaded;
-  const algos::CostToGoOracle* ve = nullptr;
-  if (!oracle.is_none()) {
-    if (py::isinstance<py::str>(oracle)) {
-      config.oracle = oracle.cast<std::string>();
-    } else {
-      ve = &oracle.cast<const OracleHandle&>().oracle();
-      config.oracle = "<python>";
-    }
-  }
-  algos::RunOptions options;
-  if (!config.oracle.empty() && ve == nullptr) {
-    algos::OracleFile file = python_env ? algos::ReadOracleFile(config.oracle)
-                                        : algos::ReadOracleFileForRun(config.oracle, config.env, config.discount,
-                                                                      config.horizon);
-    options.oracle_checksum = file.checksum;
-    loaded = std::make_unique<algos::MlpOracle>(std::move(file.oracle));
-    ve = loaded.get();
-  }
+  // V^e: a file, read as `thor train --oracle` reads it, or an Oracle object (held by `oracle` for the
+  // call); the search checks either against the run's task, discount and H
+  algos::RunOracle run_oracle;
+  if (py::isinstance<py::str>(oracle))
+    run_oracle = algos::RunOracle::File(oracle.cast<std::string>());
+  else if (!oracle.is_none())
+    run_oracle = oracle.cast<const OracleHandle&>().AsRunOracle();
   std::string error;
   if (!config.Validate(&error)) throw Error("thor.train: " + error);
+  algos::RunOptions options;
 
   options.out_dir = out_dir.empty() ? "runs/" + algos::RunName(config) : out_dir;
   options.command_line = "thor.train (Python)";
@@ -85,11 +69,12 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
   algos::RunResult result;
   {
     py::gil_scoped_release release;
-    result = algos::RunPolicySearch(config, factory, ve, options);
+    result = algos::RunPolicySearch(config, factory, run_oracle, options);
   }
   py::dict out;
   out["run_dir"] = options.out_dir;
   out["config"] = FromJson(result.config.ToJson());
+  out["oracle"] = FromJson(run_oracle.ToJson());
   out["diverged"] = result.diverged;
   out["wall_s"] = result.wall_s;
   out["already_finished"] = result.already_finished;
@@ -102,8 +87,9 @@ void BindTrain(py::module_& m) {
   m.def("train", &Train, py::arg("settings"), py::arg("env"), py::arg("make_env") = py::none(),
         py::arg("oracle") = py::none(), py::arg("out_dir") = "", py::arg("progress") = py::none(),
         py::arg("overwrite") = false,
-        "Runs the policy search; returns run_dir, the resolved config, diverged, wall_s and already_finished (the "
-        "directory held a finished run of these settings, returned as it is).");
+        "Runs the policy search; returns run_dir, the resolved config, the oracle (None, or its file or object "
+        "label with its task), diverged, wall_s and already_finished (the directory held a finished run of these "
+        "settings, returned as it is).");
   m.def("resolve_config",
         [](const py::dict& settings) {
           return FromJson(algos::ResolveBuiltin(algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train")).ToJson());

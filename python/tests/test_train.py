@@ -49,7 +49,40 @@ def test_aggrevated_takes_an_oracle_object(tmp_path):
     run = thor.train(GoRight(), algo="aggrevated", oracle=oracle, seed=0, iterations=1,
                      timesteps_per_batch=200, out_dir=tmp_path / "run")
     assert run.config["algo"] == "aggrevated" and run.config["horizon_k"] == 1
-    assert run.config["oracle"] == "<python>"
+    # the oracle goes beside the config, an object by its label and the task it was fitted for
+    assert "oracle" not in run.config
+    assert run.oracle == {"object": "thor.fit_oracle on GoRight-v0", "env_id": "GoRight-v0", "discount": 0.995,
+                          "horizon": 40}
+
+
+def test_an_oracle_is_checked_against_a_python_envs_task(tmp_path):
+    """A Python env is the task its id names (its spec.id, else its class name), the id thor.record_demos
+    records: an oracle fitted for another task, discount or horizon is refused, object or file."""
+    demos = thor.record_demos(GoRight(), lambda obs: 1, episodes=3, seed=100)
+    oracle, _ = thor.fit_oracle(demos, discount=0.995, mc_epochs=2, td_epochs=1, max_lookahead=5)
+    class Renamed(GoRight):
+        pass
+
+    renamed = Renamed()
+    renamed.spec = None  # then its class names the task
+    with pytest.raises(ValueError, match="oracle object 'thor.fit_oracle on GoRight-v0': fitted for task "
+                                         "'GoRight-v0', the run is on 'Renamed'"):
+        thor.train(renamed, algo="aggrevated", oracle=oracle, horizon=40, iterations=1)
+    with pytest.raises(ValueError, match="fitted with discount 0.995, the run uses discount 0.99"):
+        thor.train(GoRight(), algo="aggrevated", oracle=oracle, discount=0.99, iterations=1)
+    path = str(tmp_path / "oracle.json")
+    oracle.save(path)
+    with pytest.raises(ValueError, match=f"oracle '{path}': fitted for horizon H = 40, the run has H = 30"):
+        thor.train(GoRight(), algo="aggrevated", oracle=path, horizon=30, iterations=1)
+    # a file is recorded by its path and checksum, an object read from one by its checksum too
+    run = thor.train(GoRight(), algo="aggrevated", oracle=path, iterations=1, timesteps_per_batch=200,
+                     out_dir=tmp_path / "file")
+    assert run.oracle["file"] == path and len(run.oracle["checksum"]) == 16
+    loaded = thor.train(GoRight(), algo="aggrevated", oracle=thor.load_oracle(path), iterations=1,
+                        timesteps_per_batch=200, out_dir=tmp_path / "loaded")
+    assert loaded.oracle["object"] == f"thor.load_oracle('{path}')"
+    assert loaded.oracle["checksum"] == run.oracle["checksum"]
+    np.testing.assert_array_equal(loaded.curve["rollout/ep_reward_mean"], run.curve["rollout/ep_reward_mean"])
 
 
 def test_bad_settings_raise_value_error_with_the_config_message(tmp_path):

@@ -75,11 +75,14 @@ def make_vec(env_id, num_envs, threads=1, seed=None, horizon=None, copy=True, re
 
 
 class TrainResult:
-    """A finished run: run_dir, the resolved config (dict), curve (progress.csv column -> array)."""
+    """A finished run: run_dir, the resolved config (dict), curve (progress.csv column -> array) and
+    the oracle that shaped it (None, or a dict: "file" or "object" (its label), "checksum" when known,
+    and the env_id, discount and horizon it was fitted for)."""
 
-    def __init__(self, run_dir, config, curve, diverged, wall_s, already_finished=False):
+    def __init__(self, run_dir, config, curve, diverged, wall_s, already_finished=False, oracle=None):
         self.run_dir = run_dir
         self.config = config
+        self.oracle = oracle
         self.curve = curve
         self.diverged = diverged
         self.wall_s = wall_s
@@ -100,7 +103,9 @@ def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=
     """Policy search: THOR (k, oracle), AggreVaTeD (algo="aggrevated") or TRPO-GAE (algo="trpo").
 
     env: a registered id, a thor.make env, a Python env with Gymnasium's API (one copy), or a class /
-    function making such envs (num_envs copies). oracle: an Oracle, an oracle file, or None (V^e = 0).
+    function making such envs (num_envs copies). oracle: an Oracle, an oracle file, or None (V^e = 0);
+    either is checked against the run: fitted for its task (a Python env's spec.id, else its class
+    name, as thor.record_demos records it; or settings' env), discount and horizon.
     settings: any key of `thor train`'s config (iterations, timesteps_per_batch, horizon, discount,
     policy_hidden, ...). progress(stats) is called after each iteration with the progress.csv row as a
     dict. Ctrl-C raises KeyboardInterrupt after the current iteration (or Python env step batch).
@@ -138,7 +143,8 @@ def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=
     r = _thor.train(s, env, make_env, oracle, "" if out_dir is None else os.fspath(out_dir), progress,
                     bool(overwrite))
     curve = read_progress(os.path.join(r["run_dir"], "progress.csv"))
-    return TrainResult(r["run_dir"], r["config"], curve, r["diverged"], r["wall_s"], r["already_finished"])
+    return TrainResult(r["run_dir"], r["config"], curve, r["diverged"], r["wall_s"], r["already_finished"],
+                       r["oracle"])
 
 
 def load_oracle(path):

@@ -11,6 +11,7 @@ target_sources(thor PRIVATE
   policy_search.cc
   rollout.cc
   run_memory.cc
+  run_oracle.cc
   trpo.cc
 )
 # GCC 12 false positives inside its AVX-512 intrinsics (bug 105593) at -O2 with the sanitizers;

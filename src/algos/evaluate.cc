@@ -29,7 +29,7 @@ EvalResult EvaluatePolicy(const PolicyCheckpoint& checkpoint, const envs::EnvFac
 }
 
 EvalResult EvaluateRun(const std::string& run_dir, int episodes, bool deterministic, uint64_t seed) {
-  const PolicySearchConfig config = ReadRunConfigFile(run_dir + "/config.json");
+  const PolicySearchConfig config = ReadRunConfigFile(run_dir + "/config.json").config;
   const PolicyCheckpoint checkpoint = LoadCheckpoint(run_dir + "/policy.bin");
   try {
     return EvaluatePolicy(checkpoint, BuiltinEnvFactory(config), episodes, deterministic, seed);

@@ -13,7 +13,6 @@
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/core/rng.h"
-#include "thor/envs/registry.h"
 
 namespace thor::algos {
 namespace {
@@ -121,41 +120,6 @@ OracleFile ReadOracleFile(const std::string& path) {
 
 std::unique_ptr<CostToGoOracle> LoadOracle(const std::string& path) {
   return std::make_unique<MlpOracle>(ReadOracleFile(path).oracle);
-}
-
-namespace {
-
-// Whether an oracle fitted on task `a` may shape task `b`: the same task, or one the other's dense twin.
-bool SameStates(const std::string& a, const std::string& b) {
-  if (a == b) return true;
-  const envs::Registry& registry = envs::BuiltinRegistry();
-  return (registry.Contains(a) && registry.Spec(a).dense_twin == b) ||
-         (registry.Contains(b) && registry.Spec(b).dense_twin == a);
-}
-
-}  // namespace
-
-void RequireOracleFits(const OracleFile& file, const std::string& path, const std::string& env_id,
-                       double discount, int horizon) {
-  const std::string where = Str("oracle '", path, "'");
-  Require(SameStates(file.env_id, env_id),
-          Str(where, ": fitted for task '", file.env_id, "', the run is on '", env_id, "'"));
-  Require(std::abs(file.discount - discount) <= 1e-12,
-          Str(where, ": fitted with discount ", FormatShort(file.discount), ", the run uses discount ",
-              FormatShort(discount), " (refit it with --gamma ", FormatShort(discount), ")"));
-  Require(file.oracle.horizon() == horizon,
-          Str(where, ": fitted for horizon H = ", file.oracle.horizon(), ", the run has H = ", horizon));
-}
-
-OracleFile ReadOracleFileForRun(const std::string& path, const std::string& env_id, double discount, int horizon) {
-  OracleFile file = ReadOracleFile(path);
-  RequireOracleFits(file, path, env_id, discount, horizon);
-  return file;
-}
-
-std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const std::string& env_id,
-                                                 double discount, int horizon) {
-  return std::make_unique<MlpOracle>(ReadOracleFileForRun(path, env_id, discount, horizon).oracle);
 }
 
 }  // namespace thor::algos

@@ -17,7 +17,6 @@
 
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/critic.h"
-#include "thor/algos/oracle_file.h"
 #include "thor/algos/run_memory.h"
 #include "thor/algos/trpo.h"
 #include "thor/core/check.h"
@@ -37,9 +36,6 @@ bool PolicySearchConfig::Validate(std::string* error) const {
   };
   if (!CheckConfigRanges(*this, error)) return false;
   if (env.empty()) return fail("env must name a task");
-  if (algo == Algo::kTrpo && !oracle.empty())
-    return fail("algo 'trpo' takes no oracle (use algo 'thor' with k >= H for shaping alone)");
-  if (algo == Algo::kAggrevated && oracle.empty()) return fail("algo 'aggrevated' needs an oracle file");
   if (oracle_clip && algo == Algo::kTrpo) return fail("oracle_clip clips an oracle; algo 'trpo' has none");
   return true;
 }
@@ -90,15 +86,35 @@ std::string RunName(const PolicySearchConfig& resolved) {
              untruncated ? std::string("H") : std::to_string(resolved.horizon_k), "__s", resolved.seed);
 }
 
-PolicySearchConfig ReadRunConfigFile(const std::string& path) {
+Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file) {
+  Json j = config.ToJson();
+  j["oracle"] = oracle_file;
+  return j;
+}
+
+RunConfigFile RunConfigFromJson(const Json& j, const std::string& where) {
+  Require(j.is_object(), Str(where, ": expected a JSON object of config keys"));
+  RunConfigFile file;
+  Json keys = j;
+  if (keys.contains("oracle")) {
+    ReadKey(keys, "oracle", &file.oracle_file, where);
+    keys.erase("oracle");
+  }
+  file.config = PolicySearchConfig::FromJson(keys, where);
+  return file;
+}
+
+RunConfigFile ReadRunConfigFile(const std::string& path) {
   const Json j = ReadJsonFile(path);
   // a run directory's config.json: the config under "config", its provenance beside it
   if (j.is_object() && j.contains("config") && j.contains("commit")) {
     Json config = j["config"];
     config.erase("resolved");  // written inside the config by runs before the resolved config
-    return PolicySearchConfig::FromJson(config, path + ": config");
+    RunConfigFile file = RunConfigFromJson(config, path + ": config");
+    if (j.contains("oracle_object")) ReadKey(j, "oracle_object", &file.oracle_object, path);
+    return file;
   }
-  return PolicySearchConfig::FromJson(j, path);
+  return RunConfigFromJson(j, path);
 }
 
 envs::EnvFactory BuiltinEnvFactory(const PolicySearchConfig& config) {
@@ -183,14 +199,20 @@ envs::EnvFactory WithHorizon(envs::EnvFactory make_env, int horizon) {
 
 class PolicySearchImpl {
  public:
-  PolicySearchImpl(const PolicySearchConfig& c, envs::EnvFactory make_env, const CostToGoOracle* o, Comm* comm)
-      : oracle(o) {
+  PolicySearchImpl(const PolicySearchConfig& c, envs::EnvFactory make_env, const RunOracle& o, Comm* comm)
+      : run_oracle(o), oracle(o.get()) {
     Require(make_env != nullptr, "PolicySearch needs an env factory");
     // the task and its copies
     const std::unique_ptr<envs::Env> probe = make_env();
     Require(probe != nullptr, "the env factory returned no env");
     config = Resolve(c, probe->horizon());
     obs_dim = probe->obs_dim();
+    // the oracle: where the algo uses one, fitted for this task, discount and horizon
+    if (config.algo == Algo::kTrpo && oracle != nullptr)
+      throw Error(Str("config: algo 'trpo' takes no oracle (use algo 'thor' with k >= H for shaping alone), got ",
+                      run_oracle.Describe()));
+    Require(config.algo != Algo::kAggrevated || oracle != nullptr, "config: algo 'aggrevated' needs an oracle");
+    run_oracle.RequireFits(config.env, config.discount, config.horizon);
     if (oracle != nullptr)
       Require(oracle->obs_dim() == obs_dim, Str("oracle expects observations of dimension ", oracle->obs_dim(),
                                                 ", task '", config.env, "' has ", obs_dim));
@@ -392,7 +414,8 @@ class PolicySearchImpl {
   }
 
   PolicySearchConfig config;
-  const CostToGoOracle* oracle;
+  RunOracle run_oracle;           // as given, holding a file's network
+  const CostToGoOracle* oracle;  // V^e: run_oracle's, or clipped_oracle
   std::unique_ptr<ClippedOracle> clipped_oracle;  // what `oracle` points to with oracle_clip
   int obs_dim = 0;
   std::unique_ptr<CopySum> sum;  // the copies' split over the ranks, and the sums over them
@@ -412,7 +435,7 @@ class PolicySearchImpl {
 };
 
 PolicySearch::PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env,
-                           const CostToGoOracle* oracle, Comm* comm)
+                           const RunOracle& oracle, Comm* comm)
     : impl_(std::make_unique<PolicySearchImpl>(config, std::move(make_env), oracle, comm)) {}
 PolicySearch::~PolicySearch() = default;
 void PolicySearch::Collect(int iteration, Rollout* rollout) { impl_->Collect(iteration, rollout); }
@@ -423,6 +446,7 @@ void PolicySearch::ComputeAdvantages(const Batch& copy, AdvantageTerms* terms) {
 void PolicySearch::Update(const Rollout& rollout, IterationStats* stats) { impl_->Update(rollout, stats); }
 IterationStats PolicySearch::Iterate(int iteration) { return impl_->Iterate(iteration); }
 const PolicySearchConfig& PolicySearch::config() const { return impl_->config; }
+const RunOracle& PolicySearch::oracle() const { return impl_->run_oracle; }
 int PolicySearch::horizon() const { return impl_->config.horizon; }
 int PolicySearch::horizon_k() const { return impl_->config.horizon_k; }
 int PolicySearch::obs_dim() const { return impl_->obs_dim; }
@@ -448,6 +472,15 @@ constexpr int kStateVersion = 1;
 // as the new one's (policy_iterNNNN.bin are matched by name).
 constexpr const char* kRunFiles[] = {"summary.json", "state.json", "progress.csv", "progress.jsonl", "policy.bin"};
 
+// What names the run's oracle beside its config: the file's checksum (the same path may be refitted)
+// and an object's label, each only when there is one (runs without an oracle record neither).
+Json OracleRecord(const RunOracle& oracle) {
+  Json j = Json::object();
+  if (!oracle.checksum().empty()) j["oracle_checksum"] = oracle.checksum();
+  if (oracle.is_object()) j["oracle_object"] = oracle.label();
+  return j;
+}
+
 // "; "-joined, for a message.
 std::string JoinDifferences(const std::vector<std::string>& diffs) {
   std::string out;
@@ -457,7 +490,7 @@ std::string JoinDifferences(const std::vector<std::string>& diffs) {
 
 // The state.json of an unfinished run in `dir` for `config`, or null when there is none to resume.
 // Throws thor::Error for a state of another config or a damaged file.
-Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config, const std::string& oracle_checksum) {
+Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config, const RunOracle& oracle) {
   const std::string path = dir + "/state.json";
   if (dir.empty() || !FileExists(path) || RunDir::IsFinished(dir)) return nullptr;
   Json state;
@@ -472,47 +505,54 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   Json body = state;
   body.erase("checksum");
   Require(checksum == JsonChecksum(body), Str(path, ": checksum mismatch: the run state was modified or damaged"));
-  const std::vector<std::string> diffs = LearnerDifferences(state["config"], config.ToJson());
+  const std::vector<std::string> diffs = LearnerDifferences(state["config"], RunConfigJson(config, oracle.file()));
   Require(diffs.empty(), Str(dir, " holds an unfinished run of another config (", JoinDifferences(diffs),
                              "); remove the directory, overwrite it or choose another --out"));
   // the same path may hold another oracle by now (refitted); states before this field cannot tell
   if (state.contains("oracle_checksum")) {
     const std::string was = state["oracle_checksum"].get<std::string>();
-    Require(was == oracle_checksum,
+    Require(was == oracle.checksum(),
             Str(dir, " holds an unfinished run shaped by another oracle (oracle_checksum: was '", was, "', now '",
-                oracle_checksum, "' in ", config.oracle.empty() ? std::string("no oracle file") : config.oracle,
-                "); remove the directory or choose another --out"));
+                oracle.checksum(), "' in ", oracle.Describe(), "); remove the directory or choose another --out"));
   }
+  const std::string object = oracle.is_object() ? oracle.label() : "";
+  Require(state.value("oracle_object", "") == object,
+          Str(dir, " holds an unfinished run shaped by another oracle (oracle_object: was '",
+              state.value("oracle_object", ""), "', now '", object, "'); remove the directory or choose another --out"));
   return state;
 }
 
 // False when `dir` holds no finished run. A finished run of `config`'s learner settings and oracle
 // goes into `result` as it is (true); one of others throws thor::Error naming what differs.
-bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, const std::string& oracle_checksum,
+bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, const RunOracle& oracle,
                      RunResult* result) {
   if (dir.empty() || !RunDir::IsFinished(dir)) return false;
   const std::string keep = "; it is left as it is: overwrite it explicitly (thor train --overwrite, "
                            "thor.train(..., overwrite=True)) or choose another output directory";
   Json record;
-  PolicySearchConfig recorded;
+  RunConfigFile recorded;
   try {
     record = ReadJsonFile(dir + "/config.json");
     Require(record.is_object() && record.contains("config"), "no \"config\" object");
     // read over today's defaults, so that a key added since the run is not a difference
-    recorded = PolicySearchConfig::FromJson(record["config"], dir + "/config.json");
+    recorded = RunConfigFromJson(record["config"], dir + "/config.json");
   } catch (const Error& e) {
     throw Error(Str(dir, " holds a finished run whose config cannot be read (", e.what(), ")", keep));
   }
-  std::vector<std::string> diffs = LearnerDifferences(recorded.ToJson(), config.ToJson());
+  std::vector<std::string> diffs = LearnerDifferences(RunConfigJson(recorded.config, recorded.oracle_file),
+                                                      RunConfigJson(config, oracle.file()));
   // the same path may hold another oracle by now; runs recorded before the field cannot tell
+  const Json now = OracleRecord(oracle);
   if (record.contains("oracle_checksum")) {
-    const std::string was = record.value("oracle_checksum", "");
-    if (was != oracle_checksum)
-      diffs.push_back(Str("key 'oracle_checksum' is \"", was, "\" there, \"", oracle_checksum, "\" here"));
+    const std::string was = record.value("oracle_checksum", ""), is = now.value("oracle_checksum", "");
+    if (was != is) diffs.push_back(Str("key 'oracle_checksum' is \"", was, "\" there, \"", is, "\" here"));
   }
+  if (record.value("oracle_object", "") != now.value("oracle_object", ""))
+    diffs.push_back(Str("key 'oracle_object' is \"", record.value("oracle_object", ""), "\" there, \"",
+                        now.value("oracle_object", ""), "\" here"));
   Require(diffs.empty(), Str(dir, " holds a finished run of another config (", JoinDifferences(diffs), ")", keep));
   const Json summary = ReadJsonFile(dir + "/summary.json");
-  result->config = recorded;
+  result->config = recorded.config;
   result->curve = ReadProgress(dir + "/progress.csv");
   result->resumed_at = summary.value("resumed_at", -1);
   result->diverged = summary.value("status", "") == "diverged";
@@ -553,23 +593,24 @@ std::vector<std::string> LearnerDifferences(const Json& there, const Json& here)
   return diffs;
 }
 
-std::string RunStateText(const PolicySearch& search, int next_iteration, double wall_s, const Logger::Offsets& progress,
-                         const std::string& oracle_checksum) {
+std::string RunStateText(const PolicySearch& search, int next_iteration, double wall_s, const Logger::Offsets& progress) {
+  const RunOracle& oracle = search.oracle();
   Json body = {{"format", kStateFormat},
                {"format_version", kStateVersion},
-               {"config", search.config().ToJson()},
-               {"oracle_checksum", oracle_checksum},
+               {"config", RunConfigJson(search.config(), oracle.file())},
+               {"oracle_checksum", oracle.checksum()},
                {"next_iteration", next_iteration},
                {"wall_s", wall_s},
                {"progress_bytes", {progress.csv, progress.jsonl}},
                {"search", search.SaveState()}};
+  if (oracle.is_object()) body["oracle_object"] = oracle.label();
   body["checksum"] = JsonChecksum(body);
   return body.dump() + "\n";
 }
 
 void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
-                  const Logger::Offsets& progress, const std::string& oracle_checksum) {
-  WriteFileAtomic(path, RunStateText(search, next_iteration, wall_s, progress, oracle_checksum));
+                  const Logger::Offsets& progress) {
+  WriteFileAtomic(path, RunStateText(search, next_iteration, wall_s, progress));
 }
 
 namespace {
@@ -614,7 +655,7 @@ class StateWriter {
   std::exception_ptr error_;
 };
 
-RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
+RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, const RunOracle& oracle,
                   const RunOptions& options) {
   const Clock::time_point start = Clock::now();
   Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
@@ -635,20 +676,19 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
   std::string outcome = "N";
   if (lead) {
     try {
-      if (!options.overwrite && ReadFinishedRun(options.out_dir, c, options.oracle_checksum, &result)) {
+      if (!options.overwrite && ReadFinishedRun(options.out_dir, c, oracle, &result)) {
         outcome = "F";
       } else {
         if (options.overwrite) RemoveRunFiles(options.out_dir);
         // a write killed midway left its temporary behind: no state or summary is in it
         if (!options.out_dir.empty()) result.removed_temporaries = RemoveStaleTemporaries(options.out_dir);
-        if (!options.overwrite) state = ReadResumableState(options.out_dir, c, options.oracle_checksum);
+        if (!options.overwrite) state = ReadResumableState(options.out_dir, c, oracle);
       }
       if (outcome == "F") {
         // nothing to open: the finished run is returned as it is
       } else if (state.is_null()) {
-        const Json provenance = options.oracle_checksum.empty() ? Json::object()
-                                                                : Json{{"oracle_checksum", options.oracle_checksum}};
-        run_dir = std::make_unique<RunDir>(options.out_dir, c.ToJson(), c.seed, options.command_line, provenance);
+        run_dir = std::make_unique<RunDir>(options.out_dir, RunConfigJson(c, oracle.file()), c.seed,
+                                           options.command_line, OracleRecord(oracle));
         logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"));
       } else {
         // an interrupted run of this config: its state, and its rows up to that state
@@ -714,7 +754,7 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
     // into are synced first, so that a state on disk never counts bytes that are not
     if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
       state_writer.Write(logger.get(), run_dir->File("state.json"),
-                         RunStateText(search, it + 1, stats.wall_s, logger->offsets(), options.oracle_checksum));
+                         RunStateText(search, it + 1, stats.wall_s, logger->offsets()));
   }
   state_writer.Wait();
   result.wall_s = wall_before + Seconds(start, Clock::now());
@@ -748,7 +788,7 @@ std::string SizesText(const std::vector<int>& sizes) {
 
 }  // namespace
 
-RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
+RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const RunOracle& oracle,
                           const RunOptions& options) {
   try {
     return RunLoop(config, std::move(make_env), oracle, options);
@@ -764,16 +804,9 @@ RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory mak
   }
 }
 
-RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOptions& options) {
+RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOracle& oracle, const RunOptions& options) {
   const PolicySearchConfig resolved = ResolveBuiltin(config);
-  std::unique_ptr<CostToGoOracle> oracle;
-  RunOptions recorded = options;
-  if (!resolved.oracle.empty()) {
-    OracleFile file = ReadOracleFileForRun(resolved.oracle, resolved.env, resolved.discount, resolved.horizon);
-    recorded.oracle_checksum = file.checksum;
-    oracle = std::make_unique<MlpOracle>(std::move(file.oracle));
-  }
-  return RunPolicySearch(resolved, BuiltinEnvFactory(resolved), oracle.get(), recorded);
+  return RunPolicySearch(resolved, BuiltinEnvFactory(resolved), oracle, options);
 }
 
 }  // namespace thor::algos

@@ -56,8 +56,8 @@ ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& wh
     if (c.train.contains(key))
       throw Error(Str(where, ": train: key '", key, "' is set by the experiment itself (use its own keys)"));
   // every run's config, so that a typo in `train` fails here and not in each run
-  for (int k : c.k_values) c.RunConfig(algos::Algo::kThor, k, /*seed=*/0, "oracle.json");
-  for (size_t i = 0; i < c.baselines.size(); ++i) c.RunConfig(algos::Algo::kTrpo, 0, /*seed=*/0, "");
+  for (int k : c.k_values) c.RunConfig(algos::Algo::kThor, k, /*seed=*/0);
+  for (size_t i = 0; i < c.baselines.size(); ++i) c.RunConfig(algos::Algo::kTrpo, 0, /*seed=*/0);
   // the quick variant must be valid as well, so that `--quick` cannot fail late
   if (!c.quick.empty()) FromJson(ApplyQuick(c.ToJson(), c.quick, where), where + ": quick");
   return c;
@@ -81,8 +81,7 @@ int ExperimentConfig::EffectiveHorizon() const {
   return horizon > 0 ? horizon : envs::FindSpec(env).max_episode_steps;
 }
 
-algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, int seed,
-                                                      const std::string& oracle_path) const {
+algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, int seed) const {
   algos::PolicySearchConfig c = algos::PolicySearchConfig::FromJson(train, where_ + ": train");
   c.env = env;
   c.horizon = EffectiveHorizon();
@@ -91,7 +90,6 @@ algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, i
   c.seed = uint64_t(seed);
   c.iterations = iterations;
   c.timesteps_per_batch = batch;
-  c.oracle = oracle_path;
   try {
     return algos::ResolveBuiltin(c);
   } catch (const Error& e) {

@@ -58,8 +58,10 @@ class TimedSearch {
     if (setting.oracle)
       oracle_ = UntrainedOracle(envs::MakeEnv(setting.config.env)->obs_dim(), setting.config.horizon,
                                 setting.config.seed);
-    search_ = std::make_unique<algos::PolicySearch>(setting.config, algos::BuiltinEnvFactory(setting.config),
-                                                    oracle_.get());
+    // an untrained network costs what a fitted one does; it is fitted for no task, so none is checked
+    const algos::RunOracle oracle =
+        oracle_ ? algos::RunOracle::Object(oracle_.get(), "untrained network (cost only)") : algos::RunOracle();
+    search_ = std::make_unique<algos::PolicySearch>(setting.config, algos::BuiltinEnvFactory(setting.config), oracle);
   }
   // One iteration: its phases at the batch size, and its steps.
   PhaseCost Next(double* steps) {
@@ -133,7 +135,7 @@ std::vector<CostSetting> CostSettings(const ExperimentConfig& experiment, int k,
         s.label = thor ? Str("thor-k", k) : "trpo";
         s.oracle = thor;
         algos::PolicySearchConfig c =
-            experiment.RunConfig(thor ? algos::Algo::kThor : algos::Algo::kTrpo, thor ? k : 0, int(seed), "");
+            experiment.RunConfig(thor ? algos::Algo::kThor : algos::Algo::kTrpo, thor ? k : 0, int(seed));
         c.precision = precision;
         c.num_envs = num_envs;
         c.num_threads = num_threads;

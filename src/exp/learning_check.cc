@@ -39,7 +39,7 @@ CheckTaskResult RunLearningCheck(const CheckTask& task, const CheckOptions& opti
     run.out_dir = options.out_root + "/" + algos::RunName(resolved);
     run.command_line = "thor check --task " + task.name;
     run.overwrite = options.overwrite;
-    const algos::RunResult r = algos::RunPolicySearch(resolved, run);
+    const algos::RunResult r = algos::RunPolicySearch(resolved, /*oracle=*/{}, run);
 
     CheckSeedResult sr;
     sr.seed = s;

@@ -394,7 +394,7 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
   report.value_env = file.env_id;
   report.time_input = file.oracle.time_input();
   report.discount = file.discount;
-  algos::RequireOracleFits(file, config.oracle, report.env, file.discount, horizon);
+  algos::RequireOracleFits(file.task(), Str("oracle '", config.oracle, "'"), report.env, file.discount, horizon);
   report.config.horizon = horizon;
   report.config.env = report.env;
   if (config.k_values.empty()) {
@@ -421,7 +421,7 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
     // the policy a run of this config starts from, its filter taking in observations as the run's does
     Json j = algos::PolicySearchConfig().ToJson();
     if (!config.run_config.empty()) {
-      j = algos::ReadRunConfigFile(config.run_config).ToJson();
+      j = algos::ReadRunConfigFile(config.run_config).config.ToJson();
       Require(j["env"] == report.env, Str("oracle check: run config '", config.run_config, "' is for task ",
                                            j["env"].dump(), ", the states are sampled on '", report.env, "'"));
     }
@@ -432,7 +432,7 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
         j, config.run_config.empty() ? std::string("oracle check: initial policy") : config.run_config);
     Require(run.horizon == horizon, Str("oracle check: the run config has horizon ", run.horizon,
                                         ", the oracle H = ", horizon));
-    learner = std::make_unique<algos::PolicySearch>(run, make_env, /*oracle=*/nullptr);
+    learner = std::make_unique<algos::PolicySearch>(run, make_env, /*oracle=*/algos::RunOracle());
     source = StatePolicy{&learner->policy(), learner->filter(), /*update_filter=*/true};
     report.policy_desc = Str("the initial policy of ", algos::RunName(learner->config()));
   } else {

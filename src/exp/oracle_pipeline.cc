@@ -79,7 +79,7 @@ algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_
     run.should_stop = [rule, rewards_of](const std::vector<algos::IterationStats>& curve) {
       return int(curve.size()) >= ExpertMinIterations(rule) && CheckPlateau(rewards_of(curve), rule).plateaued;
     };
-  algos::RunResult r = algos::RunPolicySearch(c, run);
+  algos::RunResult r = algos::RunPolicySearch(c, /*oracle=*/{}, run);
   if (!r.curve.empty())
     Say(say, Printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s",
                 r.curve.back().ep_reward_mean, r.curve.size(), r.wall_s, r.diverged ? " DIVERGED" : ""));
@@ -337,7 +337,7 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   oo.out = dir + "/oracle.json";
   oo.method = recipe.method;
   oo.set.push_back(recipe.time_input ? "time_input=true" : "time_input=false");
-  oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oo.out).discount;
+  oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0).discount;
   a.oracle_stamp = Json{{"demos", a.demos_stamp}, {"fit", OracleConfig(oo, config.env).ToJson()}};
   return a;
 }
@@ -504,7 +504,7 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   if (!oracle.empty())  // once, on rank 0, while the others wait for the report
     OnRankZero(comm, [&] {
       SweepOracleCheckOptions check;
-      check.oracle_clip = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oracle).oracle_clip;
+      check.oracle_clip = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0).oracle_clip;
       CheckOracleOnSweep(sweep_dir, oracle, options.dir + "/oracle/expert", check, options.say);
       return std::string();
     });

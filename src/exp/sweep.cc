@@ -38,7 +38,7 @@ std::vector<std::string> ChildEnvironment() {
 pid_t Launch(const std::string& binary, const RunSpec& run) {
   MakeDirs(run.dir);
   const std::string config_file = run.dir + "/run_config.json";
-  WriteFileAtomic(config_file, run.config.ToJson().dump(2) + "\n");
+  WriteFileAtomic(config_file, algos::RunConfigJson(run.config, run.oracle_file).dump(2) + "\n");
   const std::vector<std::string> args = {"train", "--config", config_file, "--out", run.dir, "--quiet"};
   const std::string log = run.dir + "/log.txt";
   // built before fork: the child only redirects and execs
@@ -92,7 +92,8 @@ std::vector<RunSpec> PlanSweep(const ExperimentConfig& config, const std::string
       run.label = label;
       run.legend = legend;
       run.seed = seed;
-      run.config = config.RunConfig(algo, k, seed, oracle);
+      run.config = config.RunConfig(algo, k, seed);
+      run.oracle_file = oracle;
       run.dir = sweep_dir + "/runs/" + algos::RunName(run.config);
       runs.push_back(std::move(run));
     }
@@ -112,7 +113,7 @@ void WritePlan(const ExperimentConfig& config, const std::vector<RunSpec>& runs,
   Json plan = {{"config", config.ToJson()}, {"runs", Json::array()}};
   for (const RunSpec& run : runs)
     plan["runs"].push_back(
-        {{"label", run.label}, {"legend", run.legend}, {"seed", run.seed}, {"dir", run.dir}, {"config", run.config.ToJson()}});
+        {{"label", run.label}, {"legend", run.legend}, {"seed", run.seed}, {"dir", run.dir}, {"config", algos::RunConfigJson(run.config, run.oracle_file)}});
   MakeDirs(sweep_dir);
   WriteFileAtomic(sweep_dir + "/sweep.json", plan.dump(2) + "\n");
 }
@@ -140,7 +141,11 @@ std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config) {
       // always this sweep's runs/<its name>.
       run.dir = sweep_dir + "/runs/" + std::filesystem::path(r.at("dir").get<std::string>()).filename().string();
       // plans written before run configs hold the command line instead
-      if (r.contains("config")) run.config = algos::PolicySearchConfig::FromJson(r["config"], path + ": run config");
+      if (r.contains("config")) {
+        algos::RunConfigFile file = algos::RunConfigFromJson(r["config"], path + ": run config");
+        run.config = file.config;
+        run.oracle_file = file.oracle_file;
+      }
       runs.push_back(std::move(run));
     }
     if (config) *config = plan.at("config");
@@ -161,8 +166,9 @@ enum Message : int64_t { kAsk = 1, kRun, kNoMore, kDone, kBye, kGo };
 void RequirePlannedConfig(const RunSpec& run) {
   const std::string path = run.dir + "/run_config.json";
   if (!FileExists(path)) return;  // runs of sweeps before run_config.json: nothing to compare
-  const Json recorded = algos::PolicySearchConfig::FromJson(ReadJsonFile(path), path).ToJson();
-  const Json planned = run.config.ToJson();
+  const algos::RunConfigFile file = algos::RunConfigFromJson(ReadJsonFile(path), path);
+  const Json recorded = algos::RunConfigJson(file.config, file.oracle_file);
+  const Json planned = algos::RunConfigJson(run.config, run.oracle_file);
   if (recorded == planned) return;
   std::string keys;  // both are the same struct's JSON, so they hold the same keys
   for (auto it = planned.begin(); it != planned.end(); ++it)

@@ -43,7 +43,7 @@ ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir
   ExpertCheck c;
   c.dir = dir;
   const std::string expert_dir = dir + "/oracle/expert";
-  const algos::PolicySearchConfig expert = algos::ReadRunConfigFile(expert_dir + "/config.json");
+  const algos::PolicySearchConfig expert = algos::ReadRunConfigFile(expert_dir + "/config.json").config;
   c.expert_env = expert.env;
   c.horizon = expert.horizon;
   const Curve curve = LoadCurve(expert_dir + "/progress.csv");

@@ -41,16 +41,16 @@ std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<con
   for (const auto& [ra, rb] : pairs) {
     const Json ja = ra->config.ToJson(), jb = rb->config.ToJson();
     for (const auto& [key, value] : ja.items()) {
-      if (key == "oracle" || seen.contains(key)) continue;
+      if (seen.contains(key)) continue;
       const Json other = jb.contains(key) ? jb[key] : Json(nullptr);
       if (value == other) continue;
       seen.insert(key);
       out.push_back({key, value.dump(), other.dump()});
     }
-    if (!oracle_compared && !ra->config.oracle.empty() && !rb->config.oracle.empty()) {
+    if (!oracle_compared && !ra->oracle_file.empty() && !rb->oracle_file.empty()) {
       oracle_compared = true;
-      if (OracleContent(ra->config.oracle) != OracleContent(rb->config.oracle))
-        out.push_back({"oracle", Str("\"", ra->config.oracle, "\""), Str("\"", rb->config.oracle, "\"")});
+      if (OracleContent(ra->oracle_file) != OracleContent(rb->oracle_file))
+        out.push_back({"oracle", Str("\"", ra->oracle_file, "\""), Str("\"", rb->oracle_file, "\"")});
     }
   }
   return out;

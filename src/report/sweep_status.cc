@@ -93,7 +93,7 @@ SweepStatus ReadSweepStatus(const std::string& dir) {
       const std::string isa = StringIn(run.dir + "/config.json", "vector_isa");
       ++s.vector_isas[isa.empty() ? "unrecorded" : isa];
       const std::string oracle = StringIn(run.dir + "/config.json", "oracle_checksum");
-      ++s.oracles[!oracle.empty() ? oracle : run.config.oracle.empty() ? "none" : "unrecorded"];
+      ++s.oracles[!oracle.empty() ? oracle : run.oracle_file.empty() ? "none" : "unrecorded"];
     } else if (FileExists(run.dir + "/state.json")) {
       const int done = ProgressRows(run.dir + "/progress.csv");
       it->partial.push_back({run.seed, done});

@@ -119,11 +119,13 @@ TEST_F(OracleFileTest, WrongVersionMissingKeyAndMissingFile) {
 // A run loads only an oracle fitted for its task (or the task's dense twin), discount and horizon.
 TEST_F(OracleFileTest, RunRefusesAnOracleOfAnotherTaskDiscountOrHorizon) {
   SaveOracle(path_, SomeOracle(), "SR-CartPole", 0.99, Json::object());
-  EXPECT_EQ(LoadOracleForRun(path_, "SR-CartPole", 0.99, 20)->obs_dim(), 2);
-  EXPECT_EQ(LoadOracleForRun(path_, "CartPole-v1", 0.99, 20)->obs_dim(), 2);  // its dense twin
+  const RunOracle oracle = RunOracle::File(path_);
+  EXPECT_EQ(oracle.get()->obs_dim(), 2);
+  EXPECT_NO_THROW(oracle.RequireFits("SR-CartPole", 0.99, 20));
+  EXPECT_NO_THROW(oracle.RequireFits("CartPole-v1", 0.99, 20));  // its dense twin
   auto error = [&](const std::string& env, double discount, int horizon) {
     try {
-      LoadOracleForRun(path_, env, discount, horizon);
+      oracle.RequireFits(env, discount, horizon);
     } catch (const Error& e) {
       return std::string(e.what());
     }

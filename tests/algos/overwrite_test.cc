@@ -42,7 +42,7 @@ RunResult RunIn(const PolicySearchConfig& c, const std::string& dir, bool overwr
     if (iterations) ++*iterations;
     if (s.iteration == stop_after) throw Interrupted{};
   };
-  return RunPolicySearch(c, options);
+  return RunPolicySearch(c, /*oracle=*/{}, options);
 }
 
 std::vector<double> Rewards(const RunResult& r) {

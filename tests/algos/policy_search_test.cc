@@ -34,7 +34,7 @@ PolicySearchConfig SmallConfig() {
   return c;
 }
 
-std::string RunSearch(const PolicySearchConfig& c, const std::string& name, const CostToGoOracle* oracle = nullptr) {
+std::string RunSearch(const PolicySearchConfig& c, const std::string& name, const RunOracle& oracle = {}) {
   RunOptions options;
   options.out_dir = testing::MakeTempDir("thor_ps_") + "/" + name;
   RunPolicySearch(c, BuiltinEnvFactory(c), oracle, options);
@@ -120,7 +120,7 @@ TEST(PolicySearchTest, ThorWithoutTruncationOrOracleIsTrpoForBothTails) {
   PolicySearchConfig thor = SmallConfig();
   thor.algo = Algo::kThor;
   ZeroOracle zero(4);
-  EXPECT_EQ(ProgressWithoutTime(RunSearch(thor, "thor_zero", &zero)), ref);
+  EXPECT_EQ(ProgressWithoutTime(RunSearch(thor, "thor_zero", RunOracle::Object(&zero, "zero"))), ref);
   // truncation changes the run
   thor.horizon_k = 5;
   EXPECT_NE(ProgressWithoutTime(RunSearch(thor, "thor_k5")), ref);
@@ -156,13 +156,28 @@ TEST(PolicySearchTest, OracleShapingChangesTheRunButNotTheReportedReward) {
   c.iterations = 1;
   const std::string plain = RunSearch(c, "plain");
   c.algo = Algo::kAggrevated;
-  c.oracle = "hand-made";  // the loop uses the oracle object; the name is recorded only
   HandOracle oracle;
-  const std::string shaped = RunSearch(c, "shaped", &oracle);
+  const std::string shaped = RunSearch(c, "shaped", RunOracle::Object(&oracle, "hand-made"));
   // the first batch is collected before any update: same episodes, same task reward
   const Json p = ReadJsonFile(plain + "/summary.json"), s = ReadJsonFile(shaped + "/summary.json");
   EXPECT_EQ(p["final_ep_reward_mean"], s["final_ep_reward_mean"]);
   EXPECT_NE(ProgressWithoutTime(plain), ProgressWithoutTime(shaped));
+  // config.json names the object by its label, beside the config (which has no oracle file)
+  const Json record = ReadJsonFile(shaped + "/config.json");
+  EXPECT_EQ(record["oracle_object"], "hand-made");
+  EXPECT_EQ(record["config"]["oracle"], "");
+  EXPECT_FALSE(record.contains("oracle_checksum"));
+  // an object that says which task it was fitted for is checked like a file
+  HandOracle other_task;
+  try {
+    RunSearch(c, "other_task", RunOracle::Object(&other_task, "hand-made", OracleTask{"Acrobot-v1", c.discount, 500}));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("oracle object 'hand-made': fitted for task 'Acrobot-v1', the run is on "
+                                               "'CartPole-v1'"));
+  }
+  EXPECT_NO_THROW(RunSearch(c, "same_task", RunOracle::Object(&other_task, "hand-made",
+                                                              OracleTask{"SR-CartPole", c.discount, 500})));
   // a mismatched oracle is refused
   class Wrong final : public CostToGoOracle {
     void Values(const Eigen::Ref<const Mat>&, const Eigen::Ref<const IVec>&, Eigen::Ref<Vec> out) const override {
@@ -170,7 +185,7 @@ TEST(PolicySearchTest, OracleShapingChangesTheRunButNotTheReportedReward) {
     }
     int obs_dim() const override { return 3; }
   } wrong;
-  EXPECT_THROW(RunSearch(c, "wrong", &wrong), Error);
+  EXPECT_THROW(RunSearch(c, "wrong", RunOracle::Object(&wrong, "wrong")), Error);
 }
 
 // The loop's shaped rewards and advantages on one batch against r + gamma V(s', t+1) - V(s, t) from
@@ -179,10 +194,9 @@ TEST(PolicySearchTest, OracleShapingChangesTheRunButNotTheReportedReward) {
 TEST(PolicySearchTest, ShapedRewardsAndAdvantagesFollowTheOracle) {
   PolicySearchConfig c = SmallConfig();
   c.algo = Algo::kAggrevated;
-  c.oracle = "hand-made";
   c.obs_clip = 0.5;  // filtered observations differ visibly from raw ones
   HandOracle oracle;
-  PolicySearch search(c, BuiltinEnvFactory(c), &oracle);
+  PolicySearch search(c, BuiltinEnvFactory(c), RunOracle::Object(&oracle, "hand-made"));
   Rollout rollout;
   search.Collect(0, &rollout);
   ASSERT_EQ(rollout.copies.size(), 1u);  // one env copy, one rank
@@ -207,10 +221,9 @@ TEST(PolicySearchTest, OracleClipShapesWithTheOracleInTheTasksReturnRange) {
   PolicySearchConfig c = SmallConfig();
   c.env = "SR-CartPole";
   c.algo = Algo::kAggrevated;
-  c.oracle = "hand-made";
   c.oracle_clip = true;
   HandOracle oracle;
-  PolicySearch search(c, BuiltinEnvFactory(c), &oracle);
+  PolicySearch search(c, BuiltinEnvFactory(c), RunOracle::Object(&oracle, "hand-made"));
   Rollout rollout;
   search.Collect(0, &rollout);
   const Batch& batch = rollout.copies[0];
@@ -247,7 +260,7 @@ TEST(PolicySearchTest, OracleClipShapesWithTheOracleInTheTasksReturnRange) {
     int obs_dim() const override { return 8; }
   } swimmer_oracle;
   try {
-    PolicySearch(unbounded, BuiltinEnvFactory(unbounded), &swimmer_oracle);
+    PolicySearch(unbounded, BuiltinEnvFactory(unbounded), RunOracle::Object(&swimmer_oracle, "zero"));
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("task 'Swimmer-v4' declares no finite reward bound"));
@@ -391,21 +404,65 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   std::vector<std::string> table = ConfigKeys<PolicySearchConfig>();
   std::sort(table.begin(), table.end());
   EXPECT_EQ(keys, table);
-  EXPECT_EQ(table.size(), 35u);
+  EXPECT_EQ(table.size(), 34u);
 
   std::string error;
   PolicySearchConfig bad;
   bad.max_kl = -1;
   EXPECT_FALSE(bad.Validate(&error));
   EXPECT_EQ(error, "max_kl must be > 0, got -1.0");
-  bad = PolicySearchConfig();
-  bad.algo = Algo::kAggrevated;
-  EXPECT_FALSE(bad.Validate(&error));
-  EXPECT_THAT(error, ::testing::HasSubstr("oracle"));
-  bad = PolicySearchConfig();
-  bad.oracle = "o.json";
-  EXPECT_FALSE(bad.Validate(&error));
-  EXPECT_THAT(error, ::testing::HasSubstr("'trpo' takes no oracle"));
+}
+
+// The rules between the algo and its oracle are the search's: the oracle goes beside the config.
+TEST(PolicySearchConfigTest, TheAlgoDecidesWhetherAnOracleIsTaken) {
+  PolicySearchConfig c = SmallConfig();
+  c.iterations = 1;
+  c.algo = Algo::kAggrevated;
+  try {
+    PolicySearch(c, BuiltinEnvFactory(c), nullptr);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("algo 'aggrevated' needs an oracle"));
+  }
+  c.algo = Algo::kTrpo;
+  HandOracle oracle;
+  try {
+    PolicySearch(c, BuiltinEnvFactory(c), RunOracle::Object(&oracle, "hand-made"));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("'trpo' takes no oracle"));
+  }
+}
+
+// Run files of every version keep the oracle's path under "oracle", beside the config's keys: it is read
+// as the oracle's file, not as a config key.
+TEST(PolicySearchConfigTest, ARunFilesOracleKeyIsTheOraclesFile) {
+  const std::string committed_path =
+      std::string(THOR_SOURCE_DIR) + "/docs/results/fig1b-quick/sweep/runs/SR-CartPole__thor__k10__s0/config.json";
+  const RunConfigFile committed = ReadRunConfigFile(committed_path);
+  EXPECT_EQ(committed.oracle_file, "docs/results/fig1b-quick/oracle/oracle.json");
+  EXPECT_EQ(committed.oracle_object, "");
+  EXPECT_EQ(committed.config.env, "SR-CartPole");
+  EXPECT_EQ(committed.config.horizon_k, 10);
+  // written back in the same form
+  const Json again = RunConfigJson(committed.config, committed.oracle_file);
+  EXPECT_EQ(again["oracle"], committed.oracle_file);
+  EXPECT_EQ(RunConfigFromJson(again, "again").config.ToJson(), committed.config.ToJson());
+  EXPECT_EQ(RunConfigFromJson(Json{{"env", "Acrobot-v1"}}, "plain").oracle_file, "");
+  try {
+    RunConfigFromJson(Json{{"oracle", 3}}, "bad.json");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("bad.json"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("oracle"));
+  }
+  // a run directory's run shaped by an oracle object: its label, from the provenance
+  const std::string dir = testing::MakeTempDir("thor_run_file_");
+  WriteFileAtomic(dir + "/config.json", Json{{"commit", "abc"},
+                                             {"oracle_object", "walk-right"},
+                                             {"config", RunConfigJson(PolicySearchConfig(), "")}}
+                                            .dump());
+  EXPECT_EQ(ReadRunConfigFile(dir + "/config.json").oracle_object, "walk-right");
 }
 
 TEST(PolicySearchConfigTest, ResolveMakesHorizonAndKExplicit) {
@@ -427,13 +484,11 @@ TEST(PolicySearchConfigTest, ResolveMakesHorizonAndKExplicit) {
   EXPECT_EQ(ResolveBuiltin(c).horizon_k, 200);
   EXPECT_EQ(RunName(ResolveBuiltin(c)), "CartPole-v1__thor__kH__s7");
   c.algo = Algo::kAggrevated;
-  c.oracle = "o.json";
   c.horizon_k = 0;
   EXPECT_EQ(ResolveBuiltin(c).horizon_k, 1);
   c.horizon_k = 5;  // AggreVaTeD is k = 1
   EXPECT_THROW(ResolveBuiltin(c), Error);
   c.algo = Algo::kTrpo;
-  c.oracle.clear();
   c.horizon_k = 10;  // TRPO-GAE is k >= H
   EXPECT_THROW(ResolveBuiltin(c), Error);
   c.env = "NoSuchEnv-v0";

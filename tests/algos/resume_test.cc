@@ -43,8 +43,10 @@ PolicySearchConfig Small() {
 
 struct Interrupted {};
 
-// Runs `c` in `dir`, throwing out of the loop after the row of iteration `stop_after` (-1: never).
-RunResult RunUntil(const PolicySearchConfig& c, const std::string& dir, int stop_after, int* resumed = nullptr) {
+// Runs `c` in `dir`, shaped by the oracle file `oracle_file` ("" for none; read again at every call),
+// throwing out of the loop after the row of iteration `stop_after` (-1: never).
+RunResult RunUntil(const PolicySearchConfig& c, const std::string& dir, int stop_after, int* resumed = nullptr,
+                   const std::string& oracle_file = "") {
   RunOptions options;
   options.out_dir = dir;
   options.on_iteration = [&](const IterationStats& s) {
@@ -53,7 +55,7 @@ RunResult RunUntil(const PolicySearchConfig& c, const std::string& dir, int stop
   options.on_resume = [&](int it) {
     if (resumed) *resumed = it;
   };
-  return RunPolicySearch(c, options);
+  return RunPolicySearch(c, oracle_file.empty() ? RunOracle() : RunOracle::File(oracle_file), options);
 }
 
 // The lines of a text file.
@@ -263,14 +265,13 @@ TEST(ResumeTest, ARunRecordsItsOraclesChecksumAndResumesOnlyWithThatOracle) {
   PolicySearchConfig c = Small();
   c.algo = Algo::kThor;
   c.horizon_k = 5;
-  c.oracle = oracle;
   const std::string dir = root + "/run";
-  EXPECT_THROW(RunUntil(c, dir, 2), Interrupted);
+  EXPECT_THROW(RunUntil(c, dir, 2, nullptr, oracle), Interrupted);
   EXPECT_EQ(ReadJsonFile(dir + "/config.json").at("oracle_checksum"), first);
   // the path now holds another oracle: the run does not go on with it
   std::filesystem::copy_file(oracle + ".other", oracle, std::filesystem::copy_options::overwrite_existing);
   try {
-    RunUntil(c, dir, -1);
+    RunUntil(c, dir, -1, nullptr, oracle);
     ADD_FAILURE() << "resumed with another oracle";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("shaped by another oracle"));
@@ -280,16 +281,14 @@ TEST(ResumeTest, ARunRecordsItsOraclesChecksumAndResumesOnlyWithThatOracle) {
   // its own oracle back: it resumes where it stopped, and ends as the uninterrupted run shaped by it
   SaveCartPoleOracle(oracle, 1);
   int resumed = -1;
-  EXPECT_EQ(RunUntil(c, dir, -1, &resumed).curve.size(), 6u);
+  EXPECT_EQ(RunUntil(c, dir, -1, &resumed, oracle).curve.size(), 6u);
   EXPECT_EQ(resumed, 2);
   EXPECT_EQ(ReadJsonFile(dir + "/config.json").at("oracle_checksum"), first);
-  RunUntil(c, root + "/ref", -1);
+  RunUntil(c, root + "/ref", -1, nullptr, oracle);
   EXPECT_EQ(testing::ProgressWithoutTime(dir), testing::ProgressWithoutTime(root + "/ref"));
   EXPECT_EQ(ReadFile(dir + "/policy.bin"), ReadFile(root + "/ref/policy.bin"));
   // and not as a run without the oracle
-  PolicySearchConfig unshaped = c;
-  unshaped.oracle.clear();
-  RunUntil(unshaped, root + "/unshaped", -1);
+  RunUntil(c, root + "/unshaped", -1);
   EXPECT_NE(testing::ProgressWithoutTime(dir), testing::ProgressWithoutTime(root + "/unshaped"));
   // without an oracle there is nothing to record
   RunUntil(Small(), root + "/trpo", -1);

@@ -113,7 +113,7 @@ TEST(TrpoRegressionTest, IterationZeroKlOfAShortFixedSeedRunIsPinned) {
   const std::string dir = testing::MakeTempDir("thor_trpo_pin_") + "/run";
   RunOptions options;
   options.out_dir = dir;
-  RunPolicySearch(config, options);
+  RunPolicySearch(config, /*oracle=*/{}, options);
   const auto rows = testing::ParseCsv(ReadFile(dir + "/progress.csv"));
   ASSERT_EQ(rows.size(), 1u);
   ASSERT_EQ(rows[0].count("train/kl"), 1u);

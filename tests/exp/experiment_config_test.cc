@@ -82,7 +82,7 @@ TEST(ExperimentConfigTest, RunConfigIsResolved) {
   Json j = Valid();
   j["train"] = {{"discount", 0.99}, {"precision", "float64"}};  // not the default
   const ExperimentConfig c = ExperimentConfig::FromJson(j, "cfg.json");
-  const algos::PolicySearchConfig run = c.RunConfig(algos::Algo::kThor, 10, 3, "o.json");
+  const algos::PolicySearchConfig run = c.RunConfig(algos::Algo::kThor, 10, 3);
   EXPECT_EQ(run.env, "Acrobot-v1");
   EXPECT_EQ(run.horizon, 200);
   EXPECT_EQ(run.horizon_k, 10);
@@ -91,8 +91,7 @@ TEST(ExperimentConfigTest, RunConfigIsResolved) {
   EXPECT_EQ(run.timesteps_per_batch, 1000);
   EXPECT_EQ(run.discount, 0.99);
   EXPECT_EQ(run.precision, nn::Precision::kFloat64);
-  EXPECT_EQ(run.oracle, "o.json");
-  EXPECT_EQ(c.RunConfig(algos::Algo::kTrpo, 0, 0, "").horizon_k, 200);
+  EXPECT_EQ(c.RunConfig(algos::Algo::kTrpo, 0, 0).horizon_k, 200);
 }
 
 TEST(ExperimentConfigTest, AnOracleFormNotStatedIsTheTasksDefault) {
@@ -127,7 +126,7 @@ TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
     // so is the precision: Figure 1's float64, the arithmetic of its committed runs, whatever the
     // default; Figure 2's float32
     EXPECT_TRUE(ReadJsonFile(entry.path().string())["train"].contains("precision")) << name;
-    EXPECT_EQ(c.RunConfig(algos::Algo::kThor, 10, 0, "o.json").precision,
+    EXPECT_EQ(c.RunConfig(algos::Algo::kThor, 10, 0).precision,
               name.rfind("fig1", 0) == 0 ? nn::Precision::kFloat64 : nn::Precision::kFloat32)
         << name;
     for (const char* form : {"-time", "-stationary"}) {

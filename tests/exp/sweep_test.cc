@@ -103,7 +103,7 @@ TEST(SweepTest, KilledSweepResumesToTheResultsOfAnUninterruptedOne) {
     EXPECT_EQ(ReadFile(runs[i].dir + "/progress.csv"), ReadFile(reference[i].dir + "/progress.csv"));
     EXPECT_EQ(ReadFile(runs[i].dir + "/progress.csv"), Str("iteration,ep_reward_mean\n0,", i, "\n1,", 2 * i, "\n"));
     // the run directory holds the config the run was started with
-    EXPECT_EQ(ReadJsonFile(runs[i].dir + "/run_config.json"), runs[i].config.ToJson());
+    EXPECT_EQ(ReadJsonFile(runs[i].dir + "/run_config.json"), algos::RunConfigJson(runs[i].config, runs[i].oracle_file));
   }
   std::filesystem::remove_all(root);
 }
@@ -167,7 +167,7 @@ TEST(SweepTest, PlanHoldsResolvedRunConfigs) {
     EXPECT_EQ(run.config.timesteps_per_batch, 300);
     EXPECT_EQ(run.config.iterations, 2);
     EXPECT_EQ(run.config.seed, uint64_t(run.seed));
-    EXPECT_EQ(run.config.oracle, run.label == "trpo" ? "" : "o.json");
+    EXPECT_EQ(run.oracle_file, run.label == "trpo" ? "" : "o.json");
   }
   EXPECT_EQ(runs[2].config.horizon_k, 10);
   EXPECT_EQ(runs[4].config.horizon_k, 200);

@@ -66,12 +66,6 @@ ClippedOracle ClipToReturnRange(const CostToGoOracle* base, const envs::EnvSpec&
 // (thor/algos/oracle_file.h).
 std::unique_ptr<CostToGoOracle> LoadOracle(const std::string& path);
 
-// LoadOracle for a run on task `env_id` with `discount` and horizon H: refuses, naming the file and
-// both values, an oracle fitted for another task (its dense twin, or the sparse task of a dense one,
-// is accepted: their states are the same), another discount or another horizon.
-std::unique_ptr<CostToGoOracle> LoadOracleForRun(const std::string& path, const std::string& env_id,
-                                                 double discount, int horizon);
-
 }  // namespace thor::algos
 
 #endif  // THOR_ALGOS_ORACLE_H_

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "thor/algos/mlp_oracle.h"
+#include "thor/algos/run_oracle.h"
 #include "thor/core/json_config.h"
 
 namespace thor::algos {
@@ -29,17 +30,12 @@ struct OracleFile {
   double discount = 0.0;
   Json meta;
   std::string checksum;  // the file's own (16 hex digits): which oracle it is, whatever its path
+
+  // The task, discount and horizon it was fitted for (RequireOracleFits checks a run against them).
+  OracleTask task() const { return {env_id, discount, oracle.horizon()}; }
 };
+// The one reader of oracle files: RunOracle::File, thor.load_oracle and the oracle check use it.
 OracleFile ReadOracleFile(const std::string& path);
-
-// Refuses `file` (read from `path`) for use on task `env_id` with `discount` and horizon H, naming the
-// file and both values: an oracle fitted for another task (its dense twin, or the sparse task of a
-// dense one, is accepted: their states are the same), another discount or another horizon.
-void RequireOracleFits(const OracleFile& file, const std::string& path, const std::string& env_id,
-                       double discount, int horizon);
-
-// ReadOracleFile, then RequireOracleFits for a run on `env_id` with `discount` and horizon H.
-OracleFile ReadOracleFileForRun(const std::string& path, const std::string& env_id, double discount, int horizon);
 
 }  // namespace thor::algos
 

@@ -1,6 +1,6 @@
 // The one policy-search loop of THOR-cpp (paper Alg. 1; docs/method.md §2-6). TRPO-GAE, AggreVaTeD and
 // THOR are settings of it, not separate code:
-//   algo = thor:       k = horizon_k, oracle V^e from `oracle` (none: V^e = 0), tail none|critic
+//   algo = thor:       k = horizon_k, oracle V^e from the run's RunOracle (none: V^e = 0), tail none|critic
 //   algo = aggrevated: THOR with k = 1 (an oracle is required)
 //   algo = trpo:       THOR with k >= H and no oracle (TRPO-GAE)
 // Per iteration: Collect (whole episodes, >= timesteps_per_batch steps) -> Update: shaped rewards r'
@@ -10,7 +10,7 @@
 // The loop takes any env through a factory; the registry (envs::BuiltinFactory) is one way to make
 // one. A run is described by one resolved PolicySearchConfig (H and k explicit) that travels whole:
 // the CLI, a sweep's child runs and the library hand the same struct (or its JSON file) to
-// RunPolicySearch. Defaults are the TRPO-GAE code base's (docs/method.md §12); every one is a config key.
+// RunPolicySearch, with the oracle beside it as one value (thor/algos/run_oracle.h). Defaults are the TRPO-GAE code base's (docs/method.md §12); every one is a config key.
 //
 // Data-parallel over ranks (a Comm of size N, e.g. `mpirun -np N thor train`): the num_envs copies are
 // split over the ranks, each rank rolls out and differentiates its copies' episodes, and every sum over
@@ -29,6 +29,7 @@
 #include "thor/algos/advantage.h"
 #include "thor/algos/oracle.h"
 #include "thor/algos/rollout.h"
+#include "thor/algos/run_oracle.h"
 #include "thor/core/config_fields.h"
 #include "thor/core/enum_names.h"
 #include "thor/core/logger.h"
@@ -62,7 +63,6 @@ struct PolicySearchConfig {
   Algo algo = Algo::kTrpo;             // trpo | thor | aggrevated
   int horizon_k = 0;                   // THOR's truncation k, 0 = not set (k = H); resolved: 1..H
   Tail tail = Tail::kNone;             // none | critic (docs/method.md §4.2)
-  std::string oracle;                  // oracle file for thor/aggrevated ("" = V^e = 0)
   bool oracle_clip = false;            // clip V^e(s, t) to the task's return range from step t
                                        // (envs/return_range.h; false: the oracle as fitted)
   uint64_t seed = 0;                   // run seed
@@ -107,7 +107,6 @@ struct PolicySearchConfig {
     field("algo", c.algo);
     field("horizon_k", c.horizon_k, AtLeast(0));
     field("tail", c.tail);
-    field("oracle", c.oracle);
     field("oracle_clip", c.oracle_clip);
     field("seed", c.seed);
     field("iterations", c.iterations, AtLeast(1));
@@ -139,7 +138,7 @@ struct PolicySearchConfig {
     field("stop_early", c.stop_early);
   }
 
-  // Ranges of every key, then the rules between keys (an oracle only where it is used, ...).
+  // Ranges of every key, then the rules between keys (those with the oracle are PolicySearch's).
   bool Validate(std::string* error) const;
   Json ToJson() const { return ConfigToJson(*this); }
   // Reads the keys present in `j` over the defaults; unknown keys, wrong types and out-of-range
@@ -160,9 +159,22 @@ PolicySearchConfig ResolveBuiltin(const PolicySearchConfig& config);
 // runs/<env>__<algo>__k<k>__s<seed> name component of a resolved config ("kH" when k >= H).
 std::string RunName(const PolicySearchConfig& resolved);
 
-// A config file for `thor train --config`: a plain config, or the config.json a run directory holds
-// (its "config" object; the provenance around it is ignored). Throws thor::Error naming the file.
-PolicySearchConfig ReadRunConfigFile(const std::string& path);
+// A run as its files describe it: a config file for `thor train --config`, a sweep's run_config.json
+// and the "config" object of a run directory's config.json hold the config's keys and "oracle", the
+// path of the oracle file that shapes the run ("" for none). The key is the oracle's file, read beside
+// the config, not one of its keys; files of every version have it.
+struct RunConfigFile {
+  PolicySearchConfig config;
+  std::string oracle_file;    // "" for none
+  std::string oracle_object;  // a run directory's run shaped by an oracle object: its label
+};
+// The file's form: the config's keys and "oracle": `oracle_file`.
+Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file);
+// Reads that form (a missing "oracle" is none); throws thor::Error naming `where` and the key.
+RunConfigFile RunConfigFromJson(const Json& j, const std::string& where);
+// A plain config file, or the config.json a run directory holds (its "config" object, and from the
+// provenance around it the label of an oracle object). Throws thor::Error naming the file.
+RunConfigFile ReadRunConfigFile(const std::string& path);
 
 // Env copies of the registered task `config.env` with the config's horizon.
 envs::EnvFactory BuiltinEnvFactory(const PolicySearchConfig& config);
@@ -261,10 +273,12 @@ class PolicySearchImpl;
 class PolicySearch {
  public:
   // `make_env` builds each env copy (the config's horizon, when set, overrides the env's own);
-  // `oracle` may be null (V^e = 0) and must outlive the search; `comm` (null: one rank) splits the
-  // copies over ranks and must outlive it. Throws thor::Error for an invalid config, an oracle of
-  // another observation dimension or fewer copies than ranks.
-  PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const CostToGoOracle* oracle,
+  // `oracle` (none: V^e = 0) is kept by the search (an object it holds must outlive it); `comm`
+  // (null: one rank) splits the copies over ranks and must outlive it. Throws thor::Error for an
+  // invalid config, an oracle where the algo takes none (trpo) or none where it needs one
+  // (aggrevated, oracle_clip), an oracle fitted for another task, discount or horizon
+  // (RunOracle::RequireFits) or of another observation dimension, and fewer copies than ranks.
+  PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const RunOracle& oracle,
                Comm* comm = nullptr);
   ~PolicySearch();
 
@@ -279,6 +293,7 @@ class PolicySearch {
   IterationStats Iterate(int iteration);
 
   const PolicySearchConfig& config() const;  // resolved
+  const RunOracle& oracle() const;           // as given (before oracle_clip)
 
   // The whole state between two iterations (policy, critic, observation filter, the action stream,
   // env steps so far): restoring it into a search of the same config continues the run exactly.
@@ -315,10 +330,6 @@ struct RunOptions {
   // The ranks the run is split over (null: one rank). Rank 0 reads and writes the run directory
   // (and hands a resumed state to the others); the other ranks write nothing.
   Comm* comm = nullptr;
-  // The checksum of the oracle file that shapes the run ("" for none, or an oracle not read from a
-  // file): config.json records it as "oracle_checksum", and the run state too, so that an interrupted
-  // run resumes only with the oracle it started with, and a report can tell which oracle shaped it.
-  std::string oracle_checksum;
   // Replace whatever run the directory holds (finished or not) with a fresh one. Without it a
   // finished run is never rewritten: of the same learner settings it is returned as it is, of others
   // it is refused.
@@ -349,27 +360,28 @@ bool IsBookkeepingKey(const std::string& key);
 std::vector<std::string> LearnerDifferences(const Json& there, const Json& here);
 
 // Writes the run state file (state.json) atomically: `search`'s state before iteration
-// `next_iteration`, its config, the shaping oracle's checksum, the wall time so far and where its
-// progress files stood.
+// `next_iteration`, its config with its oracle's file, the oracle's checksum (or label), the wall
+// time so far and where its progress files stood.
 void SaveRunState(const std::string& path, const PolicySearch& search, int next_iteration, double wall_s,
-                  const Logger::Offsets& progress, const std::string& oracle_checksum = "");
+                  const Logger::Offsets& progress);
 // The text SaveRunState writes (the part of a save that reads the search, so it runs between two
 // iterations; the write and its syncs can follow on another thread).
-std::string RunStateText(const PolicySearch& search, int next_iteration, double wall_s, const Logger::Offsets& progress,
-                         const std::string& oracle_checksum = "");
+std::string RunStateText(const PolicySearch& search, int next_iteration, double wall_s, const Logger::Offsets& progress);
 
-// Runs the loop on `make_env`'s envs, writing `options.out_dir`. `oracle` may be null (V^e = 0).
+// Runs the loop on `make_env`'s envs, shaped by `oracle`, writing `options.out_dir`: config.json holds
+// the config with the oracle's file (RunConfigJson) and, in its provenance, the oracle's checksum
+// ("oracle_checksum": a path can be refitted in place) or an object's label ("oracle_object"), as
+// the run state does, so that an interrupted run resumes only with the oracle it started with.
 // When the directory holds an unfinished run (a state.json and no finished summary.json), the run
 // resumes from it, and its progress.csv ends as that of an uninterrupted run (but for time/wall_s);
-// a state.json of another config, or of a run shaped by another oracle file (options.oracle_checksum),
-// is refused, naming every learner key that differs. A finished run in the directory is left as it
-// is unless options.overwrite: of the same learner settings (and oracle checksum) it is returned
-// (already_finished), of others refused with thor::Error naming each key that differs and both values.
-RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env,
-                          const CostToGoOracle* oracle, const RunOptions& options);
-// The same on the registered task `config.env`, with the oracle file `config.oracle` (if any),
-// loaded and checked against the run (thor/algos/oracle_file.h), its checksum recorded.
-RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOptions& options);
+// a state.json of another config or oracle is refused, naming every learner key that differs. A
+// finished run in the directory is left as it is unless options.overwrite: of the same learner
+// settings and oracle it is returned (already_finished), of others refused with thor::Error naming
+// each key that differs and both values.
+RunResult RunPolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const RunOracle& oracle,
+                          const RunOptions& options);
+// The same on the registered task `config.env`.
+RunResult RunPolicySearch(const PolicySearchConfig& config, const RunOracle& oracle, const RunOptions& options);
 
 }  // namespace thor::algos
 

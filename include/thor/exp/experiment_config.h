@@ -95,8 +95,9 @@ struct ExperimentConfig {
   ExperimentConfig WithSeedOffset(int offset) const;
   int EffectiveHorizon() const;
   // The resolved config of one run: the experiment's task, H, batch, iterations and `train` settings,
-  // then algo, k, seed and oracle file. Throws thor::Error naming the experiment and the key.
-  algos::PolicySearchConfig RunConfig(algos::Algo algo, int k, int seed, const std::string& oracle_path) const;
+  // then algo, k and seed (its oracle goes beside it: RunSpec::oracle_file). Throws thor::Error naming
+  // the experiment and the key.
+  algos::PolicySearchConfig RunConfig(algos::Algo algo, int k, int seed) const;
 
  private:
   std::string where_;  // the file, for errors of RunConfig

@@ -32,6 +32,8 @@ struct RunSpec {
   int seed = 0;
   std::string dir;                  // run directory: <sweep_dir>/runs/<RunName(config)>
   algos::PolicySearchConfig config; // resolved
+  std::string oracle_file;          // the oracle's file beside it ("" for none); run_config.json
+                                    // holds both (algos::RunConfigJson)
 };
 
 // The runs of `config` for seeds 0..seeds-1 under <sweep_dir>/runs/. `oracle_path` is given to every
