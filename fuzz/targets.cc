@@ -83,9 +83,10 @@ void LoadTrainConfigBytes(const std::string& bytes) {
   algos::PolicySearchConfig config;
   if (!file.empty()) {
     const std::string& path = WriteScratch("train_config", file);
-    config = algos::PolicySearchConfig::FromJson(ReadJsonFile(path), path);
+    config = algos::RunConfigFromJson(ReadJsonFile(path), path).config;
   }
-  config.ApplyOverrides(assignments);
+  // as `thor train --set` types them, once
+  ConfigOverrides<algos::PolicySearchConfig>::FromAssignments(assignments, "--set").ApplyTo(&config, "--set");
 }
 
 void LoadMdpBytes(const std::string& bytes) { tabular::ReadMdpFile(WriteScratch("mdp", bytes)); }

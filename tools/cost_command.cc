@@ -56,7 +56,7 @@ void RunCost(const CostArgs& a) {
   options.threading = exp::ParseThreading(a.threading);
   options.side_by_side = !a.no_side_by_side;
   options.bare_steps = a.bare_steps;
-  options.sets = a.sets;
+  options.overrides = ConfigOverrides<algos::PolicySearchConfig>::FromAssignments(a.sets, "--set");
   options.say = PrintLines();
   // every config is read (and every setting checked) before anything is timed
   exp::CostReport report;
@@ -67,7 +67,7 @@ void RunCost(const CostArgs& a) {
   report.repeats = a.repeats;
   for (const std::string& figure : a.figures) {
     report.configs.push_back(exp::ExperimentConfig::Load(ExperimentConfigPath(figure)));
-    exp::CostSettings(report.configs.back(), options.horizon_k, options.precisions, options.threading, options.sets);
+    exp::CostSettings(report.configs.back(), options.horizon_k, options.precisions, options.threading, options.overrides);
   }
   report.seeds = a.seeds > 0 ? a.seeds : report.configs.front().seeds;
   for (const exp::ExperimentConfig& config : report.configs)

@@ -26,6 +26,7 @@ namespace {
 CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
   auto c = std::make_shared<exp::OracleCheckConfig>();
   auto json_out = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
   CLI::App* k = oracle.add_subcommand(
       "check", "The oracle's error on the states a policy visits, against the expert's Monte-Carlo value there "
                "(Theorem 2's eps)");
@@ -38,7 +39,7 @@ CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
                 "file / run directory (policy.bin, policy_iterNNNN.bin of checkpoint_every)")
       ->capture_default_str();
   k->add_option("--config", c->run_config, "With --policy initial: the run's config file (default: the defaults)");
-  k->add_option("--set", c->set, "With --policy initial: run config override key=value (repeatable), e.g. seed=3");
+  k->add_option("--set", *sets, "With --policy initial: run config override key=value (repeatable), e.g. seed=3");
   k->add_option("--states", c->states, "N states drawn from the policy's steps")->capture_default_str()->check(kCount);
   k->add_option("--rollouts", c->rollouts, "M expert rollouts per state (>= 2)")
       ->capture_default_str()
@@ -55,7 +56,8 @@ CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   k->add_option("--json", *json_out, "Also write the report, per-state values included, to this JSON file");
-  k->callback([c, json_out] {
+  k->callback([c, json_out, sets] {
+    c->set = ConfigOverrides<algos::PolicySearchConfig>::FromAssignments(*sets, "--set");
     const exp::OracleCheckReport report = exp::CheckOracle(*c, PrintLines());
     std::printf("%s", exp::FormatOracleCheck(report).c_str());
     if (!json_out->empty()) {
@@ -71,6 +73,7 @@ CLI::App* AddOracleCheckCommand(CLI::App& oracle) {
 void AddOracleCommands(CLI::App& app) {
   // thor expert
   auto expert = std::make_shared<exp::ExpertOptions>();
+  auto expert_sets = std::make_shared<std::vector<std::string>>();
   CLI::App* e = app.add_subcommand("expert",
                                    "Train an expert with TRPO-GAE (gamma 0.99, lambda 1.0; docs/method.md §10)");
   e->add_option("--env", expert->env, "Task id (for a sparse task, its dense twin)")->required();
@@ -79,9 +82,12 @@ void AddOracleCommands(CLI::App& app) {
   e->add_option("--iterations", expert->iterations, "TRPO iterations")->capture_default_str();
   e->add_option("--batch", expert->batch, "Minimum steps per batch")->capture_default_str();
   e->add_option("--seed", expert->seed, "Run seed")->capture_default_str();
-  e->add_option("--set", expert->set, "Policy-search config override key=value (repeatable)");
+  e->add_option("--set", *expert_sets, "Policy-search config override key=value (repeatable)");
   e->add_flag("--overwrite", expert->overwrite, "replace a finished run in --out (without it it is kept)");
-  e->callback([expert] { exp::TrainExpert(*expert, CommandLine(), PrintLines()); });
+  e->callback([expert, expert_sets] {
+    expert->overrides = ConfigOverrides<algos::PolicySearchConfig>::FromAssignments(*expert_sets, "--set");
+    exp::TrainExpert(*expert, CommandLine(), PrintLines());
+  });
 
   // thor demos
   auto demos = std::make_shared<exp::DemosOptions>();
@@ -103,6 +109,7 @@ void AddOracleCommands(CLI::App& app) {
 
   // thor oracle
   auto oracle = std::make_shared<exp::OracleOptions>();
+  auto oracle_sets = std::make_shared<std::vector<std::string>>();
   CLI::App* o = app.add_subcommand("oracle",
                                    "Fit the oracle V^e to demonstrations by TD learning (docs/method.md §9)");
   // (not CLI11-required, so that `thor oracle check` needs neither)
@@ -113,14 +120,15 @@ void AddOracleCommands(CLI::App& app) {
   o->add_option("--gamma", oracle->gamma, "Discount of V^e (use the policy search's)")->capture_default_str();
   o->add_option("--seed", oracle->seed, "Seed of the split, init and minibatches")->capture_default_str();
   o->add_option("--holdout", oracle->holdout, "Share of episodes held out for the report")->capture_default_str();
-  o->add_option("--set", oracle->set, "Fit config override key=value (repeatable), e.g. hidden=32 or time_input=true (default: V^e(s, t) on the sparse-reward tasks, whose value depends on t, else the stationary V^e(s))");
+  o->add_option("--set", *oracle_sets, "Fit config override key=value (repeatable), e.g. hidden=32 or time_input=true (default: V^e(s, t) on the sparse-reward tasks, whose value depends on t, else the stationary V^e(s))");
   CLI::App* check = AddOracleCheckCommand(*o);
   o->require_subcommand(0, 1);
-  o->callback([oracle, method, check] {
+  o->callback([oracle, oracle_sets, method, check] {
     if (check->parsed()) return;
     Require(!oracle->demos.empty(), "thor oracle: --demos is required (or run `thor oracle check`)");
     Require(!oracle->out.empty(), "thor oracle: --out is required");
     oracle->method = ParseEnum<algos::OracleFitMethod>(*method);
+    oracle->overrides = ConfigOverrides<algos::OracleFitConfig>::FromAssignments(*oracle_sets, "--set");
     exp::FitOracleFile(*oracle, CommandLine(), PrintLines());
   });
 }

@@ -209,6 +209,7 @@ void AddTrainCommands(CLI::App& app) {
 
   auto task = std::make_shared<std::string>("cartpole");
   auto check_options = std::make_shared<exp::CheckOptions>();
+  auto check_sets = std::make_shared<std::vector<std::string>>();
   CLI::App* check = app.add_subcommand(
       "check", "Learning checks over seeds: CartPole-v1 475 / Acrobot-v1 -100 in 60 iterations, "
                "InvertedPendulum-v4 950 in 100 (5000 steps each); Acrobot passes at >= 80% of the seeds");
@@ -216,10 +217,12 @@ void AddTrainCommands(CLI::App& app) {
   check->add_option("--seeds", check_options->seeds, "seeds 0..N-1")->check(kCount);
   check->add_option("--out", check_options->out_root, "directory for the run directories");
   check->add_option("--threads", check_options->threads, "threads stepping env copies")->check(kCount);
-  check->add_option("--set", check_options->sets,
+  check->add_option("--set", *check_sets,
                     "key=value config override for every run, e.g. precision=float32 (repeatable)");
   check->add_flag("--overwrite", check_options->overwrite, "run again over finished runs in --out");
   check->callback([=] {
+    // the user's text, typed once here
+    check_options->overrides = ConfigOverrides<algos::PolicySearchConfig>::FromAssignments(*check_sets, "--set");
     check_options->on_seed = PrintCheckSeed;
     const int rc = RunCheck(*task, *check_options);
     if (rc != 0) {

@@ -44,12 +44,6 @@ PolicySearchConfig PolicySearchConfig::FromJson(const Json& j, const std::string
   return ConfigFromJson<PolicySearchConfig>(j, where);
 }
 
-void PolicySearchConfig::ApplyOverrides(const std::vector<std::string>& assignments) {
-  Json j = ToJson();
-  for (const std::string& a : assignments) ApplyOverride(&j, a);
-  *this = FromJson(j, "--set");
-}
-
 PolicySearchConfig Resolve(const PolicySearchConfig& config, int env_horizon) {
   std::string error;
   if (!config.Validate(&error)) throw Error("config: " + error);

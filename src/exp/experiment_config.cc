@@ -39,7 +39,6 @@ constexpr const char* kExperimentKeys[] = {"env",  "horizon",    "algo",       "
 ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& where) {
   ExperimentConfig c = ConfigFromJson<ExperimentConfig>(j, where);
   c.where_ = where;
-  if (!c.train.is_object()) throw Error(Str(where, ": key 'train' must be an object"));
   if (!c.quick.is_object()) throw Error(Str(where, ": key 'quick' must be an object"));
   if (c.env.empty()) throw Error(Str(where, ": key 'env' is required"));
   RequireTask(c.env, where, "env");
@@ -53,7 +52,7 @@ ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& wh
   for (const std::string& b : c.baselines)
     if (b != "trpo") throw Error(Str(where, ": key 'baselines' holds '", b, "'; known: trpo"));
   for (const char* key : kExperimentKeys)
-    if (c.train.contains(key))
+    if (c.train.Has(key))
       throw Error(Str(where, ": train: key '", key, "' is set by the experiment itself (use its own keys)"));
   // every run's config, so that a typo in `train` fails here and not in each run
   for (int k : c.k_values) c.RunConfig(algos::Algo::kThor, k, /*seed=*/0);
@@ -82,7 +81,8 @@ int ExperimentConfig::EffectiveHorizon() const {
 }
 
 algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, int seed) const {
-  algos::PolicySearchConfig c = algos::PolicySearchConfig::FromJson(train, where_ + ": train");
+  algos::PolicySearchConfig c;
+  train.ApplyTo(&c, where_ + ": train");
   c.env = env;
   c.horizon = EffectiveHorizon();
   c.algo = algo;

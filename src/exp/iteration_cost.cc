@@ -119,7 +119,8 @@ PhaseCost MedianCost(const std::vector<PhaseCost>& samples) {
 std::vector<CostSetting> CostSettings(const ExperimentConfig& experiment, int k,
                                       const std::vector<nn::Precision>& precisions,
                                       const std::vector<std::pair<int, int>>& threading,
-                                      const std::vector<std::string>& sets, uint64_t seed) {
+                                      const ConfigOverrides<algos::PolicySearchConfig>& overrides,
+                                      uint64_t seed) {
   Require(k >= 1, Str("the cost's THOR k must be >= 1, got ", k));
   Require(!precisions.empty() && !threading.empty(), "the cost needs at least one precision and one threading");
   std::vector<CostSetting> settings;
@@ -140,7 +141,7 @@ std::vector<CostSetting> CostSettings(const ExperimentConfig& experiment, int k,
         c.num_envs = num_envs;
         c.num_threads = num_threads;
         c.state_every = 0;
-        c.ApplyOverrides(sets);
+        overrides.ApplyTo(&c, Str(s.figure, " ", s.label, " (with the overrides)"));
         s.config = algos::ResolveBuiltin(c);
         settings.push_back(s);
       }
@@ -247,7 +248,7 @@ ExperimentCost MeasureExperimentCost(const ExperimentConfig& experiment, const C
   cost.batch = experiment.batch;
   cost.bare_s_per_step = kNan;
   const std::vector<CostSetting> settings =
-      CostSettings(experiment, options.horizon_k, options.precisions, options.threading, options.sets);
+      CostSettings(experiment, options.horizon_k, options.precisions, options.threading, options.overrides);
   Require(!settings.empty(), "no cost settings");
   cost.batch = settings.front().config.timesteps_per_batch;
   // the bare stepping first, with nothing else of this process running

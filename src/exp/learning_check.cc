@@ -33,7 +33,7 @@ CheckTaskResult RunLearningCheck(const CheckTask& task, const CheckOptions& opti
     c.num_threads = options.threads;
     c.stop_early = true;  // stop at the threshold: the check asks when it is reached
     c.stop_reward = task.threshold;
-    c.ApplyOverrides(options.sets);
+    options.overrides.ApplyTo(&c, Str("thor check --task ", task.name));
     const algos::PolicySearchConfig resolved = algos::ResolveBuiltin(c);
     algos::RunOptions run;
     run.out_dir = options.out_root + "/" + algos::RunName(resolved);

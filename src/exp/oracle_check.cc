@@ -427,9 +427,9 @@ OracleCheckReport CheckOracle(const OracleCheckConfig& config, const MessageSink
     }
     j["env"] = report.env;
     if (j["horizon"] == 0) j["horizon"] = horizon;
-    for (const std::string& s : config.set) ApplyOverride(&j, s);
-    const algos::PolicySearchConfig run = algos::PolicySearchConfig::FromJson(
-        j, config.run_config.empty() ? std::string("oracle check: initial policy") : config.run_config);
+    const std::string what = config.run_config.empty() ? std::string("oracle check: initial policy") : config.run_config;
+    algos::PolicySearchConfig run = algos::PolicySearchConfig::FromJson(j, what);
+    config.set.ApplyTo(&run, what);
     Require(run.horizon == horizon, Str("oracle check: the run config has horizon ", run.horizon,
                                         ", the oracle H = ", horizon));
     learner = std::make_unique<algos::PolicySearch>(run, make_env, /*oracle=*/algos::RunOracle());

@@ -33,15 +33,15 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
   c.env = o.env;
   c.horizon = o.horizon;
   c.algo = algos::Algo::kTrpo;
-  c.discount = 0.99;   // the authors' expert settings (docs/method.md §10)
-  c.gae_lambda = 1.0;
+  c.discount = o.discount;
+  c.gae_lambda = o.gae_lambda;
   // stated, so that an expert (and the oracle fitted from it) stays what it is whatever the learners'
   // default precision becomes
   c.precision = nn::Precision::kFloat64;
   c.iterations = o.iterations;
   c.timesteps_per_batch = o.batch;
   c.seed = o.seed;
-  c.ApplyOverrides(o.set);
+  o.overrides.ApplyTo(&c, "expert");
   return c;
 }
 
@@ -169,14 +169,13 @@ data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string
 
 algos::OracleFitConfig OracleConfig(const OracleOptions& o, const std::string& env_id) {
   algos::OracleFitConfig c;
-  c.time_input = algos::DefaultTimeInput(env_id);
+  c.time_input = o.time_input.value_or(algos::DefaultTimeInput(env_id));
   c.method = o.method;
   c.discount = o.gamma;
   c.seed = o.seed;
   c.holdout_fraction = o.holdout;
-  Json j = c.ToJson();
-  for (const std::string& a : o.set) ApplyOverride(&j, a);
-  return algos::OracleFitConfig::FromJson(j, "--set");
+  o.overrides.ApplyTo(&c, "oracle fit");
+  return c;
 }
 
 namespace {
@@ -306,7 +305,8 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   eo.iterations = recipe.expert_iterations;
   eo.batch = recipe.expert_batch;
   eo.seed = recipe.expert_seed + uint64_t(attempt);
-  eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
+  eo.discount = recipe.expert_discount;
+  eo.gae_lambda = recipe.expert_lambda;
   // the expert's stamp decides when it is trained again (MakeUnlessStamped): a finished expert of
   // another recipe in its directory is replaced, as the stamp says
   eo.overwrite = true;
@@ -336,8 +336,8 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   oo.demos = d.out;
   oo.out = dir + "/oracle.json";
   oo.method = recipe.method;
-  oo.set.push_back(recipe.time_input ? "time_input=true" : "time_input=false");
-  oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0).discount;
+  oo.time_input = recipe.time_input;
+  oo.gamma = config.train.settings().discount;
   a.oracle_stamp = Json{{"demos", a.demos_stamp}, {"fit", OracleConfig(oo, config.env).ToJson()}};
   return a;
 }
@@ -504,7 +504,7 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   if (!oracle.empty())  // once, on rank 0, while the others wait for the report
     OnRankZero(comm, [&] {
       SweepOracleCheckOptions check;
-      check.oracle_clip = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0).oracle_clip;
+      check.oracle_clip = config.train.settings().oracle_clip;
       CheckOracleOnSweep(sweep_dir, oracle, options.dir + "/oracle/expert", check, options.say);
       return std::string();
     });

@@ -52,7 +52,8 @@ ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir
   exp::ExpertOptions o;
   o.env = expert.env;
   o.horizon = expert.horizon;
-  o.set = {Str("discount=", expert.discount), Str("gae_lambda=", expert.gae_lambda)};
+  o.discount = expert.discount;
+  o.gae_lambda = expert.gae_lambda;
   // the rule the expert was trained with, when its stamp records one
   const std::string stamp = dir + "/oracle/expert.stamp.json";
   if (FileExists(stamp)) {

@@ -373,15 +373,18 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   EXPECT_EQ(back.ToJson(), c.ToJson());
   EXPECT_EQ(c.ToJson()["algo"], "trpo");  // enums travel by name
   EXPECT_EQ(c.ToJson()["precision"], "float32");  // the default since float32 matched float64 on Figures 1a and 1b
-  c.ApplyOverrides({"horizon_k=20", "tail=critic", "gae_lambda=1.0", "precision=float64"});
+  // typed overrides, from the user's key=value text as the CLI makes them
+  ConfigOverrides<PolicySearchConfig>::FromAssignments({"horizon_k=20", "tail=critic", "gae_lambda=1.0",
+                                                        "precision=float64"},
+                                                       "--set")
+      .ApplyTo(&c, "t");
   EXPECT_EQ(c.horizon_k, 20);
   EXPECT_EQ(c.tail, Tail::kCritic);
   EXPECT_EQ(c.gae_lambda, 1.0);
   EXPECT_EQ(c.precision, nn::Precision::kFloat64);
   auto message = [&](const std::vector<std::string>& sets) {
     try {
-      PolicySearchConfig copy = c;
-      copy.ApplyOverrides(sets);
+      ConfigOverrides<PolicySearchConfig>::FromAssignments(sets, "--set");
     } catch (const Error& e) {
       return std::string(e.what());
     }

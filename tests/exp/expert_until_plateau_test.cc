@@ -22,7 +22,8 @@ TEST(ExpertCheckTest, AnExpertUntilPlateauStopsAtTheFirstIterationTheRuleHolds) 
   o.iterations = 40;
   o.batch = 500;
   o.seed = 3;
-  o.set = {"policy_hidden=[8]", "critic_hidden=[8]"};
+  o.overrides = ConfigOverrides<algos::PolicySearchConfig>::FromJson(
+      Json{{"policy_hidden", {8}}, {"critic_hidden", {8}}}, "test");
   o.until_plateau = true;
   o.plateau.window = 3;
   o.plateau.min_window = 3;

@@ -32,6 +32,11 @@ PhaseCost Sample(double base) {
   return p;
 }
 
+// Overrides of every run config, as the CLI types --set.
+ConfigOverrides<algos::PolicySearchConfig> Overrides(const Json& keys) {
+  return ConfigOverrides<algos::PolicySearchConfig>::FromJson(keys, "--set");
+}
+
 TEST(IterationCostTest, MedianCostTakesEachFieldOnItsOwn) {
   // bases 1, 4, 2: every field's median is that of its own column (critic_s = -base has median -2,
   // policy_s = base^2 has median 4), not the fields of the median sample by total
@@ -83,7 +88,7 @@ TEST(IterationCostTest, ParseThreading) {
 TEST(IterationCostTest, SettingsCoverEveryPrecisionAndThreading) {
   const std::vector<CostSetting> s =
       CostSettings(Figure(), /*k=*/100, {nn::Precision::kFloat64, nn::Precision::kFloat32}, {{1, 1}, {2, 2}},
-                   {"cg_iters=7"});
+                   Overrides({{"cg_iters", 7}}));
   ASSERT_EQ(s.size(), 6u);  // 2 threadings x 2 precisions of THOR, TRPO-GAE at the first threading
   EXPECT_EQ(s[0].label, "thor-k100");
   EXPECT_TRUE(s[0].oracle);
@@ -103,7 +108,7 @@ TEST(IterationCostTest, SettingsCoverEveryPrecisionAndThreading) {
   EXPECT_EQ(s[5].config.num_threads, 2);
   for (const CostSetting& c : s) EXPECT_EQ(c.config.cg_iters, 7);
   EXPECT_THROW(CostSettings(Figure(), 100, {nn::Precision::kFloat64}, {{1, 2}}, {}), Error);
-  EXPECT_THROW(CostSettings(Figure(), 100, {nn::Precision::kFloat64}, {{1, 1}}, {"no_such_key=1"}), Error);
+  EXPECT_THROW(CostSettings(Figure(), 100, {nn::Precision::kFloat64}, {{1, 1}}, Overrides({{"no_such_key", 1}})), Error);
 }
 
 TEST(IterationCostTest, CoreHoursByHand) {
@@ -238,7 +243,7 @@ TEST(IterationCostTest, JsonReadsBackAndMerges) {
 // The measurement itself on a small batch: the counts and the phases' structure, no timings.
 TEST(IterationCostSmokeTest, MeasuresTheRequestedIterations) {
   const std::vector<CostSetting> s =
-      CostSettings(Figure(), 100, {nn::Precision::kFloat32}, {{2, 2}}, {"timesteps_per_batch=300"});
+      CostSettings(Figure(), 100, {nn::Precision::kFloat32}, {{2, 2}}, Overrides({{"timesteps_per_batch", 300}}));
   const CostMeasurement m = MeasureCost(s[0], /*warmup=*/1, /*repeats=*/3);
   ASSERT_EQ(m.samples.size(), 3u);
   ASSERT_EQ(m.steps.size(), 3u);
@@ -250,7 +255,7 @@ TEST(IterationCostSmokeTest, MeasuresTheRequestedIterations) {
     EXPECT_DOUBLE_EQ(p.total_s, p.env_s + p.network_s + p.advantage_s + p.critic_s + p.policy_s);
   }
   const std::vector<CostSetting> one =
-      CostSettings(Figure(), 100, {nn::Precision::kFloat64}, {{1, 1}}, {"timesteps_per_batch=300"});
+      CostSettings(Figure(), 100, {nn::Precision::kFloat64}, {{1, 1}}, Overrides({{"timesteps_per_batch", 300}}));
   const CostMeasurement pair = MeasureSideBySide(one[1], 0, 2);
   EXPECT_EQ(pair.samples.size(), 4u);  // both runs' repeats
   EXPECT_EQ(pair.setting.label, "trpo x2");

@@ -272,10 +272,10 @@ TEST(OracleCheckTest, BadInputIsNamed) {
   EXPECT_FALSE(config.Validate(&error));
   EXPECT_THAT(error, HasSubstr("states must be >= 1, got 0"));
   config.states = 10;
-  config.set = {"seed=3"};
+  config.set = ConfigOverrides<algos::PolicySearchConfig>::FromJson(Json{{"seed", 3}}, "test");
   EXPECT_FALSE(config.Validate(&error));
   EXPECT_THAT(error, HasSubstr("describe the initial policy"));
-  config.set.clear();
+  config.set = {};
   config.oracle.clear();
   EXPECT_FALSE(config.Validate(&error));
   EXPECT_THAT(error, HasSubstr("oracle"));

@@ -144,8 +144,6 @@ struct PolicySearchConfig {
   // Reads the keys present in `j` over the defaults; unknown keys, wrong types and out-of-range
   // values throw thor::Error naming `where` and the key.
   static PolicySearchConfig FromJson(const Json& j, const std::string& where);
-  // Applies "key=value" overrides (thor::ApplyOverride) and re-reads; throws thor::Error.
-  void ApplyOverrides(const std::vector<std::string>& assignments);
 };
 
 // The config with H and k explicit for an env whose own time limit is `env_horizon`: horizon = the

@@ -14,6 +14,7 @@
 #define THOR_CORE_CONFIG_FIELDS_H_
 
 #include <cmath>
+#include <concepts>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -49,6 +50,12 @@ inline Range Finite() {
 // A struct with a field table (nested configs are read and written as JSON objects).
 template <class T>
 concept HasFieldTable = requires(T& t) { T::Fields(t, [](const char*, auto&, Range) {}); };
+// A value with a JSON form of its own (ConfigOverrides): a field of it is read and written through it.
+template <class T>
+concept HasJsonForm = requires(const T& t, const Json& j, const std::string& where) {
+  { t.ToJson() } -> std::convertible_to<Json>;
+  { T::FromJson(j, where) } -> std::convertible_to<T>;
+};
 
 template <class C>
 Json ConfigToJson(const C& c);
@@ -68,6 +75,8 @@ Json FieldToJson(const T& value) {
     return EnumName(value);
   } else if constexpr (HasFieldTable<T>) {
     return ConfigToJson(value);
+  } else if constexpr (HasJsonForm<T>) {
+    return value.ToJson();
   } else {
     return Json(value);
   }
@@ -88,6 +97,9 @@ void FieldFromJson(const Json& obj, const char* key, T* out, const std::string& 
   } else if constexpr (HasFieldTable<T>) {
     auto it = obj.find(key);
     if (it != obj.end()) ConfigFromJsonInto(*it, Str(where, ": ", key), out);
+  } else if constexpr (HasJsonForm<T>) {
+    auto it = obj.find(key);
+    if (it != obj.end()) *out = T::FromJson(*it, Str(where, ": ", key));
   } else {
     ReadKey(obj, key, out, where);
   }
@@ -154,6 +166,45 @@ C ConfigFromJson(const Json& j, const std::string& where) {
   ConfigFromJsonInto(j, where, &c);
   return c;
 }
+
+// Some fields of a config, stated with typed values: a typed override. The library builds the
+// configs it runs and takes the caller's overrides as this value (an experiment's `train` section, the
+// user's `--set key=value` turned into values once at the CLI's edge), never as key=value text. Read
+// through C's field table, so an unknown key, a wrong type or a value out of range is refused where
+// the overrides are made, naming the source and the key.
+template <class C>
+class ConfigOverrides {
+ public:
+  ConfigOverrides() = default;
+  // The keys of the object `j` as C's fields; throws thor::Error naming `where` and the key.
+  static ConfigOverrides FromJson(const Json& j, const std::string& where) {
+    if (!j.is_object()) throw Error(Str(where, ": expected an object of config keys, got ", j.dump()));
+    ConfigOverrides o;
+    ConfigFromJsonInto(j, where, &o.settings_);
+    // each stated key as its typed value writes it (1 for 1.0 where the field is an int, ...)
+    const Json typed = ConfigToJson(o.settings_);
+    for (auto it = j.begin(); it != j.end(); ++it) o.stated_[it.key()] = typed.at(it.key());
+    return o;
+  }
+  // "key=value" texts (ApplyOverride's form), as the CLI takes them from the user.
+  static ConfigOverrides FromAssignments(const std::vector<std::string>& assignments, const std::string& where) {
+    Json j = Json::object();
+    for (const std::string& a : assignments) ApplyOverride(&j, a);
+    return FromJson(j, where);
+  }
+  // The stated keys and their values.
+  Json ToJson() const { return stated_; }
+  bool empty() const { return stated_.empty(); }
+  bool Has(const std::string& key) const { return stated_.contains(key); }
+  // C's defaults with the stated fields.
+  const C& settings() const { return settings_; }
+  // The stated fields written over `*c`; `where` names the result for its range errors.
+  void ApplyTo(C* c, const std::string& where) const { ConfigFromJsonInto(stated_, where, c); }
+
+ private:
+  C settings_{};
+  Json stated_ = Json::object();
+};
 
 }  // namespace thor
 

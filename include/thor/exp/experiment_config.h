@@ -15,6 +15,11 @@
 
 namespace thor::exp {
 
+// The expert's discount and GAE lambda unless a recipe says otherwise: the authors' expert settings
+// (docs/method.md §10), the defaults of OracleRecipe and of exp::ExpertOptions alike.
+constexpr double kExpertDiscount = 0.99;
+constexpr double kExpertLambda = 1.0;
+
 // How the oracle of an experiment is made (docs/method.md §9-10): expert on the dense twin, demos, TD fit.
 struct OracleRecipe {
   std::string expert_env;      // task the expert trains on ("" = the task's dense twin, else the task)
@@ -23,8 +28,8 @@ struct OracleRecipe {
   int expert_attempts = 3;     // experts that never learned are set aside and the next seed is tried
   int expert_iterations = 50;  // TRPO-GAE iterations of the expert
   int expert_batch = 10000;    // steps per expert iteration
-  double expert_discount = 0.99;
-  double expert_lambda = 1.0;
+  double expert_discount = kExpertDiscount;
+  double expert_lambda = kExpertLambda;
   bool expert_until_plateau = false;  // train until the curve plateaus (exp/plateau.h), the
                                       // iterations above the cap
   int expert_plateau_window = 50;     // the plateau rule's window of iterations
@@ -62,7 +67,8 @@ struct ExperimentConfig {
   int iterations = 200;
   int seeds = 25;
   int first_seed = 0;                  // runs use seeds first_seed .. first_seed + seeds - 1
-  Json train = Json::object();         // policy-search settings of every run (PolicySearchConfig keys)
+  // policy-search settings of every run, over the defaults (the experiment's own keys excluded)
+  ConfigOverrides<algos::PolicySearchConfig> train;
   OracleRecipe oracle;
   Json quick = Json::object();         // keys overridden by `--quick`
 

@@ -25,6 +25,7 @@
 
 #include "thor/algos/mlp_oracle.h"
 #include "thor/algos/policy_search.h"
+#include "thor/core/config_fields.h"
 #include "thor/core/json_config.h"
 #include "thor/core/messages.h"
 #include "thor/exp/experiment_config.h"
@@ -64,7 +65,8 @@ struct CostSetting {
 std::vector<CostSetting> CostSettings(const ExperimentConfig& experiment, int k,
                                       const std::vector<nn::Precision>& precisions,
                                       const std::vector<std::pair<int, int>>& threading,
-                                      const std::vector<std::string>& sets, uint64_t seed = 0);
+                                      const ConfigOverrides<algos::PolicySearchConfig>& overrides,
+                                      uint64_t seed = 0);
 
 // An untrained V^e(s, t) network of the oracle fit's shape for observations of `obs_dim`.
 std::unique_ptr<algos::MlpOracle> UntrainedOracle(int obs_dim, int horizon, uint64_t seed);
@@ -108,7 +110,7 @@ struct CostOptions {
   std::vector<std::pair<int, int>> threading{{1, 1}, {2, 2}};  // (num_envs, num_threads)
   bool side_by_side = true;  // also two one-copy runs at once, per precision
   long long bare_steps = 20000;  // bare MuJoCo steps timed (0: skip)
-  std::vector<std::string> sets;  // key=value over every run config
+  ConfigOverrides<algos::PolicySearchConfig> overrides;  // over every run config
   MessageSink say;           // one line per setting measured
 };
 

@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "thor/algos/policy_search.h"
+#include "thor/core/config_fields.h"
+
 namespace thor::exp {
 
 struct CheckTask {
@@ -47,7 +50,7 @@ struct CheckOptions {
   int seeds = 5;
   std::string out_root = "runs/check";
   int threads = 1;
-  std::vector<std::string> sets;  // key=value overrides of every run
+  ConfigOverrides<algos::PolicySearchConfig> overrides;  // over every run's config
   bool overwrite = false;         // run again over finished runs in out_root (RunOptions::overwrite)
   std::function<void(const CheckTask&, const CheckSeedResult&)> on_seed;
 };

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "thor/algos/oracle.h"
+#include "thor/algos/policy_search.h"
 #include "thor/core/config_fields.h"
 #include "thor/core/json_config.h"
 #include "thor/core/messages.h"
@@ -137,7 +138,7 @@ struct OracleCheckConfig {
   int horizon = 0;                   // H; 0: the oracle's (any other value must equal it)
   std::string policy = "random";     // random | initial | a policy file or run directory (policy.bin)
   std::string run_config;            // initial: the run's config file ("": defaults on env and H)
-  std::vector<std::string> set;      // initial: key=value overrides of that config (e.g. seed=3)
+  ConfigOverrides<algos::PolicySearchConfig> set;  // initial: overrides of that config (e.g. seed 3)
   int states = 200;                  // N states drawn
   int rollouts = 8;                  // M expert rollouts per state (>= 2)
   int episodes = 50;                 // sampling episodes whose steps the states are drawn from

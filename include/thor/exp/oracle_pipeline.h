@@ -8,12 +8,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "thor/algos/oracle_fit.h"
 #include "thor/algos/policy_search.h"
 #include "thor/core/comm.h"
+#include "thor/core/config_fields.h"
 #include "thor/core/json_config.h"
 #include "thor/core/messages.h"
 #include "thor/data/minari.h"
@@ -31,7 +33,10 @@ struct ExpertOptions {
   int iterations = 100;
   int batch = 5000;
   uint64_t seed = 0;
-  std::vector<std::string> set;
+  double discount = kExpertDiscount;
+  double gae_lambda = kExpertLambda;
+  // the caller's settings over all of the above (`thor expert --set`)
+  ConfigOverrides<algos::PolicySearchConfig> overrides;
   bool until_plateau = false;  // stop once the curve plateaus by `plateau` (`iterations` the cap)
   PlateauRule plateau;         // its ceiling: the task's largest return, when TrainExpert finds one
   bool overwrite = false;  // replace a finished run in `out` (RunOptions::overwrite)
@@ -55,7 +60,9 @@ struct OracleOptions {
   double gamma = 0.995;
   uint64_t seed = 0;
   double holdout = 0.2;
-  std::vector<std::string> set;
+  std::optional<bool> time_input;  // V^e(s, t) or V^e(s); unset: the task's form (algos::DefaultTimeInput)
+  // the caller's fit settings over all of the above (`thor oracle --set`)
+  ConfigOverrides<algos::OracleFitConfig> overrides;
 };
 
 // The policy-search config of an expert run (TRPO-GAE, the authors' expert settings).
@@ -77,7 +84,8 @@ Json DemosStamp(const DemosOptions& o);
 data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string& dataset_id);
 void RecordDemos(const DemosOptions& o, const std::string& command_line, const MessageSink& say);
 
-// The fit's settings: the defaults, the oracle form of `env_id` (algos::DefaultTimeInput), then `o.set`.
+// The fit's settings: the defaults, the oracle form (o.time_input, else that of `env_id`), the options,
+// then `o.overrides`.
 algos::OracleFitConfig OracleConfig(const OracleOptions& o, const std::string& env_id);
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line,
                                      const MessageSink& say);
