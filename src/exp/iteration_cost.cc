@@ -432,7 +432,8 @@ CostMeasurement MeasurementFromJson(const Json& j, const std::string& where) {
   CostMeasurement m;
   m.setting.label = Read<std::string>(j, "label", where);
   m.setting.oracle = Read<bool>(j, "oracle", where);
-  m.setting.config = algos::PolicySearchConfig::FromJson(At(j, "config", where), where + ": config");
+  // in a run file's form: measurements of earlier versions hold its (empty) "oracle" key
+  m.setting.config = algos::RunConfigFromJson(At(j, "config", where), where + ": config").config;
   const Json& samples = ArrayAt(j, "samples", where);
   for (size_t i = 0; i < samples.size(); ++i) m.samples.push_back(PhaseFromJson(samples[i], Str(where, ": samples[", i, "]")));
   m.steps = Read<std::vector<double>>(j, "steps", where);

@@ -244,7 +244,8 @@ namespace {
 // committed figure's expert and oracle stale: without it, adding oracle_clip made `thor reproduce fig2a`
 // train Figure 2a's expert and oracle again on a fresh clone. The stamp file itself is left as recorded.
 Json ExpertStampToday(const Json& recorded, const std::string& where) {
-  return algos::PolicySearchConfig::FromJson(recorded, where).ToJson();
+  const algos::RunConfigFile run = algos::RunConfigFromJson(recorded, where);
+  return algos::RunConfigJson(run.config, run.oracle_file);
 }
 Json DemosStampToday(const Json& recorded, const std::string& where) {
   return Json{{"expert", ExpertStampToday(recorded.at("expert"), where)}, {"demos", recorded.at("demos")}};
@@ -312,7 +313,8 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   eo.overwrite = true;
   eo.until_plateau = recipe.expert_until_plateau;
   eo.plateau.window = recipe.expert_plateau_window;
-  a.expert_stamp = ExpertConfig(eo).ToJson();
+  // the expert's run in its file's form (its "oracle" key empty), the form every stamp has had
+  a.expert_stamp = algos::RunConfigJson(ExpertConfig(eo), /*oracle_file=*/"");
   // an expert that trains until it plateaus is another expert than one of a fixed length (the key is
   // absent otherwise, so that the stamps of fixed-length experts stay as they were)
   if (eo.until_plateau) {
