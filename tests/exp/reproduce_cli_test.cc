@@ -277,6 +277,10 @@ TEST(ReproduceCliTest, StampsOfAnOlderBinaryAreReadWithTodaysDefaults) {
   ASSERT_EQ(testing::RunCli(command).exit_code, 0);
   const std::string oracle_dir = dir + "/out/oracle";
   const std::string oracle = ReadFile(oracle_dir + "/oracle.json");
+  // the expert in its run file's form, the oracle's (empty) file beside its config, as committed
+  // stamps hold it: they match exactly, and binaries before the form read today's
+  EXPECT_EQ(ReadJsonFile(oracle_dir + "/expert.stamp.json")["oracle"], "");
+  EXPECT_EQ(ReadJsonFile(oracle_dir + "/oracle.stamp.json")["demos"]["expert"]["oracle"], "");
   const Json policy_defaults = algos::PolicySearchConfig().ToJson();
   const Json fit_defaults = algos::OracleFitConfig().ToJson();
   Json oracle_stamp = ReadJsonFile(oracle_dir + "/oracle.stamp.json");
