@@ -33,13 +33,13 @@ CheckTaskResult RunLearningCheck(const CheckTask& task, const CheckOptions& opti
     c.num_threads = options.threads;
     c.stop_early = true;  // stop at the threshold: the check asks when it is reached
     c.stop_reward = task.threshold;
-    c.ApplyOverrides(options.sets);
+    options.overrides.ApplyTo(&c, Str("thor check --task ", task.name));
     const algos::PolicySearchConfig resolved = algos::ResolveBuiltin(c);
     algos::RunOptions run;
     run.out_dir = options.out_root + "/" + algos::RunName(resolved);
     run.command_line = "thor check --task " + task.name;
     run.overwrite = options.overwrite;
-    const algos::RunResult r = algos::RunPolicySearch(resolved, run);
+    const algos::RunResult r = algos::RunPolicySearch(resolved, /*oracle=*/{}, run);
 
     CheckSeedResult sr;
     sr.seed = s;

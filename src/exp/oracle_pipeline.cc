@@ -33,15 +33,15 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
   c.env = o.env;
   c.horizon = o.horizon;
   c.algo = algos::Algo::kTrpo;
-  c.discount = 0.99;   // the authors' expert settings (docs/method.md §10)
-  c.gae_lambda = 1.0;
+  c.discount = o.discount;
+  c.gae_lambda = o.gae_lambda;
   // stated, so that an expert (and the oracle fitted from it) stays what it is whatever the learners'
   // default precision becomes
   c.precision = nn::Precision::kFloat64;
   c.iterations = o.iterations;
   c.timesteps_per_batch = o.batch;
   c.seed = o.seed;
-  c.ApplyOverrides(o.set);
+  o.overrides.ApplyTo(&c, "expert");
   return c;
 }
 
@@ -79,7 +79,7 @@ algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_
     run.should_stop = [rule, rewards_of](const std::vector<algos::IterationStats>& curve) {
       return int(curve.size()) >= ExpertMinIterations(rule) && CheckPlateau(rewards_of(curve), rule).plateaued;
     };
-  algos::RunResult r = algos::RunPolicySearch(c, run);
+  algos::RunResult r = algos::RunPolicySearch(c, /*oracle=*/{}, run);
   if (!r.curve.empty())
     Say(say, Printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s",
                 r.curve.back().ep_reward_mean, r.curve.size(), r.wall_s, r.diverged ? " DIVERGED" : ""));
@@ -169,14 +169,13 @@ data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string
 
 algos::OracleFitConfig OracleConfig(const OracleOptions& o, const std::string& env_id) {
   algos::OracleFitConfig c;
-  c.time_input = algos::DefaultTimeInput(env_id);
+  c.time_input = o.time_input.value_or(algos::DefaultTimeInput(env_id));
   c.method = o.method;
   c.discount = o.gamma;
   c.seed = o.seed;
   c.holdout_fraction = o.holdout;
-  Json j = c.ToJson();
-  for (const std::string& a : o.set) ApplyOverride(&j, a);
-  return algos::OracleFitConfig::FromJson(j, "--set");
+  o.overrides.ApplyTo(&c, "oracle fit");
+  return c;
 }
 
 namespace {
@@ -245,7 +244,8 @@ namespace {
 // committed figure's expert and oracle stale: without it, adding oracle_clip made `thor reproduce fig2a`
 // train Figure 2a's expert and oracle again on a fresh clone. The stamp file itself is left as recorded.
 Json ExpertStampToday(const Json& recorded, const std::string& where) {
-  return algos::PolicySearchConfig::FromJson(recorded, where).ToJson();
+  const algos::RunConfigFile run = algos::RunConfigFromJson(recorded, where);
+  return algos::RunConfigJson(run.config, run.oracle_file);
 }
 Json DemosStampToday(const Json& recorded, const std::string& where) {
   return Json{{"expert", ExpertStampToday(recorded.at("expert"), where)}, {"demos", recorded.at("demos")}};
@@ -306,13 +306,15 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   eo.iterations = recipe.expert_iterations;
   eo.batch = recipe.expert_batch;
   eo.seed = recipe.expert_seed + uint64_t(attempt);
-  eo.set = {Str("discount=", recipe.expert_discount), Str("gae_lambda=", recipe.expert_lambda)};
+  eo.discount = recipe.expert_discount;
+  eo.gae_lambda = recipe.expert_lambda;
   // the expert's stamp decides when it is trained again (MakeUnlessStamped): a finished expert of
   // another recipe in its directory is replaced, as the stamp says
   eo.overwrite = true;
   eo.until_plateau = recipe.expert_until_plateau;
   eo.plateau.window = recipe.expert_plateau_window;
-  a.expert_stamp = ExpertConfig(eo).ToJson();
+  // the expert's run in its file's form (its "oracle" key empty), the form every stamp has had
+  a.expert_stamp = algos::RunConfigJson(ExpertConfig(eo), /*oracle_file=*/"");
   // an expert that trains until it plateaus is another expert than one of a fixed length (the key is
   // absent otherwise, so that the stamps of fixed-length experts stay as they were)
   if (eo.until_plateau) {
@@ -336,8 +338,8 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   oo.demos = d.out;
   oo.out = dir + "/oracle.json";
   oo.method = recipe.method;
-  oo.set.push_back(recipe.time_input ? "time_input=true" : "time_input=false");
-  oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oo.out).discount;
+  oo.time_input = recipe.time_input;
+  oo.gamma = config.train.settings().discount;
   a.oracle_stamp = Json{{"demos", a.demos_stamp}, {"fit", OracleConfig(oo, config.env).ToJson()}};
   return a;
 }
@@ -504,7 +506,7 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   if (!oracle.empty())  // once, on rank 0, while the others wait for the report
     OnRankZero(comm, [&] {
       SweepOracleCheckOptions check;
-      check.oracle_clip = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oracle).oracle_clip;
+      check.oracle_clip = config.train.settings().oracle_clip;
       check.show_progress = options.show_progress;
       CheckOracleOnSweep(sweep_dir, oracle, options.dir + "/oracle/expert", check, options.say);
       return std::string();

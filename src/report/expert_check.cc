@@ -43,7 +43,7 @@ ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir
   ExpertCheck c;
   c.dir = dir;
   const std::string expert_dir = dir + "/oracle/expert";
-  const algos::PolicySearchConfig expert = algos::ReadRunConfigFile(expert_dir + "/config.json");
+  const algos::PolicySearchConfig expert = algos::ReadRunConfigFile(expert_dir + "/config.json").config;
   c.expert_env = expert.env;
   c.horizon = expert.horizon;
   const Curve curve = LoadCurve(expert_dir + "/progress.csv");
@@ -52,7 +52,8 @@ ExpertCheck CheckExpert(const std::string& dir, const std::string& baselines_dir
   exp::ExpertOptions o;
   o.env = expert.env;
   o.horizon = expert.horizon;
-  o.set = {Str("discount=", expert.discount), Str("gae_lambda=", expert.gae_lambda)};
+  o.discount = expert.discount;
+  o.gae_lambda = expert.gae_lambda;
   // the rule the expert was trained with, when its stamp records one
   const std::string stamp = dir + "/oracle/expert.stamp.json";
   if (FileExists(stamp)) {
