@@ -86,6 +86,15 @@ StepResult Env::Step(const Eigen::Ref<const Vec>& action, Eigen::Ref<Vec> obs) {
   return result;
 }
 
+void Env::Restore(const Eigen::Ref<const Vec>& full_state, int elapsed_steps) {
+  if (full_state.size() != full_state_dim())
+    throw Error(Str(spec_.id, ": a full state has ", full_state_dim(), " entries, got ", full_state.size()));
+  if (elapsed_steps < 0 || elapsed_steps >= horizon_)
+    throw Error(Str(spec_.id, ": the step count to restore must be in [0, H = ", horizon_, "), got ", elapsed_steps));
+  SetFullState(full_state);
+  elapsed_steps_ = elapsed_steps;
+}
+
 StepResult Env::StepRaw(const Eigen::Ref<const Vec>& action, Eigen::Ref<Vec> obs) {
   StepResult result = DoStep(action);
   result.truncated = false;

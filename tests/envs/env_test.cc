@@ -200,6 +200,41 @@ TEST(StateTest, GetSetRoundTripReplaysExactly) {
   }
 }
 
+TEST(StateTest, RestoreSetsTheStepCountSoTheTimeLimitFallsWhereItWould) {
+  constexpr int kHorizon = 30, kAt = 12;
+  for (const std::string& id : BuiltinRegistry().Ids()) {
+    SCOPED_TRACE(id);
+    std::unique_ptr<Env> env = MakeEnv(id, EnvOptions{kHorizon});
+    Vec obs(env->obs_dim()), obs2(env->obs_dim());
+    env->Reset(/*seed=*/21, obs);
+    Vec full_state;
+    std::vector<Vec> observations;
+    std::vector<StepResult> results;
+    for (int t = 0; t < kHorizon; ++t) {
+      if (t == kAt) full_state = env->GetFullState();
+      const StepResult r = env->Step(ActionAt(*env, t), obs);
+      if (t >= kAt) {
+        observations.push_back(obs);
+        results.push_back(r);
+      }
+    }
+    std::unique_ptr<Env> copy = MakeEnv(id, EnvOptions{kHorizon});
+    copy->Reset(/*seed=*/99, obs2);
+    copy->Restore(full_state, kAt);
+    // up to the first termination (CartPole's rewards after one depend on a count outside the state)
+    for (int t = kAt; t < kHorizon; ++t) {
+      const StepResult r = copy->Step(ActionAt(*copy, t), obs2);
+      const StepResult& want = results[size_t(t - kAt)];
+      ASSERT_EQ(obs2, observations[size_t(t - kAt)]) << "step " << t;
+      ASSERT_EQ(r.reward, want.reward) << "step " << t;
+      ASSERT_EQ(r.terminated, want.terminated) << "step " << t;
+      ASSERT_EQ(r.truncated, t + 1 == kHorizon) << "step " << t;
+      if (r.terminated) break;
+    }
+    EXPECT_THROW(copy->Restore(full_state, kHorizon), Error);
+  }
+}
+
 TEST(SpaceTest, ContainsAndToString) {
   const Space d = Space::Discrete(3);
   EXPECT_TRUE(d.Contains(Action(2)));

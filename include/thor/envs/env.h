@@ -99,6 +99,20 @@ class Env {
   virtual Vec GetState() const = 0;
   // Sets the simulator state; the step count is left unchanged. The caller validates the length.
   virtual void SetState(const Eigen::Ref<const Vec>& state) = 0;
+  // Everything the continuation of a trajectory depends on: the replay state plus what a simulator
+  // carries between steps beyond it (MuJoCo's time, actuator activations and the constraint solver's
+  // warm start). The default is the replay state, which is all a task without such history has.
+  virtual int full_state_dim() const { return state_dim(); }
+  virtual Vec GetFullState() const { return GetState(); }
+  // Sets the full state; the step count is left unchanged. The caller validates the length.
+  virtual void SetFullState(const Eigen::Ref<const Vec>& full_state) { SetState(full_state); }
+  // Puts the env back at a point of a trajectory: the full state (GetFullState) and the step count
+  // `elapsed_steps` in [0, horizon()), so that the time limit, and a sparse task's reward at H, fall
+  // where they would have. Stepping on with the trajectory's actions reproduces its rewards, flags and
+  // observations bit for bit. `Observe` right after it may differ from the observation the trajectory
+  // showed there where a task observes quantities MuJoCo derives during a step (constraint forces):
+  // callers that need that observation keep it. Throws thor::Error for a wrong length or step count.
+  void Restore(const Eigen::Ref<const Vec>& full_state, int elapsed_steps);
   // Observation of the current state.
   virtual void Observe(Eigen::Ref<Vec> obs) const = 0;
   // Extra values of the last step or reset (reward components and the like).

@@ -20,6 +20,9 @@ class SparseRewardEnv final : public Env {
   int state_dim() const override { return base_->state_dim(); }
   Vec GetState() const override { return base_->GetState(); }
   void SetState(const Eigen::Ref<const Vec>& state) override { base_->SetState(state); }
+  int full_state_dim() const override { return base_->full_state_dim(); }
+  Vec GetFullState() const override { return base_->GetFullState(); }
+  void SetFullState(const Eigen::Ref<const Vec>& full_state) override { base_->SetFullState(full_state); }
   void Observe(Eigen::Ref<Vec> obs) const override { base_->Observe(obs); }
   Info info() const override;
   std::vector<std::string> state_names() const override { return base_->state_names(); }

@@ -107,6 +107,32 @@ void MujocoEnv::SetState(const Eigen::Ref<const Vec>& qpos_in, const Eigen::Ref<
   mj_forward(model_.get(), data_);
 }
 
+Vec MujocoEnv::GetFullState() const {
+  const int nq = model_->nq, nv = model_->nv, na = model_->na;
+  Vec state(full_state_dim());
+  state[0] = data_->time;
+  state.segment(1, nq) = qpos();
+  state.segment(1 + nq, nv) = qvel();
+  state.segment(1 + nq + nv, na) = Eigen::Map<const Vec>(data_->act, na);
+  state.segment(1 + nq + nv + na, nv) = Eigen::Map<const Vec>(data_->qacc_warmstart, nv);
+  return state;
+}
+
+void MujocoEnv::SetFullState(const Eigen::Ref<const Vec>& full_state) {
+  THOR_CHECK_EQ(full_state.size(), full_state_dim());
+  const int nq = model_->nq, nv = model_->nv, na = model_->na;
+  mj_resetData(model_.get(), data_);
+  data_->time = full_state[0];
+  for (int i = 0; i < nq; ++i) data_->qpos[i] = full_state[1 + i];
+  for (int i = 0; i < nv; ++i) data_->qvel[i] = full_state[1 + nq + i];
+  for (int i = 0; i < na; ++i) data_->act[i] = full_state[1 + nq + nv + i];
+  for (int i = 0; i < nv; ++i) data_->qacc_warmstart[i] = full_state[1 + nq + nv + na + i];
+  // the derived quantities of the state, for Observe; the next mj_step computes them again
+  mj_forward(model_.get(), data_);
+  // set again in case mj_forward's solver wrote it: the next step must start from the recorded one
+  for (int i = 0; i < nv; ++i) data_->qacc_warmstart[i] = full_state[1 + nq + nv + na + i];
+}
+
 std::vector<std::string> MujocoEnv::state_names() const {
   std::vector<std::string> qpos_names(model_->nq), qvel_names(model_->nv);
   for (int j = 0; j < model_->njnt; ++j) {

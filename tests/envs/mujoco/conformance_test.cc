@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "mujoco_test_util.h"
+#include "thor/core/error.h"
 #include "thor/envs/sparse_reward.h"
 
 namespace thor::envs {
@@ -75,6 +76,64 @@ TEST_P(MujocoConformanceTest, StateRoundTrip) {
     ASSERT_EQ(obs, obs2) << t;
     ASSERT_EQ(a.reward, b.reward) << t;
   }
+}
+
+// A step of a trajectory, everything the caller sees of it.
+struct Seen {
+  Vec obs;
+  StepResult result;
+};
+
+TEST_P(MujocoConformanceTest, RestoreThenStepIsTheTrajectorysContinuationBitForBit) {
+  // a trajectory with the time limit inside it, so that truncation and a sparse task's reward at H
+  // are part of what the restored copy must reproduce; small actions keep the pendulums up longer
+  constexpr int kHorizon = 120, kAt = 70;
+  std::unique_ptr<Env> env = MujocoRegistry().Make(GetParam());
+  env->set_horizon(kHorizon);
+  Vec obs(env->obs_dim());
+  env->Reset(21, obs);
+  Rng rng(22);
+  std::vector<Vec> actions;
+  for (int t = 0; t < kHorizon; ++t) actions.push_back(0.2 * RandomAction(*env, rng));
+  Vec full_state;
+  std::vector<Seen> original;
+  for (int t = 0; t < kHorizon; ++t) {
+    if (t == kAt) full_state = env->GetFullState();
+    const StepResult r = env->Step(actions[size_t(t)], obs);
+    if (t >= kAt) original.push_back({obs, r});
+  }
+  ASSERT_EQ(full_state.size(), env->full_state_dim());
+  ASSERT_TRUE(original.back().result.truncated);
+
+  // another copy with a history of its own (time, warm start), restored at step kAt
+  std::unique_ptr<Env> restored = MujocoRegistry().Make(GetParam());
+  restored->set_horizon(kHorizon);
+  Vec obs2(restored->obs_dim());
+  restored->Reset(99, obs2);
+  for (int t = 0; t < 30; ++t) restored->Step(RandomAction(*restored, rng), obs2);
+  restored->Restore(full_state, kAt);
+  EXPECT_EQ(restored->elapsed_steps(), kAt);
+  EXPECT_EQ(restored->GetFullState(), full_state);
+  for (int t = kAt; t < kHorizon; ++t) {
+    const StepResult r = restored->Step(actions[size_t(t)], obs2);
+    const Seen& want = original[size_t(t - kAt)];
+    ASSERT_EQ(obs2, want.obs) << "step " << t;
+    ASSERT_EQ(r.reward, want.result.reward) << "step " << t;
+    ASSERT_EQ(r.terminated, want.result.terminated) << "step " << t;
+    ASSERT_EQ(r.truncated, want.result.truncated) << "step " << t;
+  }
+}
+
+TEST_P(MujocoConformanceTest, RestoreRefusesAWrongLengthOrStepCount) {
+  std::unique_ptr<Env> env = MujocoRegistry().Make(GetParam());
+  Vec obs(env->obs_dim());
+  env->Reset(1, obs);
+  const Vec full_state = env->GetFullState();
+  EXPECT_THROW(env->Restore(full_state.head(full_state.size() - 1), 0), Error);
+  EXPECT_THROW(env->Restore(full_state, -1), Error);
+  EXPECT_THROW(env->Restore(full_state, env->horizon()), Error);
+  env->Restore(full_state, env->horizon() - 1);
+  EXPECT_EQ(env->elapsed_steps(), env->horizon() - 1);
 }
 
 TEST_P(MujocoConformanceTest, SameSeedEqualOtherSeedDifferent) {

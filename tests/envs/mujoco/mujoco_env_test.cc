@@ -72,6 +72,35 @@ TEST(MujocoEnvTest, SetStateStartsFromAFreshDataAndReplaysBitForBit) {
   }
 }
 
+TEST(MujocoEnvTest, TheFullStateHoldsTimeAndWarmStartAndContinuesATrajectoryExactly) {
+  // the hopper on the floor, where the constraint solver (and its warm start) is at work
+  HopperEnv recorded;
+  Vec obs(recorded.obs_dim());
+  recorded.Reset(11, obs);
+  Rng rng(5);
+  std::vector<Vec> actions;
+  for (int t = 0; t < 150; ++t) actions.push_back(RandomAction(recorded, rng));
+  for (int t = 0; t < 100; ++t) recorded.StepRaw(actions[size_t(t)], obs);
+  ASSERT_GT(recorded.data()->ncon, 0);
+  const Vec state = recorded.GetState(), full_state = recorded.GetFullState();
+  ASSERT_EQ(full_state.size(), 1 + 6 + 6 + 0 + 6);
+  EXPECT_EQ(full_state[0], recorded.data()->time);
+  EXPECT_EQ(Vec(full_state.segment(1, 12)), state);
+  std::vector<Vec> continuation;
+  for (int t = 100; t < 150; ++t) {
+    recorded.StepRaw(actions[size_t(t)], obs);
+    continuation.push_back(recorded.GetState());
+  }
+  HopperEnv from_full;
+  from_full.SetFullState(full_state);
+  EXPECT_EQ(from_full.data()->time, full_state[0]);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(from_full.data()->qacc_warmstart[i], full_state[13 + i]);
+  for (int t = 100; t < 150; ++t) {
+    from_full.StepRaw(actions[size_t(t)], obs);
+    ASSERT_EQ(from_full.GetState(), continuation[size_t(t - 100)]) << "step " << t;
+  }
+}
+
 TEST(MujocoEnvTest, StepIsFrameSkipBareMjStepsForEveryTask) {
   for (const char* id : {"InvertedPendulum-v5", "InvertedDoublePendulum-v5", "Swimmer-v5", "Hopper-v5"}) {
     std::unique_ptr<Env> env = MujocoRegistry().Make(id);

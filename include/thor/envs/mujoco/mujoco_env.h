@@ -15,6 +15,8 @@
 // * State = qpos followed by qvel (na = 0 for every task here). SetState does mj_resetData (which
 //   clears the solver warm start and the time), copies qpos and qvel, then mj_forward (docs/tasks.md §12.12), so
 //   a state set by hand reproduces the trajectory of an env reset to that state bit for bit.
+// * GetFullState / SetFullState add time, act and qacc_warmstart to the state: a copy restored with them
+//   continues a trajectory bit for bit, the solver's warm start included.
 // * Observations are float64. Reset noise is drawn from the Env's thor::Rng.
 #ifndef THOR_ENVS_MUJOCO_MUJOCO_ENV_H_
 #define THOR_ENVS_MUJOCO_MUJOCO_ENV_H_
@@ -58,6 +60,14 @@ class MujocoEnv : public Env {
   void SetState(const Eigen::Ref<const Vec>& state) override;
   // Gymnasium's set_state, from a freshly reset mjData: mj_resetData, copy, mj_forward.
   void SetState(const Eigen::Ref<const Vec>& qpos, const Eigen::Ref<const Vec>& qvel);
+  // time, qpos, qvel, act and the solver's warm start qacc_warmstart: what mj_step reads of mjData
+  // beyond the controls it is given (mujoco 2.2 has no mj_getState, so the fields are copied), so that
+  // a restored copy steps as the original does by construction, not only where the solver's result
+  // does not depend on where it started (SetState starts it cold and at time 0).
+  int full_state_dim() const override { return 1 + model_->nq + model_->nv + model_->na + model_->nv; }
+  Vec GetFullState() const override;
+  // From a freshly reset mjData, as SetState, then mj_forward; the warm start is set after it.
+  void SetFullState(const Eigen::Ref<const Vec>& full_state) override;
   // Joint names for the qpos entries, then "<joint>_dot" for the qvel entries.
   std::vector<std::string> state_names() const override;
 
