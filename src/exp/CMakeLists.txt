@@ -1,4 +1,5 @@
 target_sources(thor PRIVATE
+  coverage_demos.cc
   experiment_config.cc
   expert_rollout.cc
   iteration_cost.cc

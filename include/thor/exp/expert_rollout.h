@@ -12,6 +12,7 @@
 #include <functional>
 #include <string>
 
+#include "thor/core/rng.h"
 #include "thor/envs/env.h"
 #include "thor/data/demonstrations.h"
 #include "thor/nn/obs_filter.h"
@@ -29,6 +30,13 @@ struct ExpertRolloutConfig {
 // fit `env`'s observations and action space.
 void RequirePolicyFits(const envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
                        const std::string& who);
+
+// One episode of `policy` on `env` from where env stands now: `obs` is the observation there (raw) and
+// `t0` its step index (env.elapsed_steps()); the episode runs until it terminates or is truncated, its
+// time_steps from t0. Actions are drawn from `action_rng` (unless `deterministic`). The caller sets id
+// and seed.
+data::Episode RollOutEpisode(envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
+                             const Eigen::Ref<const Vec>& obs, bool deterministic, Rng& action_rng);
 
 // Rolls out `policy` on `env` (time limit as set on env). info.producer / commit are left to the
 // caller except commit, which is set to this binary's. Throws thor::Error if the policy does not fit
