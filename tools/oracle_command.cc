@@ -96,8 +96,21 @@ void AddOracleCommands(CLI::App& app) {
   d->add_option("--env", demos->env, "Task to record on (default: the expert's), e.g. SR-CartPole");
   d->add_option("--horizon", demos->horizon, "Time limit H (0: default)");
   d->add_flag("--deterministic", demos->deterministic, "Act with the policy's mode (not the paper's setting)");
+  d->add_option("--coverage-fraction", demos->coverage.fraction,
+                "Share of the steps in expert episodes started where a perturbed expert goes (0: none)")
+      ->capture_default_str();
+  d->add_option("--coverage-noise", demos->coverage.action_noise,
+                "Largest Gaussian noise std on the perturbed expert's actions, in half-ranges of the action space")
+      ->capture_default_str();
+  d->add_option("--coverage-epsilon", demos->coverage.epsilon,
+                "Largest probability of a uniformly random action per step of the perturbed expert")
+      ->capture_default_str();
   d->callback([demos] {
     Require(demos->steps >= 1, Str("--steps must be >= 1, got ", demos->steps));
+    std::string error;
+    Require(demos->coverage.Validate(&error), error);
+    Require(!demos->coverage.enabled() || !demos->deterministic,
+            "--coverage-fraction: the coverage episodes are the stochastic expert's; drop --deterministic");
     exp::RecordDemos(*demos, CommandLine(), PrintLines());
   });
 

@@ -5,6 +5,7 @@ target_sources(thor PRIVATE
   iteration_cost.cc
   learning_check.cc
   oracle_check.cc
+  oracle_discounts.cc
   oracle_pipeline.cc
   sweep_oracle_check.cc
   plateau.cc

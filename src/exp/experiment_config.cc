@@ -4,6 +4,7 @@
 
 #include "thor/algos/oracle_fit.h"
 #include "thor/envs/registry.h"
+#include "thor/exp/oracle_discounts.h"
 
 namespace thor::exp {
 namespace {
@@ -48,6 +49,9 @@ ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& wh
   if (!(j.contains("oracle") && j["oracle"].is_object() && j["oracle"].contains("time_input")))
     c.oracle.time_input = algos::DefaultTimeInput(c.env);
   if (!c.oracle.expert_env.empty()) RequireTask(c.oracle.expert_env, where + ": oracle", "expert_env");
+  std::string error;
+  if (!c.oracle.coverage.Validate(&error) || !ValidateDiscounts(c.oracle.discounts, &error))
+    throw Error(Str(where, ": oracle: ", error));
   if (c.k_values.empty() && c.baselines.empty())
     throw Error(Str(where, ": nothing to run: 'k_values' and 'baselines' are both empty"));
   for (const std::string& b : c.baselines)
@@ -57,6 +61,13 @@ ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& wh
       throw Error(Str(where, ": train: key '", key, "' is set by the experiment itself (use its own keys)"));
   // every run's config, so that a typo in `train` fails here and not in each run
   for (int k : c.k_values) c.RunConfig(algos::Algo::kThor, k, /*seed=*/0, "oracle.json");
+  // the THOR runs take the oracle fitted at their own discount, so it must be one of the list's
+  if (!c.k_values.empty() && !c.oracle.discounts.empty()) {
+    std::vector<DiscountOracle> listed;
+    for (double g : c.oracle.discounts) listed.push_back({g, ""});
+    OracleForDiscount(listed, c.RunConfig(algos::Algo::kThor, c.k_values.front(), /*seed=*/0, "oracle.json").discount,
+                      where);
+  }
   for (size_t i = 0; i < c.baselines.size(); ++i) c.RunConfig(algos::Algo::kTrpo, 0, /*seed=*/0, "");
   // the quick variant must be valid as well, so that `--quick` cannot fail late
   if (!c.quick.empty()) FromJson(ApplyQuick(c.ToJson(), c.quick, where), where + ": quick");

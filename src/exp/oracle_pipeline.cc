@@ -95,8 +95,11 @@ algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_
 
 
 Json DemosStamp(const DemosOptions& o) {
-  return Json{{"expert", o.expert}, {"steps", o.steps},   {"seed", o.seed},
-              {"env", o.env},       {"horizon", o.horizon}, {"deterministic", o.deterministic}};
+  Json stamp{{"expert", o.expert}, {"steps", o.steps},   {"seed", o.seed},
+             {"env", o.env},       {"horizon", o.horizon}, {"deterministic", o.deterministic}};
+  // absent when off, so that the demonstrations of every recipe without it keep their stamps
+  if (o.coverage.enabled()) stamp["coverage"] = o.coverage.ToJson();
+  return stamp;
 }
 
 void RecordDemos(const DemosOptions& o, const std::string& command_line, const MessageSink& say) {
@@ -116,7 +119,23 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line, const M
   rc.min_steps = o.steps;
   rc.seed = o.seed;
   rc.deterministic = o.deterministic;
+  // with coverage, its share of the steps comes after the expert's own episodes, which are then the
+  // first episodes of the same recipe without it
+  const int64_t coverage_steps =
+      o.coverage.enabled() ? std::min<int64_t>(o.steps - 1, std::llround(o.coverage.fraction * double(o.steps))) : 0;
+  rc.min_steps = o.steps - coverage_steps;
   data::Demonstrations demos = exp::RollOutExpert(*env, ckpt.policy, ckpt.filter, rc);
+  if (coverage_steps > 0) {
+    CoverageSummary cs;
+    std::vector<data::Episode> more = RollOutCoverage(*env, ckpt.policy, ckpt.filter, o.coverage, coverage_steps,
+                                                      o.seed, int64_t(demos.episodes.size()), &cs);
+    for (data::Episode& ep : more) demos.episodes.push_back(std::move(ep));
+    Say(say, Printf("demos: coverage: %d episodes, %lld steps of the expert from states of the perturbed expert "
+                    "(action noise up to %g half-ranges, epsilon up to %g; %lld source steps), starting at t = %.1f "
+                    "on average, %d terminated",
+                    cs.episodes, static_cast<long long>(cs.steps), o.coverage.action_noise, o.coverage.epsilon,
+                    static_cast<long long>(cs.source_steps), cs.start_t_mean, cs.terminated));
+  }
   Json producer = DemosStamp(o);
   producer["command"] = command_line;
   producer["expert_env"] = expert_env;
@@ -289,8 +308,15 @@ std::string WhyExpertUnlearned(const std::string& expert_dir) {
 struct ExpertAttempt {
   ExpertOptions expert;
   DemosOptions demos;
-  OracleOptions oracle;
+  OracleOptions oracle;  // the THOR runs' oracle
   Json expert_stamp, demos_stamp, oracle_stamp;
+  // every oracle the recipe fits from the demonstrations: the runs' alone, or one per oracle.discounts
+  struct Fit {
+    OracleOptions options;
+    Json stamp;
+    std::string stamp_path;
+  };
+  std::vector<Fit> fits;
 };
 
 ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir, int attempt) {
@@ -329,6 +355,7 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   d.env = config.env;
   d.horizon = horizon;
   d.seed = DeriveSeed(eo.seed, "demos");
+  d.coverage = recipe.coverage;
   a.demos_stamp = Json{{"expert", a.expert_stamp}, {"demos", DemosStamp(d)}};
 
   // 3. the oracle, with the discount of the policy search it will shape
@@ -339,6 +366,22 @@ ExpertAttempt PlanAttempt(const ExperimentConfig& config, const std::string& dir
   oo.set.push_back(recipe.time_input ? "time_input=true" : "time_input=false");
   oo.gamma = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, oo.out).discount;
   a.oracle_stamp = Json{{"demos", a.demos_stamp}, {"fit", OracleConfig(oo, config.env).ToJson()}};
+  if (recipe.discounts.empty()) {
+    a.fits.push_back({oo, a.oracle_stamp, dir + "/oracle.stamp.json"});
+    return a;
+  }
+  // 4. with oracle.discounts, the same fit at each discount, from the same demonstrations
+  for (double discount : recipe.discounts) {
+    ExpertAttempt::Fit fit{oo, Json(), DiscountOracleStamp(dir, discount)};
+    fit.options.gamma = discount;
+    fit.options.out = DiscountOracleFile(dir, discount);
+    fit.stamp = Json{{"demos", a.demos_stamp}, {"fit", OracleConfig(fit.options, config.env).ToJson()}};
+    if (discount == oo.gamma) {
+      a.oracle = fit.options;
+      a.oracle_stamp = fit.stamp;
+    }
+    a.fits.push_back(std::move(fit));
+  }
   return a;
 }
 
@@ -370,6 +413,10 @@ void SetAside(const std::string& dir, const ExpertAttempt& a, const std::string&
   std::filesystem::rename(a.expert.out, aside);
   for (const char* stale : {"/expert.stamp.json", "/demos.h5", "/demos.stamp.json", "/oracle.json", "/oracle.stamp.json"})
     std::filesystem::remove(dir + stale);
+  for (const ExpertAttempt::Fit& fit : a.fits) {
+    std::filesystem::remove(fit.options.out);
+    std::filesystem::remove(fit.stamp_path);
+  }
   Json unlearned = ReadUnlearned(dir);
   unlearned.push_back({{"seed", a.expert.seed}, {"why", why}, {"record", aside}, {"expert", a.expert_stamp}});
   WriteFileAtomic(dir + "/" + kUnlearnedFile, unlearned.dump(2) + "\n");
@@ -382,9 +429,19 @@ bool IsSetAside(const std::string& dir, const ExpertAttempt& a) {
   return IsSetAside(ReadUnlearned(dir), a.expert_stamp, dir + "/" + kUnlearnedFile);
 }
 
-// Whether the oracle in `dir` was made by attempt `a`'s recipe.
-bool OracleMadeBy(const std::string& dir, const ExpertAttempt& a) {
-  return FileExists(a.oracle.out) && StampMatches(dir + "/oracle.stamp.json", a.oracle_stamp, OracleStampToday);
+bool FitMade(const ExpertAttempt::Fit& fit) {
+  return FileExists(fit.options.out) && StampMatches(fit.stamp_path, fit.stamp, OracleStampToday);
+}
+
+// Whether the oracles in `dir` were made by attempt `a`'s recipe, every one it fits.
+bool OracleMadeBy(const std::string& /*dir*/, const ExpertAttempt& a) {
+  return std::all_of(a.fits.begin(), a.fits.end(), FitMade);
+}
+
+std::vector<DiscountOracle> FittedOracles(const ExpertAttempt& a) {
+  std::vector<DiscountOracle> oracles;
+  for (const ExpertAttempt::Fit& fit : a.fits) oracles.push_back({fit.options.gamma, fit.options.out});
+  return oracles;
 }
 
 // Whether PrepareOracle would reuse the oracle in `dir`: that of the first expert not set aside.
@@ -417,9 +474,16 @@ std::vector<std::string> RunsShapedWith(const std::string& sweep_dir, const std:
 
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
                           const std::string& command_line, const MessageSink& say) {
+  const std::vector<DiscountOracle> oracles = PrepareOracles(config, dir, command_line, say);
+  if (config.oracle.discounts.empty()) return oracles.front().file;
+  const double runs_discount = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, "").discount;
+  return OracleForDiscount(oracles, runs_discount, Str("experiment '", config.figure, "'")).file;
+}
+
+std::vector<DiscountOracle> PrepareOracles(const ExperimentConfig& config, const std::string& dir,
+                                           const std::string& command_line, const MessageSink& say) {
   MakeDirs(dir);
   const int attempts = config.oracle.expert_attempts;
-  const std::string oracle_stamp_path = dir + "/oracle.stamp.json";
   const std::string expert_stamp_path = dir + "/expert.stamp.json";
   for (int attempt = 0; attempt < attempts; ++attempt) {
     const ExpertAttempt a = PlanAttempt(config, dir, attempt);
@@ -445,14 +509,21 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
                       a.expert.out));
     }
     if (oracle_current) {
-      Say(say, Printf("oracle pipeline: reusing oracle %s", a.oracle.out.c_str()));
-      return a.oracle.out;
+      for (const ExpertAttempt::Fit& fit : a.fits)
+        Say(say, Printf("oracle pipeline: reusing oracle %s", fit.options.out.c_str()));
+      return FittedOracles(a);
     }
     MakeUnlessStamped(say, FileExists(a.demos.out), dir + "/demos.stamp.json", a.demos_stamp, DemosStampToday,
                       "demonstrations " + a.demos.out, [&] { RecordDemos(a.demos, command_line, say); });
-    FitOracleFile(a.oracle, command_line, say);  // a current oracle returned above
-    WriteStamp(oracle_stamp_path, a.oracle_stamp);
-    return a.oracle.out;
+    for (const ExpertAttempt::Fit& fit : a.fits) {
+      if (FitMade(fit)) {
+        Say(say, Printf("oracle pipeline: reusing oracle %s", fit.options.out.c_str()));
+        continue;
+      }
+      FitOracleFile(fit.options, command_line, say);
+      WriteStamp(fit.stamp_path, fit.stamp);
+    }
+    return FittedOracles(a);
   }
   throw Error(Str("no expert of experiment '", config.figure, "' learned: the ", attempts, " seeds from oracle.expert_seed ",
                   config.oracle.expert_seed, " are set aside in ", dir, "/", kUnlearnedFile,
@@ -478,14 +549,19 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
   Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
   const std::string oracle = OnRankZero(comm, [&] {
     if (config.k_values.empty()) return std::string();
-    const std::string oracle_dir = options.dir + "/oracle", oracle_file = oracle_dir + "/oracle.json";
+    const std::string oracle_dir = options.dir + "/oracle";
+    // the file the THOR runs are shaped with: oracle.json, or the one at their discount
+    const std::string oracle_file =
+        config.oracle.discounts.empty()
+            ? oracle_dir + "/oracle.json"
+            : DiscountOracleFile(oracle_dir, config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, "").discount);
     // a new oracle over the one that finished runs were shaped with would leave them in the sweep,
     // reported beside runs and an oracle check of another oracle
     if (FileExists(oracle_file) && !OracleIsCurrent(config, oracle_dir)) {
       const std::vector<std::string> shaped = RunsShapedWith(sweep_dir, oracle_file);
       if (!shaped.empty())
-        throw Error(Str(oracle_file, " was made by another recipe than experiment '", config.figure, "''s (",
-                        oracle_dir, "/oracle.stamp.json differs), and ", shaped.size(), " finished runs in ", sweep_dir,
+        throw Error(Str(oracle_file, " was made by another recipe than experiment '", config.figure, "''s (its stamp in ",
+                        oracle_dir, " differs), and ", shaped.size(), " finished runs in ", sweep_dir,
                         "/runs were shaped with it (", shaped.front(), shaped.size() > 1 ? ", ..." : "",
                         "): a new oracle would mix them with runs shaped by another. Move ", sweep_dir,
                         "/runs aside to sweep again with the new oracle, or restore the recipe it was made with"));

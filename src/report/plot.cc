@@ -125,6 +125,17 @@ std::string ExpertCost(const std::filesystem::path& expert_dir) {
              " core-hours.");
 }
 
+// The name of the oracle file the sweep's runs were planned with: oracle.json, or the file of their
+// discount when the recipe fits one oracle per discount (exp/oracle_discounts.h).
+std::string SweepOracleName(const std::string& sweep_dir) {
+  try {
+    for (const exp::RunSpec& run : exp::ReadPlan(exp::SweepDirOf(sweep_dir)))
+      if (!run.config.oracle.empty()) return std::filesystem::path(run.config.oracle).filename().string();
+  } catch (const Error&) {  // no plan: the report says so elsewhere
+  }
+  return "oracle.json";
+}
+
 // Which oracle shaped the finished runs, against the one a `thor reproduce` output holds now, as
 // sentences: a run records its oracle file's checksum, not the path's content at report time.
 std::string OracleProvenance(const SweepStatus& s, const std::filesystem::path& oracle_file) {
@@ -135,7 +146,7 @@ std::string OracleProvenance(const SweepStatus& s, const std::filesystem::path& 
   try {
     checksum = algos::ReadOracleFile(oracle_file.string()).checksum;
   } catch (const Error& e) {
-    return text + Str(" The oracle in oracle/oracle.json does not read: ", e.what(), ".");
+    return text + Str(" The oracle in oracle/", oracle_file.filename().string(), " does not read: ", e.what(), ".");
   }
   int shaped = 0, other = 0;
   for (const auto& [key, count] : s.oracles) {
@@ -144,7 +155,7 @@ std::string OracleProvenance(const SweepStatus& s, const std::filesystem::path& 
     if (key != "unrecorded" && key != checksum) other += count;
   }
   const auto same = s.oracles.find(checksum);
-  text += Str(" The oracle in oracle/oracle.json has checksum ", checksum, "; ",
+  text += Str(" The oracle in oracle/", oracle_file.filename().string(), " has checksum ", checksum, "; ",
               same == s.oracles.end() ? 0 : same->second, " of the ", shaped, " runs shaped by an oracle record it");
   if (other > 0) text += Str(", and ", other, other == 1 ? " records" : " record", " another oracle's: not shaped by this one");
   return text + ".";
@@ -163,7 +174,7 @@ std::string ProvenanceSection(const std::string& sweep_dir) {
        << FormatFixed(s.core_s / 3600, 2) << " core-hours (each run's wall time times its worker threads; runs "
        << "that shared the machine with others count their slower wall time).";
   const std::filesystem::path oracle_dir = std::filesystem::path(exp::SweepDirOf(sweep_dir)).parent_path() / "oracle";
-  md << OracleProvenance(s, oracle_dir / "oracle.json");
+  md << OracleProvenance(s, oracle_dir / SweepOracleName(sweep_dir));
   md << ExpertCost(oracle_dir / "expert");
   md << "\n";
   return md.str();

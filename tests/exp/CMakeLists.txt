@@ -1,6 +1,6 @@
 thor_add_test(exp_test
   SOURCES experiment_config_test.cc expert_rollout_test.cc expert_until_plateau_test.cc iteration_cost_test.cc
-          oracle_check_test.cc plateau_test.cc sweep_test.cc coverage_demos_test.cc
+          oracle_check_test.cc plateau_test.cc sweep_test.cc coverage_demos_test.cc oracle_discounts_test.cc
   LABELS unit)
 thor_add_test(cost_cli_test SOURCES cost_cli_test.cc LABELS integration)
 add_dependencies(cost_cli_test thor_cli)

@@ -175,6 +175,49 @@ std::string TinyExpertExperiment(const std::string& dir, const std::string& name
   return "reproduce " + dir + "/" + name + ".json --out " + dir + "/out";
 }
 
+// oracle.discounts fits one oracle per discount from the one demonstrations file, each named by its
+// discount, and the THOR runs take the one of their own discount; the demonstrations hold coverage
+// episodes that start at later step indices. A list without the runs' discount is refused.
+TEST(ReproduceCliTest, OneOraclePerDiscountFromTheSameDemonstrationsWithCoverage) {
+  const std::string dir = testing::MakeTempDir("thor_repro_discounts_");
+  Json config = TinyConfig();
+  config["k_values"] = {5};
+  config["baselines"] = Json::array();
+  config["seeds"] = 1;
+  config["oracle"]["discounts"] = {0.99, 0.995};  // the runs' is the default 0.995
+  config["oracle"]["coverage"] = {{"fraction", 0.5}, {"epsilon", 0.5}};
+  WriteFileAtomic(dir + "/tiny.json", config.dump());
+  const testing::CliResult r = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("demos: coverage: "));
+  const std::string oracle_dir = dir + "/out/oracle";
+  EXPECT_FALSE(std::filesystem::exists(oracle_dir + "/oracle.json"));
+  for (const double g : {0.99, 0.995}) {
+    const std::string file = oracle_dir + "/oracle_gamma" + FormatShort(g, 6) + ".json";
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+    const algos::OracleFile oracle = algos::ReadOracleFile(file);
+    EXPECT_EQ(oracle.discount, g);
+    EXPECT_EQ(oracle.meta["demonstrations"], oracle_dir + "/demos.h5");
+  }
+  const Json plan = ReadJsonFile(dir + "/out/sweep/sweep.json");
+  ASSERT_EQ(plan["runs"].size(), 1u);
+  EXPECT_EQ(plan["runs"][0]["config"]["oracle"], oracle_dir + "/oracle_gamma0.995.json");
+  EXPECT_TRUE(ReadJsonFile(oracle_dir + "/demos.stamp.json")["demos"].contains("coverage"));
+  EXPECT_THAT(ReadFile(dir + "/out/sweep/report.md"), HasSubstr("The oracle in oracle/oracle_gamma0.995.json has checksum"));
+  // a second call reuses both
+  const testing::CliResult again = testing::RunCli("reproduce " + dir + "/tiny.json --out " + dir + "/out");
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_THAT(again.out, HasSubstr("reusing oracle " + oracle_dir + "/oracle_gamma0.99.json"));
+  EXPECT_THAT(again.out, Not(HasSubstr("oracle: wrote")));
+
+  config["oracle"]["discounts"] = {0.99};
+  WriteFileAtomic(dir + "/other.json", config.dump());
+  const testing::CliResult refused = testing::RunCli("reproduce " + dir + "/other.json --out " + dir + "/other");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("the THOR runs use discount 0.995, and no oracle is fitted at it"));
+  std::filesystem::remove_all(dir);
+}
+
 // A config that clips its oracle (train key oracle_clip) runs with it, and its report's oracle check
 // checks the clipped oracle.
 TEST(ReproduceCliTest, AnOracleClipOfTheConfigReachesTheRunsAndTheCheck) {

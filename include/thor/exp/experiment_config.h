@@ -12,6 +12,7 @@
 #include "thor/algos/policy_search.h"
 #include "thor/core/config_fields.h"
 #include "thor/core/json_config.h"
+#include "thor/exp/coverage_demos.h"
 
 namespace thor::exp {
 
@@ -32,6 +33,11 @@ struct OracleRecipe {
   algos::OracleFitMethod method = algos::OracleFitMethod::kTdSchedule;  // td-schedule | td0 | mc
   bool time_input = true;      // V^e(s, t) or V^e(s) (docs/method.md §8.2); a config that does not state it gets the
                                // task's default form (algos::DefaultTimeInput), as `thor oracle` does
+  CoverageConfig coverage;     // a share of the demonstrations started where a perturbed expert goes
+                               // (exp/coverage_demos.h); off by default
+  std::vector<double> discounts;  // fit the oracle at each of these from the same demonstrations, each into
+                                  // oracle_gamma<discount>.json (exp/oracle_discounts.h); the THOR runs' discount
+                                  // must be one of them. Empty: one oracle at the runs' discount, oracle.json
 
   template <class Self, class Field>
   static void Fields(Self& r, Field&& field) {
@@ -48,6 +54,8 @@ struct OracleRecipe {
     field("demo_steps", r.demo_steps, AtLeast(1));
     field("method", r.method);
     field("time_input", r.time_input);
+    field("coverage", r.coverage);
+    field("discounts", r.discounts);
   }
 };
 

@@ -18,7 +18,9 @@
 #include "thor/core/messages.h"
 #include "thor/data/minari.h"
 #include "thor/envs/env.h"
+#include "thor/exp/coverage_demos.h"
 #include "thor/exp/experiment_config.h"
+#include "thor/exp/oracle_discounts.h"
 #include "thor/exp/plateau.h"
 #include "thor/exp/sweep.h"
 
@@ -46,6 +48,8 @@ struct DemosOptions {
   int horizon = 0;     // 0: the task's default (or the expert's, when recording on its own task)
   bool deterministic = false;
   std::string minari_dataset_id;  // set: write the Minari dataset <out>/<id>/data/ (data/minari.h)
+  CoverageConfig coverage;  // a share of the steps in episodes started where a perturbed expert goes
+                            // (exp/coverage_demos.h); off by default
 };
 
 struct OracleOptions {
@@ -91,9 +95,15 @@ using StampReader = std::function<Json(const Json&, const std::string&)>;
 bool StampMatches(const std::string& stamp_path, const Json& stamp, const StampReader& today = nullptr);
 void WriteStamp(const std::string& stamp_path, const Json& stamp);
 
-// Expert, demonstrations and oracle for `config` under `dir`; returns the oracle file.
+// Expert, demonstrations and oracle for `config` under `dir`; returns the oracle file of the THOR runs
+// (the one at their discount, with oracle.discounts).
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
                           const std::string& command_line, const MessageSink& say);
+// The same, returning every oracle the recipe fits: one per entry of oracle.discounts (each in its own
+// file, exp/oracle_discounts.h), from one expert and one demonstrations file; without the list the one
+// oracle.json at the runs' discount.
+std::vector<DiscountOracle> PrepareOracles(const ExperimentConfig& config, const std::string& dir,
+                                           const std::string& command_line, const MessageSink& say);
 
 // The held-out and training accuracy recorded in an oracle file, as flat key/value pairs.
 Json OracleAccuracySummary(const std::string& oracle_path);
