@@ -105,6 +105,9 @@ void AddOracleCommands(CLI::App& app) {
   d->add_option("--coverage-epsilon", demos->coverage.epsilon,
                 "Largest probability of a uniformly random action per step of the perturbed expert")
       ->capture_default_str();
+  d->add_option("--coverage-max-steps", demos->coverage.max_steps,
+                "Cut each coverage episode after this many steps (0: to its end)")
+      ->capture_default_str();
   d->callback([demos] {
     Require(demos->steps >= 1, Str("--steps must be >= 1, got ", demos->steps));
     std::string error;

@@ -89,11 +89,13 @@ std::vector<data::Episode> RollOutCoverage(envs::Env& env, const nn::Policy& pol
     const SourcePoint& p = points[size_t(source_rng.UniformInt(uint64_t(points.size())))];
     // 3. the expert from there, in the restored simulator, to the end of the episode
     env.Restore(p.full_state, p.t);
-    data::Episode ep = RollOutEpisode(env, policy, filter, p.obs, /*deterministic=*/false, expert_rng);
+    data::Episode ep =
+        RollOutEpisode(env, policy, filter, p.obs, /*deterministic=*/false, expert_rng, config.max_steps);
     ep.id = first_id + int64_t(episodes.size());
     ep.seed = reset_seed;
     s.steps += ep.length();
     s.terminated += ep.terminations.back() != 0;
+    s.cut += !ep.terminations.back() && !ep.truncations.back();
     start_t_sum += double(p.t);
     episodes.push_back(std::move(ep));
   }

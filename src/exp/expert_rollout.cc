@@ -26,7 +26,8 @@ void RequirePolicyFits(const envs::Env& env, const nn::Policy& policy, const nn:
 }
 
 data::Episode RollOutEpisode(envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
-                             const Eigen::Ref<const Vec>& first_obs, bool deterministic, Rng& action_rng) {
+                             const Eigen::Ref<const Vec>& first_obs, bool deterministic, Rng& action_rng,
+                             int max_steps) {
   const int d = env.obs_dim();
   Vec obs = first_obs;
   Mat filtered(d, 1);
@@ -47,7 +48,7 @@ data::Episode RollOutEpisode(envs::Env& env, const nn::Policy& policy, const nn:
     rewards.push_back(step.reward);
     ep.terminations.push_back(step.terminated);
     ep.truncations.push_back(step.truncated);
-    if (step.terminated || step.truncated) {
+    if (step.terminated || step.truncated || (max_steps > 0 && int(rewards.size()) >= max_steps)) {
       ep.time_steps.push_back(t + 1);
       break;
     }

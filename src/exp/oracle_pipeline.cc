@@ -132,9 +132,10 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line, const M
     for (data::Episode& ep : more) demos.episodes.push_back(std::move(ep));
     Say(say, Printf("demos: coverage: %d episodes, %lld steps of the expert from states of the perturbed expert "
                     "(action noise up to %g half-ranges, epsilon up to %g; %lld source steps), starting at t = %.1f "
-                    "on average, %d terminated",
+                    "on average, %d terminated, %d cut at %d steps",
                     cs.episodes, static_cast<long long>(cs.steps), o.coverage.action_noise, o.coverage.epsilon,
-                    static_cast<long long>(cs.source_steps), cs.start_t_mean, cs.terminated));
+                    static_cast<long long>(cs.source_steps), cs.start_t_mean, cs.terminated, cs.cut,
+                    o.coverage.max_steps));
   }
   Json producer = DemosStamp(o);
   producer["command"] = command_line;

@@ -121,6 +121,30 @@ TEST(CoverageDemosTest, SeededOnAMujocoTaskWithActionNoise) {
   EXPECT_TRUE(a.size() != c.size() || a[0].observations != c[0].observations);
 }
 
+TEST(CoverageDemosTest, MaxStepsCutsTheEpisodesNeitherTerminatedNorTruncated) {
+  const std::unique_ptr<envs::Env> env = envs::MakeEnv("SR-InvertedPendulum", envs::EnvOptions{200});
+  nn::Policy expert(nn::PolicyKind::kGaussian, env->obs_dim(), env->act_dim(), {8}, nn::Activation::kTanh,
+                    /*init_log_std=*/-3.0);
+  Rng rng(4);
+  expert.Init(rng, /*output_scale=*/0.0);  // the mean action is 0: the pendulum stays up for a while
+  const CoverageConfig config{.fraction = 0.5, .action_noise = 0.1, .epsilon = 0.0, .max_steps = 3};
+  CoverageSummary summary;
+  const std::vector<data::Episode> episodes =
+      RollOutCoverage(*env, expert, nn::ObsFilter(env->obs_dim()), config, /*min_steps=*/30, /*seed=*/5, 0, &summary);
+  int cut = 0;
+  for (const data::Episode& ep : episodes) {
+    EXPECT_LE(ep.length(), 3);
+    const bool ended = ep.terminations.back() || ep.truncations.back();
+    if (!ended) {
+      EXPECT_EQ(ep.length(), 3);
+      EXPECT_FALSE(ep.Finished(200));
+      ++cut;
+    }
+  }
+  EXPECT_EQ(summary.cut, cut);
+  EXPECT_GT(cut, 0);
+}
+
 TEST(CoverageDemosTest, RefusesAConfigThatPerturbsNothingOrDoesNotFitTheActions) {
   std::string error;
   EXPECT_TRUE(CoverageConfig{}.Validate(&error));

@@ -13,8 +13,8 @@
 //   2. one step index t of that episode drawn uniformly (a state counts with its weight in a batch);
 //   3. the env restored there (Env::Restore: the full simulator state and the step count t, so the time
 //      limit and a sparse task's reward at H fall where they would), and the stochastic expert, unperturbed,
-//      rolled out from it to the end of the episode. The episode is recorded from step t: its first
-//      observation is the one the source saw at t, its time_steps run t, t + 1, ...
+//      rolled out from it to the end of the episode (or for max_steps steps). The episode is recorded
+//      from step t: its first observation is the one the source saw at t, its time_steps run t, t + 1, ...
 // The stochastic expert acts, as in the ordinary demonstrations, because the oracle is fitted to the
 // value of the expert whose demonstrations it has, and the oracle check measures it against that
 // same stochastic expert.
@@ -44,12 +44,16 @@ struct CoverageConfig {
   double action_noise = 0.0;  // largest noise std on the source's actions, in half-ranges of the action
                               // space (Box spaces)
   double epsilon = 0.0;       // largest probability of a uniformly random action per source step
+  int max_steps = 0;          // cut each coverage episode after this many of the expert's steps (its
+                              // value there bootstrapped by the TD fit), so that a budget of steps holds
+                              // more starting states on a long horizon; 0: to the episode's end
 
   template <class Self, class Field>
   static void Fields(Self& c, Field&& field) {
     field("fraction", c.fraction, Range{0, 1, false, true});
     field("action_noise", c.action_noise, AtLeast(0));
     field("epsilon", c.epsilon, InRange(0, 1));
+    field("max_steps", c.max_steps, AtLeast(0));
   }
 
   bool enabled() const { return fraction > 0; }
@@ -65,6 +69,7 @@ struct CoverageSummary {
   int64_t source_steps = 0;   // steps of the perturbed source episodes, not recorded
   double start_t_mean = 0;    // mean step index the episodes start at
   int terminated = 0;         // episodes that ended in an absorbing state before H
+  int cut = 0;                // episodes cut at max_steps
 };
 
 // Coverage episodes of the stochastic `policy` (acting on its frozen `filter`) on `env` until at least

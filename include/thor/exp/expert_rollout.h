@@ -33,10 +33,12 @@ void RequirePolicyFits(const envs::Env& env, const nn::Policy& policy, const nn:
 
 // One episode of `policy` on `env` from where env stands now: `obs` is the observation there (raw) and
 // `t0` its step index (env.elapsed_steps()); the episode runs until it terminates or is truncated, its
-// time_steps from t0. Actions are drawn from `action_rng` (unless `deterministic`). The caller sets id
-// and seed.
+// time_steps from t0. Actions are drawn from `action_rng` (unless `deterministic`). With `max_steps` > 0
+// the episode is cut after that many steps (neither terminated nor truncated: its value there is left
+// to the fit's bootstrap, docs/method.md §9). The caller sets id and seed.
 data::Episode RollOutEpisode(envs::Env& env, const nn::Policy& policy, const nn::ObsFilter& filter,
-                             const Eigen::Ref<const Vec>& obs, bool deterministic, Rng& action_rng);
+                             const Eigen::Ref<const Vec>& obs, bool deterministic, Rng& action_rng,
+                             int max_steps = 0);
 
 // Rolls out `policy` on `env` (time limit as set on env). info.producer / commit are left to the
 // caller except commit, which is set to this binary's. Throws thor::Error if the policy does not fit
