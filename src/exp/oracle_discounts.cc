@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include "thor/core/error.h"
+#include "thor/exp/sweep.h"
 
 namespace thor::exp {
 
@@ -35,6 +37,16 @@ const DiscountOracle& OracleForDiscount(const std::vector<DiscountOracle>& oracl
   throw Error(Str(who, ": the THOR runs use discount ", DiscountTag(discount), ", and no oracle is fitted at it (",
                   oracles.empty() ? std::string("none is") : "oracle.discounts: " + there,
                   "): add it to oracle.discounts"));
+}
+
+std::string OracleFileOfSweep(const std::string& oracle_dir, const std::string& sweep_dir) {
+  try {
+    for (const RunSpec& run : ReadPlan(sweep_dir))
+      if (!run.config.oracle.empty())
+        return (std::filesystem::path(oracle_dir) / std::filesystem::path(run.config.oracle).filename()).string();
+  } catch (const Error&) {  // no plan (yet): the pipeline's default file
+  }
+  return oracle_dir + "/oracle.json";
 }
 
 bool ValidateDiscounts(const std::vector<double>& discounts, std::string* error) {

@@ -8,6 +8,7 @@
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
 #include "thor/data/demonstrations.h"
+#include "thor/exp/oracle_discounts.h"
 #include "thor/exp/oracle_pipeline.h"
 #include "thor/exp/sweep.h"
 #include "thor/report/curves.h"
@@ -25,11 +26,17 @@ double SparseSuccessRate(const std::string& oracle_dir, int horizon) {
   if (FileExists(demos)) {
     const data::Demonstrations d = data::LoadDemonstrations(demos);
     if (d.episodes.empty()) return std::nan("");
-    double successes = 0;
-    for (const data::Episode& e : d.episodes) successes += e.rewards.sum();
-    return successes / double(d.episodes.size());
+    // the expert's episodes from a reset, run to their end: coverage episodes (exp/coverage_demos.h)
+    // start where a perturbed expert went, or are cut before H, and say nothing of its success
+    double successes = 0, episodes = 0;
+    for (const data::Episode& e : d.episodes) {
+      if (e.time_steps.front() != 0 || !e.Finished(d.info.horizon)) continue;
+      successes += e.rewards.sum();
+      ++episodes;
+    }
+    return episodes > 0 ? successes / episodes : std::nan("");
   }
-  const std::string oracle = oracle_dir + "/oracle.json";
+  const std::string oracle = exp::OracleFileOfSweep(oracle_dir, oracle_dir + "/../sweep");
   if (!FileExists(oracle)) return std::nan("");
   const Json a = exp::OracleAccuracySummary(oracle);
   const double episodes = a.value("train episodes", 0.0) + a.value("held-out episodes", 0.0);

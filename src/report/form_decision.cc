@@ -7,6 +7,7 @@
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
+#include "thor/exp/oracle_discounts.h"
 #include "thor/report/claims.h"
 #include "thor/report/plot.h"
 
@@ -35,7 +36,8 @@ std::string Short(double v) { return std::isfinite(v) ? FormatShort(v, 3) : std:
 }  // namespace
 
 FormSweep LoadFormSweep(const std::string& dir) {
-  const std::string oracle_path = dir + "/oracle/oracle.json";
+  // the runs' oracle: oracle.json, or the one at their discount (exp/oracle_discounts.h)
+  const std::string oracle_path = exp::OracleFileOfSweep(dir + "/oracle", dir + "/sweep");
   if (!FileExists(oracle_path))
     throw Error(Str("'", dir, "' is not a `thor reproduce` output of THOR with an oracle: no ", oracle_path));
   if (!FileExists(dir + "/sweep/sweep.json"))

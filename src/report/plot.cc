@@ -15,6 +15,7 @@
 #include "thor/core/logger.h"
 #include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
+#include "thor/exp/oracle_discounts.h"
 #include "thor/exp/sweep.h"
 #include "thor/report/claims.h"
 #include "thor/report/curves.h"
@@ -125,17 +126,6 @@ std::string ExpertCost(const std::filesystem::path& expert_dir) {
              " core-hours.");
 }
 
-// The name of the oracle file the sweep's runs were planned with: oracle.json, or the file of their
-// discount when the recipe fits one oracle per discount (exp/oracle_discounts.h).
-std::string SweepOracleName(const std::string& sweep_dir) {
-  try {
-    for (const exp::RunSpec& run : exp::ReadPlan(exp::SweepDirOf(sweep_dir)))
-      if (!run.config.oracle.empty()) return std::filesystem::path(run.config.oracle).filename().string();
-  } catch (const Error&) {  // no plan: the report says so elsewhere
-  }
-  return "oracle.json";
-}
-
 // Which oracle shaped the finished runs, against the one a `thor reproduce` output holds now, as
 // sentences: a run records its oracle file's checksum, not the path's content at report time.
 std::string OracleProvenance(const SweepStatus& s, const std::filesystem::path& oracle_file) {
@@ -174,7 +164,7 @@ std::string ProvenanceSection(const std::string& sweep_dir) {
        << FormatFixed(s.core_s / 3600, 2) << " core-hours (each run's wall time times its worker threads; runs "
        << "that shared the machine with others count their slower wall time).";
   const std::filesystem::path oracle_dir = std::filesystem::path(exp::SweepDirOf(sweep_dir)).parent_path() / "oracle";
-  md << OracleProvenance(s, oracle_dir / SweepOracleName(sweep_dir));
+  md << OracleProvenance(s, exp::OracleFileOfSweep(oracle_dir.string(), exp::SweepDirOf(sweep_dir)));
   md << ExpertCost(oracle_dir / "expert");
   md << "\n";
   return md.str();

@@ -12,6 +12,7 @@
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 #include "thor/core/json_config.h"
+#include "thor/data/demonstrations.h"
 
 namespace thor::report {
 namespace {
@@ -70,6 +71,51 @@ TEST(ExpertCheckTest, APlateauedExpertAboveTheBaselinePasses) {
   EXPECT_EQ(c.baseline_seeds, 2);
   EXPECT_TRUE(c.passes) << c.why;
   EXPECT_THAT(ExpertTableMarkdown({c}), HasSubstr("| -78 | – | -80 (2) | yes: gain 0.08 ± "));
+  std::filesystem::remove_all(dir);
+}
+
+// An episode of SR-CartPole (H = 200) from step `t0`, `length` steps long, ending as `end` says
+// ('s': success at H, 'f': a failure, 'c': cut before its end).
+data::Episode SparseEpisode(int64_t id, int t0, int length, char end) {
+  data::Episode e;
+  e.id = id;
+  e.observations = Mat::Zero(4, length + 1);
+  e.actions = Mat::Zero(1, length);
+  e.rewards = Vec::Zero(length);
+  e.terminations.assign(size_t(length), 0);
+  e.truncations.assign(size_t(length), 0);
+  for (int j = 0; j <= length; ++j) e.time_steps.push_back(t0 + j);
+  if (end == 's') {
+    e.rewards[length - 1] = 1.0;
+    e.truncations.back() = 1;
+  }
+  if (end == 'f') e.terminations.back() = 1;
+  return e;
+}
+
+TEST(ExpertCheckTest, TheSuccessRateCountsTheExpertsEpisodesFromAResetNotCoverageEpisodes) {
+  const std::string dir = MakeResults(Converged(-78), /*baseline=*/-80);
+  algos::PolicySearchConfig config;
+  config.env = "CartPole-v1";
+  config.horizon = 200;
+  WriteFileAtomic(dir + "/oracle/expert/config.json",
+                  Json{{"commit", std::string(40, 'a')}, {"config", config.ToJson()}}.dump());
+  Json plan = ReadJsonFile(dir + "/sweep/sweep.json");
+  plan["config"]["env"] = "SR-CartPole";
+  WriteFileAtomic(dir + "/sweep/sweep.json", plan.dump());
+  data::Demonstrations d;
+  d.info.env_id = "SR-CartPole";
+  d.info.horizon = 200;
+  d.info.obs_dim = 4;
+  d.info.act_dim = 1;
+  d.info.action_n = 2;
+  // the expert's own: one success, one failure; coverage: one failure from t = 50, one cut at t = 60
+  d.episodes = {SparseEpisode(0, 0, 200, 's'), SparseEpisode(1, 0, 30, 'f'), SparseEpisode(2, 50, 10, 'f'),
+                SparseEpisode(3, 60, 50, 'c')};
+  data::SaveDemonstrations(dir + "/oracle/demos.h5", d);
+  const ExpertCheck c = CheckExpert(dir);
+  EXPECT_TRUE(c.sparse);
+  EXPECT_DOUBLE_EQ(c.success, 0.5);
   std::filesystem::remove_all(dir);
 }
 

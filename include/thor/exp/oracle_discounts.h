@@ -33,6 +33,11 @@ std::string DiscountOracleStamp(const std::string& dir, double discount);
 const DiscountOracle& OracleForDiscount(const std::vector<DiscountOracle>& oracles, double discount,
                                         const std::string& who);
 
+// The oracle file in `oracle_dir` (a `thor reproduce` output's oracle/) that the runs planned in
+// `sweep_dir` were shaped with: the file their plan names, looked up by its name in `oracle_dir` (so
+// that a results directory moved elsewhere still finds it); oracle.json when no plan names one.
+std::string OracleFileOfSweep(const std::string& oracle_dir, const std::string& sweep_dir);
+
 // False, with a message, when `discounts` holds a value outside (0, 1] or one twice.
 bool ValidateDiscounts(const std::vector<double>& discounts, std::string* error);
 
