@@ -151,20 +151,22 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line, const M
 
   // undiscounted returns and how the episodes ended
   double sum = 0, sq = 0;
-  int terminated = 0;
+  int terminated = 0, cut = 0;
   for (const data::Episode& ep : demos.episodes) {
     const double g = ep.rewards.sum();
     sum += g;
     sq += g * g;
     terminated += ep.terminations.back() != 0;
+    cut += !ep.terminations.back() && !ep.truncations.back();  // coverage episodes cut at max_steps
   }
   const double n = double(demos.episodes.size());
   const double mean = sum / n;
-  Say(say, Printf("demos: %s H=%d: %zu episodes, %lld steps, return %.4g +- %.3g, %d terminated, %d truncated -> %s",
+  Say(say, Printf("demos: %s H=%d: %zu episodes, %lld steps, return %.4g +- %.3g, %d terminated, %d truncated%s -> %s",
               env_id.c_str(), demos.info.horizon, demos.episodes.size(),
               static_cast<long long>(demos.total_steps()), mean,
               std::sqrt(std::max(0.0, sq / n - mean * mean)), terminated,
-              static_cast<int>(n) - terminated, written.c_str()));
+              static_cast<int>(n) - terminated - cut, cut > 0 ? Str(", ", cut, " cut").c_str() : "",
+              written.c_str()));
 }
 
 data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string& dataset_id) {
