@@ -42,8 +42,8 @@ const DiscountOracle& OracleForDiscount(const std::vector<DiscountOracle>& oracl
 std::string OracleFileOfSweep(const std::string& oracle_dir, const std::string& sweep_dir) {
   try {
     for (const RunSpec& run : ReadPlan(sweep_dir))
-      if (!run.config.oracle.empty())
-        return (std::filesystem::path(oracle_dir) / std::filesystem::path(run.config.oracle).filename()).string();
+      if (!run.oracle_file.empty())
+        return (std::filesystem::path(oracle_dir) / std::filesystem::path(run.oracle_file).filename()).string();
   } catch (const Error&) {  // no plan (yet): the pipeline's default file
   }
   return oracle_dir + "/oracle.json";

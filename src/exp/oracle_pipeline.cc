@@ -481,7 +481,7 @@ std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir
                           const std::string& command_line, const MessageSink& say) {
   const std::vector<DiscountOracle> oracles = PrepareOracles(config, dir, command_line, say);
   if (config.oracle.discounts.empty()) return oracles.front().file;
-  const double runs_discount = config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, "").discount;
+  const double runs_discount = config.train.settings().discount;
   return OracleForDiscount(oracles, runs_discount, Str("experiment '", config.figure, "'")).file;
 }
 
@@ -559,7 +559,7 @@ std::string RunExperiment(const ExperimentConfig& config, const ExperimentRunOpt
     const std::string oracle_file =
         config.oracle.discounts.empty()
             ? oracle_dir + "/oracle.json"
-            : DiscountOracleFile(oracle_dir, config.RunConfig(algos::Algo::kThor, 0, /*seed=*/0, "").discount);
+            : DiscountOracleFile(oracle_dir, config.train.settings().discount);
     // a new oracle over the one that finished runs were shaped with would leave them in the sweep,
     // reported beside runs and an oracle check of another oracle
     if (FileExists(oracle_file) && !OracleIsCurrent(config, oracle_dir)) {
