@@ -58,13 +58,39 @@ ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& wh
   for (const char* key : kExperimentKeys)
     if (c.train.Has(key))
       throw Error(Str(where, ": train: key '", key, "' is set by the experiment itself (use its own keys)"));
+  if (!c.train_by_configuration.is_object())
+    throw Error(Str(where, ": key 'train_by_configuration' must be an object of configuration labels"));
+  std::vector<std::string> labels;
+  for (int k : c.k_values) labels.push_back(ConfigurationLabel(algos::Algo::kThor, k));
+  if (!c.baselines.empty()) labels.push_back(ConfigurationLabel(algos::Algo::kTrpo, 0));
+  for (const auto& [label, settings] : c.train_by_configuration.items()) {
+    if (std::find(labels.begin(), labels.end(), label) == labels.end()) {
+      std::string known;
+      for (const std::string& l : labels) known += (known.empty() ? "" : ", ") + l;
+      throw Error(Str(where, ": train_by_configuration: '", label, "' is not a configuration of this experiment (its: ",
+                      known, ")"));
+    }
+    if (!settings.is_object())
+      throw Error(Str(where, ": train_by_configuration: '", label, "' must be an object of training settings"));
+    for (const char* key : kExperimentKeys)
+      if (settings.contains(key))
+        throw Error(Str(where, ": train_by_configuration: ", label, ": key '", key,
+                        "' is set by the experiment itself (use its own keys)"));
+  }
   // every run's config, so that a typo in `train` fails here and not in each run
-  for (int k : c.k_values) c.RunConfig(algos::Algo::kThor, k, /*seed=*/0);
-  // the THOR runs take the oracle fitted at their own discount, so it must be one of the list's
-  if (!c.k_values.empty() && !c.oracle.discounts.empty()) {
-    std::vector<DiscountOracle> listed;
-    for (double g : c.oracle.discounts) listed.push_back({g, ""});
-    OracleForDiscount(listed, c.RunConfig(algos::Algo::kThor, c.k_values.front(), /*seed=*/0).discount, where);
+  // the THOR runs take the oracle fitted at their own discount: with a list, it must hold each one;
+  // without, every THOR run must be at the one discount the oracle is fitted at (train's)
+  std::vector<DiscountOracle> listed;
+  for (double g : c.oracle.discounts) listed.push_back({g, ""});
+  for (int k : c.k_values) {
+    const double discount = c.RunConfig(algos::Algo::kThor, k, /*seed=*/0).discount;
+    if (!listed.empty()) {
+      OracleForDiscount(listed, discount, where);
+    } else if (discount != c.train.settings().discount) {
+      throw Error(Str(where, ": train_by_configuration: ", ConfigurationLabel(algos::Algo::kThor, k), " runs at discount ",
+                      discount, ", the oracle is fitted at train's ", c.train.settings().discount,
+                      ": list both in oracle.discounts"));
+    }
   }
   for (size_t i = 0; i < c.baselines.size(); ++i) c.RunConfig(algos::Algo::kTrpo, 0, /*seed=*/0);
   // the quick variant must be valid as well, so that `--quick` cannot fail late
@@ -90,9 +116,18 @@ int ExperimentConfig::EffectiveHorizon() const {
   return horizon > 0 ? horizon : envs::FindSpec(env).max_episode_steps;
 }
 
+std::string ExperimentConfig::ConfigurationLabel(algos::Algo algo, int k) {
+  return algo == algos::Algo::kTrpo ? std::string("trpo") : Str("thor_k", k);
+}
+
 algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, int seed) const {
   algos::PolicySearchConfig c;
   train.ApplyTo(&c, where_ + ": train");
+  const std::string label = ConfigurationLabel(algo, k);
+  if (train_by_configuration.is_object() && train_by_configuration.contains(label))
+    ConfigOverrides<algos::PolicySearchConfig>::FromJson(train_by_configuration[label],
+                                                        Str(where_, ": train_by_configuration: ", label))
+        .ApplyTo(&c, Str(where_, ": train_by_configuration: ", label));
   c.env = env;
   c.horizon = EffectiveHorizon();
   c.algo = algo;

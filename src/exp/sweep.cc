@@ -19,6 +19,7 @@
 #include "thor/core/file_io.h"
 #include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
+#include "thor/exp/oracle_discounts.h"
 
 namespace thor::exp {
 namespace {
@@ -93,7 +94,10 @@ std::vector<RunSpec> PlanSweep(const ExperimentConfig& config, const std::string
       run.legend = legend;
       run.seed = seed;
       run.config = config.RunConfig(algo, k, seed);
-      run.oracle_file = oracle;
+      // a configuration at another discount than train's takes the oracle fitted at its own, beside
+      run.oracle_file = oracle.empty() || run.config.discount == config.train.settings().discount
+                            ? oracle
+                            : DiscountOracleFile(std::filesystem::path(oracle).parent_path().string(), run.config.discount);
       run.dir = sweep_dir + "/runs/" + algos::RunName(run.config);
       runs.push_back(std::move(run));
     }
@@ -101,10 +105,10 @@ std::vector<RunSpec> PlanSweep(const ExperimentConfig& config, const std::string
   for (int k : config.k_values) {
     std::string legend = k >= horizon ? Str("THOR k=H=", horizon, " (shaping only)") : Str("THOR k=", k);
     if (k == 1) legend = "AggreVaTeD (THOR k=1)";
-    add(Str("thor_k", k), legend, algos::Algo::kThor, k, oracle_path);
+    add(ExperimentConfig::ConfigurationLabel(algos::Algo::kThor, k), legend, algos::Algo::kThor, k, oracle_path);
   }
   for (const std::string& baseline : config.baselines)
-    if (baseline == "trpo") add("trpo", "TRPO-GAE", algos::Algo::kTrpo, 0, "");
+    if (baseline == "trpo") add(ExperimentConfig::ConfigurationLabel(algos::Algo::kTrpo, 0), "TRPO-GAE", algos::Algo::kTrpo, 0, "");
   return runs;
 }
 

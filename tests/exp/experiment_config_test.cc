@@ -94,6 +94,39 @@ TEST(ExperimentConfigTest, RunConfigIsResolved) {
   EXPECT_EQ(c.RunConfig(algos::Algo::kTrpo, 0, 0).horizon_k, 200);
 }
 
+TEST(ExperimentConfigTest, EachConfigurationCanHaveItsOwnSettings) {
+  Json j = Valid();
+  j["train"] = {{"discount", 0.999}, {"critic_standardize", true}};
+  j["train_by_configuration"] = {{"trpo", {{"discount", 0.995}, {"critic_standardize", false}}}};
+  const ExperimentConfig c = ExperimentConfig::FromJson(j, "cfg.json");
+  const algos::PolicySearchConfig trpo = c.RunConfig(algos::Algo::kTrpo, 0, 0);
+  EXPECT_EQ(trpo.discount, 0.995);
+  EXPECT_FALSE(trpo.critic_standardize);
+  const algos::PolicySearchConfig thor = c.RunConfig(algos::Algo::kThor, 10, 0);
+  EXPECT_EQ(thor.discount, 0.999);  // train's, untouched
+  EXPECT_TRUE(thor.critic_standardize);
+  EXPECT_EQ(ExperimentConfig::FromJson(c.ToJson(), "again").ToJson(), c.ToJson());
+
+  j["train_by_configuration"] = {{"thor_k3", {{"discount", 0.995}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("train_by_configuration: 'thor_k3' is not a configuration of this experiment "
+                                    "(its: thor_k1, thor_k10, trpo)"));
+  j["train_by_configuration"] = {{"trpo", {{"discont", 0.995}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("cfg.json: train_by_configuration: trpo: unknown key 'discont'"));
+  j["train_by_configuration"] = {{"trpo", {{"seed", 4}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("train_by_configuration: trpo: key 'seed' is set by the experiment itself"));
+  j["train_by_configuration"] = {{"trpo", 0.995}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("'trpo' must be an object"));
+  // a THOR configuration at another discount needs the oracle fitted at it
+  j["train_by_configuration"] = {{"thor_k1", {{"discount", 0.995}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("thor_k1 runs at discount 0.995, the oracle is fitted at train's 0.999"));
+  j["oracle"] = {{"discounts", {0.995}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("0.999"));  // thor_k10 at train's discount is not listed
+  j["oracle"] = {{"discounts", {0.995, 0.999}}};
+  const ExperimentConfig both = ExperimentConfig::FromJson(j, "cfg.json");
+  EXPECT_EQ(both.RunConfig(algos::Algo::kThor, 1, 0).discount, 0.995);
+  EXPECT_EQ(both.RunConfig(algos::Algo::kThor, 10, 0).discount, 0.999);
+}
+
 TEST(ExperimentConfigTest, AnOracleFormNotStatedIsTheTasksDefault) {
   // Acrobot's reward does not depend on t: stationary, as Figures 1c and 1d chose; a sparse task,
   // whose reward comes at H: time-input, as Figure 1b chose

@@ -174,6 +174,24 @@ TEST(SweepTest, PlanHoldsResolvedRunConfigs) {
   EXPECT_EQ(runs[6].config.algo, algos::Algo::kTrpo);
 }
 
+// A configuration at its own discount is shaped with the oracle fitted at that discount, beside train's.
+TEST(SweepTest, AConfigurationAtItsOwnDiscountTakesItsOracle) {
+  const Json j = {{"figure", "t"}, {"env", "CartPole-v1"}, {"horizon", 200}, {"k_values", {1, 10}},
+                  {"baselines", {"trpo"}}, {"batch", 300}, {"iterations", 2}, {"train", {{"discount", 0.999}}},
+                  {"train_by_configuration", {{"thor_k1", {{"discount", 0.995}}}, {"trpo", {{"discount", 0.99}}}}},
+                  {"oracle", {{"discounts", {0.995, 0.999}}}}};
+  const ExperimentConfig config = ExperimentConfig::FromJson(j, "t.json");
+  const std::vector<RunSpec> runs = PlanSweep(config, "/s", "/r/oracle/oracle_gamma0.999.json", 1);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[0].label, "thor_k1");
+  EXPECT_EQ(runs[0].config.discount, 0.995);
+  EXPECT_EQ(runs[0].oracle_file, "/r/oracle/oracle_gamma0.995.json");
+  EXPECT_EQ(runs[1].config.discount, 0.999);
+  EXPECT_EQ(runs[1].oracle_file, "/r/oracle/oracle_gamma0.999.json");
+  EXPECT_EQ(runs[2].config.discount, 0.99);
+  EXPECT_EQ(runs[2].oracle_file, "");
+}
+
 // A copy of a sweep reads its own runs, even where the plan's paths (as the original sweep named them)
 // still name the original's: comparing a copy with its original must not compare the original twice.
 TEST(SweepTest, ACopiedSweepReadsItsOwnRunsNotThoseItsPlanNames) {

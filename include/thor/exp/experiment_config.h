@@ -77,6 +77,11 @@ struct ExperimentConfig {
   int first_seed = 0;                  // runs use seeds first_seed .. first_seed + seeds - 1
   // policy-search settings of every run, over the defaults (the experiment's own keys excluded)
   ConfigOverrides<algos::PolicySearchConfig> train;
+  // Settings of one configuration over `train`, by its label ("thor_k<k>", "trpo": ConfigurationLabel),
+  // so that each method can run at its own best settings (report/setting_grid.h). A THOR configuration
+  // at another discount than `train`'s is shaped with the oracle fitted at its discount, which
+  // `oracle.discounts` must then list.
+  Json train_by_configuration = Json::object();
   OracleRecipe oracle;
   Json quick = Json::object();         // keys overridden by `--quick`
 
@@ -93,6 +98,7 @@ struct ExperimentConfig {
     field("seeds", c.seeds, AtLeast(1));
     field("first_seed", c.first_seed, AtLeast(0));
     field("train", c.train);
+    field("train_by_configuration", c.train_by_configuration);
     field("oracle", c.oracle);
     field("quick", c.quick);
   }
@@ -108,6 +114,8 @@ struct ExperimentConfig {
   // ordering is luck of the seeds.
   ExperimentConfig WithSeedOffset(int offset) const;
   int EffectiveHorizon() const;
+  // The label of a configuration of the sweep: "thor_k<k>" for THOR (AggreVaTeD at k = 1), "trpo".
+  static std::string ConfigurationLabel(algos::Algo algo, int k);
   // The resolved config of one run: the experiment's task, H, batch, iterations and `train` settings,
   // then algo, k and seed (its oracle goes beside it: RunSpec::oracle_file). Throws thor::Error naming
   // the experiment and the key.
