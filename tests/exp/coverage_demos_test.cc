@@ -7,40 +7,16 @@
 #include <memory>
 
 #include "thor/core/error.h"
+#include "testing/walk_env.h"
 #include "thor/core/rng.h"
 #include "thor/envs/registry.h"
 
 namespace thor::exp {
 namespace {
 
-// A walk on the integers: x_0 ~ UniformInt(3), action 1 moves right, 0 left; reward -1 per step;
-// terminated when x reaches 4 or -4; horizon 8. Its state is x, so the full state is too.
-envs::EnvSpec WalkSpec() {
-  envs::EnvSpec spec;
-  spec.id = "Walk-v0";
-  spec.max_episode_steps = 8;
-  return spec;
-}
-
-class Walk final : public envs::Env {
- public:
-  Walk()
-      : Env(WalkSpec(), envs::Space::Box(Vec::Constant(1, -10), Vec::Constant(1, 10)),
-            envs::Space::Discrete(2)) {}
-  int state_dim() const override { return 1; }
-  Vec GetState() const override { return Vec::Constant(1, x_); }
-  void SetState(const Eigen::Ref<const Vec>& s) override { x_ = s(0); }
-  void Observe(Eigen::Ref<Vec> obs) const override { obs(0) = x_; }
-
- protected:
-  void DoReset(Rng& rng) override { x_ = double(rng.UniformInt(3)); }
-  envs::StepResult DoStep(const Eigen::Ref<const Vec>& a) override {
-    x_ += a(0) == 1 ? 1.0 : -1.0;
-    return {.reward = -1.0, .terminated = x_ >= 4 || x_ <= -4, .truncated = false};
-  }
-
- private:
-  double x_ = 0;
+// The integer walk of testing/walk_env.h, horizon 8, ended at +4 and at -4.
+struct Walk : testing::Walk {
+  Walk() : testing::Walk(8, /*both_ends=*/true) {}
 };
 
 // Action 0 (left), almost surely: the logit of action 0 is 40 tanh(1) through a hidden unit's bias.

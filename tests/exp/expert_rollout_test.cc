@@ -5,39 +5,15 @@
 #include <memory>
 
 #include "thor/core/error.h"
+#include "testing/walk_env.h"
 #include "thor/core/rng.h"
 
 namespace thor::exp {
 namespace {
 
-// A walk on the integers: x_0 ~ UniformInt(3), action 1 moves right, 0 left; reward -1 per step;
-// terminated when x reaches 4; horizon 6 by default.
-envs::EnvSpec WalkSpec() {
-  envs::EnvSpec spec;
-  spec.id = "Walk-v0";
-  spec.max_episode_steps = 6;
-  return spec;
-}
-
-class Walk final : public envs::Env {
- public:
-  Walk()
-      : Env(WalkSpec(), envs::Space::Box(Vec::Constant(1, -10), Vec::Constant(1, 10)),
-            envs::Space::Discrete(2)) {}
-  int state_dim() const override { return 1; }
-  Vec GetState() const override { return Vec::Constant(1, x_); }
-  void SetState(const Eigen::Ref<const Vec>& s) override { x_ = s(0); }
-  void Observe(Eigen::Ref<Vec> obs) const override { obs(0) = x_; }
-
- protected:
-  void DoReset(Rng& rng) override { x_ = double(rng.UniformInt(3)); }
-  envs::StepResult DoStep(const Eigen::Ref<const Vec>& a) override {
-    x_ += a(0) == 1 ? 1.0 : -1.0;
-    return {.reward = -1.0, .terminated = x_ >= 4, .truncated = false};
-  }
-
- private:
-  double x_ = 0;
+// The integer walk of testing/walk_env.h, horizon 6, ended at +4.
+struct Walk : testing::Walk {
+  Walk() : testing::Walk(6, /*both_ends=*/false) {}
 };
 
 nn::Policy RightLeaning() {
