@@ -7,14 +7,14 @@
 #include <memory>
 
 #include "thor/core/error.h"
-#include "testing/walk_env.h"
+#include "walk_env.h"
 #include "thor/core/rng.h"
 #include "thor/envs/registry.h"
 
 namespace thor::exp {
 namespace {
 
-// The integer walk of testing/walk_env.h, horizon 8, ended at +4 and at -4.
+// The integer walk of walk_env.h, horizon 8, ended at +4 and at -4.
 struct Walk : testing::Walk {
   Walk() : testing::Walk(8, /*both_ends=*/true) {}
 };

@@ -5,13 +5,13 @@
 #include <memory>
 
 #include "thor/core/error.h"
-#include "testing/walk_env.h"
+#include "walk_env.h"
 #include "thor/core/rng.h"
 
 namespace thor::exp {
 namespace {
 
-// The integer walk of testing/walk_env.h, horizon 6, ended at +4.
+// The integer walk of walk_env.h, horizon 6, ended at +4.
 struct Walk : testing::Walk {
   Walk() : testing::Walk(6, /*both_ends=*/false) {}
 };

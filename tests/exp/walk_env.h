@@ -1,8 +1,8 @@
 // A walk on the integers for tests of rollouts: x_0 ~ UniformInt(3), action 1 moves right, 0 left;
 // reward -1 per step; terminated when x reaches +4 (and -4 too, when `both_ends`). Its state is x, so
 // its full state is too, and an episode is easy to follow by hand.
-#ifndef THOR_TESTS_TESTING_WALK_ENV_H_
-#define THOR_TESTS_TESTING_WALK_ENV_H_
+#ifndef THOR_TESTS_EXP_WALK_ENV_H_
+#define THOR_TESTS_EXP_WALK_ENV_H_
 
 #include "thor/core/rng.h"
 #include "thor/envs/env.h"
@@ -41,4 +41,4 @@ class Walk : public envs::Env {
 
 }  // namespace thor::testing
 
-#endif  // THOR_TESTS_TESTING_WALK_ENV_H_
+#endif  // THOR_TESTS_EXP_WALK_ENV_H_
