@@ -15,6 +15,14 @@ namespace {
 
 constexpr size_t kBlock = size_t(64) << 20;  // 64 MiB
 
+// AddressSanitizer's allocator keeps freed blocks in quarantine, resident, to catch uses after free:
+// there a freed block does not leave the resident set, and only glibc's return of it can be checked.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kFreedBlocksLeave = false;
+#else
+constexpr bool kFreedBlocksLeave = true;
+#endif
+
 // A block of kBlock bytes, every page written (so it is resident).
 std::unique_ptr<char[]> TouchedBlock() {
   std::unique_ptr<char[]> block(new char[kBlock]);
@@ -31,7 +39,9 @@ TEST(MemoryTest, ResidentBytesFollowsTouchedMemory) {
   EXPECT_GE(with - before, 0.9 * double(kBlock));
   EXPECT_GE(PeakResidentBytes(), with);
   block.reset();  // glibc hands a block this large back to the kernel at once
-  EXPECT_LT(ResidentBytes() - before, 0.5 * double(kBlock));
+  if (kFreedBlocksLeave) {
+    EXPECT_LT(ResidentBytes() - before, 0.5 * double(kBlock));
+  }
 }
 
 TEST(MemoryTest, ThePeakKeepsAFreedBlock) {
@@ -45,7 +55,9 @@ TEST(MemoryTest, ThePeakKeepsAFreedBlock) {
     std::unique_ptr<char[]> block = TouchedBlock();
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  EXPECT_LT(ResidentBytes() - base, 0.5 * double(kBlock));
+  if (kFreedBlocksLeave) {
+    EXPECT_LT(ResidentBytes() - base, 0.5 * double(kBlock));
+  }
   EXPECT_GE(sampler.PeakBytes() - base, 0.9 * double(kBlock));
 }
 
