@@ -125,9 +125,7 @@ algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, i
   train.ApplyTo(&c, where_ + ": train");
   const std::string label = ConfigurationLabel(algo, k);
   if (train_by_configuration.is_object() && train_by_configuration.contains(label))
-    ConfigOverrides<algos::PolicySearchConfig>::FromJson(train_by_configuration[label],
-                                                        Str(where_, ": train_by_configuration: ", label))
-        .ApplyTo(&c, Str(where_, ": train_by_configuration: ", label));
+    ConfigFromJsonInto(train_by_configuration[label], Str(where_, ": train_by_configuration: ", label), &c);
   c.env = env;
   c.horizon = EffectiveHorizon();
   c.algo = algo;
