@@ -4,6 +4,7 @@
 
 #include "thor/algos/oracle_fit.h"
 #include "thor/envs/registry.h"
+#include "thor/exp/oracle_discounts.h"
 
 namespace thor::exp {
 namespace {
@@ -39,7 +40,6 @@ constexpr const char* kExperimentKeys[] = {"env",  "horizon",    "algo",       "
 ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& where) {
   ExperimentConfig c = ConfigFromJson<ExperimentConfig>(j, where);
   c.where_ = where;
-  if (!c.train.is_object()) throw Error(Str(where, ": key 'train' must be an object"));
   if (!c.quick.is_object()) throw Error(Str(where, ": key 'quick' must be an object"));
   if (c.env.empty()) throw Error(Str(where, ": key 'env' is required"));
   RequireTask(c.env, where, "env");
@@ -48,16 +48,51 @@ ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& wh
   if (!(j.contains("oracle") && j["oracle"].is_object() && j["oracle"].contains("time_input")))
     c.oracle.time_input = algos::DefaultTimeInput(c.env);
   if (!c.oracle.expert_env.empty()) RequireTask(c.oracle.expert_env, where + ": oracle", "expert_env");
+  std::string error;
+  if (!c.oracle.coverage.Validate(&error) || !ValidateDiscounts(c.oracle.discounts, &error))
+    throw Error(Str(where, ": oracle: ", error));
   if (c.k_values.empty() && c.baselines.empty())
     throw Error(Str(where, ": nothing to run: 'k_values' and 'baselines' are both empty"));
   for (const std::string& b : c.baselines)
     if (b != "trpo") throw Error(Str(where, ": key 'baselines' holds '", b, "'; known: trpo"));
   for (const char* key : kExperimentKeys)
-    if (c.train.contains(key))
+    if (c.train.Has(key))
       throw Error(Str(where, ": train: key '", key, "' is set by the experiment itself (use its own keys)"));
+  if (!c.train_by_configuration.is_object())
+    throw Error(Str(where, ": key 'train_by_configuration' must be an object of configuration labels"));
+  std::vector<std::string> labels;
+  for (int k : c.k_values) labels.push_back(ConfigurationLabel(algos::Algo::kThor, k));
+  if (!c.baselines.empty()) labels.push_back(ConfigurationLabel(algos::Algo::kTrpo, 0));
+  for (const auto& [label, settings] : c.train_by_configuration.items()) {
+    if (std::find(labels.begin(), labels.end(), label) == labels.end()) {
+      std::string known;
+      for (const std::string& l : labels) known += (known.empty() ? "" : ", ") + l;
+      throw Error(Str(where, ": train_by_configuration: '", label, "' is not a configuration of this experiment (its: ",
+                      known, ")"));
+    }
+    if (!settings.is_object())
+      throw Error(Str(where, ": train_by_configuration: '", label, "' must be an object of training settings"));
+    for (const char* key : kExperimentKeys)
+      if (settings.contains(key))
+        throw Error(Str(where, ": train_by_configuration: ", label, ": key '", key,
+                        "' is set by the experiment itself (use its own keys)"));
+  }
   // every run's config, so that a typo in `train` fails here and not in each run
-  for (int k : c.k_values) c.RunConfig(algos::Algo::kThor, k, /*seed=*/0, "oracle.json");
-  for (size_t i = 0; i < c.baselines.size(); ++i) c.RunConfig(algos::Algo::kTrpo, 0, /*seed=*/0, "");
+  // the THOR runs take the oracle fitted at their own discount: with a list, it must hold each one;
+  // without, every THOR run must be at the one discount the oracle is fitted at (train's)
+  std::vector<DiscountOracle> listed;
+  for (double g : c.oracle.discounts) listed.push_back({g, ""});
+  for (int k : c.k_values) {
+    const double discount = c.RunConfig(algos::Algo::kThor, k, /*seed=*/0).discount;
+    if (!listed.empty()) {
+      OracleForDiscount(listed, discount, where);
+    } else if (discount != c.train.settings().discount) {
+      throw Error(Str(where, ": train_by_configuration: ", ConfigurationLabel(algos::Algo::kThor, k), " runs at discount ",
+                      discount, ", the oracle is fitted at train's ", c.train.settings().discount,
+                      ": list both in oracle.discounts"));
+    }
+  }
+  for (size_t i = 0; i < c.baselines.size(); ++i) c.RunConfig(algos::Algo::kTrpo, 0, /*seed=*/0);
   // the quick variant must be valid as well, so that `--quick` cannot fail late
   if (!c.quick.empty()) FromJson(ApplyQuick(c.ToJson(), c.quick, where), where + ": quick");
   return c;
@@ -81,9 +116,16 @@ int ExperimentConfig::EffectiveHorizon() const {
   return horizon > 0 ? horizon : envs::FindSpec(env).max_episode_steps;
 }
 
-algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, int seed,
-                                                      const std::string& oracle_path) const {
-  algos::PolicySearchConfig c = algos::PolicySearchConfig::FromJson(train, where_ + ": train");
+std::string ExperimentConfig::ConfigurationLabel(algos::Algo algo, int k) {
+  return algo == algos::Algo::kTrpo ? std::string("trpo") : Str("thor_k", k);
+}
+
+algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, int seed) const {
+  algos::PolicySearchConfig c;
+  train.ApplyTo(&c, where_ + ": train");
+  const std::string label = ConfigurationLabel(algo, k);
+  if (train_by_configuration.is_object() && train_by_configuration.contains(label))
+    ConfigFromJsonInto(train_by_configuration[label], Str(where_, ": train_by_configuration: ", label), &c);
   c.env = env;
   c.horizon = EffectiveHorizon();
   c.algo = algo;
@@ -91,7 +133,6 @@ algos::PolicySearchConfig ExperimentConfig::RunConfig(algos::Algo algo, int k, i
   c.seed = uint64_t(seed);
   c.iterations = iterations;
   c.timesteps_per_batch = batch;
-  c.oracle = oracle_path;
   try {
     return algos::ResolveBuiltin(c);
   } catch (const Error& e) {

@@ -58,8 +58,10 @@ class TimedSearch {
     if (setting.oracle)
       oracle_ = UntrainedOracle(envs::MakeEnv(setting.config.env)->obs_dim(), setting.config.horizon,
                                 setting.config.seed);
-    search_ = std::make_unique<algos::PolicySearch>(setting.config, algos::BuiltinEnvFactory(setting.config),
-                                                    oracle_.get());
+    // an untrained network costs what a fitted one does; it is fitted for no task, so none is checked
+    const algos::RunOracle oracle =
+        oracle_ ? algos::RunOracle::Object(oracle_.get(), "untrained network (cost only)") : algos::RunOracle();
+    search_ = std::make_unique<algos::PolicySearch>(setting.config, algos::BuiltinEnvFactory(setting.config), oracle);
   }
   // One iteration: its phases at the batch size, and its steps.
   PhaseCost Next(double* steps) {
@@ -117,7 +119,8 @@ PhaseCost MedianCost(const std::vector<PhaseCost>& samples) {
 std::vector<CostSetting> CostSettings(const ExperimentConfig& experiment, int k,
                                       const std::vector<nn::Precision>& precisions,
                                       const std::vector<std::pair<int, int>>& threading,
-                                      const std::vector<std::string>& sets, uint64_t seed) {
+                                      const ConfigOverrides<algos::PolicySearchConfig>& overrides,
+                                      uint64_t seed) {
   Require(k >= 1, Str("the cost's THOR k must be >= 1, got ", k));
   Require(!precisions.empty() && !threading.empty(), "the cost needs at least one precision and one threading");
   std::vector<CostSetting> settings;
@@ -133,12 +136,12 @@ std::vector<CostSetting> CostSettings(const ExperimentConfig& experiment, int k,
         s.label = thor ? Str("thor-k", k) : "trpo";
         s.oracle = thor;
         algos::PolicySearchConfig c =
-            experiment.RunConfig(thor ? algos::Algo::kThor : algos::Algo::kTrpo, thor ? k : 0, int(seed), "");
+            experiment.RunConfig(thor ? algos::Algo::kThor : algos::Algo::kTrpo, thor ? k : 0, int(seed));
         c.precision = precision;
         c.num_envs = num_envs;
         c.num_threads = num_threads;
         c.state_every = 0;
-        c.ApplyOverrides(sets);
+        overrides.ApplyTo(&c, Str(s.figure, " ", s.label, " (with the overrides)"));
         s.config = algos::ResolveBuiltin(c);
         settings.push_back(s);
       }
@@ -245,7 +248,7 @@ ExperimentCost MeasureExperimentCost(const ExperimentConfig& experiment, const C
   cost.batch = experiment.batch;
   cost.bare_s_per_step = kNan;
   const std::vector<CostSetting> settings =
-      CostSettings(experiment, options.horizon_k, options.precisions, options.threading, options.sets);
+      CostSettings(experiment, options.horizon_k, options.precisions, options.threading, options.overrides);
   Require(!settings.empty(), "no cost settings");
   cost.batch = settings.front().config.timesteps_per_batch;
   // the bare stepping first, with nothing else of this process running
@@ -429,7 +432,8 @@ CostMeasurement MeasurementFromJson(const Json& j, const std::string& where) {
   CostMeasurement m;
   m.setting.label = Read<std::string>(j, "label", where);
   m.setting.oracle = Read<bool>(j, "oracle", where);
-  m.setting.config = algos::PolicySearchConfig::FromJson(At(j, "config", where), where + ": config");
+  // in a run file's form: measurements of earlier versions hold its (empty) "oracle" key
+  m.setting.config = algos::RunConfigFromJson(At(j, "config", where), where + ": config").config;
   const Json& samples = ArrayAt(j, "samples", where);
   for (size_t i = 0; i < samples.size(); ++i) m.samples.push_back(PhaseFromJson(samples[i], Str(where, ": samples[", i, "]")));
   m.steps = Read<std::vector<double>>(j, "steps", where);

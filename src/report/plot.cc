@@ -15,6 +15,7 @@
 #include "thor/core/logger.h"
 #include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
+#include "thor/exp/oracle_discounts.h"
 #include "thor/exp/sweep.h"
 #include "thor/report/claims.h"
 #include "thor/report/curves.h"
@@ -135,7 +136,7 @@ std::string OracleProvenance(const SweepStatus& s, const std::filesystem::path& 
   try {
     checksum = algos::ReadOracleFile(oracle_file.string()).checksum;
   } catch (const Error& e) {
-    return text + Str(" The oracle in oracle/oracle.json does not read: ", e.what(), ".");
+    return text + Str(" The oracle in oracle/", oracle_file.filename().string(), " does not read: ", e.what(), ".");
   }
   int shaped = 0, other = 0;
   for (const auto& [key, count] : s.oracles) {
@@ -144,7 +145,7 @@ std::string OracleProvenance(const SweepStatus& s, const std::filesystem::path& 
     if (key != "unrecorded" && key != checksum) other += count;
   }
   const auto same = s.oracles.find(checksum);
-  text += Str(" The oracle in oracle/oracle.json has checksum ", checksum, "; ",
+  text += Str(" The oracle in oracle/", oracle_file.filename().string(), " has checksum ", checksum, "; ",
               same == s.oracles.end() ? 0 : same->second, " of the ", shaped, " runs shaped by an oracle record it");
   if (other > 0) text += Str(", and ", other, other == 1 ? " records" : " record", " another oracle's: not shaped by this one");
   return text + ".";
@@ -163,7 +164,7 @@ std::string ProvenanceSection(const std::string& sweep_dir) {
        << FormatFixed(s.core_s / 3600, 2) << " core-hours (each run's wall time times its worker threads; runs "
        << "that shared the machine with others count their slower wall time).";
   const std::filesystem::path oracle_dir = std::filesystem::path(exp::SweepDirOf(sweep_dir)).parent_path() / "oracle";
-  md << OracleProvenance(s, oracle_dir / "oracle.json");
+  md << OracleProvenance(s, exp::OracleFileOfSweep(oracle_dir.string(), exp::SweepDirOf(sweep_dir)));
   md << ExpertCost(oracle_dir / "expert");
   md << "\n";
   return md.str();

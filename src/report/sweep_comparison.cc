@@ -32,30 +32,6 @@ std::string OracleContent(const std::string& path) {
   return j.dump();
 }
 
-// The settings of paired runs that differ, each key once with its first differing values. The
-// oracle is a path, different in every output directory, so its file contents are compared instead.
-std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<const exp::RunSpec*, const exp::RunSpec*>>& pairs) {
-  std::vector<SettingDifference> out;
-  std::set<std::string> seen;
-  bool oracle_compared = false;
-  for (const auto& [ra, rb] : pairs) {
-    const Json ja = ra->config.ToJson(), jb = rb->config.ToJson();
-    for (const auto& [key, value] : ja.items()) {
-      if (key == "oracle" || seen.contains(key)) continue;
-      const Json other = jb.contains(key) ? jb[key] : Json(nullptr);
-      if (value == other) continue;
-      seen.insert(key);
-      out.push_back({key, value.dump(), other.dump()});
-    }
-    if (!oracle_compared && !ra->config.oracle.empty() && !rb->config.oracle.empty()) {
-      oracle_compared = true;
-      if (OracleContent(ra->config.oracle) != OracleContent(rb->config.oracle))
-        out.push_back({"oracle", Str("\"", ra->config.oracle, "\""), Str("\"", rb->config.oracle, "\"")});
-    }
-  }
-  return out;
-}
-
 std::string Number(double v, int digits) { return std::isfinite(v) ? FormatFixed(v, digits) : std::string("–"); }
 
 std::string P(double p) {
@@ -75,6 +51,28 @@ Json TestJson(const PairedTTest& t, double p_holm) {
 }
 
 }  // namespace
+
+std::vector<SettingDifference> DifferingSettings(const std::vector<std::pair<const exp::RunSpec*, const exp::RunSpec*>>& pairs) {
+  std::vector<SettingDifference> out;
+  std::set<std::string> seen;
+  bool oracle_compared = false;
+  for (const auto& [ra, rb] : pairs) {
+    const Json ja = ra->config.ToJson(), jb = rb->config.ToJson();
+    for (const auto& [key, value] : ja.items()) {
+      if (seen.contains(key)) continue;
+      const Json other = jb.contains(key) ? jb[key] : Json(nullptr);
+      if (value == other) continue;
+      seen.insert(key);
+      out.push_back({key, value.dump(), other.dump()});
+    }
+    if (!oracle_compared && !ra->oracle_file.empty() && !rb->oracle_file.empty()) {
+      oracle_compared = true;
+      if (OracleContent(ra->oracle_file) != OracleContent(rb->oracle_file))
+        out.push_back({"oracle", Str("\"", ra->oracle_file, "\""), Str("\"", rb->oracle_file, "\"")});
+    }
+  }
+  return out;
+}
 
 SweepSide LoadSweepSide(const std::string& dir) {
   SweepSide s;

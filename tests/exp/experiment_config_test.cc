@@ -82,7 +82,7 @@ TEST(ExperimentConfigTest, RunConfigIsResolved) {
   Json j = Valid();
   j["train"] = {{"discount", 0.99}, {"precision", "float64"}};  // not the default
   const ExperimentConfig c = ExperimentConfig::FromJson(j, "cfg.json");
-  const algos::PolicySearchConfig run = c.RunConfig(algos::Algo::kThor, 10, 3, "o.json");
+  const algos::PolicySearchConfig run = c.RunConfig(algos::Algo::kThor, 10, 3);
   EXPECT_EQ(run.env, "Acrobot-v1");
   EXPECT_EQ(run.horizon, 200);
   EXPECT_EQ(run.horizon_k, 10);
@@ -91,8 +91,40 @@ TEST(ExperimentConfigTest, RunConfigIsResolved) {
   EXPECT_EQ(run.timesteps_per_batch, 1000);
   EXPECT_EQ(run.discount, 0.99);
   EXPECT_EQ(run.precision, nn::Precision::kFloat64);
-  EXPECT_EQ(run.oracle, "o.json");
-  EXPECT_EQ(c.RunConfig(algos::Algo::kTrpo, 0, 0, "").horizon_k, 200);
+  EXPECT_EQ(c.RunConfig(algos::Algo::kTrpo, 0, 0).horizon_k, 200);
+}
+
+TEST(ExperimentConfigTest, EachConfigurationCanHaveItsOwnSettings) {
+  Json j = Valid();
+  j["train"] = {{"discount", 0.999}, {"critic_standardize", true}};
+  j["train_by_configuration"] = {{"trpo", {{"discount", 0.995}, {"critic_standardize", false}}}};
+  const ExperimentConfig c = ExperimentConfig::FromJson(j, "cfg.json");
+  const algos::PolicySearchConfig trpo = c.RunConfig(algos::Algo::kTrpo, 0, 0);
+  EXPECT_EQ(trpo.discount, 0.995);
+  EXPECT_FALSE(trpo.critic_standardize);
+  const algos::PolicySearchConfig thor = c.RunConfig(algos::Algo::kThor, 10, 0);
+  EXPECT_EQ(thor.discount, 0.999);  // train's, untouched
+  EXPECT_TRUE(thor.critic_standardize);
+  EXPECT_EQ(ExperimentConfig::FromJson(c.ToJson(), "again").ToJson(), c.ToJson());
+
+  j["train_by_configuration"] = {{"thor_k3", {{"discount", 0.995}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("train_by_configuration: 'thor_k3' is not a configuration of this experiment "
+                                    "(its: thor_k1, thor_k10, trpo)"));
+  j["train_by_configuration"] = {{"trpo", {{"discont", 0.995}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("cfg.json: train_by_configuration: trpo: unknown key 'discont'"));
+  j["train_by_configuration"] = {{"trpo", {{"seed", 4}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("train_by_configuration: trpo: key 'seed' is set by the experiment itself"));
+  j["train_by_configuration"] = {{"trpo", 0.995}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("'trpo' must be an object"));
+  // a THOR configuration at another discount needs the oracle fitted at it
+  j["train_by_configuration"] = {{"thor_k1", {{"discount", 0.995}}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("thor_k1 runs at discount 0.995, the oracle is fitted at train's 0.999"));
+  j["oracle"] = {{"discounts", {0.995}}};
+  EXPECT_THAT(ErrorOf(j), HasSubstr("0.999"));  // thor_k10 at train's discount is not listed
+  j["oracle"] = {{"discounts", {0.995, 0.999}}};
+  const ExperimentConfig both = ExperimentConfig::FromJson(j, "cfg.json");
+  EXPECT_EQ(both.RunConfig(algos::Algo::kThor, 1, 0).discount, 0.995);
+  EXPECT_EQ(both.RunConfig(algos::Algo::kThor, 10, 0).discount, 0.999);
 }
 
 TEST(ExperimentConfigTest, AnOracleFormNotStatedIsTheTasksDefault) {
@@ -127,7 +159,7 @@ TEST(ExperimentConfigTest, EveryShippedFigureConfigIsValid) {
     // so is the precision: Figure 1's float64, the arithmetic of its committed runs, whatever the
     // default; Figure 2's float32
     EXPECT_TRUE(ReadJsonFile(entry.path().string())["train"].contains("precision")) << name;
-    EXPECT_EQ(c.RunConfig(algos::Algo::kThor, 10, 0, "o.json").precision,
+    EXPECT_EQ(c.RunConfig(algos::Algo::kThor, 10, 0).precision,
               name.rfind("fig1", 0) == 0 ? nn::Precision::kFloat64 : nn::Precision::kFloat32)
         << name;
     for (const char* form : {"-time", "-stationary"}) {

@@ -103,7 +103,7 @@ TEST(SweepTest, KilledSweepResumesToTheResultsOfAnUninterruptedOne) {
     EXPECT_EQ(ReadFile(runs[i].dir + "/progress.csv"), ReadFile(reference[i].dir + "/progress.csv"));
     EXPECT_EQ(ReadFile(runs[i].dir + "/progress.csv"), Str("iteration,ep_reward_mean\n0,", i, "\n1,", 2 * i, "\n"));
     // the run directory holds the config the run was started with
-    EXPECT_EQ(ReadJsonFile(runs[i].dir + "/run_config.json"), runs[i].config.ToJson());
+    EXPECT_EQ(ReadJsonFile(runs[i].dir + "/run_config.json"), algos::RunConfigJson(runs[i].config, runs[i].oracle_file));
   }
   std::filesystem::remove_all(root);
 }
@@ -167,11 +167,29 @@ TEST(SweepTest, PlanHoldsResolvedRunConfigs) {
     EXPECT_EQ(run.config.timesteps_per_batch, 300);
     EXPECT_EQ(run.config.iterations, 2);
     EXPECT_EQ(run.config.seed, uint64_t(run.seed));
-    EXPECT_EQ(run.config.oracle, run.label == "trpo" ? "" : "o.json");
+    EXPECT_EQ(run.oracle_file, run.label == "trpo" ? "" : "o.json");
   }
   EXPECT_EQ(runs[2].config.horizon_k, 10);
   EXPECT_EQ(runs[4].config.horizon_k, 200);
   EXPECT_EQ(runs[6].config.algo, algos::Algo::kTrpo);
+}
+
+// A configuration at its own discount is shaped with the oracle fitted at that discount, beside train's.
+TEST(SweepTest, AConfigurationAtItsOwnDiscountTakesItsOracle) {
+  const Json j = {{"figure", "t"}, {"env", "CartPole-v1"}, {"horizon", 200}, {"k_values", {1, 10}},
+                  {"baselines", {"trpo"}}, {"batch", 300}, {"iterations", 2}, {"train", {{"discount", 0.999}}},
+                  {"train_by_configuration", {{"thor_k1", {{"discount", 0.995}}}, {"trpo", {{"discount", 0.99}}}}},
+                  {"oracle", {{"discounts", {0.995, 0.999}}}}};
+  const ExperimentConfig config = ExperimentConfig::FromJson(j, "t.json");
+  const std::vector<RunSpec> runs = PlanSweep(config, "/s", "/r/oracle/oracle_gamma0.999.json", 1);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[0].label, "thor_k1");
+  EXPECT_EQ(runs[0].config.discount, 0.995);
+  EXPECT_EQ(runs[0].oracle_file, "/r/oracle/oracle_gamma0.995.json");
+  EXPECT_EQ(runs[1].config.discount, 0.999);
+  EXPECT_EQ(runs[1].oracle_file, "/r/oracle/oracle_gamma0.999.json");
+  EXPECT_EQ(runs[2].config.discount, 0.99);
+  EXPECT_EQ(runs[2].oracle_file, "");
 }
 
 // A copy of a sweep reads its own runs, even where the plan's paths (as the original sweep named them)

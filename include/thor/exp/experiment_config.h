@@ -12,8 +12,14 @@
 #include "thor/algos/policy_search.h"
 #include "thor/core/config_fields.h"
 #include "thor/core/json_config.h"
+#include "thor/exp/coverage_demos.h"
 
 namespace thor::exp {
+
+// The expert's discount and GAE lambda unless a recipe says otherwise: the authors' expert settings
+// (docs/method.md §10), the defaults of OracleRecipe and of exp::ExpertOptions alike.
+constexpr double kExpertDiscount = 0.99;
+constexpr double kExpertLambda = 1.0;
 
 // How the oracle of an experiment is made (docs/method.md §9-10): expert on the dense twin, demos, TD fit.
 struct OracleRecipe {
@@ -23,8 +29,8 @@ struct OracleRecipe {
   int expert_attempts = 3;     // experts that never learned are set aside and the next seed is tried
   int expert_iterations = 50;  // TRPO-GAE iterations of the expert
   int expert_batch = 10000;    // steps per expert iteration
-  double expert_discount = 0.99;
-  double expert_lambda = 1.0;
+  double expert_discount = kExpertDiscount;
+  double expert_lambda = kExpertLambda;
   bool expert_until_plateau = false;  // train until the curve plateaus (exp/plateau.h), the
                                       // iterations above the cap
   int expert_plateau_window = 50;     // the plateau rule's window of iterations
@@ -32,6 +38,11 @@ struct OracleRecipe {
   algos::OracleFitMethod method = algos::OracleFitMethod::kTdSchedule;  // td-schedule | td0 | mc
   bool time_input = true;      // V^e(s, t) or V^e(s) (docs/method.md §8.2); a config that does not state it gets the
                                // task's default form (algos::DefaultTimeInput), as `thor oracle` does
+  CoverageConfig coverage;     // a share of the demonstrations started where a perturbed expert goes
+                               // (exp/coverage_demos.h); off by default
+  std::vector<double> discounts;  // fit the oracle at each of these from the same demonstrations, each into
+                                  // oracle_gamma<discount>.json (exp/oracle_discounts.h); the THOR runs' discount
+                                  // must be one of them. Empty: one oracle at the runs' discount, oracle.json
 
   template <class Self, class Field>
   static void Fields(Self& r, Field&& field) {
@@ -48,6 +59,8 @@ struct OracleRecipe {
     field("demo_steps", r.demo_steps, AtLeast(1));
     field("method", r.method);
     field("time_input", r.time_input);
+    field("coverage", r.coverage);
+    field("discounts", r.discounts);
   }
 };
 
@@ -62,7 +75,13 @@ struct ExperimentConfig {
   int iterations = 200;
   int seeds = 25;
   int first_seed = 0;                  // runs use seeds first_seed .. first_seed + seeds - 1
-  Json train = Json::object();         // policy-search settings of every run (PolicySearchConfig keys)
+  // policy-search settings of every run, over the defaults (the experiment's own keys excluded)
+  ConfigOverrides<algos::PolicySearchConfig> train;
+  // Settings of one configuration over `train`, by its label ("thor_k<k>", "trpo": ConfigurationLabel),
+  // so that each method can run at its own best settings (report/setting_grid.h). A THOR configuration
+  // at another discount than `train`'s is shaped with the oracle fitted at its discount, which
+  // `oracle.discounts` must then list.
+  Json train_by_configuration = Json::object();
   OracleRecipe oracle;
   Json quick = Json::object();         // keys overridden by `--quick`
 
@@ -79,6 +98,7 @@ struct ExperimentConfig {
     field("seeds", c.seeds, AtLeast(1));
     field("first_seed", c.first_seed, AtLeast(0));
     field("train", c.train);
+    field("train_by_configuration", c.train_by_configuration);
     field("oracle", c.oracle);
     field("quick", c.quick);
   }
@@ -94,9 +114,12 @@ struct ExperimentConfig {
   // ordering is luck of the seeds.
   ExperimentConfig WithSeedOffset(int offset) const;
   int EffectiveHorizon() const;
+  // The label of a configuration of the sweep: "thor_k<k>" for THOR (AggreVaTeD at k = 1), "trpo".
+  static std::string ConfigurationLabel(algos::Algo algo, int k);
   // The resolved config of one run: the experiment's task, H, batch, iterations and `train` settings,
-  // then algo, k, seed and oracle file. Throws thor::Error naming the experiment and the key.
-  algos::PolicySearchConfig RunConfig(algos::Algo algo, int k, int seed, const std::string& oracle_path) const;
+  // then algo, k and seed (its oracle goes beside it: RunSpec::oracle_file). Throws thor::Error naming
+  // the experiment and the key.
+  algos::PolicySearchConfig RunConfig(algos::Algo algo, int k, int seed) const;
 
  private:
   std::string where_;  // the file, for errors of RunConfig

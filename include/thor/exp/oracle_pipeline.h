@@ -8,17 +8,21 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "thor/algos/oracle_fit.h"
 #include "thor/algos/policy_search.h"
 #include "thor/core/comm.h"
+#include "thor/core/config_fields.h"
 #include "thor/core/json_config.h"
 #include "thor/core/messages.h"
 #include "thor/data/minari.h"
 #include "thor/envs/env.h"
+#include "thor/exp/coverage_demos.h"
 #include "thor/exp/experiment_config.h"
+#include "thor/exp/oracle_discounts.h"
 #include "thor/exp/plateau.h"
 #include "thor/exp/sweep.h"
 
@@ -31,7 +35,10 @@ struct ExpertOptions {
   int iterations = 100;
   int batch = 5000;
   uint64_t seed = 0;
-  std::vector<std::string> set;
+  double discount = kExpertDiscount;
+  double gae_lambda = kExpertLambda;
+  // the caller's settings over all of the above (`thor expert --set`)
+  ConfigOverrides<algos::PolicySearchConfig> overrides;
   bool until_plateau = false;  // stop once the curve plateaus by `plateau` (`iterations` the cap)
   PlateauRule plateau;         // its ceiling: the task's largest return, when TrainExpert finds one
   bool overwrite = false;  // replace a finished run in `out` (RunOptions::overwrite)
@@ -46,6 +53,8 @@ struct DemosOptions {
   int horizon = 0;     // 0: the task's default (or the expert's, when recording on its own task)
   bool deterministic = false;
   std::string minari_dataset_id;  // set: write the Minari dataset <out>/<id>/data/ (data/minari.h)
+  CoverageConfig coverage;  // a share of the steps in episodes started where a perturbed expert goes
+                            // (exp/coverage_demos.h); off by default
 };
 
 struct OracleOptions {
@@ -55,7 +64,9 @@ struct OracleOptions {
   double gamma = 0.995;
   uint64_t seed = 0;
   double holdout = 0.2;
-  std::vector<std::string> set;
+  std::optional<bool> time_input;  // V^e(s, t) or V^e(s); unset: the task's form (algos::DefaultTimeInput)
+  // the caller's fit settings over all of the above (`thor oracle --set`)
+  ConfigOverrides<algos::OracleFitConfig> overrides;
 };
 
 // The policy-search config of an expert run (TRPO-GAE, the authors' expert settings).
@@ -77,7 +88,8 @@ Json DemosStamp(const DemosOptions& o);
 data::MinariDatasetSpec MinariSpecForEnv(const envs::Env& env, const std::string& dataset_id);
 void RecordDemos(const DemosOptions& o, const std::string& command_line, const MessageSink& say);
 
-// The fit's settings: the defaults, the oracle form of `env_id` (algos::DefaultTimeInput), then `o.set`.
+// The fit's settings: the defaults, the oracle form (o.time_input, else that of `env_id`), the options,
+// then `o.overrides`.
 algos::OracleFitConfig OracleConfig(const OracleOptions& o, const std::string& env_id);
 algos::OracleFitResult FitOracleFile(const OracleOptions& o, const std::string& command_line,
                                      const MessageSink& say);
@@ -91,9 +103,15 @@ using StampReader = std::function<Json(const Json&, const std::string&)>;
 bool StampMatches(const std::string& stamp_path, const Json& stamp, const StampReader& today = nullptr);
 void WriteStamp(const std::string& stamp_path, const Json& stamp);
 
-// Expert, demonstrations and oracle for `config` under `dir`; returns the oracle file.
+// Expert, demonstrations and oracle for `config` under `dir`; returns the oracle file of the THOR runs
+// (the one at their discount, with oracle.discounts).
 std::string PrepareOracle(const ExperimentConfig& config, const std::string& dir,
                           const std::string& command_line, const MessageSink& say);
+// The same, returning every oracle the recipe fits: one per entry of oracle.discounts (each in its own
+// file, exp/oracle_discounts.h), from one expert and one demonstrations file; without the list the one
+// oracle.json at the runs' discount.
+std::vector<DiscountOracle> PrepareOracles(const ExperimentConfig& config, const std::string& dir,
+                                           const std::string& command_line, const MessageSink& say);
 
 // The held-out and training accuracy recorded in an oracle file, as flat key/value pairs.
 Json OracleAccuracySummary(const std::string& oracle_path);

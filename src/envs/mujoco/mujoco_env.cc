@@ -107,6 +107,32 @@ void MujocoEnv::SetState(const Eigen::Ref<const Vec>& qpos_in, const Eigen::Ref<
   mj_forward(model_.get(), data_);
 }
 
+Vec MujocoEnv::GetFullState() const {
+  const int nq = model_->nq, nv = model_->nv, na = model_->na;
+  Vec state(full_state_dim());
+  state[0] = data_->time;
+  state.segment(1, nq) = qpos();
+  state.segment(1 + nq, nv) = qvel();
+  state.segment(1 + nq + nv, na) = Eigen::Map<const Vec>(data_->act, na);
+  state.segment(1 + nq + nv + na, nv) = Eigen::Map<const Vec>(data_->qacc_warmstart, nv);
+  return state;
+}
+
+void MujocoEnv::SetFullState(const Eigen::Ref<const Vec>& full_state) {
+  THOR_CHECK_EQ(full_state.size(), full_state_dim());
+  const int nq = model_->nq, nv = model_->nv, na = model_->na;
+  mj_resetData(model_.get(), data_);
+  data_->time = full_state[0];
+  for (int i = 0; i < nq; ++i) data_->qpos[i] = full_state[1 + i];
+  for (int i = 0; i < nv; ++i) data_->qvel[i] = full_state[1 + nq + i];
+  for (int i = 0; i < na; ++i) data_->act[i] = full_state[1 + nq + nv + i];
+  for (int i = 0; i < nv; ++i) data_->qacc_warmstart[i] = full_state[1 + nq + nv + na + i];
+  // the derived quantities of the state, for Observe; the next mj_step computes them again
+  mj_forward(model_.get(), data_);
+  // set again in case mj_forward's solver wrote it: the next step must start from the recorded one
+  for (int i = 0; i < nv; ++i) data_->qacc_warmstart[i] = full_state[1 + nq + nv + na + i];
+}
+
 std::vector<std::string> MujocoEnv::state_names() const {
   std::vector<std::string> qpos_names(model_->nq), qvel_names(model_->nv);
   for (int j = 0; j < model_->njnt; ++j) {
@@ -144,6 +170,12 @@ void MujocoEnv::DoSimulation(const Eigen::Ref<const Vec>& action) {
   for (int i = 0; i < model_->nu; ++i) data_->ctrl[i] = action[i];
   for (int i = 0; i < frame_skip_; ++i) mj_step(model_.get(), data_);
   if (post_constraint_forces_) mj_rnePostConstraint(model_.get(), data_);
+  // MuJoCo drops the contacts or constraints that do not fit its buffers with a warning only: the
+  // dynamics would change without a word, so a model whose <size> is too small is a bug here
+  THOR_CHECK_MSG(data_->warning[mjWARN_CONTACTFULL].number == 0 && data_->warning[mjWARN_CNSTRFULL].number == 0,
+                 id() << ": MuJoCo's contact or constraint buffer is full (" << data_->ncon << " contacts of nconmax "
+                      << model_->nconmax << ", " << data_->nefc << " rows of njmax " << model_->njmax
+                      << "): raise <size> in its MJCF file");
 }
 
 void MujocoEnv::ResetUniform(Rng& rng, double scale) {
