@@ -44,7 +44,7 @@ std::vector<int> ParseHidden(const std::string& text) {
 }
 
 struct TrainArgs {
-  std::string config_file, env, algo, tail, oracle, out, hidden;
+  std::string config_file, env, algo, tail, oracle, out, hidden, init_policy;
   int iters = 0, batch = 0, k = 0, num_envs = 0, threads = 0, horizon = 0;
   long long seed = -1;
   std::vector<std::string> sets;
@@ -100,6 +100,7 @@ void RunTrain(const TrainArgs& a) {
   options.command_line = CommandLine();
   options.comm = &comm;
   options.overwrite = a.overwrite;
+  options.init_policy = a.init_policy;
   ProgressLine progress(c.iterations, lead && !a.quiet && !a.profile && isatty(2));
   options.on_iteration = [&](const algos::IterationStats& s) {
     progress.Update(s.iteration + 1, Str("reward ", FormatFixed(s.ep_reward_mean, 1), "  ",
@@ -188,6 +189,8 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--threads", args->threads, "threads running the copies' work (results do not depend on it)")->check(kCount);
   train->add_option("--out", args->out, "run directory (default runs/<env>__<algo>__k<k>__s<seed>)");
   train->add_option("--set", args->sets, "key=value config override (repeatable)");
+  train->add_option("--init-policy", args->init_policy,
+                    "start from this policy.bin's policy and observation filter (a run's or an expert's; read by rank 0)");
   train->add_flag("--quiet", args->quiet, "no progress line");
   train->add_flag("--overwrite", args->overwrite,
                   "replace the run the --out directory holds, finished or not (without it a finished run is kept)");

@@ -20,7 +20,8 @@ namespace {
 // settings: the config's keys (validated by PolicySearchConfig::FromJson, as `thor train` does);
 // env: a registered id (str) or a Python env (instance, or `make_env` callable making copies).
 py::dict Train(const py::dict& settings, const py::object& env, const py::object& make_env,
-               const py::object& oracle, const std::string& out_dir, const py::object& progress, bool overwrite) {
+               const py::object& oracle, const std::string& out_dir, const py::object& progress, bool overwrite,
+               const std::string& init_policy) {
   algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train");
   const bool python_env = !py::isinstance<py::str>(env) || !make_env.is_none();
 
@@ -55,6 +56,7 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
   options.out_dir = out_dir.empty() ? "runs/" + algos::RunName(config) : out_dir;
   options.command_line = "thor.train (Python)";
   options.overwrite = overwrite;
+  options.init_policy = init_policy;
   options.on_iteration = [&](const algos::IterationStats& stats) {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C
@@ -86,7 +88,7 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
 void BindTrain(py::module_& m) {
   m.def("train", &Train, py::arg("settings"), py::arg("env"), py::arg("make_env") = py::none(),
         py::arg("oracle") = py::none(), py::arg("out_dir") = "", py::arg("progress") = py::none(),
-        py::arg("overwrite") = false,
+        py::arg("overwrite") = false, py::arg("init_policy") = "",
         "Runs the policy search; returns run_dir, the resolved config, the oracle (None, or its file or object "
         "label with its task), diverged, wall_s and already_finished (the directory held a finished run of these "
         "settings, returned as it is).");

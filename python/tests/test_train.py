@@ -163,3 +163,23 @@ def test_the_default_run_directory_is_kept_too(tmp_path, monkeypatch):
     assert thor.train("CartPole-v1", **kw).already_finished
     with pytest.raises(ValueError, match="key 'gae_lambda' is 0.97 there, 0.9 here"):
         thor.train("CartPole-v1", gae_lambda=0.9, **kw)
+
+
+def test_init_policy_warm_start_is_recorded_and_checked(tmp_path):
+    import json
+    kw = dict(algo="trpo", iterations=2, timesteps_per_batch=400, policy_hidden=[16], critic_hidden=[16])
+    thor.train("CartPole-v1", seed=1, out_dir=tmp_path / "trained", **kw)
+    start = tmp_path / "trained" / "policy.bin"
+    warm = thor.train("CartPole-v1", seed=2, out_dir=tmp_path / "warm", init_policy=start, **kw)
+    record = json.loads((tmp_path / "warm" / "config.json").read_text())
+    assert record["init_policy"] == str(start) and len(record["init_policy_checksum"]) == 16
+    assert not warm.already_finished
+    # the same warm start is the same run; a cold one in its directory is another
+    assert thor.train("CartPole-v1", seed=2, out_dir=tmp_path / "warm", init_policy=start, **kw).already_finished
+    with pytest.raises(ValueError, match="init_policy_checksum"):
+        thor.train("CartPole-v1", seed=2, out_dir=tmp_path / "warm", **kw)
+    with pytest.raises(ValueError, match=r"its policy is categorical 4-16-2, this run's is categorical 4-8-2"):
+        thor.train("CartPole-v1", seed=2, out_dir=tmp_path / "misfit", init_policy=start,
+                   **dict(kw, policy_hidden=[8]))
+    with pytest.raises(TypeError, match="init_policy"):
+        thor.train("CartPole-v1", out_dir=tmp_path / "bad", init_policy=3, **kw)

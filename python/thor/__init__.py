@@ -99,7 +99,8 @@ def read_progress(path):
     return _thor.read_progress(os.fspath(path))
 
 
-def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=None, overwrite=False, **settings):
+def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=None, overwrite=False,
+          init_policy=None, **settings):
     """Policy search: THOR (k, oracle), AggreVaTeD (algo="aggrevated") or TRPO-GAE (algo="trpo").
 
     env: a registered id, a thor.make env, a Python env with Gymnasium's API (one copy), or a class /
@@ -111,6 +112,8 @@ def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=
     dict. Ctrl-C raises KeyboardInterrupt after the current iteration (or Python env step batch).
     A finished run in out_dir (default runs/<name>) is never replaced unless overwrite=True: of the
     same settings it is returned as it is (already_finished), of others ValueError names what differs.
+    init_policy: a policy.bin (a run's or an expert's) whose policy and observation filter a fresh run
+    starts from (a warm start: the critic starts afresh); recorded with its checksum in config.json.
     """
     _require(isinstance(env, str) or callable(env) or hasattr(env, "step"), "thor.train", "env",
              "a registered task id (str), an env with Gymnasium's API, or a class or function making one", env)
@@ -120,6 +123,8 @@ def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=
     _require(out_dir is None or _is_path(out_dir), "thor.train", "out_dir", "None, a str or an os.PathLike",
              out_dir)
     _require(progress is None or callable(progress), "thor.train", "progress", "None or a callable", progress)
+    _require(init_policy is None or _is_path(init_policy), "thor.train", "init_policy",
+             "None or a policy.bin path (str or os.PathLike)", init_policy)
     if isinstance(oracle, tuple) and oracle and isinstance(oracle[0], Oracle):
         raise TypeError("thor.train: oracle must be an Oracle, an oracle file path or None, got a tuple: "
                         "thor.fit_oracle returns (Oracle, report); pass oracle=thor.fit_oracle(...)[0]")
@@ -141,7 +146,7 @@ def train(env, algo="thor", k=None, oracle=None, seed=0, out_dir=None, progress=
     if isinstance(oracle, os.PathLike):
         oracle = os.fspath(oracle)
     r = _thor.train(s, env, make_env, oracle, "" if out_dir is None else os.fspath(out_dir), progress,
-                    bool(overwrite))
+                    bool(overwrite), "" if init_policy is None else os.fspath(init_policy))
     curve = read_progress(os.path.join(r["run_dir"], "progress.csv"))
     return TrainResult(r["run_dir"], r["config"], curve, r["diverged"], r["wall_s"], r["already_finished"],
                        r["oracle"])

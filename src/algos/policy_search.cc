@@ -1,6 +1,7 @@
 #include "thor/algos/policy_search.h"
 
 #include <chrono>
+#include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +23,7 @@
 #include "thor/core/check.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
+#include "thor/core/format.h"
 #include "thor/core/logger.h"
 #include "thor/core/memory.h"
 #include "thor/core/rng.h"
@@ -471,6 +473,22 @@ void PolicySearch::Save(const std::string& path, const Json& meta) const {
 }
 Json PolicySearch::SaveState() const { return impl_->SaveState(); }
 void PolicySearch::RestoreState(const Json& state) { impl_->RestoreState(state); }
+void PolicySearch::StartFrom(const nn::Policy& policy, const nn::ObsFilter& filter, const std::string& where) {
+  const nn::Policy& own = impl_->policy;
+  const auto text = [](const nn::Policy& p) {
+    std::string sizes;
+    for (int n : p.net().sizes()) sizes += Str(sizes.empty() ? "" : "-", n);
+    return Str(p.kind() == nn::PolicyKind::kCategorical ? "categorical " : "Gaussian ", sizes);
+  };
+  Require(policy.kind() == own.kind() && policy.net().sizes() == own.net().sizes() &&
+              policy.num_params() == own.num_params(),
+          Str(where, ": its policy is ", text(policy), ", this run's is ", text(own),
+              " (observations, hidden layers, actions): start from a policy of the same task and policy_hidden"));
+  Require(filter.dim() == impl_->obs_dim,
+          Str(where, ": its observation filter has ", filter.dim(), " dimensions, this run's env ", impl_->obs_dim));
+  impl_->policy.SetParams(policy.GetParams());
+  impl_->filter.SetState(filter.count(), filter.mean(), filter.m2());
+}
 const nn::Policy& PolicySearch::policy() const { return impl_->policy; }
 const nn::ObsFilter& PolicySearch::filter() const { return impl_->filter; }
 std::vector<int> PolicySearch::policy_sizes() const { return impl_->policy.net().sizes(); }
@@ -494,6 +512,39 @@ Json OracleRecord(const RunOracle& oracle) {
   return j;
 }
 
+// The policy a fresh run starts from (RunOptions::init_policy): the file's bytes, read once by rank 0.
+struct InitPolicy {
+  std::string path, bytes, checksum;  // all empty: the config's initial policy
+};
+
+InitPolicy ReadInitPolicy(const std::string& path) {
+  InitPolicy init;
+  if (path.empty()) return init;
+  init.path = path;
+  init.bytes = ReadFile(path);
+  init.checksum = Printf("%016" PRIx64, HashName(init.bytes));
+  return init;
+}
+
+// The provenance config.json records: the oracle's and the initial policy's.
+Json RunRecord(const RunOracle& oracle, const InitPolicy& init) {
+  Json j = OracleRecord(oracle);
+  if (!init.path.empty()) {
+    j["init_policy"] = init.path;
+    j["init_policy_checksum"] = init.checksum;
+  }
+  return j;
+}
+
+// The difference between the initial policy `dir`'s config.json records and `init`, or empty.
+std::string InitPolicyDifference(const std::string& dir, const InitPolicy& init) {
+  const std::string path = dir + "/config.json";
+  const std::string was = FileExists(path) ? ReadJsonFile(path).value("init_policy_checksum", "") : "";
+  if (was == init.checksum) return "";
+  return Str("key 'init_policy_checksum' is \"", was, "\" there, \"", init.checksum, "\" here (",
+             init.path.empty() ? std::string("no initial policy") : init.path, ")");
+}
+
 // "; "-joined, for a message.
 std::string JoinDifferences(const std::vector<std::string>& diffs) {
   std::string out;
@@ -503,7 +554,8 @@ std::string JoinDifferences(const std::vector<std::string>& diffs) {
 
 // The state.json of an unfinished run in `dir` for `config`, or null when there is none to resume.
 // Throws thor::Error for a state of another config or a damaged file.
-Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config, const RunOracle& oracle) {
+Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config, const RunOracle& oracle,
+                        const InitPolicy& init) {
   const std::string path = dir + "/state.json";
   if (dir.empty() || !FileExists(path) || RunDir::IsFinished(dir)) return nullptr;
   Json state;
@@ -532,13 +584,16 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   Require(state.value("oracle_object", "") == object,
           Str(dir, " holds an unfinished run shaped by another oracle (oracle_object: was '",
               state.value("oracle_object", ""), "', now '", object, "'); remove the directory or choose another --out"));
+  const std::string init_difference = InitPolicyDifference(dir, init);
+  Require(init_difference.empty(), Str(dir, " holds an unfinished run from another initial policy (", init_difference,
+                                       "); remove the directory or choose another --out"));
   return state;
 }
 
 // False when `dir` holds no finished run. A finished run of `config`'s learner settings and oracle
 // goes into `result` as it is (true); one of others throws thor::Error naming what differs.
 bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, const RunOracle& oracle,
-                     RunResult* result) {
+                     const InitPolicy& init, RunResult* result) {
   if (dir.empty() || !RunDir::IsFinished(dir)) return false;
   const std::string keep = "; it is left as it is: overwrite it explicitly (thor train --overwrite, "
                            "thor.train(..., overwrite=True)) or choose another output directory";
@@ -563,6 +618,7 @@ bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, c
   if (record.value("oracle_object", "") != now.value("oracle_object", ""))
     diffs.push_back(Str("key 'oracle_object' is \"", record.value("oracle_object", ""), "\" there, \"",
                         now.value("oracle_object", ""), "\" here"));
+  if (const std::string d = InitPolicyDifference(dir, init); !d.empty()) diffs.push_back(d);
   Require(diffs.empty(), Str(dir, " holds a finished run of another config (", JoinDifferences(diffs), ")", keep));
   const Json summary = ReadJsonFile(dir + "/summary.json");
   result->config = recorded.config;
@@ -687,21 +743,28 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
   // "E<message>" an error on every rank
   Json state;
   std::string outcome = "N";
+  InitPolicy init;
   if (lead) {
     try {
-      if (!options.overwrite && ReadFinishedRun(options.out_dir, c, oracle, &result)) {
+      init = ReadInitPolicy(options.init_policy);
+      if (!options.overwrite && ReadFinishedRun(options.out_dir, c, oracle, init, &result)) {
         outcome = "F";
       } else {
         if (options.overwrite) RemoveRunFiles(options.out_dir);
         // a write killed midway left its temporary behind: no state or summary is in it
         if (!options.out_dir.empty()) result.removed_temporaries = RemoveStaleTemporaries(options.out_dir);
-        if (!options.overwrite) state = ReadResumableState(options.out_dir, c, oracle);
+        if (!options.overwrite) state = ReadResumableState(options.out_dir, c, oracle, init);
+      }
+      // checked before the run directory is made, so that a policy that does not fit leaves none
+      if (outcome == "N" && state.is_null() && !init.path.empty()) {
+        const PolicyCheckpoint warm = DecodeCheckpoint(init.bytes, init.path);
+        search.StartFrom(warm.policy, warm.filter, init.path);
       }
       if (outcome == "F") {
         // nothing to open: the finished run is returned as it is
       } else if (state.is_null()) {
         run_dir = std::make_unique<RunDir>(options.out_dir, RunConfigJson(c, oracle.file()), c.seed,
-                                           options.command_line, OracleRecord(oracle));
+                                           options.command_line, RunRecord(oracle, init));
         logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"));
       } else {
         // an interrupted run of this config: its state, and its rows up to that state
@@ -727,6 +790,14 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
     return result;
   }
   if (!lead && outcome[0] == 'S') state = Json::parse(body);
+  // the other ranks start from the bytes rank 0 read (the file need not be on their machines)
+  if (outcome[0] == 'N' && !options.init_policy.empty() && comm.size() > 1) {
+    comm.Broadcast(&init.bytes);
+    if (!lead) {
+      const PolicyCheckpoint warm = DecodeCheckpoint(init.bytes, options.init_policy);
+      search.StartFrom(warm.policy, warm.filter, options.init_policy);
+    }
+  }
   if (!state.is_null()) {
     search.RestoreState(state["search"]);
     first = state["next_iteration"].get<int>();

@@ -304,6 +304,11 @@ class PolicySearch {
   Json SaveState() const;
   // Throws thor::Error when `state` does not fit this search (another size or a corrupt entry).
   void RestoreState(const Json& state);
+  // A warm start: the policy and observation filter become `policy` and `filter` (of a checkpoint:
+  // a run's or an expert's policy.bin); the critic keeps its initial weights. Throws thor::Error,
+  // naming `where`, for a policy of another kind or size than the config's, or a filter of another
+  // observation dimension.
+  void StartFrom(const nn::Policy& policy, const nn::ObsFilter& filter, const std::string& where);
   int horizon() const;
   int horizon_k() const;
   int obs_dim() const;
@@ -338,6 +343,11 @@ struct RunOptions {
   // finished run is never rewritten: of the same learner settings it is returned as it is, of others
   // it is refused.
   bool overwrite = false;
+  // A policy.bin (a run's or an expert's) that a fresh run starts from: its policy and observation
+  // filter (PolicySearch::StartFrom), e.g. to fine-tune an expert or to time late training; empty:
+  // the config's initial policy. config.json records its path and checksum, and a run the directory
+  // already holds counts as this run only when it started from the same file.
+  std::string init_policy;
 };
 
 struct RunResult {
