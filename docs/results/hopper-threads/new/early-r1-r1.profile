@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3327 s (env stepping 1.2706 s), advantages 0.0468 s, critic 0.1782 s, policy 0.1686 s, of which per-copy work over the threads 1.7235 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3144 s (env stepping 1.2729 s), advantages 0.0115 s, critic 0.1312 s, policy 0.0794 s, of which per-copy work over the threads 1.5339 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3190 s (env stepping 1.2926 s), advantages 0.0043 s, critic 0.1315 s, policy 0.0794 s, of which per-copy work over the threads 1.5328 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

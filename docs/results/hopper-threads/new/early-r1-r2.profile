@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3350 s (env stepping 1.2730 s), advantages 0.0473 s, critic 0.1774 s, policy 0.1676 s, of which per-copy work over the threads 1.7245 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3219 s (env stepping 1.2813 s), advantages 0.0115 s, critic 0.1315 s, policy 0.0793 s, of which per-copy work over the threads 1.5412 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3210 s (env stepping 1.2944 s), advantages 0.0042 s, critic 0.1308 s, policy 0.0792 s, of which per-copy work over the threads 1.5338 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

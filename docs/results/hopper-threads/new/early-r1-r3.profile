@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3500 s (env stepping 1.2869 s), advantages 0.0483 s, critic 0.1746 s, policy 0.1656 s, of which per-copy work over the threads 1.7358 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3213 s (env stepping 1.2803 s), advantages 0.0111 s, critic 0.1310 s, policy 0.0791 s, of which per-copy work over the threads 1.5403 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3254 s (env stepping 1.2991 s), advantages 0.0042 s, critic 0.1292 s, policy 0.0786 s, of which per-copy work over the threads 1.5360 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

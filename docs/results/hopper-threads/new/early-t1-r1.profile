@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3293 s (env stepping 1.2665 s), advantages 0.0478 s, critic 0.1766 s, policy 0.1687 s, of which per-copy work over the threads 1.7195 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3177 s (env stepping 1.2762 s), advantages 0.0117 s, critic 0.1313 s, policy 0.0797 s, of which per-copy work over the threads 1.5379 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3411 s (env stepping 1.3137 s), advantages 0.0046 s, critic 0.1306 s, policy 0.0789 s, of which per-copy work over the threads 1.5538 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3327 s (env stepping 1.2705 s), advantages 0.0464 s, critic 0.1792 s, policy 0.1718 s, of which per-copy work over the threads 1.7270 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3106 s (env stepping 1.2696 s), advantages 0.0110 s, critic 0.1326 s, policy 0.0802 s, of which per-copy work over the threads 1.5320 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3322 s (env stepping 1.3058 s), advantages 0.0043 s, critic 0.1296 s, policy 0.0794 s, of which per-copy work over the threads 1.5442 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3242 s (env stepping 1.2658 s), advantages 0.0457 s, critic 0.1799 s, policy 0.1692 s, of which per-copy work over the threads 1.7160 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3111 s (env stepping 1.2706 s), advantages 0.0111 s, critic 0.1343 s, policy 0.0810 s, of which per-copy work over the threads 1.5351 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3270 s (env stepping 1.3016 s), advantages 0.0043 s, critic 0.1300 s, policy 0.0793 s, of which per-copy work over the threads 1.5393 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

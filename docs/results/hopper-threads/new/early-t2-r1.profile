@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 0.6747 s (env stepping 1.2782 s), advantages 0.0280 s, critic 0.0998 s, policy 0.0911 s, of which per-copy work over the threads 0.8891 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 0.6645 s (env stepping 1.2774 s), advantages 0.0068 s, critic 0.0729 s, policy 0.0416 s, of which per-copy work over the threads 0.7821 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 0.6665 s (env stepping 1.2994 s), advantages 0.0021 s, critic 0.0765 s, policy 0.0400 s, of which per-copy work over the threads 0.7827 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

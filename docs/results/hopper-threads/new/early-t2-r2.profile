@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 0.6739 s (env stepping 1.2786 s), advantages 0.0284 s, critic 0.0975 s, policy 0.0918 s, of which per-copy work over the threads 0.8872 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 0.6676 s (env stepping 1.2830 s), advantages 0.0064 s, critic 0.0690 s, policy 0.0418 s, of which per-copy work over the threads 0.7817 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 0.6748 s (env stepping 1.3043 s), advantages 0.0025 s, critic 0.0713 s, policy 0.0417 s, of which per-copy work over the threads 0.7873 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 0.6755 s (env stepping 1.2789 s), advantages 0.0281 s, critic 0.1183 s, policy 0.0934 s, of which per-copy work over the threads 0.9108 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 0.6705 s (env stepping 1.2833 s), advantages 0.0068 s, critic 0.0944 s, policy 0.0435 s, of which per-copy work over the threads 0.8117 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 0.6706 s (env stepping 1.3049 s), advantages 0.0025 s, critic 0.0899 s, policy 0.0401 s, of which per-copy work over the threads 0.8002 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

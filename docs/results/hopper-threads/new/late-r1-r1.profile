@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5634 s (env stepping 1.4934 s), advantages 0.0591 s, critic 0.2511 s, policy 0.2120 s, of which per-copy work over the threads 2.0835 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4562 s (env stepping 1.4172 s), advantages 0.0091 s, critic 0.1574 s, policy 0.0997 s, of which per-copy work over the threads 1.7209 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4125 s (env stepping 1.3817 s), advantages 0.0061 s, critic 0.1533 s, policy 0.0972 s, of which per-copy work over the threads 1.6681 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

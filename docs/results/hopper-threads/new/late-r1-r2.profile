@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5573 s (env stepping 1.4852 s), advantages 0.0585 s, critic 0.2527 s, policy 0.2111 s, of which per-copy work over the threads 2.0772 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4478 s (env stepping 1.4087 s), advantages 0.0095 s, critic 0.1562 s, policy 0.0975 s, of which per-copy work over the threads 1.7093 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4067 s (env stepping 1.3754 s), advantages 0.0063 s, critic 0.1517 s, policy 0.0965 s, of which per-copy work over the threads 1.6601 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

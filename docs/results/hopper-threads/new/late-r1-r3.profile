@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5598 s (env stepping 1.4887 s), advantages 0.0582 s, critic 0.2432 s, policy 0.2111 s, of which per-copy work over the threads 2.0705 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4446 s (env stepping 1.4052 s), advantages 0.0095 s, critic 0.1615 s, policy 0.1006 s, of which per-copy work over the threads 1.7145 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4042 s (env stepping 1.3729 s), advantages 0.0064 s, critic 0.1534 s, policy 0.0979 s, of which per-copy work over the threads 1.6607 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

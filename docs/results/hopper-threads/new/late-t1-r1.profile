@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5464 s (env stepping 1.4776 s), advantages 0.0597 s, critic 0.2502 s, policy 0.2150 s, of which per-copy work over the threads 2.0683 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4423 s (env stepping 1.4030 s), advantages 0.0095 s, critic 0.1593 s, policy 0.0997 s, of which per-copy work over the threads 1.7089 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4074 s (env stepping 1.3763 s), advantages 0.0062 s, critic 0.1597 s, policy 0.0961 s, of which per-copy work over the threads 1.6678 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

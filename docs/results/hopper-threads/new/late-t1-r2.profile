@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5542 s (env stepping 1.4841 s), advantages 0.0598 s, critic 0.2479 s, policy 0.2135 s, of which per-copy work over the threads 2.0724 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4433 s (env stepping 1.4043 s), advantages 0.0097 s, critic 0.1613 s, policy 0.0990 s, of which per-copy work over the threads 1.7114 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4125 s (env stepping 1.3808 s), advantages 0.0058 s, critic 0.1537 s, policy 0.0973 s, of which per-copy work over the threads 1.6679 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

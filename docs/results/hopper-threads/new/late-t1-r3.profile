@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5524 s (env stepping 1.4817 s), advantages 0.0608 s, critic 0.2481 s, policy 0.2136 s, of which per-copy work over the threads 2.0725 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4487 s (env stepping 1.4083 s), advantages 0.0096 s, critic 0.1616 s, policy 0.0995 s, of which per-copy work over the threads 1.7179 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4117 s (env stepping 1.3801 s), advantages 0.0062 s, critic 0.1539 s, policy 0.0967 s, of which per-copy work over the threads 1.6675 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 0.7878 s (env stepping 1.4921 s), advantages 0.0358 s, critic 0.1459 s, policy 0.1160 s, of which per-copy work over the threads 1.0814 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 0.7403 s (env stepping 1.4190 s), advantages 0.0056 s, critic 0.1088 s, policy 0.0596 s, of which per-copy work over the threads 0.9111 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 0.7170 s (env stepping 1.3852 s), advantages 0.0029 s, critic 0.0823 s, policy 0.0472 s, of which per-copy work over the threads 0.8462 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

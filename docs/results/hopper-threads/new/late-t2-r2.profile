@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 0.7883 s (env stepping 1.4946 s), advantages 0.0352 s, critic 0.1419 s, policy 0.1193 s, of which per-copy work over the threads 1.0801 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 0.7378 s (env stepping 1.4147 s), advantages 0.0057 s, critic 0.0889 s, policy 0.0519 s, of which per-copy work over the threads 0.8819 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 0.7211 s (env stepping 1.3892 s), advantages 0.0040 s, critic 0.0811 s, policy 0.0467 s, of which per-copy work over the threads 0.8500 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 0.7844 s (env stepping 1.4873 s), advantages 0.0355 s, critic 0.1390 s, policy 0.1302 s, of which per-copy work over the threads 1.0847 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 0.7380 s (env stepping 1.4158 s), advantages 0.0057 s, critic 0.0879 s, policy 0.0513 s, of which per-copy work over the threads 0.8794 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 0.7251 s (env stepping 1.3887 s), advantages 0.0033 s, critic 0.0780 s, policy 0.0483 s, of which per-copy work over the threads 0.8531 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
