@@ -21,12 +21,6 @@
 namespace thor::cli {
 namespace {
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 void ListCommand() {
   const envs::Registry& registry = envs::BuiltinRegistry();
   std::printf("%-28s %8s\n", "id", "horizon");
@@ -40,7 +34,7 @@ void InfoCommand(const std::string& id) {
   std::printf("id:                %s\n", spec.id.c_str());
   std::printf("observation space: %s\n", env->observation_space().ToString().c_str());
   std::printf("action space:      %s\n", env->action_space().ToString().c_str());
-  std::printf("state (%d):         %s\n", env->state_dim(), JoinNames(env->state_names()).c_str());
+  std::printf("state (%d):         %s\n", env->state_dim(), Join(env->state_names()).c_str());
   std::printf("horizon:           %d (time limit H; EnvOptions::horizon or replay --horizon override it)\n",
               spec.max_episode_steps);
   std::printf("reward:            %s\n", spec.reward_summary.c_str());

@@ -123,8 +123,7 @@ void RunTrain(const TrainArgs& a) {
   progress.Finish();
   if (!lead) return;
   if (!r.removed_temporaries.empty()) {
-    std::string names;
-    for (const std::string& n : r.removed_temporaries) names += (names.empty() ? "" : ", ") + n;
+    const std::string names = Join(r.removed_temporaries);
     std::fprintf(stderr, "removed %zu temporary file(s) of a write killed midway from %s: %s\n",
                  r.removed_temporaries.size(), options.out_dir.c_str(), names.c_str());
   }

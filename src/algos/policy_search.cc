@@ -545,13 +545,6 @@ std::string InitPolicyDifference(const std::string& dir, const InitPolicy& init)
              init.path.empty() ? std::string("no initial policy") : init.path, ")");
 }
 
-// "; "-joined, for a message.
-std::string JoinDifferences(const std::vector<std::string>& diffs) {
-  std::string out;
-  for (const std::string& d : diffs) out += Str(out.empty() ? "" : "; ", d);
-  return out;
-}
-
 // The state.json of an unfinished run in `dir` for `config`, or null when there is none to resume.
 // Throws thor::Error for a state of another config or a damaged file.
 Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config, const RunOracle& oracle,
@@ -571,7 +564,7 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   body.erase("checksum");
   Require(checksum == JsonChecksum(body), Str(path, ": checksum mismatch: the run state was modified or damaged"));
   const std::vector<std::string> diffs = LearnerDifferences(state["config"], RunConfigJson(config, oracle.file()));
-  Require(diffs.empty(), Str(dir, " holds an unfinished run of another config (", JoinDifferences(diffs),
+  Require(diffs.empty(), Str(dir, " holds an unfinished run of another config (", Join(diffs, "; "),
                              "); remove the directory, overwrite it or choose another --out"));
   // the same path may hold another oracle by now (refitted); states before this field cannot tell
   if (state.contains("oracle_checksum")) {
@@ -619,7 +612,7 @@ bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, c
     diffs.push_back(Str("key 'oracle_object' is \"", record.value("oracle_object", ""), "\" there, \"",
                         now.value("oracle_object", ""), "\" here"));
   if (const std::string d = InitPolicyDifference(dir, init); !d.empty()) diffs.push_back(d);
-  Require(diffs.empty(), Str(dir, " holds a finished run of another config (", JoinDifferences(diffs), ")", keep));
+  Require(diffs.empty(), Str(dir, " holds a finished run of another config (", Join(diffs, "; "), ")", keep));
   const Json summary = ReadJsonFile(dir + "/summary.json");
   result->config = recorded.config;
   result->curve = ReadProgress(dir + "/progress.csv");

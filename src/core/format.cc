@@ -30,4 +30,13 @@ std::string FormatShort(double value, int digits) { return Printf("%.*g", digits
 
 std::string FormatFixed(double value, int digits) { return Printf("%.*f", digits, value); }
 
+std::string Join(const std::vector<std::string>& parts, std::string_view separator) {
+  std::string out;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) out += separator;
+    out += parts[i];
+  }
+  return out;
+}
+
 }  // namespace thor

@@ -6,18 +6,12 @@
 namespace thor::envs {
 namespace {
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 }  // namespace
 
 std::string ReplayCsv(Env& env, const Eigen::Ref<const Vec>& state, const std::vector<Vec>& actions, bool raw) {
   if (state.size() != env.state_dim()) {
     throw Error(Str("the state has ", state.size(), " values; ", env.id(), " needs ", env.state_dim(), " (",
-                    JoinNames(env.state_names()), ")"));
+                    Join(env.state_names()), ")"));
   }
   // every action has the space's length; a discrete action must be one of its values, while a Box action
   // may be any finite vector (finiteness is checked when parsing), as Gymnasium's MuJoCo tasks accept it:

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "thor/algos/oracle_fit.h"
+#include "thor/core/format.h"
 #include "thor/envs/registry.h"
 #include "thor/exp/oracle_discounts.h"
 
@@ -26,9 +27,7 @@ Json ApplyQuick(Json base, const Json& quick, const std::string& where) {
 
 void RequireTask(const std::string& id, const std::string& where, const char* key) {
   if (envs::BuiltinRegistry().Contains(id)) return;
-  std::string known;
-  for (const std::string& k : envs::BuiltinRegistry().Ids()) known += (known.empty() ? "" : ", ") + k;
-  throw Error(Str(where, ": key '", key, "': unknown task '", id, "' (known: ", known, ")"));
+  throw Error(Str(where, ": key '", key, "': unknown task '", id, "' (known: ", Join(envs::BuiltinRegistry().Ids()), ")"));
 }
 
 // Keys of a run that the experiment sets itself, so `train` must not.
@@ -65,10 +64,8 @@ ExperimentConfig ExperimentConfig::FromJson(const Json& j, const std::string& wh
   if (!c.baselines.empty()) labels.push_back(ConfigurationLabel(algos::Algo::kTrpo, 0));
   for (const auto& [label, settings] : c.train_by_configuration.items()) {
     if (std::find(labels.begin(), labels.end(), label) == labels.end()) {
-      std::string known;
-      for (const std::string& l : labels) known += (known.empty() ? "" : ", ") + l;
       throw Error(Str(where, ": train_by_configuration: '", label, "' is not a configuration of this experiment (its: ",
-                      known, ")"));
+                      Join(labels), ")"));
     }
     if (!settings.is_object())
       throw Error(Str(where, ": train_by_configuration: '", label, "' must be an object of training settings"));

@@ -40,12 +40,6 @@ GridEntry EntryOf(const GroupSummary& g) {
 
 std::string Number(double v, int digits) { return std::isfinite(v) ? FormatFixed(v, digits) : std::string("–"); }
 
-std::string Joined(const std::vector<std::string>& parts) {
-  std::string out;
-  for (const std::string& p : parts) out += (out.empty() ? "" : ", ") + p;
-  return out;
-}
-
 std::string Kl(double v) { return std::isfinite(v) ? FormatShort(v, 2) : std::string("–"); }
 
 }  // namespace
@@ -95,7 +89,7 @@ SettingGrid BuildSettingGrid(const std::vector<SweepSide>& cells) {
     }
     grid.rows.push_back(std::move(row));
   }
-  if (grid.rows.empty()) throw Error(Str("the sweeps ", Joined(grid.dirs), " share no configuration"));
+  if (grid.rows.empty()) throw Error(Str("the sweeps ", Join(grid.dirs), " share no configuration"));
   grid.seeds.assign(seeds.begin(), seeds.end());
 
   // the settings in which some cell's runs differ from the first cell's, paired by configuration and seed
@@ -123,7 +117,7 @@ std::string SettingGridMarkdown(const SettingGrid& g) {
   std::ostringstream md;
   std::vector<std::string> seeds;
   for (int s : g.seeds) seeds.push_back(std::to_string(s));
-  md << "\n## Setting grid: `" << g.env << "`, H = " << g.horizon << ", seeds " << Joined(seeds) << "\n\n"
+  md << "\n## Setting grid: `" << g.env << "`, H = " << g.horizon << ", seeds " << Join(seeds) << "\n\n"
      << "The cells (the run settings in which they differ";
   if (g.keys.empty()) md << ": none";
   md << "):\n\n";

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "thor/core/error.h"
+#include "thor/core/format.h"
 
 namespace thor {
 namespace {
@@ -60,6 +61,13 @@ TEST(NumberTextTest, LinesSkipBlanksAndCommentsAndCountVectors) {
   // the third vector is on the sixth line; errors count vectors
   EXPECT_THAT(ErrorOf([] { ParseNumberListLines("#\n1\n\n2\n#\nz", "action"); }),
               HasSubstr("action 3 component 0: 'z'"));
+}
+
+TEST(FormatTest, JoinPutsTheSeparatorBetweenParts) {
+  EXPECT_EQ(Join({}), "");
+  EXPECT_EQ(Join({"a"}), "a");
+  EXPECT_EQ(Join({"a", "", "c"}), "a, , c");
+  EXPECT_EQ(Join({"x", "y"}, "; "), "x; y");
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #define THOR_CORE_FORMAT_H_
 
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace thor {
 
@@ -14,6 +16,8 @@ std::string FormatDouble(double value);
 std::string FormatShort(double value, int digits = 12);
 // Fixed point with `digits` decimals (%.Nf).
 std::string FormatFixed(double value, int digits);
+// `parts` with `separator` between them ("a, b, c"): the lists in messages and tables.
+std::string Join(const std::vector<std::string>& parts, std::string_view separator = ", ");
 
 }  // namespace thor
 
