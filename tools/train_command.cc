@@ -15,11 +15,13 @@
 #include "commands.h"
 #include "thor/algos/evaluate.h"
 #include "thor/algos/policy_search.h"
+#include "thor/algos/run_callback.h"
 #include "thor/core/comm.h"
 #include "thor/core/format.h"
 #include "thor/core/error.h"
 #include "thor/core/json_config.h"
 #include "thor/core/progress.h"
+#include "thor/core/rng.h"
 #include "thor/exp/learning_check.h"
 
 namespace thor::cli {
@@ -45,7 +47,7 @@ std::vector<int> ParseHidden(const std::string& text) {
 
 struct TrainArgs {
   std::string config_file, env, algo, tail, oracle, out, hidden, init_policy;
-  int iters = 0, batch = 0, k = 0, num_envs = 0, threads = 0, horizon = 0;
+  int iters = 0, batch = 0, k = 0, num_envs = 0, threads = 0, horizon = 0, eval_every = 0, eval_episodes = 10;
   long long seed = -1;
   std::vector<std::string> sets;
   bool quiet = false;
@@ -57,6 +59,7 @@ struct TrainArgs {
 // and the oracle's file, the --oracle flag over the config file's "oracle".
 struct TrainRun {
   algos::PolicySearchConfig config;  // resolved
+  algos::RunSchedule schedule;
   std::string oracle_file;           // "" for none
 };
 
@@ -68,7 +71,9 @@ TrainRun BuildRun(const TrainArgs& a) {
   Require(file.oracle_object.empty() || !a.oracle.empty(),
           Str(a.config_file, ": the run was shaped by the oracle object '", file.oracle_object,
               "', which no file holds; pass its file with --oracle"));
-  Json j = file.config.ToJson();
+  // the file's keys as it holds them, the learner's and the schedule's, for the flags to go over
+  Json j = algos::RunConfigJson(file.config, "", file.schedule);
+  j.erase("oracle");
   if (!a.env.empty()) j["env"] = a.env;
   if (!a.algo.empty()) j["algo"] = a.algo;
   if (!a.tail.empty()) j["tail"] = a.tail;
@@ -81,10 +86,11 @@ TrainRun BuildRun(const TrainArgs& a) {
   if (a.seed >= 0) j["seed"] = uint64_t(a.seed);
   if (!a.hidden.empty()) j["policy_hidden"] = j["critic_hidden"] = ParseHidden(a.hidden);
   for (const std::string& s : a.sets) ApplyOverride(&j, s);
+  const algos::RunSchedule schedule = algos::TakeSchedule(&j, "thor train");
   const algos::PolicySearchConfig c = algos::PolicySearchConfig::FromJson(j, "thor train");
   if (c.algo == algos::Algo::kThor && c.horizon_k == 0 && file.oracle_file.empty())
     std::fprintf(stderr, "note: algo thor without --k and --oracle is TRPO-GAE\n");
-  return {algos::ResolveBuiltin(c), file.oracle_file};
+  return {algos::ResolveBuiltin(c), schedule, file.oracle_file};
 }
 
 void RunTrain(const TrainArgs& a) {
@@ -101,6 +107,11 @@ void RunTrain(const TrainArgs& a) {
   options.comm = &comm;
   options.overwrite = a.overwrite;
   options.init_policy = a.init_policy;
+  options.schedule = run.schedule;
+  if (a.eval_every > 0)
+    options.callbacks.push_back(std::make_shared<algos::EvalCallback>(algos::BuiltinEnvFactory(c), a.eval_every,
+                                                                      a.eval_episodes, /*deterministic=*/true,
+                                                                      DeriveSeed(c.seed, "eval_callback")));
   ProgressLine progress(c.iterations, lead && !a.quiet && !a.profile && isatty(2));
   options.on_iteration = [&](const algos::IterationStats& s) {
     progress.Update(s.iteration + 1, Str("reward ", FormatFixed(s.ep_reward_mean, 1), "  ",
@@ -190,6 +201,11 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--set", args->sets, "key=value config override (repeatable)");
   train->add_option("--init-policy", args->init_policy,
                     "start from this policy.bin's policy and observation filter (a run's or an expert's; read by rank 0)");
+  train->add_option("--eval-every", args->eval_every,
+                    "every N iterations (and after the last) the deterministic policy's return on fresh episodes, in "
+                    "eval.csv")
+      ->check(kCount);
+  train->add_option("--eval-episodes", args->eval_episodes, "episodes of each --eval-every evaluation")->check(kCount);
   train->add_flag("--quiet", args->quiet, "no progress line");
   train->add_flag("--overwrite", args->overwrite,
                   "replace the run the --out directory holds, finished or not (without it a finished run is kept)");

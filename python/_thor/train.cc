@@ -17,12 +17,14 @@
 namespace thor::python {
 namespace {
 
-// settings: the config's keys (validated by PolicySearchConfig::FromJson, as `thor train` does);
+// settings: the config's keys and the schedule's (validated as `thor train` validates them);
 // env: a registered id (str) or a Python env (instance, or `make_env` callable making copies).
 py::dict Train(const py::dict& settings, const py::object& env, const py::object& make_env,
                const py::object& oracle, const std::string& out_dir, const py::object& progress, bool overwrite,
                const std::string& init_policy) {
-  algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train");
+  Json keys = ToJson(settings);
+  const algos::RunSchedule schedule = algos::TakeSchedule(&keys, "thor.train");
+  algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(keys, "thor.train");
   const bool python_env = !py::isinstance<py::str>(env) || !make_env.is_none();
 
   // the env factory and the resolved config
@@ -33,7 +35,7 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
     if (!settings.contains("env")) config.env = info.spec.id;
     if (make_env.is_none() && config.num_envs > 1)
       throw Error(Str("num_envs = ", config.num_envs, " needs a class or function making env copies, not one env instance"));
-    if (config.num_threads > 1) throw Error("a Python env is stepped under the GIL: num_threads must be 1");
+    if (schedule.num_threads > 1) throw Error("a Python env is stepped under the GIL: num_threads must be 1");
     factory = PythonEnvFactory(make_env.is_none() ? env : py::object(py::none()), make_env, info);
     config = algos::Resolve(config, info.spec.max_episode_steps);
   } else {
@@ -57,6 +59,7 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
   options.command_line = "thor.train (Python)";
   options.overwrite = overwrite;
   options.init_policy = init_policy;
+  options.schedule = schedule;
   options.on_iteration = [&](const algos::IterationStats& stats) {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C
@@ -75,7 +78,10 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
   }
   py::dict out;
   out["run_dir"] = options.out_dir;
-  out["config"] = FromJson(result.config.ToJson());
+  // the files' form: the learner's keys and the schedule's (a finished run's as it recorded them)
+  Json config_keys = algos::RunConfigJson(result.config, "", result.schedule);
+  config_keys.erase("oracle");
+  out["config"] = FromJson(config_keys);
   out["oracle"] = FromJson(run_oracle.ToJson());
   out["diverged"] = result.diverged;
   out["wall_s"] = result.wall_s;
@@ -94,7 +100,12 @@ void BindTrain(py::module_& m) {
         "settings, returned as it is).");
   m.def("resolve_config",
         [](const py::dict& settings) {
-          return FromJson(algos::ResolveBuiltin(algos::PolicySearchConfig::FromJson(ToJson(settings), "thor.train")).ToJson());
+          Json keys = ToJson(settings);
+          const algos::RunSchedule schedule = algos::TakeSchedule(&keys, "thor.train");
+          Json resolved = algos::RunConfigJson(
+              algos::ResolveBuiltin(algos::PolicySearchConfig::FromJson(keys, "thor.train")), "", schedule);
+          resolved.erase("oracle");
+          return FromJson(resolved);
         },
         py::arg("settings"), "The resolved config of a run on a registered task (H and k explicit).");
 }

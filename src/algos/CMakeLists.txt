@@ -9,6 +9,7 @@ target_sources(thor PRIVATE
   oracle_file.cc
   oracle_fit.cc
   policy_search.cc
+  run_callback.cc
   rollout.cc
   run_memory.cc
   run_oracle.cc

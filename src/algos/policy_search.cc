@@ -18,6 +18,7 @@
 
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/critic.h"
+#include "thor/algos/run_callback.h"
 #include "thor/algos/run_memory.h"
 #include "thor/algos/trpo.h"
 #include "thor/core/check.h"
@@ -82,8 +83,26 @@ std::string RunName(const PolicySearchConfig& resolved) {
              untruncated ? std::string("H") : std::to_string(resolved.horizon_k), "__s", resolved.seed);
 }
 
-Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file) {
+bool IsScheduleKey(const std::string& key) {
+  bool found = false;
+  RunSchedule schedule;
+  RunSchedule::Fields(schedule, [&](const char* name, auto&&...) { found = found || key == name; });
+  return found;
+}
+
+RunSchedule TakeSchedule(Json* keys, const std::string& where) {
+  Json stated = Json::object();
+  for (auto it = keys->begin(); it != keys->end(); ++it)
+    if (IsScheduleKey(it.key())) stated[it.key()] = it.value();
+  for (auto it = stated.begin(); it != stated.end(); ++it) keys->erase(it.key());
+  RunSchedule schedule;
+  ConfigFromJsonInto(stated, where, &schedule);
+  return schedule;
+}
+
+Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file, const RunSchedule& schedule) {
   Json j = config.ToJson();
+  j.update(schedule.ToJson());
   j["oracle"] = oracle_file;
   return j;
 }
@@ -96,6 +115,7 @@ RunConfigFile RunConfigFromJson(const Json& j, const std::string& where) {
     ReadKey(keys, "oracle", &file.oracle_file, where);
     keys.erase("oracle");
   }
+  file.schedule = TakeSchedule(&keys, where);
   file.config = PolicySearchConfig::FromJson(keys, where);
   return file;
 }
@@ -195,7 +215,8 @@ envs::EnvFactory WithHorizon(envs::EnvFactory make_env, int horizon) {
 
 class PolicySearchImpl {
  public:
-  PolicySearchImpl(const PolicySearchConfig& c, envs::EnvFactory make_env, const RunOracle& o, Comm* comm)
+  PolicySearchImpl(const PolicySearchConfig& c, envs::EnvFactory make_env, const RunOracle& o, Comm* comm,
+                   int num_threads)
       : run_oracle(o), oracle(o.get()) {
     Require(make_env != nullptr, "PolicySearch needs an env factory");
     // the task and its copies
@@ -227,7 +248,8 @@ class PolicySearchImpl {
                         AvailableMemoryBytes() / ranks_here, ranks_here);
     Require(shortfall.empty(), Str("config: ", shortfall));
     // the copies of this rank, every phase of the iteration over the run's threads
-    sum = std::make_unique<CopySum>(comm, config.num_envs, config.num_threads);
+    Require(num_threads >= 1, Str("PolicySearch: num_threads must be at least 1, got ", num_threads));
+    sum = std::make_unique<CopySum>(comm, config.num_envs, num_threads);
     collector = std::make_unique<RolloutCollector>(WithHorizon(std::move(make_env), config.horizon), sum.get(),
                                                    DeriveSeed(config.seed, "rollout"));
     // policy, filter and critic, each initialised from its own stream
@@ -447,8 +469,8 @@ class PolicySearchImpl {
 };
 
 PolicySearch::PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env,
-                           const RunOracle& oracle, Comm* comm)
-    : impl_(std::make_unique<PolicySearchImpl>(config, std::move(make_env), oracle, comm)) {}
+                           const RunOracle& oracle, Comm* comm, int num_threads)
+    : impl_(std::make_unique<PolicySearchImpl>(config, std::move(make_env), oracle, comm, num_threads)) {}
 PolicySearch::~PolicySearch() = default;
 void PolicySearch::Collect(int iteration, Rollout* rollout) { impl_->Collect(iteration, rollout); }
 void PolicySearch::ComputeAdvantages(const Batch& copy, AdvantageTerms* terms) {
@@ -501,7 +523,7 @@ constexpr int kStateVersion = 2;  // 2: no action stream (every copy's streams d
 
 // A finished run's files, removed before a run overwrites it so that none of the old run's is read
 // as the new one's (policy_iterNNNN.bin are matched by name).
-constexpr const char* kRunFiles[] = {"summary.json", "state.json", "progress.csv", "progress.jsonl", "policy.bin"};
+constexpr const char* kRunFiles[] = {"summary.json", "state.json", "progress.csv", "progress.jsonl", "policy.bin", "eval.csv"};
 
 // What names the run's oracle beside its config: the file's checksum (the same path may be refitted)
 // and an object's label, each only when there is one (runs without an oracle record neither).
@@ -615,6 +637,7 @@ bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, c
   Require(diffs.empty(), Str(dir, " holds a finished run of another config (", Join(diffs, "; "), ")", keep));
   const Json summary = ReadJsonFile(dir + "/summary.json");
   result->config = recorded.config;
+  result->schedule = recorded.schedule;
   result->curve = ReadProgress(dir + "/progress.csv");
   result->resumed_at = summary.value("resumed_at", -1);
   result->diverged = summary.value("status", "") == "diverged";
@@ -637,20 +660,16 @@ void RemoveRunFiles(const std::string& dir) {
 
 }  // namespace
 
-bool IsBookkeepingKey(const std::string& key) {
-  return key == "num_threads" || key == "state_every" || key == "checkpoint_every";
-}
-
 std::vector<std::string> LearnerDifferences(const Json& there, const Json& here) {
   std::vector<std::string> diffs;
   for (auto it = here.begin(); it != here.end(); ++it) {
-    if (IsBookkeepingKey(it.key())) continue;
+    if (IsScheduleKey(it.key())) continue;
     if (!there.contains(it.key()) || there[it.key()] != it.value())
       diffs.push_back(Str("key '", it.key(), "' is ", there.contains(it.key()) ? there[it.key()].dump() : "missing",
                           " there, ", it.value().dump(), " here"));
   }
   for (auto it = there.begin(); it != there.end(); ++it)
-    if (!here.contains(it.key()) && !IsBookkeepingKey(it.key()))
+    if (!here.contains(it.key()) && !IsScheduleKey(it.key()))
       diffs.push_back(Str("key '", it.key(), "' is there only"));
   return diffs;
 }
@@ -677,58 +696,36 @@ void SaveRunState(const std::string& path, const PolicySearch& search, int next_
 
 namespace {
 
-// Writes the run's states on a thread of their own. A state is durable only after four fsyncs (both
-// progress files, the state, its directory), tens of milliseconds on some disks, which would add to
-// every iteration; here they overlap the next one. One write at a time and in order: a write waits for
-// the one before, so the state on disk is always a whole one and never ahead of the rows it counts.
-class StateWriter {
- public:
-  StateWriter() = default;
-  StateWriter(const StateWriter&) = delete;
-  StateWriter& operator=(const StateWriter&) = delete;
-  // a run leaving by an exception still gets the state it handed over on disk
-  ~StateWriter() {
-    if (thread_.joinable()) thread_.join();
-  }
-
-  // After the previous write: syncs `logger`'s files (their rows up to the offsets `text` records are
-  // written and flushed already), then writes `text` to `path` atomically. Rethrows the previous
-  // write's error.
-  void Write(Logger* logger, const std::string& path, std::string text) {
-    Wait();
-    thread_ = std::thread([this, logger, path, text = std::move(text)] {
-      try {
-        logger->Sync();
-        WriteFileAtomic(path, text);
-      } catch (...) {
-        error_ = std::current_exception();
-      }
-    });
-  }
-
-  // Returns once the last write is on disk; rethrows its error (a full disk: thor::Error).
-  void Wait() {
-    if (thread_.joinable()) thread_.join();
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-  }
-
- private:
-  std::thread thread_;
-  std::exception_ptr error_;
-};
-
 RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, const RunOracle& oracle,
                   const RunOptions& options) {
   const Clock::time_point start = Clock::now();
   Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
   const bool lead = comm.rank() == 0;  // reads and writes the run directory
-  PolicySearch search(config, std::move(make_env), oracle, &comm);
+  PolicySearch search(config, std::move(make_env), oracle, &comm, options.schedule.num_threads);
   RunResult result;
   result.config = search.config();
+  result.schedule = options.schedule;
   const PolicySearchConfig& c = result.config;
+  const RunSchedule& schedule = options.schedule;
   std::unique_ptr<RunDir> run_dir;
   std::unique_ptr<Logger> logger;
-  StateWriter state_writer;  // after the logger: done with its files before they close
+  // rank 0's, after the logger: done with its files before they close. The run's own first, then the
+  // caller's, then the state (a run that stops or diverges leaves the state of the iteration before)
+  std::vector<std::shared_ptr<RunCallback>> callbacks;
+  std::shared_ptr<StateCallback> state_callback;
+  if (lead) {
+    if (schedule.checkpoint_every > 0) callbacks.push_back(std::make_shared<CheckpointCallback>(schedule.checkpoint_every));
+    callbacks.push_back(std::make_shared<DivergenceCallback>());
+    if (schedule.stop_early) callbacks.push_back(std::make_shared<StopAtRewardCallback>(schedule.stop_reward));
+    for (const std::shared_ptr<RunCallback>& callback : options.callbacks) {
+      Require(callback != nullptr, "RunOptions: a callback is null");
+      callbacks.push_back(callback);
+    }
+    if (schedule.state_every > 0) {
+      state_callback = std::make_shared<StateCallback>(schedule.state_every);
+      callbacks.push_back(state_callback);
+    }
+  }
   int first = 0;
   double wall_before = 0;  // seconds the run had spent before it was interrupted
   // rank 0 opens the run directory (a fresh run, a finished one left as it is, or an interrupted one
@@ -756,7 +753,7 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
       if (outcome == "F") {
         // nothing to open: the finished run is returned as it is
       } else if (state.is_null()) {
-        run_dir = std::make_unique<RunDir>(options.out_dir, RunConfigJson(c, oracle.file()), c.seed,
+        run_dir = std::make_unique<RunDir>(options.out_dir, RunConfigJson(c, oracle.file(), schedule), c.seed,
                                            options.command_line, RunRecord(oracle, init));
         logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"));
       } else {
@@ -798,6 +795,8 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
     result.resumed_at = first;
     if (options.on_resume) options.on_resume(first);
   }
+  if (lead)
+    for (const std::shared_ptr<RunCallback>& callback : callbacks) callback->AtStart(*run_dir, first);
   for (int it = first; it < c.iterations; ++it) {
     IterationStats stats = search.Iterate(it);
     stats.wall_s = wall_before + Seconds(start, Clock::now());
@@ -807,33 +806,30 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
     }
     result.curve.push_back(stats);
     if (options.on_iteration) options.on_iteration(stats);
-    if (lead && c.checkpoint_every > 0 && (it + 1) % c.checkpoint_every == 0) {
-      char name[64];
-      std::snprintf(name, sizeof(name), "policy_iter%04d.bin", it + 1);
-      search.Save(run_dir->File(name), {{"env", c.env}, {"horizon", c.horizon}, {"iteration", it + 1}});
+    // rank 0's callbacks decide, in order, until one ends the run; the other ranks follow
+    RunControl control = RunControl::kContinue;
+    if (lead) {
+      const RunProgress progress{search, result.curve, *run_dir, *logger, it, it + 1 == c.iterations};
+      for (const std::shared_ptr<RunCallback>& callback : callbacks) {
+        control = callback->AfterIteration(progress);
+        if (control != RunControl::kContinue) break;
+      }
     }
-    // numerical trouble: stop and mark the run diverged (every rank sees the same numbers)
-    if (!search.Finite() || !std::isfinite(stats.ep_reward_mean) || !std::isfinite(stats.kl) ||
-        !std::isfinite(stats.critic_loss_after)) {
+    if (comm.size() > 1) {
+      std::string decided(1, char('0' + int(control)));
+      comm.Broadcast(&decided);
+      control = RunControl(decided[0] - '0');
+    }
+    if (control == RunControl::kDiverged) {
       result.diverged = true;
       break;
     }
-    if (c.stop_early && stats.ep_reward_mean >= c.stop_reward) break;
-    if (options.should_stop && it + 1 < c.iterations) {
-      std::string stop = lead && options.should_stop(result.curve) ? "1" : "0";
-      comm.Broadcast(&stop);
-      if (stop == "1") {
-        result.stopped_at = it + 1;
-        break;
-      }
+    if (control == RunControl::kStop) {
+      if (it + 1 < c.iterations) result.stopped_at = it + 1;
+      break;
     }
-    // the whole state after this iteration, written atomically after its row; the rows it points
-    // into are synced first, so that a state on disk never counts bytes that are not
-    if (lead && c.state_every > 0 && (it + 1) % c.state_every == 0 && it + 1 < c.iterations)
-      state_writer.Write(logger.get(), run_dir->File("state.json"),
-                         RunStateText(search, it + 1, stats.wall_s, logger->offsets()));
   }
-  state_writer.Wait();
+  if (state_callback) state_callback->Flush();
   result.wall_s = wall_before + Seconds(start, Clock::now());
   if (!lead) return result;
   logger->Sync();  // every row on disk before the summary says the run is finished

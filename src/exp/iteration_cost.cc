@@ -61,7 +61,8 @@ class TimedSearch {
     // an untrained network costs what a fitted one does; it is fitted for no task, so none is checked
     const algos::RunOracle oracle =
         oracle_ ? algos::RunOracle::Object(oracle_.get(), "untrained network (cost only)") : algos::RunOracle();
-    search_ = std::make_unique<algos::PolicySearch>(setting.config, algos::BuiltinEnvFactory(setting.config), oracle);
+    search_ = std::make_unique<algos::PolicySearch>(setting.config, algos::BuiltinEnvFactory(setting.config), oracle,
+                                                    /*comm=*/nullptr, setting.num_threads);
   }
   // One iteration: its phases at the batch size, and its steps.
   PhaseCost Next(double* steps) {
@@ -83,7 +84,7 @@ class TimedSearch {
 std::string SettingName(const CostSetting& s) {
   return Printf("%s %s %s, %d cop%s on %d thread%s", s.figure.c_str(), s.label.c_str(),
                 EnumName(s.config.precision), s.config.num_envs, s.config.num_envs == 1 ? "y" : "ies",
-                s.config.num_threads, s.config.num_threads == 1 ? "" : "s");
+                s.num_threads, s.num_threads == 1 ? "" : "s");
 }
 
 }  // namespace
@@ -139,10 +140,9 @@ std::vector<CostSetting> CostSettings(const ExperimentConfig& experiment, int k,
             experiment.RunConfig(thor ? algos::Algo::kThor : algos::Algo::kTrpo, thor ? k : 0, int(seed));
         c.precision = precision;
         c.num_envs = num_envs;
-        c.num_threads = num_threads;
-        c.state_every = 0;
         overrides.ApplyTo(&c, Str(s.figure, " ", s.label, " (with the overrides)"));
         s.config = algos::ResolveBuiltin(c);
+        s.num_threads = num_threads;
         settings.push_back(s);
       }
     }
@@ -186,7 +186,7 @@ CostMeasurement MeasureSideBySide(const CostSetting& setting, int warmup, int re
   std::atomic<int> finished{0};
   // each run keeps iterating (untimed) until the other has its repeats too
   auto run = [&](int r) {
-    THOR_CHECK_EQ(runs[r]->config.num_threads, 1);
+    THOR_CHECK_EQ(runs[r]->num_threads, 1);
     TimedSearch search(*runs[r], /*own_thread=*/true);
     double s = 0;
     for (int i = 0; i < warmup; ++i) search.Next(&s);
@@ -271,7 +271,7 @@ ExperimentCost MeasureExperimentCost(const ExperimentConfig& experiment, const C
   // two one-copy runs at once, per precision, with the oracle (most of a figure's runs have one)
   if (options.side_by_side) {
     for (const CostSetting& s : settings) {
-      if (!s.oracle || s.config.num_envs != 1 || s.config.num_threads != 1) continue;
+      if (!s.oracle || s.config.num_envs != 1 || s.num_threads != 1) continue;
       cost.side_by_side.push_back(MeasureSideBySide(s, options.warmup, options.repeats));
       Say(options.say, Printf("%s, two runs side by side: %.3f s per iteration each",
                               SettingName(s).c_str(), cost.side_by_side.back().median.total_s));
@@ -286,7 +286,7 @@ const CostMeasurement* FindCost(const ExperimentCost& cost, const std::string& l
     for (const CostMeasurement& m : *list) {
       const algos::PolicySearchConfig& c = m.setting.config;
       if (m.setting.label == label && c.precision == precision && c.num_envs == num_envs &&
-          c.num_threads == num_threads)
+          m.setting.num_threads == num_threads)
         return &m;
     }
   return nullptr;
@@ -320,7 +320,7 @@ PanelCoreHours HoursOf(const CostReport& report, size_t e, nn::Precision precisi
   const CostMeasurement* thor = nullptr;
   for (const CostMeasurement& m : cost.settings)
     if (m.setting.oracle && m.setting.config.precision == precision && m.setting.config.num_envs == 1 &&
-        m.setting.config.num_threads == 1)
+        m.setting.num_threads == 1)
       thor = &m;
   const CostMeasurement* trpo = FindCost(cost, "trpo", precision, 1, 1);
   // CPU seconds (a core-hour is a core's time; on a shared machine the wall clock also counts the
@@ -345,7 +345,7 @@ Json MeasurementJson(const CostMeasurement& m) {
          {"oracle", m.setting.oracle},
          {"precision", EnumName(c.precision)},
          {"num_envs", c.num_envs},
-         {"num_threads", c.num_threads},
+         {"num_threads", m.setting.num_threads},
          {"batch", c.timesteps_per_batch},
          {"config", c.ToJson()},
          {"median", PhaseJson(m.median)},
@@ -434,6 +434,7 @@ CostMeasurement MeasurementFromJson(const Json& j, const std::string& where) {
   m.setting.oracle = Read<bool>(j, "oracle", where);
   // in a run file's form: measurements of earlier versions hold its (empty) "oracle" key
   m.setting.config = algos::RunConfigFromJson(At(j, "config", where), where + ": config").config;
+  m.setting.num_threads = Read<int>(j, "num_threads", where);
   const Json& samples = ArrayAt(j, "samples", where);
   for (size_t i = 0; i < samples.size(); ++i) m.samples.push_back(PhaseFromJson(samples[i], Str(where, ": samples[", i, "]")));
   m.steps = Read<std::vector<double>>(j, "steps", where);
@@ -544,7 +545,7 @@ std::string CostReportMarkdown(const CostReport& report) {
       const PhaseCost& p = m.median;
       const algos::PolicySearchConfig& c = m.setting.config;
       md += Printf("| %s | %s | %d / %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", m.setting.label.c_str(),
-                   EnumName(c.precision), c.num_envs, c.num_threads, Cell(p.env_s, 3).c_str(),
+                   EnumName(c.precision), c.num_envs, m.setting.num_threads, Cell(p.env_s, 3).c_str(),
                    Cell(p.network_s, 3).c_str(), Cell(p.advantage_s, 3).c_str(), Cell(p.critic_s, 3).c_str(),
                    Cell(p.policy_s, 3).c_str(), Cell(p.total_s, 3).c_str(), Cell(p.cpu_s, 3).c_str(),
                    Cell(p.cpu_s / (cost.batch * cost.bare_s_per_step), 2).c_str(),
@@ -570,8 +571,8 @@ std::string CostReportMarkdown(const CostReport& report) {
       const CostMeasurement* pair = nullptr;
       for (const CostMeasurement& m : cost.settings) {
         if (!m.setting.oracle || m.setting.config.precision != p) continue;
-        if (m.setting.config.num_envs == 1 && m.setting.config.num_threads == 1) one = &m;
-        if (m.setting.config.num_envs == 2 && m.setting.config.num_threads == 2) two = &m;
+        if (m.setting.config.num_envs == 1 && m.setting.num_threads == 1) one = &m;
+        if (m.setting.config.num_envs == 2 && m.setting.num_threads == 2) two = &m;
       }
       for (const CostMeasurement& m : cost.side_by_side)
         if (m.setting.config.precision == p) pair = &m;

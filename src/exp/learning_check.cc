@@ -30,12 +30,12 @@ CheckTaskResult RunLearningCheck(const CheckTask& task, const CheckOptions& opti
     c.seed = uint64_t(s);
     c.iterations = task.iterations;
     c.timesteps_per_batch = 5000;
-    c.num_threads = options.threads;
-    c.stop_early = true;  // stop at the threshold: the check asks when it is reached
-    c.stop_reward = task.threshold;
     options.overrides.ApplyTo(&c, Str("thor check --task ", task.name));
     const algos::PolicySearchConfig resolved = algos::ResolveBuiltin(c);
     algos::RunOptions run;
+    run.schedule.num_threads = options.threads;
+    run.schedule.stop_early = true;  // stop at the threshold: the check asks when it is reached
+    run.schedule.stop_reward = task.threshold;
     run.out_dir = options.out_root + "/" + algos::RunName(resolved);
     run.command_line = "thor check --task " + task.name;
     run.overwrite = options.overwrite;

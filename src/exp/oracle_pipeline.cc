@@ -7,9 +7,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <utility>
+#include <vector>
 
 #include "thor/algos/checkpoint.h"
 #include "thor/algos/oracle_file.h"
+#include "thor/algos/run_callback.h"
 #include "thor/core/build_info.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
@@ -47,6 +51,30 @@ algos::PolicySearchConfig ExpertConfig(const ExpertOptions& o) {
 
 int ExpertMinIterations(const PlateauRule& rule) { return 4 * rule.window; }
 
+namespace {
+
+std::vector<double> Rewards(const std::vector<algos::IterationStats>& curve) {
+  std::vector<double> rewards;
+  for (const algos::IterationStats& s : curve) rewards.push_back(s.ep_reward_mean);
+  return rewards;
+}
+
+// Ends an expert's run once its curve (a resumed run's earlier iterations included) has plateaued.
+class StopAtPlateauCallback : public algos::RunCallback {
+ public:
+  explicit StopAtPlateauCallback(PlateauRule rule) : rule_(std::move(rule)) {}
+  algos::RunControl AfterIteration(const algos::RunProgress& run) override {
+    const bool plateaued =
+        int(run.curve.size()) >= ExpertMinIterations(rule_) && CheckPlateau(Rewards(run.curve), rule_).plateaued;
+    return plateaued ? algos::RunControl::kStop : algos::RunControl::kContinue;
+  }
+
+ private:
+  PlateauRule rule_;
+};
+
+}  // namespace
+
 PlateauRule ExpertPlateauRule(const ExpertOptions& o) {
   PlateauRule rule = o.plateau;
   const algos::PolicySearchConfig c = algos::ResolveBuiltin(ExpertConfig(o));
@@ -70,21 +98,13 @@ algos::RunResult TrainExpert(const ExpertOptions& o, const std::string& command_
   run.out_dir = o.out;
   run.command_line = command_line;
   run.overwrite = o.overwrite;
-  auto rewards_of = [](const std::vector<algos::IterationStats>& curve) {
-    std::vector<double> rewards;
-    for (const algos::IterationStats& s : curve) rewards.push_back(s.ep_reward_mean);
-    return rewards;
-  };
-  if (o.until_plateau)
-    run.should_stop = [rule, rewards_of](const std::vector<algos::IterationStats>& curve) {
-      return int(curve.size()) >= ExpertMinIterations(rule) && CheckPlateau(rewards_of(curve), rule).plateaued;
-    };
+  if (o.until_plateau) run.callbacks.push_back(std::make_shared<StopAtPlateauCallback>(rule));
   algos::RunResult r = algos::RunPolicySearch(c, /*oracle=*/{}, run);
   if (!r.curve.empty())
     Say(say, Printf("expert: final ep_reward_mean %.4g after %zu iterations (%.1f s)%s",
                 r.curve.back().ep_reward_mean, r.curve.size(), r.wall_s, r.diverged ? " DIVERGED" : ""));
   if (o.until_plateau && !r.curve.empty()) {
-    const PlateauCheck p = CheckPlateau(rewards_of(r.curve), rule);
+    const PlateauCheck p = CheckPlateau(Rewards(r.curve), rule);
     Say(say, Str("expert: ", p.plateaued ? "plateaued" : "NOT plateaued at its cap of iterations", " (", p.why, ")"));
   }
   return r;

@@ -86,7 +86,9 @@ SweepStatus ReadSweepStatus(const std::string& dir) {
         const double wall_s = summary["wall_s"].get<double>();
         walls.push_back(wall_s);
         s.total_wall_s += wall_s;
-        s.core_s += wall_s * run.config.num_threads;
+        // the threads it ran on, as its config.json records them (a schedule key beside the config's)
+        const Json recorded = ReadJsonFile(run.dir + "/config.json").value("config", Json::object());
+        s.core_s += wall_s * recorded.value("num_threads", 1);
       }
       const std::string commit = summary.contains("commit") && summary["commit"].is_string() ? summary["commit"].get<std::string>() : "";
       ++s.commits[commit.empty() ? "unrecorded" : commit.substr(0, 12)];

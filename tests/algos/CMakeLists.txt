@@ -11,6 +11,7 @@ thor_add_test(policy_search_test SOURCES policy_search_test.cc LABELS integratio
 thor_add_test(toy_learning_test SOURCES toy_learning_test.cc LABELS integration)
 thor_add_test(resume_test SOURCES resume_test.cc LABELS integration)
 thor_add_test(init_policy_test SOURCES init_policy_test.cc LABELS integration)
+thor_add_test(run_callback_test SOURCES run_callback_test.cc LABELS integration)
 add_dependencies(resume_test thor_cli)
 thor_add_test(overwrite_test SOURCES overwrite_test.cc LABELS integration)
 add_dependencies(overwrite_test thor_cli)

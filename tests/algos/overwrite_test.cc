@@ -32,11 +32,13 @@ PolicySearchConfig Small() {
 
 struct Interrupted {};
 
-// Runs `c` in `dir` (throwing out after iteration `stop_after`, -1: never); counts the iterations run.
+// Runs `c` in `dir` on `schedule` (throwing out after iteration `stop_after`, -1: never); counts the
+// iterations run.
 RunResult RunIn(const PolicySearchConfig& c, const std::string& dir, bool overwrite = false, int* iterations = nullptr,
-              int stop_after = -1) {
+              int stop_after = -1, const RunSchedule& schedule = RunSchedule()) {
   RunOptions options;
   options.out_dir = dir;
+  options.schedule = schedule;
   options.overwrite = overwrite;
   options.on_iteration = [&](const IterationStats& s) {
     if (iterations) ++*iterations;
@@ -59,20 +61,20 @@ TEST(OverwriteTest, TheSameSettingsReturnTheFinishedRunAndTouchNothing) {
   ASSERT_FALSE(first.already_finished);
   ASSERT_EQ(first.resumed_at, 2);
   const auto before = testing::DirectorySnapshot(dir);
-  // bookkeeping keys change no number: not another config
-  PolicySearchConfig c = Small();
-  c.num_threads = 2;
-  c.state_every = 3;
-  c.checkpoint_every = 1;
+  // the schedule changes no number: not another config
+  RunSchedule schedule;
+  schedule.num_threads = 2;
+  schedule.state_every = 3;
+  schedule.checkpoint_every = 1;
   int iterations = 0;
-  const RunResult again = RunIn(c, dir, false, &iterations);
+  const RunResult again = RunIn(Small(), dir, false, &iterations, -1, schedule);
   EXPECT_TRUE(again.already_finished);
   EXPECT_EQ(iterations, 0);
   EXPECT_EQ(Rewards(again), Rewards(first));
   EXPECT_EQ(again.resumed_at, 2);
   EXPECT_EQ(again.wall_s, first.wall_s);
   EXPECT_FALSE(again.diverged);
-  EXPECT_EQ(again.config.num_threads, 1);  // the finished run's own config
+  EXPECT_EQ(again.schedule.num_threads, 1);  // the finished run's own schedule
   EXPECT_EQ(testing::DirectorySnapshot(dir), before);
   std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
@@ -84,9 +86,10 @@ TEST(OverwriteTest, OtherSettingsAreRefusedNamingEachKeyAndBothValues) {
   PolicySearchConfig other = Small();
   other.max_kl = 0.02;
   other.seed = 4;
-  other.num_threads = 2;  // bookkeeping: not named
+  RunSchedule schedule;
+  schedule.num_threads = 2;  // the schedule: not named
   try {
-    RunIn(other, dir);
+    RunIn(other, dir, false, nullptr, -1, schedule);
     ADD_FAILURE() << "a finished run was replaced by a run of another config";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr(dir + " holds a finished run of another config"));
@@ -101,9 +104,9 @@ TEST(OverwriteTest, OtherSettingsAreRefusedNamingEachKeyAndBothValues) {
 
 TEST(OverwriteTest, OverwriteReplacesAFinishedOrAnUnfinishedRunOfAnotherConfig) {
   const std::string root = testing::MakeTempDir("thor_overwrite_");
-  PolicySearchConfig c = Small();
-  c.checkpoint_every = 2;
-  RunIn(c, root + "/run");
+  RunSchedule checkpoints;
+  checkpoints.checkpoint_every = 2;
+  RunIn(Small(), root + "/run", false, nullptr, -1, checkpoints);
   ASSERT_TRUE(FileExists(root + "/run/policy_iter0002.bin"));
   PolicySearchConfig other = Small();
   other.iterations = 3;

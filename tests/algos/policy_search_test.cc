@@ -15,6 +15,7 @@
 #include "testing/run_cli.h"
 #include "testing/run_files.h"
 #include "thor/algos/oracle.h"
+#include "thor/algos/run_callback.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/run_dir.h"
@@ -34,9 +35,11 @@ PolicySearchConfig SmallConfig() {
   return c;
 }
 
-std::string RunSearch(const PolicySearchConfig& c, const std::string& name, const RunOracle& oracle = {}) {
+std::string RunSearch(const PolicySearchConfig& c, const std::string& name, const RunOracle& oracle = {},
+                      int num_threads = 1) {
   RunOptions options;
   options.out_dir = testing::MakeTempDir("thor_ps_") + "/" + name;
+  options.schedule.num_threads = num_threads;
   RunPolicySearch(c, BuiltinEnvFactory(c), oracle, options);
   return options.out_dir;
 }
@@ -50,14 +53,12 @@ TEST(PolicySearchTest, SameSeedSameProgressAndThreadCountDoesNotMatter) {
   c.num_envs = 5;
   const std::string one_thread = RunSearch(c, "t1");
   for (int threads : {2, 3}) {
-    c.num_threads = threads;
-    const std::string dir = RunSearch(c, Str("t", threads));
+    const std::string dir = RunSearch(c, Str("t", threads), {}, threads);
     EXPECT_EQ(ProgressWithoutTime(dir), ProgressWithoutTime(one_thread)) << threads << " threads";
     EXPECT_EQ(ReadFile(dir + "/policy.bin"), ReadFile(one_thread + "/policy.bin")) << threads << " threads";
   }
   EXPECT_NE(ProgressWithoutTime(one_thread), a);
   c.num_envs = 1;
-  c.num_threads = 1;
   c.seed = 12;
   EXPECT_NE(ProgressWithoutTime(RunSearch(c, "d")), a);
   // columns the issue asks for
@@ -346,18 +347,29 @@ TEST(PolicySearchTest, NonFiniteRewardsStopTheRunMarkedDiverged) {
   EXPECT_FALSE(FileExists(options.out_dir + "/state.json"));
 }
 
-// A run that should_stop ends ends there, finished, with the iteration in its summary; the callback
+// Stops after the iteration that makes the curve `at` long, noting the curve's length each time.
+class StopAtLength : public RunCallback {
+ public:
+  StopAtLength(size_t at, std::vector<size_t>* seen) : at_(at), seen_(seen) {}
+  RunControl AfterIteration(const RunProgress& run) override {
+    seen_->push_back(run.curve.size());
+    return run.curve.size() == at_ ? RunControl::kStop : RunControl::kContinue;
+  }
+
+ private:
+  size_t at_;
+  std::vector<size_t>* seen_;
+};
+
+// A run that a callback stops ends there, finished, with the iteration in its summary; the callback
 // sees the curve so far, and the rows before the stop are the uninterrupted run's.
-TEST(PolicySearchTest, ShouldStopEndsTheRunFinished) {
+TEST(PolicySearchTest, ACallbackThatStopsEndsTheRunFinished) {
   PolicySearchConfig c = SmallConfig();
   c.iterations = 5;
   std::vector<size_t> seen;
   RunOptions options;
   options.out_dir = testing::MakeTempDir("thor_ps_stop_") + "/run";
-  options.should_stop = [&seen](const std::vector<IterationStats>& curve) {
-    seen.push_back(curve.size());
-    return curve.size() == 2;
-  };
+  options.callbacks.push_back(std::make_shared<StopAtLength>(2, &seen));
   const RunResult r = RunPolicySearch(c, BuiltinEnvFactory(c), nullptr, options);
   EXPECT_EQ(r.curve.size(), 2u);
   EXPECT_EQ(r.stopped_at, 2);
@@ -417,7 +429,14 @@ TEST(PolicySearchConfigTest, JsonRoundTripOverridesAndValidation) {
   std::vector<std::string> table = ConfigKeys<PolicySearchConfig>();
   std::sort(table.begin(), table.end());
   EXPECT_EQ(keys, table);
-  EXPECT_EQ(table.size(), 34u);
+  EXPECT_EQ(table.size(), 29u);
+  // the schedule's keys are not the learner's
+  for (const std::string& key : ConfigKeys<RunSchedule>()) {
+    EXPECT_TRUE(IsScheduleKey(key)) << key;
+    EXPECT_EQ(std::count(table.begin(), table.end(), key), 0) << key;
+  }
+  EXPECT_EQ(ConfigKeys<RunSchedule>().size(), 5u);
+  EXPECT_FALSE(IsScheduleKey("max_kl"));
 
   std::string error;
   PolicySearchConfig bad;

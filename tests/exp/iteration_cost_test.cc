@@ -105,7 +105,7 @@ TEST(IterationCostTest, SettingsCoverEveryPrecisionAndThreading) {
   EXPECT_EQ(s[5].label, "thor-k100");
   EXPECT_EQ(s[5].config.precision, nn::Precision::kFloat32);
   EXPECT_EQ(s[5].config.num_envs, 2);
-  EXPECT_EQ(s[5].config.num_threads, 2);
+  EXPECT_EQ(s[5].num_threads, 2);
   for (const CostSetting& c : s) EXPECT_EQ(c.config.cg_iters, 7);
   EXPECT_THROW(CostSettings(Figure(), 100, {nn::Precision::kFloat64}, {{1, 2}}, {}), Error);
   EXPECT_THROW(CostSettings(Figure(), 100, {nn::Precision::kFloat64}, {{1, 1}}, Overrides({{"no_such_key", 1}})), Error);

@@ -37,7 +37,7 @@ std::string MakeSweep(const std::vector<FakeRun>& runs) {
       std::string csv = "iteration,env_steps,ep_reward_mean\n";
       for (int i = 0; i < r.rows; ++i) csv += Str(i, ",", 10 * (i + 1), ",1\n");
       WriteFileAtomic(run_dir + "/progress.csv", csv);
-      Json config = {{"config", Json::object()}, {"seed", r.seed}};
+      Json config = {{"config", {{"num_threads", r.label == "trpo" ? 2 : 1}}}, {"seed", r.seed}};
       if (!r.isa.empty()) config["vector_isa"] = r.isa;
       if (!r.oracle_checksum.empty()) config["oracle_checksum"] = r.oracle_checksum;
       WriteFileAtomic(run_dir + "/config.json", config.dump());
@@ -49,7 +49,7 @@ std::string MakeSweep(const std::vector<FakeRun>& runs) {
         WriteFileAtomic(run_dir + "/summary.json", summary.dump());
       }
     }
-    Json config = {{"env", "CartPole-v1"}, {"iterations", 20}, {"num_threads", r.label == "trpo" ? 2 : 1}};
+    Json config = {{"env", "CartPole-v1"}, {"iterations", 20}};
     if (r.label != "trpo") config["oracle"] = dir + "/oracle.json";
     plan["runs"].push_back({{"label", r.label}, {"legend", r.label == "trpo" ? "TRPO-GAE" : "THOR k=2"}, {"seed", r.seed},
                             {"dir", run_dir}, {"config", config}});

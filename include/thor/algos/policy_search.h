@@ -13,7 +13,7 @@
 // RunPolicySearch, with the oracle beside it as one value (thor/algos/run_oracle.h). Defaults are the TRPO-GAE code base's (docs/method.md §12); every one is a config key.
 //
 // Data-parallel over ranks (a Comm of size N, e.g. `mpirun -np N thor train`) and threads
-// (num_threads): the num_envs copies are split over the ranks, each rank rolls out and differentiates
+// (RunSchedule::num_threads): the num_envs copies are split over the ranks, each rank rolls out and differentiates
 // its copies' episodes over its threads, and every sum over the batch (gradient, Fisher-vector
 // products, surrogate, KL, entropy, critic loss and gradient, advantage and explained-variance
 // moments, episode statistics, the filter's statistics) is a per-copy sum added in copy order
@@ -72,8 +72,6 @@ struct PolicySearchConfig {
   int timesteps_per_batch = 5000;      // minimum steps per batch
   int num_envs = 1;                    // env copies, each running its share of the batch alone (more
                                        // copies overshoot the batch by more: each finishes its episodes)
-  int num_threads = 1;                 // threads running every phase over the copies (never changes
-                                       // the numbers; at most num_envs are used)
   double discount = 0.995;             // gamma
   double gae_lambda = 0.97;            // lambda
   std::vector<int> policy_hidden{64, 64};  // policy MLP hidden sizes
@@ -97,11 +95,6 @@ struct PolicySearchConfig {
   bool critic_standardize = false;     // fit the critic in its targets' batch units (algos/critic.h;
                                        // false: the reference)
   double critic_output_scale = 1.0;    // Glorot scale of the critic's output layer (1: the reference)
-  int checkpoint_every = 0;            // extra policy_iterNNNN.bin every N iterations (0: final only)
-  int state_every = 1;                 // save the whole run state (state.json) every N iterations, so an
-                                       // interrupted run resumes exactly (0: never)
-  double stop_reward = 0.0;            // stop early once ep_reward_mean >= stop_reward (if stop_early)
-  bool stop_early = false;             // see stop_reward
 
   template <class Self, class Field>
   static void Fields(Self& c, Field&& field) {
@@ -115,7 +108,6 @@ struct PolicySearchConfig {
     field("iterations", c.iterations, AtLeast(1));
     field("timesteps_per_batch", c.timesteps_per_batch, AtLeast(1));
     field("num_envs", c.num_envs, InRange(1, 4096));
-    field("num_threads", c.num_threads, InRange(1, 256));
     field("discount", c.discount, InRange(0, 1));
     field("gae_lambda", c.gae_lambda, InRange(0, 1));
     field("policy_hidden", c.policy_hidden, AtLeast(1));
@@ -135,10 +127,6 @@ struct PolicySearchConfig {
     field("critic_lbfgs_iters", c.critic_lbfgs_iters, AtLeast(0));
     field("critic_standardize", c.critic_standardize);
     field("critic_output_scale", c.critic_output_scale, AtLeast(0));
-    field("checkpoint_every", c.checkpoint_every, AtLeast(0));
-    field("state_every", c.state_every, AtLeast(0));
-    field("stop_reward", c.stop_reward, Finite());
-    field("stop_early", c.stop_early);
   }
 
   // Ranges of every key, then the rules between keys (those with the oracle are PolicySearch's).
@@ -148,6 +136,36 @@ struct PolicySearchConfig {
   // values throw thor::Error naming `where` and the key.
   static PolicySearchConfig FromJson(const Json& j, const std::string& where);
 };
+
+// How a run is carried out and kept, beside what it learns: the threads it runs on, how often it saves
+// its state and extra checkpoints, and a reward to stop at. The run's numbers never depend on the
+// threads or the intervals, so two runs that differ only in them are the same run (RunPolicySearch
+// returns a finished one as it is and resumes an unfinished one); stop_reward ends a run early, as a
+// callback would, and a finished run is returned whatever its stop was. Files keep these keys beside
+// the config's (RunConfigJson), as files of every version have them.
+struct RunSchedule {
+  int num_threads = 1;       // threads running every phase over the copies (at most num_envs are used)
+  int checkpoint_every = 0;  // extra policy_iterNNNN.bin every N iterations (0: final only)
+  int state_every = 1;       // the whole run state (state.json) every N iterations, so that an
+                             // interrupted run resumes exactly (0: never)
+  double stop_reward = 0.0;  // with stop_early: end the run once ep_reward_mean >= stop_reward
+  bool stop_early = false;
+
+  template <class Self, class Field>
+  static void Fields(Self& s, Field&& field) {
+    field("num_threads", s.num_threads, InRange(1, 256));
+    field("checkpoint_every", s.checkpoint_every, AtLeast(0));
+    field("state_every", s.state_every, AtLeast(0));
+    field("stop_reward", s.stop_reward, Finite());
+    field("stop_early", s.stop_early);
+  }
+  Json ToJson() const { return ConfigToJson(*this); }
+};
+// True for the keys of RunSchedule: a file's keys split into the learner's config and the schedule.
+bool IsScheduleKey(const std::string& key);
+// Moves the schedule's keys out of `*keys` into the schedule they state (the rest at their defaults);
+// throws thor::Error naming `where` and the key for a wrong type or range.
+RunSchedule TakeSchedule(Json* keys, const std::string& where);
 
 // The config with H and k explicit for an env whose own time limit is `env_horizon`: horizon = the
 // config's H (or the env's when 0), horizon_k = H for trpo, 1 for aggrevated, min(k, H) for thor (H
@@ -161,16 +179,18 @@ PolicySearchConfig ResolveBuiltin(const PolicySearchConfig& config);
 std::string RunName(const PolicySearchConfig& resolved);
 
 // A run as its files describe it: a config file for `thor train --config`, a sweep's run_config.json
-// and the "config" object of a run directory's config.json hold the config's keys and "oracle", the
-// path of the oracle file that shapes the run ("" for none). The key is the oracle's file, read beside
-// the config, not one of its keys; files of every version have it.
+// and the "config" object of a run directory's config.json hold the config's keys, the schedule's and
+// "oracle", the path of the oracle file that shapes the run ("" for none). The key is the oracle's
+// file, read beside the config, not one of its keys; files of every version have it.
 struct RunConfigFile {
   PolicySearchConfig config;
+  RunSchedule schedule;
   std::string oracle_file;    // "" for none
   std::string oracle_object;  // a run directory's run shaped by an oracle object: its label
 };
-// The file's form: the config's keys and "oracle": `oracle_file`.
-Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file);
+// The file's form: the config's keys, the schedule's and "oracle": `oracle_file`.
+Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file,
+                   const RunSchedule& schedule = RunSchedule());
 // Reads that form (a missing "oracle" is none); throws thor::Error naming `where` and the key.
 RunConfigFile RunConfigFromJson(const Json& j, const std::string& where);
 // A plain config file, or the config.json a run directory holds (its "config" object, and from the
@@ -281,8 +301,9 @@ class PolicySearch {
   // invalid config, an oracle where the algo takes none (trpo) or none where it needs one
   // (aggrevated, oracle_clip), an oracle fitted for another task, discount or horizon
   // (RunOracle::RequireFits) or of another observation dimension, and fewer copies than ranks.
+  // Every phase of an iteration runs over `num_threads` threads (at most num_envs are used).
   PolicySearch(const PolicySearchConfig& config, envs::EnvFactory make_env, const RunOracle& oracle,
-               Comm* comm = nullptr);
+               Comm* comm = nullptr, int num_threads = 1);
   ~PolicySearch();
 
   // Alg. 1 line 4: whole episodes of the current stochastic policy, >= timesteps_per_batch steps.
@@ -324,15 +345,20 @@ class PolicySearch {
   std::unique_ptr<PolicySearchImpl> impl_;
 };
 
+class RunCallback;
+
 struct RunOptions {
   std::string out_dir;       // run directory (config.json, progress.csv/.jsonl, summary.json, policy.bin)
   std::string command_line;  // recorded in config.json
   // Called after each iteration's row is written (the CLI draws its progress line with it).
   std::function<void(const IterationStats&)> on_iteration;
-  // Called after each iteration with the run's curve so far (a resumed run's earlier iterations
-  // included): true ends the run there, finished, with "stopped_at" in its summary (an expert trained
-  // until its curve plateaus). Under ranks rank 0 decides and the others follow.
-  std::function<bool(const std::vector<IterationStats>& curve)> should_stop;
+  // Threads, the state and checkpoint intervals and the reward to stop at: the run's own callbacks
+  // (StateCallback, CheckpointCallback, StopAtRewardCallback, and DivergenceCallback always) are made
+  // from it (thor/algos/run_callback.h).
+  RunSchedule schedule;
+  // The caller's callbacks, after the run's own, on rank 0 after each iteration (e.g. an expert
+  // trained until its curve plateaus, EvalCallback); the others follow rank 0's decision.
+  std::vector<std::shared_ptr<RunCallback>> callbacks;
   // Called once when the run directory holds an unfinished run of the same config and the run
   // continues from its state.json at `iteration` (0-based, the next one to run).
   std::function<void(int iteration)> on_resume;
@@ -352,10 +378,11 @@ struct RunOptions {
 
 struct RunResult {
   PolicySearchConfig config;  // resolved
+  RunSchedule schedule;       // as the run directory records it (a finished run's own)
   std::vector<IterationStats> curve;  // every iteration, those before a resumption included (on the
                                       // other ranks than 0: this process's iterations only)
   int resumed_at = -1;                // the iteration the run resumed at (-1: started afresh)
-  int stopped_at = -1;                // iterations run when should_stop ended it early (-1: it did not)
+  int stopped_at = -1;                // iterations run when a callback ended it early (-1: none did)
   bool diverged = false;
   double wall_s = 0;
   // the directory held a finished run of the same learner settings, returned as it is (config,
@@ -366,11 +393,9 @@ struct RunResult {
   std::vector<std::string> removed_temporaries;
 };
 
-// The config keys that change no number of a run (threads, state and checkpoint intervals): two runs
-// differing only in them are the same run.
-bool IsBookkeepingKey(const std::string& key);
-// The learner settings that differ between the config a run recorded (`there`) and `here`, one
-// "key 'k' is A there, B here" each (bookkeeping keys left out); empty when they are the same run.
+// The learner settings that differ between the config a run recorded (`there`) and `here` (files'
+// forms), one "key 'k' is A there, B here" each (the schedule's keys left out); empty when they are
+// the same run.
 std::vector<std::string> LearnerDifferences(const Json& there, const Json& here);
 
 // Writes the run state file (state.json) atomically: `search`'s state before iteration

@@ -54,7 +54,8 @@ struct CostSetting {
   std::string figure;        // the experiment's name (fig2d)
   std::string label;         // "thor-k100" or "trpo"
   bool oracle = false;       // THOR with an (untrained) oracle of the fit's shape
-  algos::PolicySearchConfig config;  // resolved: task, H, batch, k, precision, num_envs, num_threads
+  algos::PolicySearchConfig config;  // resolved: task, H, batch, k, precision, num_envs
+  int num_threads = 1;               // the threads its iterations run on
 };
 
 // Settings for one experiment: THOR at k (with an oracle) in every precision of `precisions` and every
