@@ -696,75 +696,75 @@ void SaveRunState(const std::string& path, const PolicySearch& search, int next_
 
 namespace {
 
-RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, const RunOracle& oracle,
-                  const RunOptions& options) {
-  const Clock::time_point start = Clock::now();
-  Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
-  const bool lead = comm.rank() == 0;  // reads and writes the run directory
-  PolicySearch search(config, std::move(make_env), oracle, &comm, options.schedule.num_threads);
-  RunResult result;
-  result.config = search.config();
-  result.schedule = options.schedule;
-  const PolicySearchConfig& c = result.config;
+// The run's callbacks on rank 0, in the order they run: its own first, then the caller's, then the
+// state (a run that stops or diverges leaves the state of the iteration before); `*state` is the last.
+std::vector<std::shared_ptr<RunCallback>> RunCallbacks(const RunOptions& options,
+                                                       std::shared_ptr<StateCallback>* state) {
   const RunSchedule& schedule = options.schedule;
-  std::unique_ptr<RunDir> run_dir;
-  std::unique_ptr<Logger> logger;
-  // rank 0's, after the logger: done with its files before they close. The run's own first, then the
-  // caller's, then the state (a run that stops or diverges leaves the state of the iteration before)
   std::vector<std::shared_ptr<RunCallback>> callbacks;
-  std::shared_ptr<StateCallback> state_callback;
-  if (lead) {
-    if (schedule.checkpoint_every > 0) callbacks.push_back(std::make_shared<CheckpointCallback>(schedule.checkpoint_every));
-    callbacks.push_back(std::make_shared<DivergenceCallback>());
-    if (schedule.stop_early) callbacks.push_back(std::make_shared<StopAtRewardCallback>(schedule.stop_reward));
-    for (const std::shared_ptr<RunCallback>& callback : options.callbacks) {
-      Require(callback != nullptr, "RunOptions: a callback is null");
-      callbacks.push_back(callback);
-    }
-    if (schedule.state_every > 0) {
-      state_callback = std::make_shared<StateCallback>(schedule.state_every);
-      callbacks.push_back(state_callback);
-    }
+  if (schedule.checkpoint_every > 0) callbacks.push_back(std::make_shared<CheckpointCallback>(schedule.checkpoint_every));
+  callbacks.push_back(std::make_shared<DivergenceCallback>());
+  if (schedule.stop_early) callbacks.push_back(std::make_shared<StopAtRewardCallback>(schedule.stop_reward));
+  callbacks.insert(callbacks.end(), options.callbacks.begin(), options.callbacks.end());
+  if (schedule.state_every > 0) {
+    *state = std::make_shared<StateCallback>(schedule.state_every);
+    callbacks.push_back(*state);
   }
-  int first = 0;
-  double wall_before = 0;  // seconds the run had spent before it was interrupted
-  // rank 0 opens the run directory (a fresh run, a finished one left as it is, or an interrupted one
-  // to resume) and hands the outcome to the others: "N" fresh, "F" finished, "S<state>" resumed,
-  // "E<message>" an error on every rank
+  return callbacks;
+}
+
+// The run directory as rank 0 opened it: a fresh run, a finished one left as it is, or an interrupted
+// one to resume.
+struct OpenedRun {
+  bool finished = false;           // returned as it is (result filled from its files)
+  std::unique_ptr<RunDir> dir;     // rank 0's, for a run to make
+  std::unique_ptr<Logger> logger;  // rank 0's
+  int first = 0;                   // the iteration to start at
+  double wall_before = 0;          // seconds the run had spent before it was interrupted
+};
+
+// Rank 0 opens `options.out_dir` and hands the outcome to the others ("N" fresh, "F" finished,
+// "S<state>" resumed, "E<message>" an error on every rank); every rank's `search` then starts where
+// the run does (a resumed state, a warm start, or its initial policy).
+OpenedRun OpenRun(PolicySearch* search, const RunOracle& oracle, const RunOptions& options, Comm& comm,
+                  RunResult* result) {
+  const bool lead = comm.rank() == 0;
+  const PolicySearchConfig& c = search->config();
+  OpenedRun run;
   Json state;
   std::string outcome = "N";
   InitPolicy init;
   if (lead) {
     try {
       init = ReadInitPolicy(options.init_policy);
-      if (!options.overwrite && ReadFinishedRun(options.out_dir, c, oracle, init, &result)) {
+      if (!options.overwrite && ReadFinishedRun(options.out_dir, c, oracle, init, result)) {
         outcome = "F";
       } else {
         if (options.overwrite) RemoveRunFiles(options.out_dir);
         // a write killed midway left its temporary behind: no state or summary is in it
-        if (!options.out_dir.empty()) result.removed_temporaries = RemoveStaleTemporaries(options.out_dir);
+        if (!options.out_dir.empty()) result->removed_temporaries = RemoveStaleTemporaries(options.out_dir);
         if (!options.overwrite) state = ReadResumableState(options.out_dir, c, oracle, init);
       }
       // checked before the run directory is made, so that a policy that does not fit leaves none
       if (outcome == "N" && state.is_null() && !init.path.empty()) {
         const PolicyCheckpoint warm = DecodeCheckpoint(init.bytes, init.path);
-        search.StartFrom(warm.policy, warm.filter, init.path);
+        search->StartFrom(warm.policy, warm.filter, init.path);
       }
       if (outcome == "F") {
         // nothing to open: the finished run is returned as it is
       } else if (state.is_null()) {
-        run_dir = std::make_unique<RunDir>(options.out_dir, RunConfigJson(c, oracle.file(), schedule), c.seed,
+        run.dir = std::make_unique<RunDir>(options.out_dir, RunConfigJson(c, oracle.file(), options.schedule), c.seed,
                                            options.command_line, RunRecord(oracle, init));
-        logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"));
+        run.logger = std::make_unique<Logger>(run.dir->File("progress.csv"), run.dir->File("progress.jsonl"));
       } else {
         // an interrupted run of this config: its state, and its rows up to that state
-        run_dir = std::make_unique<RunDir>(RunDir::Open(options.out_dir));
-        logger = std::make_unique<Logger>(run_dir->File("progress.csv"), run_dir->File("progress.jsonl"),
-                                          Logger::Offsets{state["progress_bytes"][0].get<int64_t>(),
-                                                          state["progress_bytes"][1].get<int64_t>()});
-        result.curve = ReadProgress(run_dir->File("progress.csv"));
-        Require(int(result.curve.size()) == state["next_iteration"].get<int>(),
-                Str(run_dir->File("progress.csv"), ": ", result.curve.size(), " rows, the run state is at iteration ",
+        run.dir = std::make_unique<RunDir>(RunDir::Open(options.out_dir));
+        run.logger = std::make_unique<Logger>(run.dir->File("progress.csv"), run.dir->File("progress.jsonl"),
+                                              Logger::Offsets{state["progress_bytes"][0].get<int64_t>(),
+                                                              state["progress_bytes"][1].get<int64_t>()});
+        result->curve = ReadProgress(run.dir->File("progress.csv"));
+        Require(int(result->curve.size()) == state["next_iteration"].get<int>(),
+                Str(run.dir->File("progress.csv"), ": ", result->curve.size(), " rows, the run state is at iteration ",
                     state["next_iteration"].get<int>()));
         outcome = Str('S', state.dump());
       }
@@ -776,8 +776,8 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
   const std::string_view body = std::string_view(outcome).substr(1);
   if (outcome[0] == 'E') throw Error(std::string(body));
   if (outcome[0] == 'F') {
-    result.already_finished = true;
-    return result;
+    run.finished = true;
+    return run;
   }
   if (!lead && outcome[0] == 'S') state = Json::parse(body);
   // the other ranks start from the bytes rank 0 read (the file need not be on their machines)
@@ -785,31 +785,77 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
     comm.Broadcast(&init.bytes);
     if (!lead) {
       const PolicyCheckpoint warm = DecodeCheckpoint(init.bytes, options.init_policy);
-      search.StartFrom(warm.policy, warm.filter, options.init_policy);
+      search->StartFrom(warm.policy, warm.filter, options.init_policy);
     }
   }
   if (!state.is_null()) {
-    search.RestoreState(state["search"]);
-    first = state["next_iteration"].get<int>();
-    wall_before = state["wall_s"].get<double>();
-    result.resumed_at = first;
-    if (options.on_resume) options.on_resume(first);
+    search->RestoreState(state["search"]);
+    run.first = state["next_iteration"].get<int>();
+    run.wall_before = state["wall_s"].get<double>();
   }
-  if (lead)
-    for (const std::shared_ptr<RunCallback>& callback : callbacks) callback->AtStart(*run_dir, first);
-  for (int it = first; it < c.iterations; ++it) {
+  return run;
+}
+
+// Rank 0 ends the run: every row on disk, then policy.bin, then the summary that says it is finished.
+void FinishRun(const PolicySearch& search, const RunResult& result, RunDir& dir, Logger& logger) {
+  const PolicySearchConfig& c = search.config();
+  logger.Sync();
+  search.Save(dir.File("policy.bin"), {{"env", c.env}, {"horizon", c.horizon}, {"iteration", int(result.curve.size())}});
+  double last10 = 0;
+  const size_t n = result.curve.size();
+  const size_t from = n > 10 ? n - 10 : 0;
+  for (size_t i = from; i < n; ++i) last10 += result.curve[i].ep_reward_mean / double(n - from);
+  Json summary = {{"iterations", int(n)},
+                  {"env_steps", n ? result.curve.back().env_steps : 0.0},
+                  {"final_ep_reward_mean", n ? result.curve.back().ep_reward_mean : 0.0},
+                  {"last10_ep_reward_mean", last10},
+                  {"wall_s", result.wall_s}};
+  if (result.resumed_at >= 0) summary["resumed_at"] = result.resumed_at;
+  if (result.stopped_at >= 0) summary["stopped_at"] = result.stopped_at;
+  dir.Finish(summary, result.diverged ? "diverged" : "complete");
+  std::error_code ec;
+  std::filesystem::remove(dir.File("state.json"), ec);  // a finished run has nothing to resume
+}
+
+RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, const RunOracle& oracle,
+                  const RunOptions& options) {
+  const Clock::time_point start = Clock::now();
+  for (const std::shared_ptr<RunCallback>& callback : options.callbacks)
+    Require(callback != nullptr, "RunOptions: a callback is null");
+  Comm& comm = options.comm != nullptr ? *options.comm : SerialComm();
+  const bool lead = comm.rank() == 0;  // reads and writes the run directory
+  PolicySearch search(config, std::move(make_env), oracle, &comm, options.schedule.num_threads);
+  RunResult result;
+  result.config = search.config();
+  result.schedule = options.schedule;
+  const PolicySearchConfig& c = result.config;
+  OpenedRun run = OpenRun(&search, oracle, options, comm, &result);
+  if (run.finished) {
+    result.already_finished = true;
+    return result;
+  }
+  // after the logger: done with its files before they close
+  std::shared_ptr<StateCallback> state_callback;
+  const std::vector<std::shared_ptr<RunCallback>> callbacks =
+      lead ? RunCallbacks(options, &state_callback) : std::vector<std::shared_ptr<RunCallback>>();
+  if (run.first > 0) {
+    result.resumed_at = run.first;
+    if (options.on_resume) options.on_resume(run.first);
+  }
+  for (const std::shared_ptr<RunCallback>& callback : callbacks) callback->AtStart(*run.dir, run.first);
+  for (int it = run.first; it < c.iterations; ++it) {
     IterationStats stats = search.Iterate(it);
-    stats.wall_s = wall_before + Seconds(start, Clock::now());
+    stats.wall_s = run.wall_before + Seconds(start, Clock::now());
     if (lead) {
-      RecordMetrics(stats, logger.get());
-      logger->Dump();
+      RecordMetrics(stats, run.logger.get());
+      run.logger->Dump();
     }
     result.curve.push_back(stats);
     if (options.on_iteration) options.on_iteration(stats);
     // rank 0's callbacks decide, in order, until one ends the run; the other ranks follow
     RunControl control = RunControl::kContinue;
     if (lead) {
-      const RunProgress progress{search, result.curve, *run_dir, *logger, it, it + 1 == c.iterations};
+      const RunProgress progress{search, result.curve, *run.dir, *run.logger, it, it + 1 == c.iterations};
       for (const std::shared_ptr<RunCallback>& callback : callbacks) {
         control = callback->AfterIteration(progress);
         if (control != RunControl::kContinue) break;
@@ -830,25 +876,8 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
     }
   }
   if (state_callback) state_callback->Flush();
-  result.wall_s = wall_before + Seconds(start, Clock::now());
-  if (!lead) return result;
-  logger->Sync();  // every row on disk before the summary says the run is finished
-  search.Save(run_dir->File("policy.bin"),
-              {{"env", c.env}, {"horizon", c.horizon}, {"iteration", int(result.curve.size())}});
-  double last10 = 0;
-  const size_t n = result.curve.size();
-  const size_t from = n > 10 ? n - 10 : 0;
-  for (size_t i = from; i < n; ++i) last10 += result.curve[i].ep_reward_mean / double(n - from);
-  Json summary = {{"iterations", int(n)},
-                  {"env_steps", n ? result.curve.back().env_steps : 0.0},
-                  {"final_ep_reward_mean", n ? result.curve.back().ep_reward_mean : 0.0},
-                  {"last10_ep_reward_mean", last10},
-                  {"wall_s", result.wall_s}};
-  if (result.resumed_at >= 0) summary["resumed_at"] = result.resumed_at;
-  if (result.stopped_at >= 0) summary["stopped_at"] = result.stopped_at;
-  run_dir->Finish(summary, result.diverged ? "diverged" : "complete");
-  std::error_code ec;
-  std::filesystem::remove(run_dir->File("state.json"), ec);  // a finished run has nothing to resume
+  result.wall_s = run.wall_before + Seconds(start, Clock::now());
+  if (lead) FinishRun(search, result, *run.dir, *run.logger);
   return result;
 }
 
