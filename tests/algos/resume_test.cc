@@ -58,14 +58,6 @@ RunResult RunUntil(const PolicySearchConfig& c, const std::string& dir, int stop
   return RunPolicySearch(c, oracle_file.empty() ? RunOracle() : RunOracle::File(oracle_file), options);
 }
 
-// The lines of a text file.
-std::vector<std::string> Lines(const std::string& path) {
-  std::istringstream in(ReadFile(path));
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 TEST(ResumeTest, InterruptedRunContinuesToTheUninterruptedProgress) {
   const std::string root = testing::MakeTempDir("thor_resume_");
   const RunResult ref = RunUntil(Small(), root + "/ref", -1);
@@ -127,7 +119,7 @@ TEST(ResumeTest, AStateOfAnotherConfigOrADamagedStateIsRefused) {
 TEST(ResumeTest, ProgressFilesCutToTheStateOrLongerResumeAndShorterAreRefused) {
   const std::string root = testing::MakeTempDir("thor_resume_cut_");
   RunUntil(Small(), root + "/ref", -1);
-  const std::vector<std::string> ref_jsonl = Lines(root + "/ref/progress.jsonl");
+  const std::vector<std::string> ref_jsonl = testing::FileLines(root + "/ref/progress.jsonl");
   for (const std::string cut : {"exact", "extra", "short"}) {
     const std::string dir = root + "/" + cut;
     EXPECT_THROW(RunUntil(Small(), dir, 3), Interrupted);
@@ -163,7 +155,7 @@ TEST(ResumeTest, ProgressFilesCutToTheStateOrLongerResumeAndShorterAreRefused) {
     EXPECT_EQ(testing::ProgressWithoutTime(dir), testing::ProgressWithoutTime(root + "/ref")) << cut;
     EXPECT_EQ(ReadFile(dir + "/policy.bin"), ReadFile(root + "/ref/policy.bin")) << cut;
     // the JSONL rows too, but for their wall time
-    const std::vector<std::string> jsonl = Lines(dir + "/progress.jsonl");
+    const std::vector<std::string> jsonl = testing::FileLines(dir + "/progress.jsonl");
     ASSERT_EQ(jsonl.size(), ref_jsonl.size()) << cut;
     for (size_t i = 0; i < jsonl.size(); ++i) {
       Json row = Json::parse(jsonl[i]), ref_row = Json::parse(ref_jsonl[i]);
@@ -220,7 +212,7 @@ TEST(DurabilityTest, ProgressIsSyncedBeforeTheStateAndTheDirectoryAfterItsRename
   // fd -> path from the openat lines, then the events in order
   std::map<std::string, std::string> fds;
   std::vector<std::string> events;  // "sync <path>" or "rename <path>"
-  for (const std::string& line : Lines(log)) {
+  for (const std::string& line : testing::FileLines(log)) {
     const size_t q1 = line.find('"'), q2 = q1 == std::string::npos ? q1 : line.find('"', q1 + 1);
     const size_t eq = line.rfind("= ");
     if (line.find("openat(") != std::string::npos && q2 != std::string::npos && eq != std::string::npos &&

@@ -51,17 +51,10 @@ RunResult RunWithEval(const std::string& dir, int eval_every, int state_every, i
   return RunPolicySearch(c, RunOracle(), options);
 }
 
-std::vector<std::string> Lines(const std::string& path) {
-  std::istringstream in(ReadFile(path));
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 TEST(RunCallbackTest, EvalRowsAreTheEvaluationOfThePolicyAtThoseIterations) {
   const std::string dir = testing::MakeTempDir("thor_eval_cb_") + "/run";
   RunWithEval(dir, /*eval_every=*/2, /*state_every=*/1);
-  const std::vector<std::string> rows = Lines(dir + "/eval.csv");
+  const std::vector<std::string> rows = testing::FileLines(dir + "/eval.csv");
   ASSERT_EQ(rows.size(), 4u);  // the header, iterations 1 and 3 (every 2), and 4 (the last)
   EXPECT_EQ(rows[0], "time/iteration,time/env_steps,eval/return_mean,eval/return_std,eval/return_min,"
                      "eval/return_max,eval/episodes");
@@ -72,7 +65,7 @@ TEST(RunCallbackTest, EvalRowsAreTheEvaluationOfThePolicyAtThoseIterations) {
   const PolicySearchConfig c = Small();
   const EvalResult last = EvaluatePolicy(LoadCheckpoint(dir + "/policy.bin"), BuiltinEnvFactory(c), 3,
                                          /*deterministic=*/true, DeriveSeed(77, uint64_t(4)));
-  const std::vector<std::string> progress = Lines(dir + "/progress.csv");
+  const std::vector<std::string> progress = testing::FileLines(dir + "/progress.csv");
   const std::string env_steps = progress.back().substr(progress.back().find(',') + 1);
   EXPECT_EQ(rows[3], Str("4,", env_steps.substr(0, env_steps.find(',')), ",", FormatDouble(last.mean), ",",
                          FormatDouble(last.std), ",", FormatDouble(*std::min_element(last.returns.begin(), last.returns.end())),
@@ -91,11 +84,11 @@ TEST(RunCallbackTest, AResumedRunsEvalRowsAreTheUninterruptedRunsRows) {
   RunWithEval(root + "/whole", /*eval_every=*/1, /*state_every=*/2);
   // the state after iteration 1 (next 2); rows 0-2 written when iteration 3's row throws
   EXPECT_THROW(RunWithEval(root + "/cut", 1, 2, /*stop_at=*/3), Interrupted);
-  ASSERT_EQ(Lines(root + "/cut/eval.csv").size(), 4u);
+  ASSERT_EQ(testing::FileLines(root + "/cut/eval.csv").size(), 4u);
   const RunResult resumed = RunWithEval(root + "/cut", 1, 2);
   EXPECT_EQ(resumed.resumed_at, 2);
   EXPECT_EQ(ReadFile(root + "/cut/eval.csv"), ReadFile(root + "/whole/eval.csv"));
-  EXPECT_EQ(Lines(root + "/whole/eval.csv").size(), 6u);
+  EXPECT_EQ(testing::FileLines(root + "/whole/eval.csv").size(), 6u);
 }
 
 TEST(RunCallbackTest, StopEarlyEndsTheRunFinishedWithStoppedAt) {

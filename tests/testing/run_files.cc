@@ -24,6 +24,13 @@ std::string ProgressWithoutTime(const std::string& dir) {
   return out;
 }
 
+std::vector<std::string> FileLines(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
 std::map<std::string, std::string> DirectorySnapshot(const std::string& dir) {
   std::map<std::string, std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
