@@ -179,14 +179,27 @@ TEST(MpiSweepTest, SweepWithARankKilledMidRunResumesToTheSameResults) {
     ::_exit(127);
   }
   // the kill comes once a run has finished and another holds a saved state (state.json is written at
-  // the end of each of its 60 iterations and removed when it finishes)
+  // the end of each of its 60 iterations and removed when it finishes). The job is frozen (SIGSTOP)
+  // while that is checked and the rank killed, so that the run holding the state cannot finish in
+  // between; it goes on (SIGCONT) when the condition did not hold yet, and after the kill.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while ((CountWith(killed, "summary.json") < 1 || PartWay(killed) < 1) && std::chrono::steady_clock::now() < deadline)
+  std::vector<pid_t> ranks, job;  // job: the ranks and their runs
+  auto signal_all = [&](int sig) {
+    for (pid_t pid : job) ::kill(pid, sig);
+  };
+  for (bool ready = false; !ready && std::chrono::steady_clock::now() < deadline;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  const std::vector<pid_t> ranks = ChildrenOf(launcher);
-  const std::vector<pid_t> job = ChildrenOf(launcher, /*descendants=*/true);  // ranks and their runs
+    if (CountWith(killed, "summary.json") < 1 || PartWay(killed) < 1) continue;
+    job = ChildrenOf(launcher, /*descendants=*/true);
+    signal_all(SIGSTOP);
+    ready = CountWith(killed, "summary.json") >= 1 && PartWay(killed) >= 1;
+    if (!ready) signal_all(SIGCONT);
+  }
+  if (job.empty()) job = ChildrenOf(launcher, /*descendants=*/true);
+  ranks = ChildrenOf(launcher);
   ASSERT_FALSE(ranks.empty());
   ::kill(ranks.back(), SIGKILL);
+  signal_all(SIGCONT);
   int status = 0;
   ::waitpid(launcher, &status, 0);
   EXPECT_NE(WIFEXITED(status) ? WEXITSTATUS(status) : 1, 0) << "the job should fail when a rank dies";
