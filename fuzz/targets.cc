@@ -80,13 +80,18 @@ void LoadTrainConfigBytes(const std::string& bytes) {
   std::istringstream lines(split == std::string::npos ? bytes : bytes.substr(split + 3));
   std::vector<std::string> assignments;
   for (std::string line; std::getline(lines, line);) assignments.push_back(line);
-  algos::PolicySearchConfig config;
+  algos::RunConfigFile run;
   if (!file.empty()) {
     const std::string& path = WriteScratch("train_config", file);
-    config = algos::RunConfigFromJson(ReadJsonFile(path), path).config;
+    run = algos::RunConfigFromJson(ReadJsonFile(path), path);
   }
-  // as `thor train --set` types them, once
-  ConfigOverrides<algos::PolicySearchConfig>::FromAssignments(assignments, "--set").ApplyTo(&config, "--set");
+  // as `thor train` takes them: the file's keys, the --set values over them, then the schedule's keys
+  // split off the learner's
+  Json keys = algos::RunConfigJson(run.config, "", run.schedule);
+  keys.erase("oracle");
+  for (const std::string& a : assignments) ApplyOverride(&keys, a);
+  algos::TakeSchedule(&keys, "--set");
+  algos::PolicySearchConfig::FromJson(keys, "--set");
 }
 
 void LoadMdpBytes(const std::string& bytes) { tabular::ReadMdpFile(WriteScratch("mdp", bytes)); }
