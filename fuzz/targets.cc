@@ -87,11 +87,9 @@ void LoadTrainConfigBytes(const std::string& bytes) {
   }
   // as `thor train` takes them: the file's keys, the --set values over them, then the schedule's keys
   // split off the learner's
-  Json keys = algos::RunConfigJson(run.config, "", run.schedule);
-  keys.erase("oracle");
+  Json keys = algos::RunSettingsJson(run.config, run.schedule);
   for (const std::string& a : assignments) ApplyOverride(&keys, a);
-  algos::TakeSchedule(&keys, "--set");
-  algos::PolicySearchConfig::FromJson(keys, "--set");
+  algos::RunSettingsFromJson(std::move(keys), "--set");
 }
 
 void LoadMdpBytes(const std::string& bytes) { tabular::ReadMdpFile(WriteScratch("mdp", bytes)); }

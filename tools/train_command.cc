@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.h"
@@ -71,9 +72,8 @@ TrainRun BuildRun(const TrainArgs& a) {
   Require(file.oracle_object.empty() || !a.oracle.empty(),
           Str(a.config_file, ": the run was shaped by the oracle object '", file.oracle_object,
               "', which no file holds; pass its file with --oracle"));
-  // the file's keys as it holds them, the learner's and the schedule's, for the flags to go over
-  Json j = algos::RunConfigJson(file.config, "", file.schedule);
-  j.erase("oracle");
+  // the file's settings as it holds them, the learner's and the schedule's, for the flags to go over
+  Json j = algos::RunSettingsJson(file.config, file.schedule);
   if (!a.env.empty()) j["env"] = a.env;
   if (!a.algo.empty()) j["algo"] = a.algo;
   if (!a.tail.empty()) j["tail"] = a.tail;
@@ -86,11 +86,11 @@ TrainRun BuildRun(const TrainArgs& a) {
   if (a.seed >= 0) j["seed"] = uint64_t(a.seed);
   if (!a.hidden.empty()) j["policy_hidden"] = j["critic_hidden"] = ParseHidden(a.hidden);
   for (const std::string& s : a.sets) ApplyOverride(&j, s);
-  const algos::RunSchedule schedule = algos::TakeSchedule(&j, "thor train");
-  const algos::PolicySearchConfig c = algos::PolicySearchConfig::FromJson(j, "thor train");
+  const algos::RunSettings settings = algos::RunSettingsFromJson(std::move(j), "thor train");
+  const algos::PolicySearchConfig& c = settings.config;
   if (c.algo == algos::Algo::kThor && c.horizon_k == 0 && file.oracle_file.empty())
     std::fprintf(stderr, "note: algo thor without --k and --oracle is TRPO-GAE\n");
-  return {algos::ResolveBuiltin(c), schedule, file.oracle_file};
+  return {algos::ResolveBuiltin(c), settings.schedule, file.oracle_file};
 }
 
 void RunTrain(const TrainArgs& a) {

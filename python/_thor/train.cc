@@ -22,9 +22,9 @@ namespace {
 py::dict Train(const py::dict& settings, const py::object& env, const py::object& make_env,
                const py::object& oracle, const std::string& out_dir, const py::object& progress, bool overwrite,
                const std::string& init_policy) {
-  Json keys = ToJson(settings);
-  const algos::RunSchedule schedule = algos::TakeSchedule(&keys, "thor.train");
-  algos::PolicySearchConfig config = algos::PolicySearchConfig::FromJson(keys, "thor.train");
+  algos::RunSettings stated = algos::RunSettingsFromJson(ToJson(settings), "thor.train");
+  algos::PolicySearchConfig& config = stated.config;
+  const algos::RunSchedule& schedule = stated.schedule;
   const bool python_env = !py::isinstance<py::str>(env) || !make_env.is_none();
 
   // the env factory and the resolved config
@@ -79,9 +79,7 @@ py::dict Train(const py::dict& settings, const py::object& env, const py::object
   py::dict out;
   out["run_dir"] = options.out_dir;
   // the files' form: the learner's keys and the schedule's (a finished run's as it recorded them)
-  Json config_keys = algos::RunConfigJson(result.config, "", result.schedule);
-  config_keys.erase("oracle");
-  out["config"] = FromJson(config_keys);
+  out["config"] = FromJson(algos::RunSettingsJson(result.config, result.schedule));
   out["oracle"] = FromJson(run_oracle.ToJson());
   out["diverged"] = result.diverged;
   out["wall_s"] = result.wall_s;
@@ -100,12 +98,8 @@ void BindTrain(py::module_& m) {
         "settings, returned as it is).");
   m.def("resolve_config",
         [](const py::dict& settings) {
-          Json keys = ToJson(settings);
-          const algos::RunSchedule schedule = algos::TakeSchedule(&keys, "thor.train");
-          Json resolved = algos::RunConfigJson(
-              algos::ResolveBuiltin(algos::PolicySearchConfig::FromJson(keys, "thor.train")), "", schedule);
-          resolved.erase("oracle");
-          return FromJson(resolved);
+          const algos::RunSettings stated = algos::RunSettingsFromJson(ToJson(settings), "thor.train");
+          return FromJson(algos::RunSettingsJson(algos::ResolveBuiltin(stated.config), stated.schedule));
         },
         py::arg("settings"), "The resolved config of a run on a registered task (H and k explicit).");
 }

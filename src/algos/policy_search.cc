@@ -83,6 +83,17 @@ std::string RunName(const PolicySearchConfig& resolved) {
              untruncated ? std::string("H") : std::to_string(resolved.horizon_k), "__s", resolved.seed);
 }
 
+namespace {
+
+// "64,64" (layer sizes as a config states them), or "4-64-64-2" with `separator` "-" (a network's)
+std::string SizesText(const std::vector<int>& sizes, const char* separator = ",") {
+  std::string out;
+  for (int v : sizes) out += Str(out.empty() ? "" : separator, v);
+  return out;
+}
+
+}  // namespace
+
 bool IsScheduleKey(const std::string& key) {
   bool found = false;
   RunSchedule schedule;
@@ -100,9 +111,21 @@ RunSchedule TakeSchedule(Json* keys, const std::string& where) {
   return schedule;
 }
 
-Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file, const RunSchedule& schedule) {
+Json RunSettingsJson(const PolicySearchConfig& config, const RunSchedule& schedule) {
   Json j = config.ToJson();
   j.update(schedule.ToJson());
+  return j;
+}
+
+RunSettings RunSettingsFromJson(Json keys, const std::string& where) {
+  RunSettings settings;
+  settings.schedule = TakeSchedule(&keys, where);
+  settings.config = PolicySearchConfig::FromJson(keys, where);
+  return settings;
+}
+
+Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file, const RunSchedule& schedule) {
+  Json j = RunSettingsJson(config, schedule);
   j["oracle"] = oracle_file;
   return j;
 }
@@ -115,8 +138,9 @@ RunConfigFile RunConfigFromJson(const Json& j, const std::string& where) {
     ReadKey(keys, "oracle", &file.oracle_file, where);
     keys.erase("oracle");
   }
-  file.schedule = TakeSchedule(&keys, where);
-  file.config = PolicySearchConfig::FromJson(keys, where);
+  RunSettings settings = RunSettingsFromJson(std::move(keys), where);
+  file.config = std::move(settings.config);
+  file.schedule = settings.schedule;
   return file;
 }
 
@@ -457,9 +481,8 @@ class PolicySearchImpl {
   std::unique_ptr<TrpoUpdater> trpo;
   AdvantageConfig adv_config;
   Rollout rollout_;  // Iterate's batch
-  // per copy of this rank: its terms, the oracle's values, the critic's workspace
-  // per copy of this rank: critic inputs, shaped rewards, old values, advantages, returns G, and the
-  // values after the refit
+  // per copy of this rank: its terms, the oracle's values, the critic's workspace, critic inputs,
+  // shaped rewards, old values, advantages, returns G, and the values after the refit
   std::vector<AdvantageTerms> terms_;
   std::vector<Vec> ve_;
   std::vector<nn::MlpWorkspace> critic_ws_;
@@ -498,9 +521,7 @@ void PolicySearch::RestoreState(const Json& state) { impl_->RestoreState(state);
 void PolicySearch::StartFrom(const nn::Policy& policy, const nn::ObsFilter& filter, const std::string& where) {
   const nn::Policy& own = impl_->policy;
   const auto text = [](const nn::Policy& p) {
-    std::string sizes;
-    for (int n : p.net().sizes()) sizes += Str(sizes.empty() ? "" : "-", n);
-    return Str(p.kind() == nn::PolicyKind::kCategorical ? "categorical " : "Gaussian ", sizes);
+    return Str(p.kind() == nn::PolicyKind::kCategorical ? "categorical " : "Gaussian ", SizesText(p.net().sizes(), "-"));
   };
   Require(policy.kind() == own.kind() && policy.net().sizes() == own.net().sizes() &&
               policy.num_params() == own.num_params(),
@@ -548,6 +569,12 @@ InitPolicy ReadInitPolicy(const std::string& path) {
   return init;
 }
 
+// Starts `search` from the checkpoint `bytes` (the file `path`'s): a warm start.
+void WarmStart(PolicySearch* search, const std::string& bytes, const std::string& path) {
+  const PolicyCheckpoint warm = DecodeCheckpoint(bytes, path);
+  search->StartFrom(warm.policy, warm.filter, path);
+}
+
 // The provenance config.json records: the oracle's and the initial policy's.
 Json RunRecord(const RunOracle& oracle, const InitPolicy& init) {
   Json j = OracleRecord(oracle);
@@ -558,10 +585,10 @@ Json RunRecord(const RunOracle& oracle, const InitPolicy& init) {
   return j;
 }
 
-// The difference between the initial policy `dir`'s config.json records and `init`, or empty.
-std::string InitPolicyDifference(const std::string& dir, const InitPolicy& init) {
-  const std::string path = dir + "/config.json";
-  const std::string was = FileExists(path) ? ReadJsonFile(path).value("init_policy_checksum", "") : "";
+// The difference between the initial policy a run directory's config.json (`record`) names and
+// `init`, or empty.
+std::string InitPolicyDifference(const Json& record, const InitPolicy& init) {
+  const std::string was = record.value("init_policy_checksum", "");
   if (was == init.checksum) return "";
   return Str("key 'init_policy_checksum' is \"", was, "\" there, \"", init.checksum, "\" here (",
              init.path.empty() ? std::string("no initial policy") : init.path, ")");
@@ -599,7 +626,9 @@ Json ReadResumableState(const std::string& dir, const PolicySearchConfig& config
   Require(state.value("oracle_object", "") == object,
           Str(dir, " holds an unfinished run shaped by another oracle (oracle_object: was '",
               state.value("oracle_object", ""), "', now '", object, "'); remove the directory or choose another --out"));
-  const std::string init_difference = InitPolicyDifference(dir, init);
+  const std::string record_path = dir + "/config.json";
+  const std::string init_difference =
+      InitPolicyDifference(FileExists(record_path) ? ReadJsonFile(record_path) : Json::object(), init);
   Require(init_difference.empty(), Str(dir, " holds an unfinished run from another initial policy (", init_difference,
                                        "); remove the directory or choose another --out"));
   return state;
@@ -633,7 +662,7 @@ bool ReadFinishedRun(const std::string& dir, const PolicySearchConfig& config, c
   if (record.value("oracle_object", "") != now.value("oracle_object", ""))
     diffs.push_back(Str("key 'oracle_object' is \"", record.value("oracle_object", ""), "\" there, \"",
                         now.value("oracle_object", ""), "\" here"));
-  if (const std::string d = InitPolicyDifference(dir, init); !d.empty()) diffs.push_back(d);
+  if (const std::string d = InitPolicyDifference(record, init); !d.empty()) diffs.push_back(d);
   Require(diffs.empty(), Str(dir, " holds a finished run of another config (", Join(diffs, "; "), ")", keep));
   const Json summary = ReadJsonFile(dir + "/summary.json");
   result->config = recorded.config;
@@ -746,10 +775,7 @@ OpenedRun OpenRun(PolicySearch* search, const RunOracle& oracle, const RunOption
         if (!options.overwrite) state = ReadResumableState(options.out_dir, c, oracle, init);
       }
       // checked before the run directory is made, so that a policy that does not fit leaves none
-      if (outcome == "N" && state.is_null() && !init.path.empty()) {
-        const PolicyCheckpoint warm = DecodeCheckpoint(init.bytes, init.path);
-        search->StartFrom(warm.policy, warm.filter, init.path);
-      }
+      if (outcome == "N" && state.is_null() && !init.path.empty()) WarmStart(search, init.bytes, init.path);
       if (outcome == "F") {
         // nothing to open: the finished run is returned as it is
       } else if (state.is_null()) {
@@ -783,10 +809,7 @@ OpenedRun OpenRun(PolicySearch* search, const RunOracle& oracle, const RunOption
   // the other ranks start from the bytes rank 0 read (the file need not be on their machines)
   if (outcome[0] == 'N' && !options.init_policy.empty() && comm.size() > 1) {
     comm.Broadcast(&init.bytes);
-    if (!lead) {
-      const PolicyCheckpoint warm = DecodeCheckpoint(init.bytes, options.init_policy);
-      search->StartFrom(warm.policy, warm.filter, options.init_policy);
-    }
+    if (!lead) WarmStart(search, init.bytes, options.init_policy);
   }
   if (!state.is_null()) {
     search->RestoreState(state["search"]);
@@ -879,13 +902,6 @@ RunResult RunLoop(const PolicySearchConfig& config, envs::EnvFactory make_env, c
   result.wall_s = run.wall_before + Seconds(start, Clock::now());
   if (lead) FinishRun(search, result, *run.dir, *run.logger);
   return result;
-}
-
-// "64,64"
-std::string SizesText(const std::vector<int>& sizes) {
-  std::string out;
-  for (int v : sizes) out += Str(out.empty() ? "" : ",", v);
-  return out;
 }
 
 }  // namespace

@@ -28,15 +28,20 @@ int ProgressRows(const std::string& path) {
   return std::max(0, lines - 1);
 }
 
-// A string value of a JSON file's object, "" when the file, the key or the string is not there.
-std::string StringIn(const std::string& path, const char* key) {
-  if (!FileExists(path)) return "";
+// A JSON file's object, empty when the file is not there or holds no object.
+Json ObjectIn(const std::string& path) {
+  if (!FileExists(path)) return Json::object();
   try {
     const Json j = ReadJsonFile(path);
-    return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";
+    return j.is_object() ? j : Json::object();
   } catch (const Error&) {
-    return "";
+    return Json::object();
   }
+}
+
+// A string value of an object, "" when the key or the string is not there.
+std::string StringIn(const Json& j, const char* key) {
+  return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";
 }
 
 }  // namespace
@@ -82,19 +87,22 @@ SweepStatus ReadSweepStatus(const std::string& dir) {
       if (RunDir::IsDiverged(run.dir)) it->diverged.push_back(run.seed);
       // a finished run's summary parses (RunDir::IsFinished read its status)
       const Json summary = ReadJsonFile(run.dir + "/summary.json");
+      const Json record = ObjectIn(run.dir + "/config.json");
       if (summary.contains("wall_s") && summary["wall_s"].is_number()) {
         const double wall_s = summary["wall_s"].get<double>();
         walls.push_back(wall_s);
         s.total_wall_s += wall_s;
         // the threads it ran on, as its config.json records them (a schedule key beside the config's)
-        const Json recorded = ReadJsonFile(run.dir + "/config.json").value("config", Json::object());
-        s.core_s += wall_s * recorded.value("num_threads", 1);
+        const Json config = record.value("config", Json::object());
+        const bool threads_recorded = config.is_object() && config.contains("num_threads") &&
+                                      config["num_threads"].is_number_integer();
+        s.core_s += wall_s * (threads_recorded ? config["num_threads"].get<int>() : 1);
       }
       const std::string commit = summary.contains("commit") && summary["commit"].is_string() ? summary["commit"].get<std::string>() : "";
       ++s.commits[commit.empty() ? "unrecorded" : commit.substr(0, 12)];
-      const std::string isa = StringIn(run.dir + "/config.json", "vector_isa");
+      const std::string isa = StringIn(record, "vector_isa");
       ++s.vector_isas[isa.empty() ? "unrecorded" : isa];
-      const std::string oracle = StringIn(run.dir + "/config.json", "oracle_checksum");
+      const std::string oracle = StringIn(record, "oracle_checksum");
       ++s.oracles[!oracle.empty() ? oracle : run.oracle_file.empty() ? "none" : "unrecorded"];
     } else if (FileExists(run.dir + "/state.json")) {
       const int done = ProgressRows(run.dir + "/progress.csv");

@@ -188,7 +188,17 @@ struct RunConfigFile {
   std::string oracle_file;    // "" for none
   std::string oracle_object;  // a run directory's run shaped by an oracle object: its label
 };
-// The file's form: the config's keys, the schedule's and "oracle": `oracle_file`.
+// A run's settings as its caller states them (flags, --set values, Python keyword arguments): the
+// config's keys and the schedule's, without the oracle.
+struct RunSettings {
+  PolicySearchConfig config;
+  RunSchedule schedule;
+};
+Json RunSettingsJson(const PolicySearchConfig& config, const RunSchedule& schedule);
+// Reads that form (`keys` split by TakeSchedule); throws thor::Error naming `where` and the key, for an
+// unknown one ("oracle" included) as well.
+RunSettings RunSettingsFromJson(Json keys, const std::string& where);
+// The file's form: the settings' keys and "oracle": `oracle_file`.
 Json RunConfigJson(const PolicySearchConfig& config, const std::string& oracle_file,
                    const RunSchedule& schedule = RunSchedule());
 // Reads that form (a missing "oracle" is none); throws thor::Error naming `where` and the key.
