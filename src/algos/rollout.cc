@@ -74,7 +74,7 @@ struct RolloutCollector::Impl {
   std::vector<CopyRun> runs;  // this rank's copies
   int obs_dim = 0;
   Index forward_columns = 0;
-  double env_seconds = 0, comm_seconds = 0;
+  double env_seconds = 0;
 
   void Make(const envs::VectorEnv::Factory& factory) {
     runs.resize(size_t(split->count()));
@@ -184,7 +184,6 @@ int RolloutCollector::obs_dim() const { return impl_->obs_dim; }
 int RolloutCollector::horizon() const { return impl_->runs.front().env->horizon(); }
 Index RolloutCollector::last_forward_columns() const { return impl_->forward_columns; }
 double RolloutCollector::last_env_seconds() const { return impl_->env_seconds; }
-double RolloutCollector::last_comm_seconds() const { return impl_->comm_seconds; }
 
 void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, bool filter_update,
                                Index min_steps, uint64_t iteration, bool deterministic, Rollout* rollout) {
@@ -193,7 +192,6 @@ void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, 
   const int count = split.count();
   THOR_CHECK_EQ(policy.obs_dim(), m.obs_dim);
   THOR_CHECK_EQ(filter->dim(), m.obs_dim);
-  const double comm_before = split.comm_seconds();
   // every copy of this rank to the end of its episodes, on the threads
   rollout->copies.resize(size_t(count));
   const nn::ObsFilter& frozen = *filter;
@@ -251,7 +249,6 @@ void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, 
         merged);
     filter->Merge(Unpack(merged, clip));
   }
-  m.comm_seconds = split.comm_seconds() - comm_before;
 }
 
 void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, bool filter_update,

@@ -75,9 +75,9 @@ class RolloutCollector {
   // Columns the policy's forward pass ran on in the last Collect (this rank's steps: one per step).
   Index last_forward_columns() const;
   // Seconds of the last Collect spent stepping this rank's copies, summed over the copies (on several
-  // threads more than the wall time it took), and exchanging with other ranks.
+  // threads more than the wall time it took). Its exchanges with other ranks are the CopySum's
+  // (CopySum::comm_seconds).
   double last_env_seconds() const;
-  double last_comm_seconds() const;
 
   // Fills `rollout`. If `filter_update`, every observation acted on is added to `filter` after the
   // rollout (each copy's in its order, the copies in copy order). `deterministic` acts with the
