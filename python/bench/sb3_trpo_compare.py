@@ -7,7 +7,7 @@ sides (sb3, thor, sb3, thor, ...) because a shared machine's speed drifts; the r
 each repeat, and the tables give medians with the [min, max] over repeats.
 
     PYTHONPATH=<dir with stable_baselines3, sb3_contrib, gymnasium> /usr/bin/python3 \
-        python/bench/sb3_trpo_compare.py --trpo-bench build-bench/bench/trpo_bench
+        python/bench/sb3_trpo_compare.py --trpo-bench build-bench/bench/trpo_bench [--thor build/thor]
 
 - sb3: one learn() of --iterations iterations of TRPO("MlpPolicy", "CartPole-v1", n_steps=5000) with
   policy_kwargs net_arch pi=vf=[hidden, hidden], device cpu, torch.set_num_threads(1); an iteration is
@@ -16,17 +16,26 @@ each repeat, and the tables give medians with the [min, max] over repeats.
 - thor: trpo_bench's BM_TrpoIteration (whole episodes up to at least 5000 steps, after 3 warm-up
   iterations) in float32 and float64, CPU time as Google Benchmark reports it.
 The rollout column is CPU time for sb3 and wall time (the phase timer) for thor.
+- whole processes (with --thor): each side as a fresh process training --whole-steps steps from its start,
+  imports and set-up included, at the same batch and networks: sb3 `TRPO(...).learn(total_timesteps=N)`
+  in `python3 -c`, thor `thor train --env CartPole-v1 --algo trpo --iters ceil(N / n_steps)` in float32;
+  wall time around the process, CPU time from the children's rusage (user + system); steps are those each
+  side trained on (sb3: N; thor: its progress.csv's env steps, whole episodes overshooting each batch).
 
 Needs stable_baselines3, sb3_contrib, gymnasium and torch, which the project does not install; this
 script is not part of the test suite. It exits with status 2, naming the module, when one is missing.
 """
 
 import argparse
+import csv
 import importlib
 import json
+import os
+import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 import warnings
 
@@ -108,6 +117,52 @@ def thor_iterations(trpo_bench, hidden, min_time):
     return result
 
 
+SB3_PROCESS = """
+import sys, warnings
+import torch
+torch.set_num_threads(1)
+import gymnasium
+from sb3_contrib import TRPO
+warnings.filterwarnings("ignore", message="You have specified a mini-batch size")
+hidden, n_steps, total, seed = (int(v) for v in sys.argv[1:5])
+model = TRPO("MlpPolicy", gymnasium.make("CartPole-v1"), n_steps=n_steps, seed=seed, device="cpu",
+             policy_kwargs=dict(net_arch=dict(pi=[hidden, hidden], vf=[hidden, hidden])))
+model.learn(total_timesteps=total)
+"""
+
+
+def timed_process(args):
+    """(cpu_s, wall_s) of one child process run to its end; exits naming the command when it fails."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    done = subprocess.run(args, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if done.returncode != 0:
+        sys.exit(f"sb3_trpo_compare: {' '.join(args[:3])} ... failed ({done.returncode}): {done.stderr[-500:]}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return cpu, wall
+
+
+def sb3_process(hidden, n_steps, total, seed):
+    """(steps, cpu_s, wall_s) of a fresh sb3-contrib process training `total` steps."""
+    cpu, wall = timed_process([sys.executable, "-c", SB3_PROCESS, str(hidden), str(n_steps), str(total), str(seed)])
+    return total, cpu, wall
+
+
+def thor_process(thor, hidden, n_steps, total, seed):
+    """(steps, cpu_s, wall_s) of a fresh `thor train` process training at least `total` steps."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "run")
+        cpu, wall = timed_process([thor, "train", "--env", "CartPole-v1", "--algo", "trpo",
+                                   "--iters", str(-(-total // n_steps)), "--batch", str(n_steps),
+                                   "--hidden", f"{hidden},{hidden}", "--set", "precision=float32",
+                                   "--seed", str(seed), "--quiet", "--out", out])
+        with open(os.path.join(out, "progress.csv")) as f:
+            steps = int(float(list(csv.DictReader(f))[-1]["time/env_steps"]))
+    return steps, cpu, wall
+
+
 def spread(values, fmt):
     """The median and [min, max] of values, formatted."""
     return f"{statistics.median(values):{fmt}} [{min(values):{fmt}}, {max(values):{fmt}}]"
@@ -121,6 +176,8 @@ def main():
     p.add_argument("--iterations", type=int, default=6, help="sb3 iterations per repeat, the first dropped")
     p.add_argument("--n-steps", type=int, default=5000, help="sb3 steps per iteration (one env copy)")
     p.add_argument("--min-time", type=float, default=0.5, help="trpo_bench's --benchmark_min_time (s)")
+    p.add_argument("--thor", help="the thor binary: also time whole processes of each side")
+    p.add_argument("--whole-steps", type=int, default=100000, help="steps each whole process trains")
     a = p.parse_args()
     modules = require_modules()
     modules["torch"].set_num_threads(1)
@@ -129,6 +186,7 @@ def main():
     # repeats alternate the sides; each side's figure per repeat is the mean over its timed iterations
     sb3 = {h: [] for h in hiddens}                       # [(steps/cpu s, steps/wall s, cpu s, wall s, rollout cpu s)]
     thor = {(h, f32): [] for h in hiddens for f32 in (True, False)}
+    whole = {(side, h): [] for side in ("sb3", "thor") for h in hiddens}   # [(steps/cpu s, steps/wall s, cpu s, wall s)]
     for r in range(a.repeats):
         for h in hiddens:
             rows = sb3_iterations(h, a.n_steps, a.iterations, seed=r)
@@ -136,6 +194,11 @@ def main():
             sb3[h].append((steps / cpu, steps / wall, cpu, wall, rollout))
             for f32, (steps, cpu, wall, rollout) in thor_iterations(a.trpo_bench, h, a.min_time).items():
                 thor[(h, f32)].append((steps / cpu, steps / wall, cpu, wall, rollout))
+            if a.thor:
+                for side, run in (("sb3", lambda: sb3_process(h, a.n_steps, a.whole_steps, r)),
+                                  ("thor", lambda: thor_process(a.thor, h, a.n_steps, a.whole_steps, r))):
+                    steps, cpu, wall = run()
+                    whole[(side, h)].append((steps / cpu, steps / wall, cpu, wall))
         print(f"repeat {r + 1}/{a.repeats} done", file=sys.stderr)
 
     versions = ", ".join(f"{n} {modules[n].__version__}" for n in NEEDED)
@@ -161,6 +224,23 @@ def main():
             wall_ratio = [t[1] / s[1] for t, s in pairs]
             print(f"| {h}-{h} | {'float32' if f32 else 'float64'} | {spread(cpu_ratio, '.1f')} | "
                   f"{spread(wall_ratio, '.1f')} |")
+    if not a.thor:
+        return
+    print(f"\nWhole processes training {a.whole_steps} steps (start-up included), float32, alternating "
+          f"within each repeat:\n")
+    print("| networks | library | CPU s | wall s | steps / s (CPU) | steps / s (wall) |")
+    print("|---|---|---|---|---|---|")
+    for h in hiddens:
+        for side, name in (("sb3", "sb3-contrib TRPO"), ("thor", "THOR-cpp TRPO")):
+            rate, wall_rate, cpu, wall = zip(*whole[(side, h)])
+            print(f"| {h}-{h} | {name} | {spread(cpu, '.2f')} | {spread(wall, '.2f')} | "
+                  f"{spread(rate, ',.0f')} | {spread(wall_rate, ',.0f')} |")
+    print("\n| networks | THOR-cpp / sb3 steps/s (CPU) | THOR-cpp / sb3 steps/s (wall) |")
+    print("|---|---|---|")
+    for h in hiddens:
+        pairs = list(zip(whole[("thor", h)], whole[("sb3", h)]))
+        print(f"| {h}-{h} | {spread([t[0] / s[0] for t, s in pairs], '.1f')} | "
+              f"{spread([t[1] / s[1] for t, s in pairs], '.1f')} |")
 
 
 if __name__ == "__main__":

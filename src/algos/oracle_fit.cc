@@ -117,11 +117,14 @@ std::vector<int> AllEpisodes(const data::Demonstrations& demos) {
 }  // namespace
 
 Json OracleAccuracy::ToJson() const {
-  return Json{{"episodes", episodes},     {"states", states},
-              {"rmse", NumberOrNull(rmse)}, {"mae", NumberOrNull(mae)},
-              {"r2", NumberOrNull(r2)},     {"return_mean", return_mean},
-              {"return_std", return_std},   {"bin_edges", bin_edges},
-              {"bin_rmse", bin_rmse},       {"bin_states", bin_states}};
+  Json j{{"episodes", episodes},     {"states", states},
+         {"rmse", NumberOrNull(rmse)}, {"mae", NumberOrNull(mae)},
+         {"r2", NumberOrNull(r2)},     {"return_mean", return_mean},
+         {"return_std", return_std},   {"bin_edges", bin_edges},
+         {"bin_rmse", bin_rmse},       {"bin_states", bin_states}};
+  // only when some were cut, so that an oracle without coverage episodes is recorded as before
+  if (cut_episodes > 0) j["cut_episodes"] = cut_episodes;
+  return j;
 }
 
 OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const data::Demonstrations& demos,
@@ -130,7 +133,6 @@ OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const data::Demonstr
   const std::vector<int> which = which_in.empty() ? AllEpisodes(demos) : which_in;
   const int horizon = demos.info.horizon;
   OracleAccuracy acc;
-  acc.episodes = static_cast<int>(which.size());
   for (int b = 0; b <= bins; ++b)
     acc.bin_edges.push_back(static_cast<int>(std::llround(double(b) * horizon / bins)));
   std::vector<double> bin_sse(bins, 0.0);
@@ -142,6 +144,11 @@ OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const data::Demonstr
   for (int e : which) {
     const data::Episode& ep = demos.episodes[e];
     const Index T = ep.length();
+    if (T > 0 && !ep.terminations.back() && !ep.truncations.back()) {
+      ++acc.cut_episodes;
+      continue;
+    }
+    ++acc.episodes;
     Vec g(T), v(T);
     DiscountedReturns(ep.rewards, discount, /*end_value=*/0.0, g);
     oracle.Values(ep.observations.leftCols(T), TimeSteps(ep, T), v);

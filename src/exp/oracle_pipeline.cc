@@ -223,9 +223,11 @@ algos::OracleFitConfig OracleConfig(const OracleOptions& o, const std::string& e
 namespace {
 
 void SayAccuracy(const MessageSink& say, const char* name, const algos::OracleAccuracy& a) {
-  Say(say, Printf("  %-8s %4d episodes %7lld states  RMSE %9.4g  MAE %9.4g  R^2 %7.4f  (MC return %.4g +- %.4g)",
+  Say(say, Printf("  %-8s %4d episodes %7lld states  RMSE %9.4g  MAE %9.4g  R^2 %7.4f  (MC return %.4g +- %.4g)%s",
               name, a.episodes, static_cast<long long>(a.states), a.rmse, a.mae, a.r2, a.return_mean,
-              a.return_std));
+              a.return_std,
+              a.cut_episodes > 0 ? Str("; ", a.cut_episodes, " episodes cut before their end left out").c_str()
+                                 : ""));
 }
 
 }  // namespace

@@ -269,13 +269,21 @@ TEST(OracleFitTest, RejectsBadConfig) {
 // accuracy by hand, with V^e = 0: rmse = sqrt(mean G^2), r2 = 1 - mean G^2 / var G
 
 TEST(OracleAccuracyTest, ZeroOracleAgainstHandComputedReturns) {
-  data::Demonstrations d = Toy(2, 9);
+  data::Demonstrations d = Toy(3, 9);
   d.episodes[0] = ThreeStepEpisode(true, false, 0);   // G = (2.75, 3.5, 3) at gamma 0.5
   d.episodes[0].id = 0;
-  d.episodes[1] = ThreeStepEpisode(false, false, 0);
+  d.episodes[1] = ThreeStepEpisode(false, true, 0);
   d.episodes[1].id = 1;
   d.episodes[1].rewards = V({0, 0, 4});               // G = (1, 2, 4)
+  // cut before its end (a coverage episode's max_steps): its return is not known, so it is left out
+  d.episodes[2] = ThreeStepEpisode(false, false, 2);
+  d.episodes[2].id = 2;
+  d.episodes[2].rewards = V({100, 100, 100});
   const OracleAccuracy acc = EvaluateOracle(ZeroOracle(1), d, {}, 0.5, /*bins=*/4);
+  EXPECT_EQ(acc.episodes, 2);
+  EXPECT_EQ(acc.cut_episodes, 1);
+  EXPECT_EQ(acc.ToJson().at("cut_episodes"), 1);
+  EXPECT_FALSE(EvaluateOracle(ZeroOracle(1), d, {0, 1}, 0.5).ToJson().contains("cut_episodes"));
   const double g[6] = {2.75, 3.5, 3, 1, 2, 4};
   double mean = 0, sq = 0, var = 0;
   for (double x : g) mean += x / 6;
