@@ -200,6 +200,10 @@ TEST(SettingGridTest, EachConfigurationGetsItsBestCellThatIsNotFrozen) {
   ASSERT_EQ(g.keys, (std::vector<std::string>{"precision", "oracle"}));
   EXPECT_EQ(g.values[1][0], "\"float32\"");
   EXPECT_EQ(g.values[2][0], "\"float64\"");
+  // each cell names its own oracle file, the one its THOR runs were shaped with
+  EXPECT_EQ(g.values[0][1], Json(a + "/oracle.json").dump());
+  EXPECT_EQ(g.values[2][1], Json(c + "/oracle.json").dump());
+  EXPECT_THAT(SettingGridMarkdown(g), HasSubstr("`oracle` \"" + c + "/oracle.json\""));
   ASSERT_EQ(g.rows.size(), 2u);
   const GridRow& thor = g.rows[0];
   EXPECT_DOUBLE_EQ(thor.cells[0].auc_mean, 2.0);
