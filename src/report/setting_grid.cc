@@ -86,6 +86,7 @@ SettingGrid BuildSettingGrid(const std::vector<SweepSide>& cells) {
       const GridEntry &a = row.cells[row.chosen], &b = row.cells[row.runner_up];
       const double se = std::hypot(a.auc_se, b.auc_se);
       row.within_noise = std::isfinite(se) && a.auc_mean - b.auc_mean <= 2 * se;
+      row.tied = a.auc_mean == b.auc_mean;
     }
     grid.rows.push_back(std::move(row));
   }
@@ -154,7 +155,9 @@ std::string SettingGridMarkdown(const SettingGrid& g) {
       continue;
     }
     md << " " << char('A' + r.chosen);
-    if (r.runner_up >= 0)
+    if (r.tied)
+      md << " (tied with " << char('A' + r.runner_up) << ": the first cell of the tie)";
+    else if (r.runner_up >= 0)
       md << (r.within_noise ? Str(" (", char('A' + r.runner_up), " within 2 SE)") : Str(" (beyond 2 SE of ", char('A' + r.runner_up), ")"));
     md << " |\n";
   }
@@ -184,7 +187,8 @@ Json SettingGridToJson(const SettingGrid& g) {
                     {"cells", entries},
                     {"chosen", r.chosen < 0 ? Json(nullptr) : Json(g.dirs[r.chosen])},
                     {"chosen_settings", r.chosen < 0 ? Json(nullptr) : cells[r.chosen]["settings"]},
-                    {"runner_up_within_2se", r.within_noise}});
+                    {"runner_up_within_2se", r.within_noise},
+                    {"tied", r.tied}});
   }
   return Json{{"env", g.env}, {"horizon", g.horizon}, {"seeds", g.seeds}, {"keys", g.keys}, {"cells", cells}, {"rows", rows}};
 }

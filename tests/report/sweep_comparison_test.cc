@@ -233,6 +233,16 @@ TEST(SettingGridTest, EachConfigurationGetsItsBestCellThatIsNotFrozen) {
   const SettingGrid ab = BuildSettingGrid({LoadSweepSide(a), LoadSweepSide(b)});
   EXPECT_EQ(ab.rows[0].chosen, 1);
   EXPECT_FALSE(ab.rows[0].within_noise);
+  EXPECT_FALSE(ab.rows[0].tied);
+
+  // the same areas in two cells (as when no cell learns at all): the first is taken, and said to be a tie
+  const std::string d = MakeSide(GridRuns({0, 0, 0}, 1, 0.01), "float32");
+  const std::string e = MakeSide(GridRuns({0, 0, 0}, 1, 0.01), "float64", "{\"other\": 2}");
+  const SettingGrid tie = BuildSettingGrid({LoadSweepSide(d), LoadSweepSide(e)});
+  EXPECT_EQ(tie.rows[0].chosen, 0);
+  EXPECT_TRUE(tie.rows[0].tied);
+  EXPECT_THAT(SettingGridMarkdown(tie), HasSubstr("| A (tied with B: the first cell of the tie) |"));
+  EXPECT_TRUE(SettingGridToJson(tie)["rows"][0]["tied"].get<bool>());
 }
 
 TEST(SettingGridTest, RefusesWhatIsNotAGridAndTheCommandWritesIt) {

@@ -33,6 +33,7 @@ struct GridRow {
   int chosen = -1;               // the cell of the largest mean area among eligible ones; -1 if none
   int runner_up = -1;            // the next eligible cell by mean area (-1 if none)
   bool within_noise = false;     // the runner-up's mean area within 2 SE (of the difference) of the chosen's
+  bool tied = false;             // the runner-up's mean area equals the chosen's: the first such cell is taken
 };
 
 struct SettingGrid {
