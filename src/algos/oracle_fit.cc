@@ -144,7 +144,7 @@ OracleAccuracy EvaluateOracle(const CostToGoOracle& oracle, const data::Demonstr
   for (int e : which) {
     const data::Episode& ep = demos.episodes[e];
     const Index T = ep.length();
-    if (T > 0 && !ep.terminations.back() && !ep.truncations.back()) {
+    if (!ep.Finished(horizon)) {
       ++acc.cut_episodes;
       continue;
     }

@@ -106,13 +106,11 @@ SettingGrid BuildSettingGrid(const std::vector<SweepSide>& cells) {
     const exp::RunSpec* run = FirstRun(c, grid.rows.back().label, -1);
     for (const GridRow& r : grid.rows)
       if (r.label != "trpo") run = FirstRun(c, r.label, -1);
-    const Json config = run->config.ToJson();
+    Json config = run->config.ToJson();
+    // the oracle is the run's file beside its config, as DifferingSettings names it
+    if (!run->oracle_file.empty()) config["oracle"] = run->oracle_file;
     std::vector<std::string> values;
-    for (const std::string& key : grid.keys) {
-      // the oracle is the run's file beside its config (DifferingSettings names it so)
-      if (key == "oracle") values.push_back(run->oracle_file.empty() ? "–" : Json(run->oracle_file).dump());
-      else values.push_back(config.contains(key) ? config[key].dump() : "–");
-    }
+    for (const std::string& key : grid.keys) values.push_back(config.contains(key) ? config[key].dump() : "–");
     grid.values.push_back(std::move(values));
   }
   return grid;

@@ -272,7 +272,7 @@ TEST(OracleAccuracyTest, ZeroOracleAgainstHandComputedReturns) {
   data::Demonstrations d = Toy(3, 9);
   d.episodes[0] = ThreeStepEpisode(true, false, 0);   // G = (2.75, 3.5, 3) at gamma 0.5
   d.episodes[0].id = 0;
-  d.episodes[1] = ThreeStepEpisode(false, true, 0);
+  d.episodes[1] = ThreeStepEpisode(true, false, 0);
   d.episodes[1].id = 1;
   d.episodes[1].rewards = V({0, 0, 4});               // G = (1, 2, 4)
   // cut before its end (a coverage episode's max_steps): its return is not known, so it is left out
@@ -284,6 +284,9 @@ TEST(OracleAccuracyTest, ZeroOracleAgainstHandComputedReturns) {
   EXPECT_EQ(acc.cut_episodes, 1);
   EXPECT_EQ(acc.ToJson().at("cut_episodes"), 1);
   EXPECT_FALSE(EvaluateOracle(ZeroOracle(1), d, {0, 1}, 0.5).ToJson().contains("cut_episodes"));
+  // truncated before the horizon (t = 5 < H = 8): its value after the end is not known either
+  d.episodes[2].truncations.back() = 1;
+  EXPECT_EQ(EvaluateOracle(ZeroOracle(1), d, {}, 0.5).cut_episodes, 1);
   const double g[6] = {2.75, 3.5, 3, 1, 2, 4};
   double mean = 0, sq = 0, var = 0;
   for (double x : g) mean += x / 6;

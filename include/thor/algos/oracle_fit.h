@@ -137,9 +137,9 @@ struct OracleFitConfig {
 };
 
 // Accuracy of V^e against the discounted Monte-Carlo returns of a set of episodes (every state
-// s_t with t < T). An episode cut before its end (neither terminated nor truncated: a coverage
-// episode's max_steps) is left out: its return after the cut is not known, and a Monte-Carlo return
-// that takes 0 there would count the oracle's bootstrapped value as its error.
+// s_t with t < T). An episode cut before its end (not data::Episode::Finished: a coverage episode's
+// max_steps) is left out: its return after the cut is not known, and a Monte-Carlo return that takes
+// 0 there would count the oracle's bootstrapped value as its error.
 struct OracleAccuracy {
   int episodes = 0;          // episodes measured
   int cut_episodes = 0;      // of the set, left out as cut
