@@ -211,6 +211,9 @@ void RolloutCollector::Collect(const nn::Policy& policy, nn::ObsFilter* filter, 
     m.env_seconds += m.runs[size_t(c)].env_seconds;
     m.forward_columns += b.num_steps();
   }
+  // the copies' stepping ran on the threads side by side: its share of the rollout's wall time is the
+  // threads' mean (exact when they are balanced; the imbalance stays in the rest of the rollout)
+  m.env_seconds /= split.num_threads();
   Vec totals(5);
   split.Fold(
       partials,

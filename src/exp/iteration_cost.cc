@@ -70,8 +70,7 @@ class TimedSearch {
     const algos::IterationStats stats = search_->Iterate(iteration_++);
     const double cpu = CpuSeconds(clock_) - cpu0;
     *steps = double(stats.steps);
-    return PhaseCostOf(stats, cpu, setting_.config.timesteps_per_batch,
-                       std::min(setting_.num_threads, setting_.config.num_envs));
+    return PhaseCostOf(stats, cpu, setting_.config.timesteps_per_batch);
   }
 
  private:
@@ -90,14 +89,12 @@ std::string SettingName(const CostSetting& s) {
 
 }  // namespace
 
-PhaseCost PhaseCostOf(const algos::IterationStats& stats, double cpu_s, int batch, int stepping_threads) {
+PhaseCost PhaseCostOf(const algos::IterationStats& stats, double cpu_s, int batch) {
   THOR_CHECK_GT(stats.steps, 0);
-  THOR_CHECK_GE(stepping_threads, 1);
   const double scale = double(batch) / double(stats.steps);
-  const double env_wall_s = stats.env_s / stepping_threads;
   PhaseCost p;
-  p.env_s = scale * env_wall_s;
-  p.network_s = scale * (stats.rollout_s - env_wall_s);
+  p.env_s = scale * stats.env_s;
+  p.network_s = scale * (stats.rollout_s - stats.env_s);
   p.advantage_s = scale * stats.advantage_s;
   p.critic_s = scale * stats.critic_s;
   p.policy_s = scale * stats.policy_s;

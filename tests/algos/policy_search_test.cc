@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "testing/run_cli.h"
 #include "testing/run_files.h"
@@ -327,6 +328,45 @@ class NanRewardEnv final : public envs::Env {
   std::shared_ptr<int> steps_;
   int after_;
 };
+
+// A task whose steps sleep: its copies' stepping is most of the rollout's wall time.
+class SlowStepEnv final : public envs::Env {
+ public:
+  SlowStepEnv() : Env(Spec(), envs::Space::Box(Vec::Zero(1), Vec::Ones(1)), envs::Space::Discrete(2)) {}
+  int state_dim() const override { return 1; }
+  Vec GetState() const override { return Vec::Zero(1); }
+  void SetState(const Eigen::Ref<const Vec>&) override {}
+  void Observe(Eigen::Ref<Vec> obs) const override { obs[0] = 0.5; }
+
+ private:
+  static envs::EnvSpec Spec() {
+    envs::EnvSpec spec;
+    spec.id = "SlowStep-v0";
+    spec.max_episode_steps = 10;
+    return spec;
+  }
+  void DoReset(Rng&) override {}
+  envs::StepResult DoStep(const Eigen::Ref<const Vec>&) override {
+    std::this_thread::sleep_for(std::chrono::microseconds(300));
+    envs::StepResult r;
+    r.reward = 1.0;
+    return r;
+  }
+};
+
+// The env stepping is a share of the rollout's wall time: two copies stepping side by side on two
+// threads sum to about twice the rollout, their threads' mean to less than it.
+TEST(PolicySearchTest, EnvSteppingIsAShareOfTheRolloutsWallTime) {
+  PolicySearchConfig c = SmallConfig();
+  c.env = "SlowStep-v0";
+  c.num_envs = 2;
+  c.timesteps_per_batch = 100;
+  PolicySearch search(c, [] { return std::make_unique<SlowStepEnv>(); }, RunOracle(), /*comm=*/nullptr,
+                      /*num_threads=*/2);
+  const IterationStats stats = search.Iterate(0);
+  EXPECT_GT(stats.env_s, 0.5 * 50 * 300e-6);  // each copy's 50 steps sleep at least this long
+  EXPECT_LE(stats.env_s, stats.rollout_s);
+}
 
 TEST(PolicySearchTest, NonFiniteRewardsStopTheRunMarkedDiverged) {
   PolicySearchConfig c = SmallConfig();

@@ -69,11 +69,6 @@ TEST(IterationCostTest, PhasesAreScaledToTheBatch) {
   EXPECT_DOUBLE_EQ(p.policy_s, 0.8);
   EXPECT_DOUBLE_EQ(p.total_s, 3.4);
   EXPECT_DOUBLE_EQ(p.cpu_s, 4.0);
-  // two copies on two threads: 1.25 s of stepping summed over the copies is 0.625 s of the wall time
-  const PhaseCost two = PhaseCostOf(s, 5.0, 1000, /*stepping_threads=*/2);
-  EXPECT_DOUBLE_EQ(two.env_s, 0.5);
-  EXPECT_DOUBLE_EQ(two.network_s, 1.5);  // (2.5 - 0.625) * 0.8
-  EXPECT_DOUBLE_EQ(two.total_s, 3.4);
 }
 
 TEST(IterationCostTest, ParseThreading) {

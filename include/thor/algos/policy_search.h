@@ -242,7 +242,7 @@ struct IterationStats {
   int line_search_evals = 0;
   Index policy_columns = 0;  // columns the policy's forward pass ran on during the rollout
   double rollout_s = 0, advantage_s = 0, critic_s = 0, policy_s = 0;
-  double env_s = 0;   // of rollout_s: stepping this rank's env copies
+  double env_s = 0;   // of rollout_s: stepping this rank's env copies, in wall time (their threads' mean)
   double comm_s = 0;  // exchanges and reductions between ranks (inside the other phases)
   double per_copy_s = 0;  // inside the other phases: the per-copy work, over the threads
   int64_t reductions = 0, doubles_sent = 0;  // this rank's reductions over the ranks, and the doubles it sent

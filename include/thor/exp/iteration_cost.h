@@ -45,10 +45,7 @@ struct PhaseCost {
 };
 
 // The phases of one iteration scaled from its `stats.steps` steps to `batch` steps, each in wall time.
-// `stepping_threads` ran the env copies (min(num_threads, num_envs)): the stepping's seconds are summed
-// over the copies, so its share of the rollout's wall time is that sum over the threads (exact when
-// they are balanced; the network column then holds the imbalance).
-PhaseCost PhaseCostOf(const algos::IterationStats& stats, double cpu_s, int batch, int stepping_threads = 1);
+PhaseCost PhaseCostOf(const algos::IterationStats& stats, double cpu_s, int batch);
 // The per-field median of `samples` (each field on its own); all NaN when empty.
 PhaseCost MedianCost(const std::vector<PhaseCost>& samples);
 
