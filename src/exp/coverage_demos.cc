@@ -95,7 +95,7 @@ std::vector<data::Episode> RollOutCoverage(envs::Env& env, const nn::Policy& pol
     ep.seed = reset_seed;
     s.steps += ep.length();
     s.terminated += ep.terminations.back() != 0;
-    s.cut += !ep.terminations.back() && !ep.truncations.back();
+    s.cut += !ep.Finished(env.horizon());
     start_t_sum += double(p.t);
     episodes.push_back(std::move(ep));
   }

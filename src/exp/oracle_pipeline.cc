@@ -177,7 +177,7 @@ void RecordDemos(const DemosOptions& o, const std::string& command_line, const M
     sum += g;
     sq += g * g;
     terminated += ep.terminations.back() != 0;
-    cut += !ep.terminations.back() && !ep.truncations.back();  // coverage episodes cut at max_steps
+    cut += !ep.Finished(demos.info.horizon);  // coverage episodes cut at max_steps
   }
   const double n = double(demos.episodes.size());
   const double mean = sum / n;
