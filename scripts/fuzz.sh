@@ -16,7 +16,7 @@ harnesses=(checkpoint_fuzz oracle_file_fuzz experiment_config_fuzz train_config_
            replay_actions_fuzz demonstrations_raw_fuzz demonstrations_struct_fuzz)
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-# -O1 -g1 as in scripts/sanitize.sh: line numbers in the reports, without -O2 -g's build time
+# -O1 -g1 as in scripts/sanitized_build.sh: line numbers in the reports, without -O2 -g's build time
 if [ ! -f "$build_dir/build.ninja" ]; then
   CC=clang CXX=clang++ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \

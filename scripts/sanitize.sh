@@ -11,15 +11,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir="${THOR_ASAN_BUILD_DIR:-build-asan}"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-# -O1 -g1: line numbers in the reports without -O2 -g's variable tracking, which made the build 5x
-# slower (policy_search.cc alone: 198 s of CPU at -O2 -g, 38 s at -O1 -g0)
-if [ ! -f "$build_dir/build.ninja" ]; then
-  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DTHOR_SANITIZE=address,undefined -DTHOR_WERROR=ON -DTHOR_MPI=ON "${launcher[@]}" >/dev/null
-fi
-cmake --build "$build_dir" -j"$(nproc)"
+. scripts/sanitized_build.sh
+sanitized_build "$build_dir" address,undefined ON
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
 ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" -L unit "$@"

@@ -10,13 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir="${THOR_TSAN_BUILD_DIR:-build-tsan}"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-if [ ! -f "$build_dir/build.ninja" ]; then
-  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DTHOR_SANITIZE=thread -DTHOR_WERROR=ON -DTHOR_MPI=OFF "${launcher[@]}" >/dev/null
-fi
-cmake --build "$build_dir" -j"$(nproc)"
+. scripts/sanitized_build.sh
+sanitized_build "$build_dir" thread OFF
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" -L unit -E '^CopyMemoryTest\.'
 work="$(mktemp -d)"
