@@ -29,35 +29,72 @@ void CopySum::ForEach(const std::function<void(int c)>& task) {
 void CopySum::Fold(const Eigen::Ref<const Mat>& partials, const Combine& add, Eigen::Ref<Vec> out) {
   THOR_CHECK_EQ(partials.cols(), count_);
   THOR_CHECK_EQ(out.size(), partials.rows());
-  const int rank = comm_->rank(), size = comm_->size();
-  const int m = int(partials.rows());
-  const auto t0 = std::chrono::steady_clock::now();
-  // the result over the copies before this rank's, then this rank's copies in order (starting from
-  // copy 0's own partial on rank 0: a sum of one copy keeps its -0.0)
-  int c = 0;
-  if (rank == 0) {
+  if (comm_->size() == 1) {
+    // copy 0's own partial first: a sum of one copy keeps its -0.0
     out = partials.col(0);
-    c = 1;
-  } else {
-    comm_->ReceiveDoubles(rank - 1, out.data(), m);
+    for (int c = 1; c < count_; ++c) add(out, partials.col(c));
+    return;
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  for (; c < count_; ++c) add(out, partials.col(c));
-  if (size == 1) return;
-  const auto t2 = std::chrono::steady_clock::now();
-  if (rank + 1 < size) {
-    comm_->SendDoubles(rank + 1, out.data(), m);
-    doubles_sent_ += m;
-  }
-  comm_->Broadcast(out.data(), m, /*root=*/size - 1);
-  if (rank == size - 1) doubles_sent_ += m;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (partials.rows() * num_copies_ <= kGatherDoubles)
+    Gathered(partials, add, out);
+  else
+    Chained(partials, add, /*segment=*/0, out);
   ++reductions_;
-  comm_seconds_ += std::chrono::duration<double>(t1 - t0).count() +
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
+  comm_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void CopySum::Sum(const Eigen::Ref<const Mat>& partials, Eigen::Ref<Vec> out) {
-  Fold(partials, [](Eigen::Ref<Vec> so_far, const Eigen::Ref<const Vec>& next) { so_far += next; }, out);
+  const Combine add = [](Eigen::Ref<Vec> so_far, const Eigen::Ref<const Vec>& next) { so_far += next; };
+  if (comm_->size() <= 2 || partials.rows() * num_copies_ <= kGatherDoubles) return Fold(partials, add, out);
+  THOR_CHECK_EQ(partials.cols(), count_);
+  THOR_CHECK_EQ(out.size(), partials.rows());
+  const auto t0 = std::chrono::steady_clock::now();
+  Chained(partials, add, kSegmentDoubles, out);
+  ++reductions_;
+  comm_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void CopySum::Gathered(const Eigen::Ref<const Mat>& partials, const Combine& add, Eigen::Ref<Vec> out) {
+  const int m = int(partials.rows()), size = comm_->size();
+  gather_counts_.resize(size_t(size));
+  for (int r = 0; r < size; ++r) gather_counts_[size_t(r)] = m * (FirstOf(r + 1) - FirstOf(r));
+  mine_.resize(size_t(m) * size_t(count_));
+  Eigen::Map<Mat>(mine_.data(), m, count_) = partials;
+  all_.resize(size_t(m) * size_t(num_copies_));
+  comm_->AllGather(mine_.data(), gather_counts_, all_.data());
+  doubles_sent_ += int64_t(mine_.size());
+  // every copy's partial, in copy order, on every rank: the chain's additions, one rank doing them all
+  const Eigen::Map<const Mat> every(all_.data(), m, num_copies_);
+  out = every.col(0);
+  for (int c = 1; c < num_copies_; ++c) add(out, every.col(c));
+}
+
+void CopySum::Chained(const Eigen::Ref<const Mat>& partials, const Combine& add, int segment, Eigen::Ref<Vec> out) {
+  const int rank = comm_->rank(), size = comm_->size();
+  const int m = int(partials.rows());
+  const int piece = segment > 0 ? segment : m;
+  // each segment: the result over the copies before this rank's, then this rank's copies in order
+  // (from copy 0's own partial on rank 0); with a segment per element-wise add, every element sees
+  // the additions of the whole vector's chain
+  for (int at = 0; at < m; at += piece) {
+    const int n = std::min(piece, m - at);
+    auto so_far = out.segment(at, n);
+    int c = 0;
+    if (rank == 0) {
+      so_far = partials.col(0).segment(at, n);
+      c = 1;
+    } else {
+      comm_->ReceiveDoubles(rank - 1, so_far.data(), n);
+    }
+    for (; c < count_; ++c) add(so_far, partials.col(c).segment(at, n));
+    if (rank + 1 < size) {
+      comm_->SendDoubles(rank + 1, so_far.data(), n);
+      doubles_sent_ += n;
+    }
+  }
+  comm_->Broadcast(out.data(), m, /*root=*/size - 1);
+  if (rank == size - 1) doubles_sent_ += m;
 }
 
 double CopySum::Sum(const Eigen::Ref<const Vec>& partials) {

@@ -38,9 +38,58 @@ TEST(CopySumTest, SumsInCopyOrderOnEveryRankForEveryNumberOfRanksAndThreads) {
         EXPECT_TRUE(std::signbit(out[1])) << "a sum of -0.0 stays -0.0";
         // one value per copy
         EXPECT_EQ(sum.Sum(Vec(mine.row(0).transpose())), 1.5);
-        // one message of m doubles along the chain per rank but the last, which broadcasts
+        // small sums are gathered: each rank sends its copies' partials once (2 + 1 doubles a copy)
         EXPECT_EQ(sum.reductions(), size > 1 ? 2 : 0);
-        EXPECT_EQ(sum.doubles_sent(), size > 1 ? 3 : 0);
+        EXPECT_EQ(sum.doubles_sent(), size > 1 ? 3 * sum.count() : 0);
+      });
+    }
+  }
+}
+
+// Partials of many rows, each row's sum depending on the order of its additions (row i: copy i mod 5
+// holds 1e16, the next -1e16, the others 1 or 0.5), so that a sum that is not in copy order, or a
+// segment that skips a rank's copies, gives another value in some row.
+Mat LargePartials(int rows, int copies) {
+  Mat p(rows, copies);
+  for (int i = 0; i < rows; ++i)
+    for (int c = 0; c < copies; ++c) {
+      const int j = (c - i % copies + copies) % copies;
+      p(i, c) = j == 0 ? 1e16 : j == 1 ? -1e16 : (c % 2 ? 1.0 : 0.5);
+    }
+  return p;
+}
+
+Vec InCopyOrder(const Mat& p) {
+  Vec out = p.col(0);
+  for (Index c = 1; c < p.cols(); ++c) out += p.col(c);
+  return out;
+}
+
+// Larger sums go along the chain, in segments on more than two ranks; Fold's whole vectors at a time.
+TEST(CopySumTest, LargeSumsGoAlongTheChainInSegmentsWithTheSameBits) {
+  const int copies = 5;
+  for (int rows : {CopySum::kGatherDoubles / copies + 1, 2 * CopySum::kSegmentDoubles + 7}) {
+    const Mat world = LargePartials(rows, copies);
+    const Vec expected = InCopyOrder(world);
+    Vec reversed = world.col(copies - 1);
+    for (int c = copies - 2; c >= 0; --c) reversed += world.col(c);
+    ASSERT_NE(expected, reversed) << "the partials tell the orders apart";
+    for (int size = 1; size <= 5; ++size) {
+      SCOPED_TRACE(::testing::Message() << rows << " rows, " << size << " ranks");
+      testing::RunOnThreadRanks(size, [&](Comm& comm) {
+        CopySum sum(&comm, copies);
+        Vec out(rows);
+        sum.Sum(world.middleCols(sum.first(), sum.count()), out);
+        EXPECT_EQ(out, expected);
+        Vec folded(rows);
+        sum.Fold(
+            world.middleCols(sum.first(), sum.count()),
+            [](Eigen::Ref<Vec> so_far, const Eigen::Ref<const Vec>& next) { so_far += next; }, folded);
+        EXPECT_EQ(folded, expected);
+        // m doubles to the next rank per chain, and m more from the last rank, the broadcast's root
+        const int per_chain = comm.rank() + 1 < size ? rows : 0;
+        const int root = comm.rank() == size - 1 ? rows : 0;
+        EXPECT_EQ(sum.doubles_sent(), size > 1 ? 2 * (per_chain + root) : 0);
       });
     }
   }

@@ -43,8 +43,10 @@ void ExpectSameRunOnEveryRankCount(const std::string& args, const std::string& r
 TEST(MpiTrainTest, TrpoGaeProgressIsTheSameOnOneTwoAndThreeRanks) {
   THOR_SKIP_WITHOUT_MPI();
   const std::string root = testing::MakeTempDir("thor_mpi_trpo_");
+  // 48-48 networks: their gradient sums (about 2650 doubles a copy) go along the chain of ranks, in
+  // segments on three ranks; the other runs' smaller sums are gathered (CopySum)
   ExpectSameRunOnEveryRankCount(
-      "train --env CartPole-v1 --algo trpo --iters 4 --batch 600 --hidden 16,16 --seed 5 --num-envs 3", root);
+      "train --env CartPole-v1 --algo trpo --iters 4 --batch 600 --hidden 48,48 --seed 5 --num-envs 3", root);
   std::filesystem::remove_all(root);
 }
 
