@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3355 s (env stepping 1.2754 s), advantages 0.0472 s, critic 0.1726 s, policy 0.1625 s, of which per-copy work over the threads 1.7151 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3098 s (env stepping 1.2706 s), advantages 0.0104 s, critic 0.1258 s, policy 0.0779 s, of which per-copy work over the threads 1.5218 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3194 s (env stepping 1.2927 s), advantages 0.0042 s, critic 0.1262 s, policy 0.0761 s, of which per-copy work over the threads 1.5245 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

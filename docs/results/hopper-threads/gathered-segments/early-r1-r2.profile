@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3291 s (env stepping 1.2705 s), advantages 0.0461 s, critic 0.1736 s, policy 0.1647 s, of which per-copy work over the threads 1.7108 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3030 s (env stepping 1.2644 s), advantages 0.0108 s, critic 0.1254 s, policy 0.0764 s, of which per-copy work over the threads 1.5135 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3092 s (env stepping 1.2832 s), advantages 0.0041 s, critic 0.1274 s, policy 0.0772 s, of which per-copy work over the threads 1.5164 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

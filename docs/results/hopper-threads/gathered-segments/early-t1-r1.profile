@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3478 s (env stepping 1.2898 s), advantages 0.0457 s, critic 0.1755 s, policy 0.1671 s, of which per-copy work over the threads 1.7331 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3416 s (env stepping 1.3020 s), advantages 0.0109 s, critic 0.1288 s, policy 0.0782 s, of which per-copy work over the threads 1.5574 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3412 s (env stepping 1.3148 s), advantages 0.0041 s, critic 0.1271 s, policy 0.0786 s, of which per-copy work over the threads 1.5497 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 1.3525 s (env stepping 1.2935 s), advantages 0.0468 s, critic 0.1761 s, policy 0.1693 s, of which per-copy work over the threads 1.7420 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 1.3438 s (env stepping 1.3045 s), advantages 0.0107 s, critic 0.1293 s, policy 0.0781 s, of which per-copy work over the threads 1.5599 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 1.3455 s (env stepping 1.3190 s), advantages 0.0042 s, critic 0.1278 s, policy 0.0776 s, of which per-copy work over the threads 1.5538 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

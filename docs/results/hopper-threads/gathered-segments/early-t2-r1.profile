@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 0.6783 s (env stepping 0.6429 s), advantages 0.0265 s, critic 0.1080 s, policy 0.0913 s, of which per-copy work over the threads 0.8997 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 0.6708 s (env stepping 0.6457 s), advantages 0.0064 s, critic 0.0787 s, policy 0.0411 s, of which per-copy work over the threads 0.7936 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 0.6738 s (env stepping 0.6572 s), advantages 0.0031 s, critic 0.0704 s, policy 0.0406 s, of which per-copy work over the threads 0.7866 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

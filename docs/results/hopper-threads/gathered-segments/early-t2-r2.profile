@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 25073 steps: rollout 0.6843 s (env stepping 0.6486 s), advantages 0.0269 s, critic 0.1092 s, policy 0.0913 s, of which per-copy work over the threads 0.9073 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 25095 steps: rollout 0.6759 s (env stepping 0.6473 s), advantages 0.0061 s, critic 0.0823 s, policy 0.0414 s, of which per-copy work over the threads 0.8024 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 25141 steps: rollout 0.6826 s (env stepping 0.6623 s), advantages 0.0020 s, critic 0.0728 s, policy 0.0396 s, of which per-copy work over the threads 0.7938 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5470 s (env stepping 1.4797 s), advantages 0.0576 s, critic 0.2390 s, policy 0.2064 s, of which per-copy work over the threads 2.0468 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4430 s (env stepping 1.4056 s), advantages 0.0089 s, critic 0.1530 s, policy 0.0957 s, of which per-copy work over the threads 1.6992 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4120 s (env stepping 1.3808 s), advantages 0.0064 s, critic 0.1474 s, policy 0.0924 s, of which per-copy work over the threads 1.6572 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5603 s (env stepping 1.4921 s), advantages 0.0579 s, critic 0.2389 s, policy 0.2047 s, of which per-copy work over the threads 2.0589 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4479 s (env stepping 1.4101 s), advantages 0.0092 s, critic 0.1525 s, policy 0.0953 s, of which per-copy work over the threads 1.7034 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4127 s (env stepping 1.3816 s), advantages 0.0058 s, critic 0.1491 s, policy 0.0991 s, of which per-copy work over the threads 1.6656 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

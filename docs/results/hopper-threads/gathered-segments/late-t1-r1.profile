@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5740 s (env stepping 1.5067 s), advantages 0.0591 s, critic 0.2444 s, policy 0.2071 s, of which per-copy work over the threads 2.0823 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4689 s (env stepping 1.4305 s), advantages 0.0087 s, critic 0.1557 s, policy 0.1048 s, of which per-copy work over the threads 1.7363 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4338 s (env stepping 1.4027 s), advantages 0.0059 s, critic 0.1476 s, policy 0.0937 s, of which per-copy work over the threads 1.6803 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

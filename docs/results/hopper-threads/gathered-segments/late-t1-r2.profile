@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 1.5799 s (env stepping 1.5141 s), advantages 0.0586 s, critic 0.2432 s, policy 0.2091 s, of which per-copy work over the threads 2.0886 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 1.4816 s (env stepping 1.4432 s), advantages 0.0088 s, critic 0.1555 s, policy 0.0973 s, of which per-copy work over the threads 1.7417 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 1.4263 s (env stepping 1.3956 s), advantages 0.0058 s, critic 0.1481 s, policy 0.0923 s, of which per-copy work over the threads 1.6715 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

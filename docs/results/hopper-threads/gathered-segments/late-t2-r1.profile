@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 0.7892 s (env stepping 0.7495 s), advantages 0.0341 s, critic 0.1384 s, policy 0.1170 s, of which per-copy work over the threads 1.0743 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 0.7451 s (env stepping 0.7123 s), advantages 0.0052 s, critic 0.0818 s, policy 0.0515 s, of which per-copy work over the threads 0.8813 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 0.7213 s (env stepping 0.7013 s), advantages 0.0031 s, critic 0.0810 s, policy 0.0468 s, of which per-copy work over the threads 0.8486 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)

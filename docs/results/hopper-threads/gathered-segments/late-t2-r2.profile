@@ -1,0 +1,3 @@
+profile: iteration 0, 1 rank(s), 31819 steps: rollout 0.7888 s (env stepping 0.7501 s), advantages 0.0332 s, critic 0.1423 s, policy 0.1136 s, of which per-copy work over the threads 1.0739 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 1, 1 rank(s), 30173 steps: rollout 0.7452 s (env stepping 0.7111 s), advantages 0.0052 s, critic 0.0990 s, policy 0.0512 s, of which per-copy work over the threads 0.8986 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
+profile: iteration 2, 1 rank(s), 29499 steps: rollout 0.7333 s (env stepping 0.7009 s), advantages 0.0023 s, critic 0.0884 s, policy 0.0481 s, of which per-copy work over the threads 0.8687 s, exchanges and reductions 0.0000 s (0 reductions, 0 doubles sent)
