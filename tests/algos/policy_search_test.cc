@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "envs/step_fn_env.h"
 #include "testing/run_cli.h"
 #include "testing/run_files.h"
 #include "thor/algos/oracle.h"
@@ -302,57 +303,26 @@ TEST(PolicySearchTest, ShapedRewardByWindowSplitsAtTheWindowStart) {
 
 // A task whose reward turns NaN after `after` steps over all its copies: the run stops at that
 // iteration, marked diverged, with the rows before it.
-class NanRewardEnv final : public envs::Env {
- public:
-  NanRewardEnv(std::shared_ptr<int> steps, int after)
-      : Env(Spec(), envs::Space::Box(Vec::Zero(1), Vec::Ones(1)), envs::Space::Discrete(2)),
-        steps_(std::move(steps)), after_(after) {}
-  int state_dim() const override { return 1; }
-  Vec GetState() const override { return Vec::Zero(1); }
-  void SetState(const Eigen::Ref<const Vec>&) override {}
-  void Observe(Eigen::Ref<Vec> obs) const override { obs[0] = 0.5; }
-
- private:
-  static envs::EnvSpec Spec() {
-    envs::EnvSpec spec;
-    spec.id = "NanReward-v0";
-    spec.max_episode_steps = 10;
-    return spec;
-  }
-  void DoReset(Rng&) override {}
-  envs::StepResult DoStep(const Eigen::Ref<const Vec>&) override {
-    envs::StepResult r;
-    r.reward = ++*steps_ > after_ ? std::nan("") : 1.0;
-    return r;
-  }
-  std::shared_ptr<int> steps_;
-  int after_;
-};
+std::unique_ptr<envs::Env> NanRewardEnv(std::shared_ptr<int> steps, int after) {
+  return std::make_unique<testing::StepFnEnv>(
+      "NanReward-v0",
+      [steps, after] {
+        envs::StepResult r;
+        r.reward = ++*steps > after ? std::nan("") : 1.0;
+        return r;
+      },
+      /*obs=*/0.5);
+}
 
 // A task whose steps sleep: its copies' stepping is most of the rollout's wall time.
-class SlowStepEnv final : public envs::Env {
- public:
-  SlowStepEnv() : Env(Spec(), envs::Space::Box(Vec::Zero(1), Vec::Ones(1)), envs::Space::Discrete(2)) {}
-  int state_dim() const override { return 1; }
-  Vec GetState() const override { return Vec::Zero(1); }
-  void SetState(const Eigen::Ref<const Vec>&) override {}
-  void Observe(Eigen::Ref<Vec> obs) const override { obs[0] = 0.5; }
-
- private:
-  static envs::EnvSpec Spec() {
-    envs::EnvSpec spec;
-    spec.id = "SlowStep-v0";
-    spec.max_episode_steps = 10;
-    return spec;
-  }
-  void DoReset(Rng&) override {}
-  envs::StepResult DoStep(const Eigen::Ref<const Vec>&) override {
+std::unique_ptr<envs::Env> SlowStepEnv() {
+  return std::make_unique<testing::StepFnEnv>("SlowStep-v0", [] {
     std::this_thread::sleep_for(std::chrono::microseconds(300));
     envs::StepResult r;
     r.reward = 1.0;
     return r;
-  }
-};
+  });
+}
 
 // The env stepping is a share of the rollout's wall time: two copies stepping side by side on two
 // threads sum to about twice the rollout, their threads' mean to less than it.
@@ -361,7 +331,7 @@ TEST(PolicySearchTest, EnvSteppingIsAShareOfTheRolloutsWallTime) {
   c.env = "SlowStep-v0";
   c.num_envs = 2;
   c.timesteps_per_batch = 100;
-  PolicySearch search(c, [] { return std::make_unique<SlowStepEnv>(); }, RunOracle(), /*comm=*/nullptr,
+  PolicySearch search(c, [] { return SlowStepEnv(); }, RunOracle(), /*comm=*/nullptr,
                       /*num_threads=*/2);
   const IterationStats stats = search.Iterate(0);
   EXPECT_GT(stats.env_s, 0.5 * 50 * 300e-6);  // each copy's 50 steps sleep at least this long
@@ -376,7 +346,7 @@ TEST(PolicySearchTest, NonFiniteRewardsStopTheRunMarkedDiverged) {
   auto steps = std::make_shared<int>(0);
   RunOptions options;
   options.out_dir = testing::MakeTempDir("thor_ps_nan_") + "/run";
-  const RunResult r = RunPolicySearch(c, [steps] { return std::make_unique<NanRewardEnv>(steps, 350); }, nullptr, options);
+  const RunResult r = RunPolicySearch(c, [steps] { return NanRewardEnv(steps, 350); }, nullptr, options);
   EXPECT_TRUE(r.diverged);
   ASSERT_EQ(r.curve.size(), 4u);  // iterations 0-2 are finite, iteration 3 holds the NaN
   EXPECT_TRUE(std::isnan(r.curve.back().ep_reward_mean));

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <new>
 
+#include "envs/step_fn_env.h"
 #include "testing/run_cli.h"
 #include "thor/core/error.h"
 #include "thor/core/memory.h"
@@ -113,26 +114,9 @@ TEST(RunMemoryTest, OversizedSettingsExitTwoNamingTheSetting) {
 }
 
 // An env whose steps fail to allocate, as an allocation past the check would.
-class StarvedEnv final : public envs::Env {
- public:
-  StarvedEnv() : Env(Spec(), envs::Space::Box(Vec::Zero(1), Vec::Ones(1)), envs::Space::Discrete(2)) {}
-  int state_dim() const override { return 1; }
-  Vec GetState() const override { return Vec::Zero(1); }
-  void SetState(const Eigen::Ref<const Vec>&) override {}
-  void Observe(Eigen::Ref<Vec> obs) const override { obs.setZero(); }
-
- protected:
-  void DoReset(Rng&) override {}
-  envs::StepResult DoStep(const Eigen::Ref<const Vec>&) override { throw std::bad_alloc(); }
-
- private:
-  static envs::EnvSpec Spec() {
-    envs::EnvSpec spec;
-    spec.id = "Starved-v0";
-    spec.max_episode_steps = 10;
-    return spec;
-  }
-};
+std::unique_ptr<envs::Env> StarvedEnv() {
+  return std::make_unique<testing::StepFnEnv>("Starved-v0", []() -> envs::StepResult { throw std::bad_alloc(); });
+}
 
 TEST(RunMemoryTest, AnAllocationFailurePastTheCheckBecomesAnError) {
   const std::string dir = testing::MakeTempDir("thor_starved_") + "/run";
@@ -143,7 +127,7 @@ TEST(RunMemoryTest, AnAllocationFailurePastTheCheckBecomesAnError) {
   RunOptions options;
   options.out_dir = dir;
   try {
-    RunPolicySearch(c, [] { return std::make_unique<StarvedEnv>(); }, nullptr, options);
+    RunPolicySearch(c, [] { return StarvedEnv(); }, nullptr, options);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("out of memory (std::bad_alloc) in the run of Starved-v0 into '" + dir + "'"));
