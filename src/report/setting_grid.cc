@@ -1,6 +1,7 @@
 #include "thor/report/setting_grid.h"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -25,17 +26,66 @@ const exp::RunSpec* FirstRun(const SweepSide& side, const std::string& label, in
   return nullptr;
 }
 
-GridEntry EntryOf(const GroupSummary& g) {
-  GridEntry e;
-  e.runs = g.runs;
-  e.frozen = g.frozen;
-  e.largest_kl = g.largest_kl;
+// The entry of a configuration's per-seed values (areas, finals) over `n` seeds.
+void SetAreas(const std::vector<double>& aucs, const std::vector<double>& finals, GridEntry* e) {
   double std = 0;
-  MeanStd(g.aucs, &e.auc_mean, &std);
-  const double n = static_cast<double>(g.aucs.size());
-  e.auc_se = n > 1 ? std * std::sqrt(n / (n - 1)) / std::sqrt(n) : NAN;  // the sample std's SE
-  MeanStd(g.finals, &e.final_mean, &std);
+  MeanStd(aucs, &e->auc_mean, &std);
+  const double n = static_cast<double>(aucs.size());
+  e->auc_se = n > 1 ? std * std::sqrt(n / (n - 1)) / std::sqrt(n) : NAN;  // the sample std's SE
+  MeanStd(finals, &e->final_mean, &std);
+}
+
+// THOR as one method in one cell: its configurations of k > 1 averaged seed by seed, over the seeds
+// every one of them finished.
+GridEntry MethodEntryOf(const std::vector<const GroupSummary*>& groups) {
+  std::set<int> common(groups.front()->seeds.begin(), groups.front()->seeds.end());
+  for (const GroupSummary* g : groups) {
+    std::set<int> mine(g->seeds.begin(), g->seeds.end()), both;
+    std::set_intersection(common.begin(), common.end(), mine.begin(), mine.end(), std::inserter(both, both.end()));
+    common = std::move(both);
+  }
+  std::vector<double> aucs, finals;
+  for (int seed : common) {
+    double auc = 0, final = 0;
+    for (const GroupSummary* g : groups) {
+      const size_t i = size_t(std::find(g->seeds.begin(), g->seeds.end(), seed) - g->seeds.begin());
+      auc += g->aucs[i];
+      final += g->finals[i];
+    }
+    aucs.push_back(auc / double(groups.size()));
+    finals.push_back(final / double(groups.size()));
+  }
+  GridEntry e;
+  e.runs = static_cast<int>(common.size());
+  bool all_frozen = true;
+  e.largest_kl = NAN;
+  for (const GroupSummary* g : groups) {
+    all_frozen = all_frozen && g->frozen == g->runs;
+    if (std::isfinite(g->largest_kl)) e.largest_kl = std::isfinite(e.largest_kl) ? std::max(e.largest_kl, g->largest_kl) : g->largest_kl;
+  }
+  e.frozen = all_frozen ? e.runs : 0;
+  if (e.runs > 0) SetAreas(aucs, finals, &e);
   return e;
+}
+
+// The eligible cell of the largest mean area, the runner-up and whether they are apart.
+void ChooseCell(GridRow* row) {
+  for (int i = 0; i < static_cast<int>(row->cells.size()); ++i) {
+    const GridEntry& e = row->cells[i];
+    if (!e.eligible()) continue;
+    if (row->chosen < 0 || e.auc_mean > row->cells[row->chosen].auc_mean) {
+      row->runner_up = row->chosen;
+      row->chosen = i;
+    } else if (row->runner_up < 0 || e.auc_mean > row->cells[row->runner_up].auc_mean) {
+      row->runner_up = i;
+    }
+  }
+  if (row->chosen >= 0 && row->runner_up >= 0) {
+    const GridEntry &a = row->cells[row->chosen], &b = row->cells[row->runner_up];
+    const double se = std::hypot(a.auc_se, b.auc_se);
+    row->within_noise = std::isfinite(se) && a.auc_mean - b.auc_mean <= 2 * se;
+    row->tied = a.auc_mean == b.auc_mean;
+  }
 }
 
 std::string Number(double v, int digits) { return std::isfinite(v) ? FormatFixed(v, digits) : std::string("–"); }
@@ -69,28 +119,39 @@ SettingGrid BuildSettingGrid(const std::vector<SweepSide>& cells) {
     row.legend = g0.legend;
     for (const SweepSide& c : cells) {
       const GroupSummary& g = *FindGroup(c, g0.label);
-      row.cells.push_back(EntryOf(g));
+      GridEntry e;
+      e.runs = g.runs;
+      e.frozen = g.frozen;
+      e.largest_kl = g.largest_kl;
+      SetAreas(g.aucs, g.finals, &e);
+      row.cells.push_back(e);
       seeds.insert(g.seeds.begin(), g.seeds.end());
     }
-    for (int i = 0; i < static_cast<int>(row.cells.size()); ++i) {
-      const GridEntry& e = row.cells[i];
-      if (!e.eligible()) continue;
-      if (row.chosen < 0 || e.auc_mean > row.cells[row.chosen].auc_mean) {
-        row.runner_up = row.chosen;
-        row.chosen = i;
-      } else if (row.runner_up < 0 || e.auc_mean > row.cells[row.runner_up].auc_mean) {
-        row.runner_up = i;
-      }
-    }
-    if (row.chosen >= 0 && row.runner_up >= 0) {
-      const GridEntry &a = row.cells[row.chosen], &b = row.cells[row.runner_up];
-      const double se = std::hypot(a.auc_se, b.auc_se);
-      row.within_noise = std::isfinite(se) && a.auc_mean - b.auc_mean <= 2 * se;
-      row.tied = a.auc_mean == b.auc_mean;
-    }
+    ChooseCell(&row);
     grid.rows.push_back(std::move(row));
   }
   if (grid.rows.empty()) throw Error(Str("the sweeps ", Join(grid.dirs), " share no configuration"));
+  // THOR as one method, when the grid has two or more of its configurations of k > 1
+  std::vector<std::string> method_labels, ks;
+  for (const GridRow& r : grid.rows) {
+    const GroupSummary& g = *FindGroup(cells[0], r.label);
+    if (g.thor && g.k > 1) {
+      method_labels.push_back(r.label);
+      ks.push_back(std::to_string(g.k));
+    }
+  }
+  if (method_labels.size() >= 2) {
+    GridRow row;
+    row.label = kThorMethodLabel;
+    row.legend = Str("THOR as one method: the mean over k = ", Join(ks), ", seed by seed");
+    for (const SweepSide& c : cells) {
+      std::vector<const GroupSummary*> groups;
+      for (const std::string& label : method_labels) groups.push_back(FindGroup(c, label));
+      row.cells.push_back(MethodEntryOf(groups));
+    }
+    ChooseCell(&row);
+    grid.rows.push_back(std::move(row));
+  }
   grid.seeds.assign(seeds.begin(), seeds.end());
 
   // the settings in which some cell's runs differ from the first cell's, paired by configuration and seed
@@ -103,9 +164,9 @@ SettingGrid BuildSettingGrid(const std::vector<SweepSide>& cells) {
   }
   for (const SweepSide& c : cells) {
     // a THOR run names every key a baseline's does, and the oracle besides
-    const exp::RunSpec* run = FirstRun(c, grid.rows.back().label, -1);
+    const exp::RunSpec* run = FirstRun(c, grid.rows.front().label, -1);
     for (const GridRow& r : grid.rows)
-      if (r.label != "trpo") run = FirstRun(c, r.label, -1);
+      if (r.label != "trpo" && r.label != kThorMethodLabel) run = FirstRun(c, r.label, -1);
     Json config = run->config.ToJson();
     // the oracle is the run's file beside its config, as DifferingSettings names it
     if (!run->oracle_file.empty()) config["oracle"] = run->oracle_file;
@@ -132,7 +193,9 @@ std::string SettingGridMarkdown(const SettingGrid& g) {
   md << "\nEach entry is the mean area under the curve (mean reward over all iterations) ± its standard error "
         "over the seeds, then the final reward (mean of the last 10 iterations) and the largest KL step of any "
         "run; *frozen n/m* marks runs whose policy never moved (every KL step below 1e-12). A configuration is "
-        "given the cell of its largest mean area among the cells where not all its runs are frozen.\n\n"
+        "given the cell of its largest mean area among the cells where not all its runs are frozen. Where the grid "
+        "has two or more THOR configurations of k > 1, a last row takes THOR as one method: per seed, the mean of "
+        "their areas (and finals), over the seeds all of them finished.\n\n"
      << "| configuration |";
   for (size_t c = 0; c < g.dirs.size(); ++c) md << " " << char('A' + c) << " |";
   md << " chosen |\n|---|";

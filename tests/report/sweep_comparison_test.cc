@@ -19,7 +19,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 struct RunValues {
-  std::string label;  // "thor_k2" or "trpo"
+  std::string label;  // "thor_k<k>" or "trpo"
   int seed;
   double reward;      // on every iteration, so that final = area = reward
   double wall_s;
@@ -44,11 +44,12 @@ std::string MakeSide(const std::vector<RunValues>& runs, const std::string& prec
     WriteFileAtomic(run_dir + "/summary.json", Json{{"status", "complete"}, {"wall_s", r.wall_s}}.dump());
     Json config = {{"env", env}, {"horizon", 20}, {"seed", r.seed}, {"precision", precision},
                    {"algo", thor ? "thor" : "trpo"}};
+    const int k = thor ? std::stoi(r.label.substr(std::string("thor_k").size())) : 0;
     if (thor) {
-      config["horizon_k"] = 2;
+      config["horizon_k"] = k;
       config["oracle"] = dir + "/oracle.json";
     }
-    plan["runs"].push_back({{"label", r.label}, {"legend", thor ? "THOR k=2" : "TRPO-GAE"}, {"seed", r.seed},
+    plan["runs"].push_back({{"label", r.label}, {"legend", thor ? Str("THOR k=", k) : "TRPO-GAE"}, {"seed", r.seed},
                             {"dir", run_dir}, {"config", config}});
   }
   WriteFileAtomic(dir + "/sweep.json", plan.dump());
@@ -243,6 +244,47 @@ TEST(SettingGridTest, EachConfigurationGetsItsBestCellThatIsNotFrozen) {
   EXPECT_TRUE(tie.rows[0].tied);
   EXPECT_THAT(SettingGridMarkdown(tie), HasSubstr("| A (tied with B: the first cell of the tie) |"));
   EXPECT_TRUE(SettingGridToJson(tie)["rows"][0]["tied"].get<bool>());
+}
+
+// THOR as one method: its configurations of k > 1 averaged seed by seed, AggreVaTeD (k = 1) apart.
+TEST(SettingGridTest, ThorAsOneMethodIsTheMeanOverItsTruncationsSeedBySeed) {
+  auto cell = [](double k5_shift, double k10_shift, const std::string& oracle) {
+    std::vector<RunValues> runs;
+    for (int s = 0; s < 3; ++s) {
+      runs.push_back({"thor_k1", s, 100.0, 10});
+      runs.push_back({"thor_k5", s, 1.0 + s + k5_shift, 10});
+      runs.push_back({"thor_k10", s, 3.0 + 2 * s + k10_shift, 10});
+    }
+    runs.push_back({"thor_k10", 3, 50.0, 10});  // a seed that only k = 10 finished: not in the method's mean
+    return MakeSide(runs, "float64", oracle);
+  };
+  // A: per seed (1 + 3) / 2, (2 + 5) / 2, (3 + 7) / 2 = 2, 3.5, 5: mean 3.5, SE 0.866; B: k = 5 higher by
+  // 3, k = 10 lower by 1: 3, 4.5, 6 (mean 4.5, same SE), within 2 SE of A; k = 10 alone prefers A
+  const std::string a = cell(0, 0, "{\"a\": 1}");
+  const std::string b = cell(3, -1, "{\"b\": 1}");
+  const SettingGrid g = BuildSettingGrid({LoadSweepSide(a), LoadSweepSide(b)});
+  ASSERT_EQ(g.rows.size(), 4u);
+  const GridRow& method = g.rows.back();
+  EXPECT_EQ(method.label, kThorMethodLabel);
+  EXPECT_EQ(method.legend, "THOR as one method: the mean over k = 5, 10, seed by seed");
+  EXPECT_EQ(method.cells[0].runs, 3);
+  EXPECT_DOUBLE_EQ(method.cells[0].auc_mean, 3.5);
+  EXPECT_NEAR(method.cells[0].auc_se, 1.5 / std::sqrt(3.0), 1e-12);
+  EXPECT_DOUBLE_EQ(method.cells[1].auc_mean, 4.5);
+  EXPECT_EQ(method.chosen, 1);
+  EXPECT_TRUE(method.within_noise);
+  const auto row = [&](const std::string& label) {
+    return *std::find_if(g.rows.begin(), g.rows.end(), [&](const GridRow& r) { return r.label == label; });
+  };
+  EXPECT_EQ(row("thor_k10").chosen, 0);  // alone it prefers A, where the method prefers B
+  EXPECT_EQ(row("thor_k1").cells[0].auc_mean, 100.0);
+  EXPECT_THAT(SettingGridMarkdown(g), HasSubstr("| THOR as one method: the mean over k = 5, 10, seed by seed |"));
+  EXPECT_EQ(SettingGridToJson(g)["rows"][3]["label"].get<std::string>(), kThorMethodLabel);
+  // one configuration of k > 1 is the method itself: no extra row
+  EXPECT_EQ(BuildSettingGrid({LoadSweepSide(MakeSide(GridRuns({1, 2, 3}, 0, 0.01))),
+                              LoadSweepSide(MakeSide(GridRuns({4, 5, 6}, 1, 0.01), "float32"))})
+                .rows.size(),
+            2u);
 }
 
 TEST(SettingGridTest, RefusesWhatIsNotAGridAndTheCommandWritesIt) {

@@ -4,6 +4,10 @@
 // each k) is given the cell where its mean area under the curve is largest, so that every method is
 // compared at its own best setting rather than all at one that may suit only some of them.
 //
+// Where the grid has two or more THOR configurations of k > 1, one more row takes THOR as one method:
+// per seed the mean of those configurations' areas, so that one setting can be chosen for the method
+// (the panel's oracle, say) as for a baseline.
+//
 // A cell where every run of a configuration is frozen (its policy never moved: IsFrozen) says nothing
 // about that configuration's method, so it is never chosen for it while another cell is not frozen.
 #ifndef THOR_REPORT_SETTING_GRID_H_
@@ -27,6 +31,9 @@ struct GridEntry {
   bool eligible() const { return runs > 0 && frozen < runs; }
 };
 
+// The label of the row of THOR as one method.
+inline constexpr const char* kThorMethodLabel = "thor_method";
+
 struct GridRow {
   std::string label, legend;
   std::vector<GridEntry> cells;  // in the grid's cell order
@@ -43,7 +50,8 @@ struct SettingGrid {
   std::vector<std::string> keys;               // the run settings that differ between cells
   std::vector<std::vector<std::string>> values;  // per cell, the value of each key (JSON text)
   std::vector<int> seeds;                      // the seeds any cell finished, ascending
-  std::vector<GridRow> rows;                   // the configurations every cell plans, in the first cell's order
+  std::vector<GridRow> rows;                   // the configurations every cell plans, in the first cell's
+                                               // order, then THOR as one method where it applies
 };
 
 // Throws when fewer than two cells are given, when they are of different tasks or horizons, or when
