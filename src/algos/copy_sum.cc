@@ -75,8 +75,8 @@ void CopySum::Chained(const Eigen::Ref<const Mat>& partials, const Combine& add,
   const int m = int(partials.rows());
   const int piece = segment > 0 ? segment : m;
   // each segment: the result over the copies before this rank's, then this rank's copies in order
-  // (from copy 0's own partial on rank 0); with a segment per element-wise add, every element sees
-  // the additions of the whole vector's chain
+  // (from copy 0's own partial on rank 0). Segments suit an element-wise add only: each element then
+  // goes through the additions it would in one chain of the whole vector.
   for (int at = 0; at < m; at += piece) {
     const int n = std::min(piece, m - at);
     auto so_far = out.segment(at, n);

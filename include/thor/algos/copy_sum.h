@@ -66,8 +66,8 @@ class CopySum {
 
   // Seconds spent inside ForEach so far (the per-copy work, over the threads).
   double for_each_seconds() const { return for_each_seconds_; }
-  // What this rank has exchanged so far: seconds inside the exchanges (0 on one rank, waiting for
-  // the other ranks included), the reductions (Sum and Fold calls over several ranks), and the
+  // What this rank has exchanged so far: seconds inside the exchanges and their additions (0 on one
+  // rank, waiting for the other ranks included), the reductions (Sum and Fold calls over several ranks), and the
   // doubles it sent in them (to the next rank of the chain, as broadcast root, or its copies'
   // partials to the gather).
   double comm_seconds() const { return comm_seconds_; }
