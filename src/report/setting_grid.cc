@@ -203,8 +203,14 @@ std::string SettingGridMarkdown(const SettingGrid& g) {
   md << "---|\n";
   for (const GridRow& r : g.rows) {
     md << "| " << r.legend << " |";
+    bool any_runs = false;
     for (size_t c = 0; c < r.cells.size(); ++c) {
       const GridEntry& e = r.cells[c];
+      if (e.runs == 0) {
+        md << " no finished run |";
+        continue;
+      }
+      any_runs = true;
       md << " " << (static_cast<int>(c) == r.chosen ? "**" : "") << Number(e.auc_mean, 3) << " ± "
          << Number(e.auc_se, 3) << (static_cast<int>(c) == r.chosen ? "**" : "") << " (final " << Number(e.final_mean, 3)
          << ", KL ≤ " << Kl(e.largest_kl) << ")";
@@ -212,7 +218,7 @@ std::string SettingGridMarkdown(const SettingGrid& g) {
       md << " |";
     }
     if (r.chosen < 0) {
-      md << " none: frozen in every cell |\n";
+      md << (any_runs ? " none: frozen in every cell with a finished run |\n" : " none: no cell has a finished run |\n");
       continue;
     }
     md << " " << char('A' + r.chosen);

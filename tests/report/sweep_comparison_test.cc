@@ -229,7 +229,7 @@ TEST(SettingGridTest, EachConfigurationGetsItsBestCellThatIsNotFrozen) {
   // every cell frozen: nothing is chosen
   const SettingGrid frozen = BuildSettingGrid({LoadSweepSide(a), LoadSweepSide(c)});
   EXPECT_EQ(frozen.rows[1].chosen, -1);
-  EXPECT_THAT(SettingGridMarkdown(frozen), HasSubstr("none: frozen in every cell"));
+  EXPECT_THAT(SettingGridMarkdown(frozen), HasSubstr("none: frozen in every cell with a finished run"));
   // beyond noise: A (2) against B (5), 3 > 1.63
   const SettingGrid ab = BuildSettingGrid({LoadSweepSide(a), LoadSweepSide(b)});
   EXPECT_EQ(ab.rows[0].chosen, 1);
@@ -280,6 +280,23 @@ TEST(SettingGridTest, ThorAsOneMethodIsTheMeanOverItsTruncationsSeedBySeed) {
   EXPECT_EQ(row("thor_k1").cells[0].auc_mean, 100.0);
   EXPECT_THAT(SettingGridMarkdown(g), HasSubstr("| THOR as one method: the mean over k = 5, 10, seed by seed |"));
   EXPECT_EQ(SettingGridToJson(g)["rows"][3]["label"].get<std::string>(), kThorMethodLabel);
+  // a configuration no cell has finished yet (a grid looked at while it runs) is said to be so, and the
+  // method, whose seeds need every configuration, has none either
+  std::vector<RunValues> partial = {{"thor_k5", 0, 1.0, 10}, {"thor_k5", 1, 2.0, 10}};
+  const std::string p = MakeSide(partial, "float64", "{\"p\": 1}");
+  Json plan = ReadJsonFile(p + "/sweep.json");
+  Json unfinished = plan["runs"][0];
+  unfinished["label"] = "thor_k10";
+  unfinished["legend"] = "THOR k=10";
+  unfinished["config"]["horizon_k"] = 10;
+  unfinished["dir"] = p + "/runs/thor_k10_s0";  // never made: the run has not started
+  plan["runs"].push_back(unfinished);
+  WriteFileAtomic(p + "/sweep.json", plan.dump());
+  const SettingGrid open = BuildSettingGrid({LoadSweepSide(p), LoadSweepSide(p)});
+  const std::string open_md = SettingGridMarkdown(open);
+  EXPECT_THAT(open_md, HasSubstr("| THOR k=10 | no finished run | no finished run | none: no cell has a finished run |"));
+  EXPECT_EQ(open.rows.back().cells[0].runs, 0);
+  EXPECT_THAT(open_md, Not(HasSubstr("frozen in every cell")));
   // one configuration of k > 1 is the method itself: no extra row
   EXPECT_EQ(BuildSettingGrid({LoadSweepSide(MakeSide(GridRuns({1, 2, 3}, 0, 0.01))),
                               LoadSweepSide(MakeSide(GridRuns({4, 5, 6}, 1, 0.01), "float32"))})
