@@ -242,13 +242,16 @@ Json SettingGridToJson(const SettingGrid& g) {
   Json rows = Json::array();
   for (const GridRow& r : g.rows) {
     Json entries = Json::array();
-    for (const GridEntry& e : r.cells)
+    for (const GridEntry& e : r.cells) {
+      // a cell without a finished run has no values
+      const auto value = [&](double v) { return e.runs > 0 ? NumberOrNull(v) : Json(nullptr); };
       entries.push_back({{"runs", e.runs},
                          {"frozen", e.frozen},
-                         {"largest_kl", NumberOrNull(e.largest_kl)},
-                         {"auc_mean", NumberOrNull(e.auc_mean)},
-                         {"auc_se", NumberOrNull(e.auc_se)},
-                         {"final_mean", NumberOrNull(e.final_mean)}});
+                         {"largest_kl", value(e.largest_kl)},
+                         {"auc_mean", value(e.auc_mean)},
+                         {"auc_se", value(e.auc_se)},
+                         {"final_mean", value(e.final_mean)}});
+    }
     rows.push_back({{"label", r.label},
                     {"configuration", r.legend},
                     {"cells", entries},

@@ -297,6 +297,7 @@ TEST(SettingGridTest, ThorAsOneMethodIsTheMeanOverItsTruncationsSeedBySeed) {
   EXPECT_THAT(open_md, HasSubstr("| THOR k=10 | no finished run | no finished run | none: no cell has a finished run |"));
   EXPECT_EQ(open.rows.back().cells[0].runs, 0);
   EXPECT_THAT(open_md, Not(HasSubstr("frozen in every cell")));
+  EXPECT_TRUE(SettingGridToJson(open)["rows"][1]["cells"][0]["auc_mean"].is_null());
   // one configuration of k > 1 is the method itself: no extra row
   EXPECT_EQ(BuildSettingGrid({LoadSweepSide(MakeSide(GridRuns({1, 2, 3}, 0, 0.01))),
                               LoadSweepSide(MakeSide(GridRuns({4, 5, 6}, 1, 0.01), "float32"))})
