@@ -27,6 +27,16 @@ void CopySum::ForEach(const std::function<void(int c)>& task) {
 }
 
 void CopySum::Fold(const Eigen::Ref<const Mat>& partials, const Combine& add, Eigen::Ref<Vec> out) {
+  Reduce(partials, add, /*segment=*/0, out);
+}
+
+void CopySum::Sum(const Eigen::Ref<const Mat>& partials, Eigen::Ref<Vec> out) {
+  // an element-wise add may go along the chain in segments, which pay off past two ranks
+  Reduce(partials, [](Eigen::Ref<Vec> so_far, const Eigen::Ref<const Vec>& next) { so_far += next; },
+         comm_->size() > 2 ? kSegmentDoubles : 0, out);
+}
+
+void CopySum::Reduce(const Eigen::Ref<const Mat>& partials, const Combine& add, int segment, Eigen::Ref<Vec> out) {
   THOR_CHECK_EQ(partials.cols(), count_);
   THOR_CHECK_EQ(out.size(), partials.rows());
   if (comm_->size() == 1) {
@@ -39,18 +49,7 @@ void CopySum::Fold(const Eigen::Ref<const Mat>& partials, const Combine& add, Ei
   if (partials.rows() * num_copies_ <= kGatherDoubles)
     Gathered(partials, add, out);
   else
-    Chained(partials, add, /*segment=*/0, out);
-  ++reductions_;
-  comm_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void CopySum::Sum(const Eigen::Ref<const Mat>& partials, Eigen::Ref<Vec> out) {
-  const Combine add = [](Eigen::Ref<Vec> so_far, const Eigen::Ref<const Vec>& next) { so_far += next; };
-  if (comm_->size() <= 2 || partials.rows() * num_copies_ <= kGatherDoubles) return Fold(partials, add, out);
-  THOR_CHECK_EQ(partials.cols(), count_);
-  THOR_CHECK_EQ(out.size(), partials.rows());
-  const auto t0 = std::chrono::steady_clock::now();
-  Chained(partials, add, kSegmentDoubles, out);
+    Chained(partials, add, segment, out);
   ++reductions_;
   comm_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

@@ -75,8 +75,9 @@ class CopySum {
   int64_t doubles_sent() const { return doubles_sent_; }
 
  private:
-  // Fold's and Sum's exchanges over several ranks; `segment` > 0 passes the chain in segments of
-  // that many doubles (for element-wise adds only).
+  // Fold and Sum: in this rank alone, gathered or chained; `segment` > 0 passes the chain in segments
+  // of that many doubles (for element-wise adds only).
+  void Reduce(const Eigen::Ref<const Mat>& partials, const Combine& add, int segment, Eigen::Ref<Vec> out);
   void Gathered(const Eigen::Ref<const Mat>& partials, const Combine& add, Eigen::Ref<Vec> out);
   void Chained(const Eigen::Ref<const Mat>& partials, const Combine& add, int segment, Eigen::Ref<Vec> out);
 
