@@ -1,7 +1,6 @@
 #include "thor/report/setting_grid.h"
 
 #include <algorithm>
-#include <iterator>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -10,6 +9,7 @@
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
 #include "thor/core/stats.h"
+#include "thor/report/claims.h"
 
 namespace thor::report {
 namespace {
@@ -26,42 +26,41 @@ const exp::RunSpec* FirstRun(const SweepSide& side, const std::string& label, in
   return nullptr;
 }
 
-// The entry of a configuration's per-seed values (areas, finals) over `n` seeds.
+// A cell's areas and finals from per-seed values.
 void SetAreas(const std::vector<double>& aucs, const std::vector<double>& finals, GridEntry* e) {
   double std = 0;
   MeanStd(aucs, &e->auc_mean, &std);
-  const double n = static_cast<double>(aucs.size());
-  e->auc_se = n > 1 ? std * std::sqrt(n / (n - 1)) / std::sqrt(n) : NAN;  // the sample std's SE
+  e->auc_se = StandardError(std, static_cast<int>(aucs.size()));
   MeanStd(finals, &e->final_mean, &std);
 }
 
 // THOR as one method in one cell: its configurations of k > 1 averaged seed by seed, over the seeds
 // every one of them finished.
 GridEntry MethodEntryOf(const std::vector<const GroupSummary*>& groups) {
-  std::set<int> common(groups.front()->seeds.begin(), groups.front()->seeds.end());
-  for (const GroupSummary* g : groups) {
-    std::set<int> mine(g->seeds.begin(), g->seeds.end()), both;
-    std::set_intersection(common.begin(), common.end(), mine.begin(), mine.end(), std::inserter(both, both.end()));
-    common = std::move(both);
-  }
   std::vector<double> aucs, finals;
-  for (int seed : common) {
+  for (int seed : groups.front()->seeds) {
     double auc = 0, final = 0;
+    bool everywhere = true;
     for (const GroupSummary* g : groups) {
-      const size_t i = size_t(std::find(g->seeds.begin(), g->seeds.end(), seed) - g->seeds.begin());
-      auc += g->aucs[i];
-      final += g->finals[i];
+      const auto at = std::find(g->seeds.begin(), g->seeds.end(), seed);
+      if (at == g->seeds.end()) {
+        everywhere = false;
+        break;
+      }
+      auc += g->aucs[size_t(at - g->seeds.begin())];
+      final += g->finals[size_t(at - g->seeds.begin())];
     }
+    if (!everywhere) continue;
     aucs.push_back(auc / double(groups.size()));
     finals.push_back(final / double(groups.size()));
   }
   GridEntry e;
-  e.runs = static_cast<int>(common.size());
+  e.runs = static_cast<int>(aucs.size());
   bool all_frozen = true;
   e.largest_kl = NAN;
   for (const GroupSummary* g : groups) {
     all_frozen = all_frozen && g->frozen == g->runs;
-    if (std::isfinite(g->largest_kl)) e.largest_kl = std::isfinite(e.largest_kl) ? std::max(e.largest_kl, g->largest_kl) : g->largest_kl;
+    e.largest_kl = std::fmax(e.largest_kl, g->largest_kl);  // NaN (no column) ignored
   }
   e.frozen = all_frozen ? e.runs : 0;
   if (e.runs > 0) SetAreas(aucs, finals, &e);
