@@ -50,7 +50,7 @@ double Critic::Loss(const std::vector<Mat>& features, const std::vector<Vec>& y,
 }
 
 double Critic::LossValue(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
-                         CopySum* sum, double n) {
+                         CopySum* sum, double n, nn::Input input) {
   THOR_CHECK_EQ(features.size(), y.size());
   // per piece, over the threads: its squared error, its activations kept in its own workspace for
   // LossGradient
@@ -61,7 +61,7 @@ double Critic::LossValue(const std::vector<Mat>& features, const std::vector<Vec
   squared_errors_.resize(Index(features.size()));
   sum->ForEach([&](int c) {
     const size_t i = size_t(c);
-    net_.Forward(features[i], &ws_[i]);
+    net_.Forward(features[i], &ws_[i], input);
     grad_out_[i].resize(1, features[i].cols());
     grad_out_[i] = ws_[i].output() - y[i].transpose();
     squared_errors_[c] = grad_out_[i].squaredNorm();
@@ -123,8 +123,15 @@ CriticFitSummary Critic::Fit(const std::vector<Mat>& features, const std::vector
     for (Vec& piece : y) piece = (piece.array() - summary.target_mean) / summary.target_std;
     ToUnits(summary.target_mean, summary.target_std, &p);
   }
-  FitObjective objective([&](const Eigen::Ref<const Vec>& x) { return LossValue(features, y, x, sum, n); },
-                         [&](Eigen::Ref<Vec> g) { LossGradient(features, y, g, sum, n); });
+  // every evaluation of the fit is on the same features
+  nn::Input input = nn::Input::kNew;
+  FitObjective objective(
+      [&](const Eigen::Ref<const Vec>& x) {
+        const double loss = LossValue(features, y, x, sum, n, input);
+        input = nn::Input::kAsLastForward;
+        return loss;
+      },
+      [&](Eigen::Ref<Vec> g) { LossGradient(features, y, g, sum, n); });
   nn::LbfgsOptions lo;
   lo.max_iters = options_.lbfgs_iters;
   const nn::LbfgsSummary s = nn::Lbfgs(objective, p, lo);

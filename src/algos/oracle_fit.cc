@@ -395,7 +395,9 @@ class Fitter {
         grad.segment(mlp.weight_offset(l), size) +=
             2.0 * config_.l2 * mlp.params().segment(mlp.weight_offset(l), size);
       }
-      adam->Step(grad, mlp.mutable_params());
+      step_params_ = mlp.params();
+      adam->Step(grad, step_params_);
+      mlp.set_params(step_params_);
     }
     return batches ? loss_sum / batches : 0.0;
   }
@@ -407,6 +409,7 @@ class Fitter {
   Vec mc_targets_;
   std::vector<Index> order_;
   Mat x_, y_;
+  Vec step_params_;
   nn::MlpWorkspace ws_;
 };
 

@@ -42,9 +42,22 @@ Mlp::Mlp(int in_dim, const std::vector<int>& hidden, int out_dim, Activation act
   params_ = Vec::Zero(total);
 }
 
+void Mlp::ConvertParams() {
+  if (precision_ == Precision::kFloat32)
+    params32_ = params_.cast<float>();
+  else
+    params32_.resize(0);
+}
+
+void Mlp::set_precision(Precision precision) {
+  precision_ = precision;
+  ConvertParams();
+}
+
 void Mlp::set_params(const Eigen::Ref<const Vec>& params) {
   THOR_CHECK_EQ(params.size(), params_.size());
   params_ = params;
+  ConvertParams();
 }
 
 Eigen::Map<const Mat> Mlp::W(int layer) const {
@@ -64,6 +77,7 @@ void Mlp::InitGlorot(Rng& rng, double output_scale) {
     const Index count = Index(sizes_[l + 1]) * sizes_[l];
     for (Index i = 0; i < count; ++i) params_[weight_offset(l) + i] = scale * rng.Uniform(-s, s);
   }
+  ConvertParams();
 }
 
 namespace {
@@ -239,9 +253,13 @@ class Passes {
 
 }  // namespace
 
-void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
+void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, Input input) const {
   THOR_CHECK_EQ(x.rows(), in_dim());
   const Index n = x.cols();
+  if (input == Input::kAsLastForward) {
+    THOR_CHECK_EQ(ws->cols, n);
+    THOR_CHECK(ws->precision == precision_);
+  }
   ws->cols = n;
   ws->precision = precision_;
   if (precision_ == Precision::kFloat64) {
@@ -249,9 +267,8 @@ void Mlp::Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const {
     return;
   }
   internal::MlpBuffers<float>& f = ws->f32;
-  f.params = params_.cast<float>();
-  GrowTo(&f.x, in_dim(), n) = x.cast<float>();
-  Passes<float>(*this, f.params.data()).Forward(f.x.leftCols(n), &f);
+  if (input == Input::kNew) GrowTo(&f.x, in_dim(), n) = x.cast<float>();
+  Passes<float>(*this, params32_.data()).Forward(f.x.leftCols(n), &f);
   GrowTo(&ws->output32, out_dim(), n) = f.act.back().leftCols(n).cast<double>();
 }
 
@@ -275,10 +292,9 @@ void Mlp::Backward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen
     return;
   }
   internal::MlpBuffers<float>& f = ws->f32;
-  f.params = params_.cast<float>();
   GrowTo(&f.grad_out, out_dim(), n) = grad_out.cast<float>();
   f.grad_params.resize(num_params());
-  Passes<float>(*this, f.params.data())
+  Passes<float>(*this, params32_.data())
       .Backward(f.x.leftCols(n), &f, f.grad_out.leftCols(n), f.grad_params.data(), num_params(),
                 grad_x != nullptr ? &f.grad_x : nullptr);
   grad_params = f.grad_params.cast<double>();
@@ -298,10 +314,9 @@ void Mlp::Jvp(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, const Eigen::Ref
     return;
   }
   internal::MlpBuffers<float>& f = ws->f32;
-  f.params = params_.cast<float>();
   f.direction = v.cast<float>();
   Eigen::Ref<MatT<float>> t = GrowTo(&f.out_tangent, out_dim(), n);
-  Passes<float>(*this, f.params.data()).Jvp(f.x.leftCols(n), &f, f.direction.data(), t);
+  Passes<float>(*this, params32_.data()).Jvp(f.x.leftCols(n), &f, f.direction.data(), t);
   out_tangent = t.cast<double>();
 }
 
@@ -343,7 +358,7 @@ Mlp Mlp::FromJsonString(const std::string& text, const std::string& where) {
   } catch (const Error& e) {
     throw Error(Str(where, ": ", e.what()));
   }
-  mlp.params_ = Eigen::Map<const Vec>(params.data(), Index(params.size()));
+  mlp.set_params(Eigen::Map<const Vec>(params.data(), Index(params.size())));
   return mlp;
 }
 

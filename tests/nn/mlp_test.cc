@@ -66,7 +66,9 @@ TEST_P(MlpGradTest, BackwardMatchesFiniteDifferences) {
   Rng rng(1);
   Mlp mlp(3, Hidden(), 2, Act());
   mlp.InitGlorot(rng, 1.0);
-  for (Index i = 0; i < mlp.num_params(); ++i) mlp.mutable_params()[i] += 0.1 * rng.Normal();
+  Vec perturbed = mlp.params();
+  for (Index i = 0; i < mlp.num_params(); ++i) perturbed[i] += 0.1 * rng.Normal();
+  mlp.set_params(perturbed);
   const Mat x = RandomMat(rng, 3, 6);
   const Mat w = RandomMat(rng, 2, 6);
   auto f = [&](const Vec& p) {
@@ -213,6 +215,67 @@ TEST(MlpTest, Float32AgreesWithFloat64ToFloatAccuracy) {
     f32.Jvp(x, &w32, v, j32);
     EXPECT_LT(close(j32, j64), 1e-5);
     EXPECT_DEATH(f64.Backward(x, &w32, w, g64), "precision");
+  }
+}
+
+// The float32 passes use the network's float copy of its parameters, converted when they change: after
+// every way of changing them the output is, bit for bit, that of a network built with those parameters.
+TEST(MlpTest, Float32PassesFollowEveryChangeOfTheParameters) {
+  Rng rng(5);
+  const Mat x = RandomMat(rng, 3, 40);
+  auto output = [&](const Mlp& net) {
+    MlpWorkspace ws;
+    net.Forward(x, &ws);
+    return Mat(ws.output());
+  };
+  auto fresh = [&](const Vec& params) {
+    Mlp net(3, {16, 16}, 2);
+    net.set_precision(Precision::kFloat32);
+    net.set_params(params);
+    return output(net);
+  };
+  Mlp net(3, {16, 16}, 2);
+  net.set_precision(Precision::kFloat32);
+  net.InitGlorot(rng, 1.0);
+  const Mat first = output(net);
+  EXPECT_TRUE(first == fresh(net.params()));
+  Vec moved = net.params();
+  for (Index i = 0; i < moved.size(); ++i) moved[i] += 0.1 * rng.Normal();
+  net.set_params(moved);
+  EXPECT_TRUE(output(net) == fresh(moved));
+  EXPECT_FALSE(output(net) == first);
+  net.InitGlorot(rng, 1.0);
+  EXPECT_TRUE(output(net) == fresh(net.params()));
+  EXPECT_TRUE(output(Mlp::FromJsonString(net.ToJsonString(), "test")) == output(net));
+  // parameters set in float64, then the precision changed
+  Mlp later(3, {16, 16}, 2);
+  later.set_params(moved);
+  later.set_precision(Precision::kFloat32);
+  EXPECT_TRUE(output(later) == fresh(moved));
+}
+
+// Input::kAsLastForward gives the bits of a Forward on that input, at other parameters too; in float32
+// it reuses the converted input (a different x of the same shape is not read), in float64 it reads x;
+// a batch of another size is refused.
+TEST(MlpTest, AForwardOnTheLastInputReusesItsConvertedCopy) {
+  for (const Precision precision : {Precision::kFloat32, Precision::kFloat64}) {
+    Rng rng(9);
+    Mlp net(3, {16, 16}, 1);
+    net.set_precision(precision);
+    net.InitGlorot(rng, 1.0);
+    const Mat x = RandomMat(rng, 3, 30), other = RandomMat(rng, 3, 30);
+    MlpWorkspace ws, check;
+    net.Forward(x, &ws);
+    Vec moved = net.params();
+    for (Index i = 0; i < moved.size(); ++i) moved[i] += 0.1 * rng.Normal();
+    net.set_params(moved);
+    net.Forward(x, &ws, Input::kAsLastForward);
+    net.Forward(x, &check);
+    EXPECT_TRUE(ws.output() == check.output());
+    net.Forward(other, &ws, Input::kAsLastForward);
+    net.Forward(other, &check);
+    EXPECT_EQ(ws.output() == check.output(), precision == Precision::kFloat64);
+    EXPECT_DEATH(net.Forward(x.leftCols(20), &ws, Input::kAsLastForward), "cols");
   }
 }
 

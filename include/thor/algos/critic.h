@@ -84,9 +84,10 @@ class Critic {
   Mat partials_;
   Vec squared_errors_;
   // The loss at p, with the batch's size n given; leaves p set in the network and each piece's
-  // activations in ws_.
+  // activations in ws_. `input` says whether the features are those of the last LossValue (a fit's
+  // later evaluations), whose converted copies ws_ then still holds.
   double LossValue(const std::vector<Mat>& features, const std::vector<Vec>& y, const Eigen::Ref<const Vec>& p,
-                   CopySum* sum, double n);
+                   CopySum* sum, double n, nn::Input input = nn::Input::kNew);
   // The mixed targets' mean and std over the batch (all ranks, copy order); std 1 for constant targets.
   void TargetUnits(const std::vector<Vec>& y, CopySum* sum, double n, double* mean, double* std);
   // Maps the output layer of p from predicting in the task's units to predicting (value - mean) / std.

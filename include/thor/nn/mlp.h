@@ -34,16 +34,21 @@ namespace internal {
 // The buffers of one precision: activations a_1..a_L (a_L is the output), each out_l x (at least n:
 // they only grow, as batches differ in size from one iteration to the next and a reallocation each
 // time would cost fresh pages from the kernel), scratch for Backward/Jvp, and for float32 the
-// converted operands.
+// converted operands (the parameters' float copy is the network's own: Mlp::params32_).
 template <typename T>
 struct MlpBuffers {
   using MatT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   using VecT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
   std::vector<MatT> act, grad, tangent, weights_t;
   MatT x, grad_out, out_tangent, grad_x;
-  VecT params, direction, grad_params;
+  VecT direction, grad_params;
 };
 }  // namespace internal
+
+// What a Forward's input is: a new batch, or the very input (shape and values) of the last Forward with
+// the same workspace. A fit that evaluates many parameter vectors on one batch says so, and the float32
+// passes then reuse their converted copy of it instead of converting it again.
+enum class Input { kNew, kAsLastForward };
 
 // Activations of one batch, kept for Backward and Jvp. Owned by the caller and reused across calls.
 struct MlpWorkspace {
@@ -76,12 +81,11 @@ class Mlp {
   std::vector<int> hidden() const { return {sizes_.begin() + 1, sizes_.end() - 1}; }
   Activation activation() const { return activation_; }
   Precision precision() const { return precision_; }
-  void set_precision(Precision precision) { precision_ = precision; }
+  void set_precision(Precision precision);
   Index num_params() const { return params_.size(); }
 
   // The flat parameter vector (layout in the file comment).
   const Vec& params() const { return params_; }
-  Vec& mutable_params() { return params_; }
   void set_params(const Eigen::Ref<const Vec>& params);
   // Offsets of W_l and b_l in params().
   Index weight_offset(int layer) const { return offsets_[layer]; }
@@ -94,7 +98,7 @@ class Mlp {
   void InitGlorot(Rng& rng, double output_scale = 0.1);
 
   // Forward pass on x (in_dim x n); the output is ws->output() (out_dim x n).
-  void Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws) const;
+  void Forward(const Eigen::Ref<const Mat>& x, MlpWorkspace* ws, Input input = Input::kNew) const;
   // Output only, for one-off evaluations (allocates).
   Mat Predict(const Eigen::Ref<const Mat>& x) const;
 
@@ -120,6 +124,10 @@ class Mlp {
   Activation activation_ = Activation::kTanh;
   Precision precision_ = Precision::kFloat64;
   Vec params_;
+  // params_ in float while the precision is float32, converted whenever they change rather than at
+  // every pass: a rollout's one-sample passes would otherwise convert every parameter for each step.
+  Eigen::VectorXf params32_;
+  void ConvertParams();
 };
 
 }  // namespace thor::nn
