@@ -49,21 +49,17 @@ template <typename T>
 inline void Store(T* p, VecOf<T> v) {
   std::memcpy(p, &v, sizeof v);
 }
-// x in every lane, one broadcast reused by every row vector of the tile. With AVX-512, 0 + x compiles
-// to a scalar add from memory and a register broadcast; spellings that let the compiler fold the
-// broadcast into each multiply-add instead were measured 10-15% slower there (load-bound). AVX2 has
-// no broadcast operand, and x - 0, which folds to x (the sign of a zero is kept), is a single
-// broadcast from memory instead of an add and a shuffle: the critic's passes took 1.24-1.43x less
-// time in float32 and float64 on the AVX2 machine (BM_CriticPasses). Only x = -0 broadcasts
-// differently, and a zero product adds the same to any sum but a zero one: at most the sign of an
-// exact zero can change (the float64 runs checked came out bit for bit the same).
+// x in every lane, one broadcast reused by every row vector of the tile. x - 0, which folds to x (the
+// sign of a zero is kept), compiles to one broadcast from memory on AVX2 and AVX-512 alike. 0 + x
+// compiled to a scalar add from memory and a register broadcast: on AVX2 the critic's passes took
+// 1.24-1.43x longer that way (float32 and float64, BM_CriticPasses), on AVX-512 2-4% longer (Zen 5,
+// hidden 32 and 64); spellings that fold the broadcast into each multiply-add instead measured 10-15%
+// slower on AVX-512 (load-bound). Only x = -0 broadcasts differently, and a zero product adds the same
+// to any sum but a zero one, whose accumulator starts at +0 and stays +0 under round-to-nearest: the
+// results are the same bits.
 template <typename T>
 inline VecOf<T> Splat(T x) {
-#if defined(__AVX512F__)
-  return VecOf<T>{} + x;
-#else
   return x - VecOf<T>{};
-#endif
 }
 
 // Constants of tanh in T: the clamp of y = -2|x| beyond which the quotient rounds to 1; 1.5 *
