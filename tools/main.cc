@@ -1,5 +1,6 @@
 // The `thor` command-line tool. Errors in the input exit with status 2 and a message naming the
-// problem; a bug aborts (THOR_CHECK).
+// problem, a run directory another process is running in with kExitRunDirInUse; a bug aborts
+// (THOR_CHECK).
 #include <cstdio>
 #include <new>
 #include <string>
@@ -8,6 +9,7 @@
 #include "thor/core/build_info.h"
 #include "thor/core/comm.h"
 #include "thor/core/error.h"
+#include "thor/core/run_dir.h"
 
 namespace thor::cli {
 namespace {
@@ -46,6 +48,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
+  } catch (const thor::RunDirInUse& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    if (thor::LaunchedRanks() > 1 && thor::MpiBuilt()) {
+      std::fflush(stderr);
+      thor::WorldComm().Abort(thor::kExitRunDirInUse);
+    }
+    return thor::kExitRunDirInUse;
   } catch (const thor::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     // one of several ranks: the others may be waiting for this one, so the whole job ends

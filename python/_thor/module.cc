@@ -4,6 +4,7 @@
 
 #include "bindings.h"
 #include "thor/core/error.h"
+#include "thor/core/run_dir.h"
 
 namespace thor::python {
 
@@ -54,10 +55,14 @@ PYBIND11_MODULE(_thor, m) {
   m.doc() = "THOR-cpp: Truncated Horizon Policy Search (Sun, Bagnell, Boots 2018) for Python";
   // a failed THOR_CHECK inside a call from Python throws instead of aborting the interpreter
   thor::SetCheckFailuresThrow(true);
-  // bad input reaches Python as ValueError with the library's message, a failed check as RuntimeError
+  // bad input reaches Python as ValueError with the library's message, a run directory another
+  // process is running in as BlockingIOError (what fcntl.flock raises for a lock held elsewhere), a
+  // failed check as RuntimeError
   pybind11::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const thor::RunDirInUse& e) {
+      PyErr_SetString(PyExc_BlockingIOError, e.what());
     } catch (const thor::Error& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const thor::CheckFailure& e) {

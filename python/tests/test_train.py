@@ -183,3 +183,20 @@ def test_init_policy_warm_start_is_recorded_and_checked(tmp_path):
                    **dict(kw, policy_hidden=[8]))
     with pytest.raises(TypeError, match="init_policy"):
         thor.train("CartPole-v1", out_dir=tmp_path / "bad", init_policy=3, **kw)
+
+
+def test_a_run_directory_in_use_raises_blocking_io_error_and_is_left_alone(tmp_path):
+    import fcntl
+    import os
+    kw = dict(algo="trpo", seed=1, iterations=1, timesteps_per_batch=200, out_dir=tmp_path / "run")
+    thor.train("CartPole-v1", **kw)
+    before = (tmp_path / "run" / "progress.csv").read_bytes()
+    fd = os.open(tmp_path / "run", os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)  # another process's run, as far as thor can tell
+        with pytest.raises(BlockingIOError, match="is in use: another process is running in it"):
+            thor.train("CartPole-v1", overwrite=True, **kw)
+    finally:
+        os.close(fd)
+    assert (tmp_path / "run" / "progress.csv").read_bytes() == before
+    assert thor.train("CartPole-v1", **kw).already_finished

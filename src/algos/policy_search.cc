@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <thread>
@@ -22,6 +23,7 @@
 #include "thor/algos/run_memory.h"
 #include "thor/algos/trpo.h"
 #include "thor/core/check.h"
+#include "thor/core/dir_lock.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/format.h"
@@ -745,6 +747,7 @@ std::vector<std::shared_ptr<RunCallback>> RunCallbacks(const RunOptions& options
 // The run directory as rank 0 opened it: a fresh run, a finished one left as it is, or an interrupted
 // one to resume.
 struct OpenedRun {
+  std::optional<DirLock> lock;     // rank 0's, on the run directory, for as long as the run writes there
   bool finished = false;           // returned as it is (result filled from its files)
   std::unique_ptr<RunDir> dir;     // rank 0's, for a run to make
   std::unique_ptr<Logger> logger;  // rank 0's
@@ -752,9 +755,18 @@ struct OpenedRun {
   double wall_before = 0;          // seconds the run had spent before it was interrupted
 };
 
+// Takes the lock of the run directory `dir` into `*lock`; throws RunDirInUse when another holds it.
+void LockRunDir(const std::string& dir, std::optional<DirLock>* lock) {
+  *lock = DirLock::TryLock(dir);
+  if (!lock->has_value())
+    throw RunDirInUse(Str(dir, " is in use: another process is running in it (it holds the directory's lock); "
+                               "wait for that run to end, or choose another output directory"));
+}
+
 // Rank 0 opens `options.out_dir` and hands the outcome to the others ("N" fresh, "F" finished,
-// "S<state>" resumed, "E<message>" an error on every rank); every rank's `search` then starts where
-// the run does (a resumed state, a warm start, or its initial policy).
+// "S<state>" resumed, "B<message>" the directory in use by another process, "E<message>" an error on
+// every rank); every rank's `search` then starts where the run does (a resumed state, a warm start,
+// or its initial policy).
 OpenedRun OpenRun(PolicySearch* search, const RunOracle& oracle, const RunOptions& options, Comm& comm,
                   RunResult* result) {
   const bool lead = comm.rank() == 0;
@@ -765,6 +777,10 @@ OpenedRun OpenRun(PolicySearch* search, const RunOracle& oracle, const RunOption
   InitPolicy init;
   if (lead) {
     try {
+      // before anything is read or cleared there: a run going on in it is left alone
+      std::error_code ec;
+      if (!options.out_dir.empty() && std::filesystem::is_directory(options.out_dir, ec))
+        LockRunDir(options.out_dir, &run.lock);
       init = ReadInitPolicy(options.init_policy);
       if (!options.overwrite && ReadFinishedRun(options.out_dir, c, oracle, init, result)) {
         outcome = "F";
@@ -781,6 +797,7 @@ OpenedRun OpenRun(PolicySearch* search, const RunOracle& oracle, const RunOption
       } else if (state.is_null()) {
         run.dir = std::make_unique<RunDir>(options.out_dir, RunConfigJson(c, oracle.file(), options.schedule), c.seed,
                                            options.command_line, RunRecord(oracle, init));
+        if (!run.lock) LockRunDir(options.out_dir, &run.lock);  // made just now
         run.logger = std::make_unique<Logger>(run.dir->File("progress.csv"), run.dir->File("progress.jsonl"));
       } else {
         // an interrupted run of this config: its state, and its rows up to that state
@@ -794,12 +811,15 @@ OpenedRun OpenRun(PolicySearch* search, const RunOracle& oracle, const RunOption
                     state["next_iteration"].get<int>()));
         outcome = Str('S', state.dump());
       }
+    } catch (const RunDirInUse& e) {
+      outcome = Str('B', e.what());
     } catch (const Error& e) {
       outcome = Str('E', e.what());
     }
   }
   comm.Broadcast(&outcome);
   const std::string_view body = std::string_view(outcome).substr(1);
+  if (outcome[0] == 'B') throw RunDirInUse(std::string(body));
   if (outcome[0] == 'E') throw Error(std::string(body));
   if (outcome[0] == 'F') {
     run.finished = true;

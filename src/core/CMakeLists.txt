@@ -3,6 +3,7 @@ target_sources(thor PRIVATE
   comm.cc
   config_fields.cc
   data_files.cc
+  dir_lock.cc
   file_io.cc
   format.cc
   json_config.cc

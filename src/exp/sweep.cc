@@ -12,10 +12,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "thor/core/check.h"
 #include "thor/core/data_files.h"
+#include "thor/core/dir_lock.h"
 #include "thor/core/file_io.h"
 #include "thor/core/progress.h"
 #include "thor/core/run_dir.h"
@@ -161,7 +165,7 @@ std::vector<RunSpec> ReadPlan(const std::string& sweep_dir, Json* config) {
 
 namespace {
 
-// The messages between a sweep's ranks: {kind, run index, ok}.
+// The messages between a sweep's ranks: {kind, run index, Exit}.
 enum Message : int64_t { kAsk = 1, kRun, kNoMore, kDone, kBye, kGo };
 
 // A finished run is kept only if it ran the config the plan gives it now: otherwise a changed
@@ -194,7 +198,8 @@ std::vector<size_t> PrepareRuns(const std::vector<RunSpec>& runs, SweepOutcome* 
       ++outcome->skipped;
       continue;
     }
-    if (!FileExists(run.dir + "/state.json")) {
+    // a run another process is running is neither cleared nor resumed here (RunWhereFree waits for it)
+    if (!FileExists(run.dir + "/state.json") && !DirInUse(run.dir)) {
       std::error_code ec;
       std::filesystem::remove_all(run.dir, ec);
     }
@@ -203,8 +208,11 @@ std::vector<size_t> PrepareRuns(const std::vector<RunSpec>& runs, SweepOutcome* 
   return todo;
 }
 
-void Record(const RunSpec& run, bool exited_ok, SweepOutcome* outcome) {
-  if (exited_ok && RunDir::IsFinished(run.dir)) {
+// How a run process ended (its value is what a rank reports of it).
+enum class Exit { kFailed = 0, kOk = 1, kInUse = 2 };
+
+void Record(const RunSpec& run, Exit exit, SweepOutcome* outcome) {
+  if (exit == Exit::kOk && RunDir::IsFinished(run.dir)) {
     ++outcome->completed;
   } else {
     ++outcome->failed;
@@ -212,15 +220,72 @@ void Record(const RunSpec& run, bool exited_ok, SweepOutcome* outcome) {
   }
 }
 
+constexpr auto kRetryInUse = std::chrono::seconds(5);
+
+// The runs still to start, in plan order. A run another process is running (its directory's lock is
+// held: a second sweep on the same directory, a `thor train` on one of its runs) is not started but
+// looked at again every kRetryInUse, until that process has finished it (counted as finished
+// elsewhere) or it is free to run here (that process ended without finishing it).
+class RunQueue {
+ public:
+  RunQueue(const std::vector<RunSpec>& runs, std::vector<size_t> todo, SweepOutcome* outcome)
+      : runs_(runs), todo_(std::move(todo)), outcome_(outcome) {}
+  // Runs to start or to look at again.
+  bool Pending() const { return next_ < todo_.size() || !in_use_.empty(); }
+  long Waiting() const { return long(todo_.size() - next_ + in_use_.size()); }
+  long Done() const { return outcome_->completed + outcome_->failed + outcome_->elsewhere; }
+  // The next run to start here, if one is free now.
+  std::optional<size_t> Take() {
+    const Clock::time_point now = Clock::now();
+    for (auto it = in_use_.begin(); it != in_use_.end();) {
+      if (it->first <= now) {
+        todo_.push_back(it->second);
+        it = in_use_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    while (next_ < todo_.size()) {
+      const size_t index = todo_[next_++];
+      const RunSpec& run = runs_[index];
+      if (RunDir::IsFinished(run.dir)) {
+        RequirePlannedConfig(run);
+        ++outcome_->elsewhere;
+      } else if (DirInUse(run.dir)) {
+        InUse(index);
+      } else {
+        return index;
+      }
+    }
+    return std::nullopt;
+  }
+  // How a run started from here ended.
+  void Ended(size_t index, Exit exit) {
+    if (exit == Exit::kInUse)
+      InUse(index);  // taken by another process between the look and the start
+    else
+      Record(runs_[index], exit, outcome_);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void InUse(size_t index) { in_use_.emplace_back(Clock::now() + kRetryInUse, index); }
+  const std::vector<RunSpec>& runs_;
+  std::vector<size_t> todo_;
+  size_t next_ = 0;
+  std::vector<std::pair<Clock::time_point, size_t>> in_use_;
+  SweepOutcome* outcome_;
+};
+
 // The run processes of one rank.
 class Children {
  public:
   Children(const std::string& binary, const std::vector<RunSpec>& runs) : binary_(binary), runs_(runs) {}
   int running() const { return int(running_.size()); }
   void Start(size_t index) { running_[Launch(binary_, runs_[index])] = index; }
-  // The next finished run (its index and whether it exited with 0), waiting for one when `wait`;
-  // false when none has finished.
-  bool Reap(bool wait, size_t* index, bool* ok) {
+  // The next finished run (its index and how it exited), waiting for one when `wait`; false when
+  // none has finished.
+  bool Reap(bool wait, size_t* index, Exit* exit) {
     while (!running_.empty()) {
       int status = 0;
       const pid_t pid = ::waitpid(-1, &status, wait ? 0 : WNOHANG);
@@ -232,7 +297,10 @@ class Children {
       auto it = running_.find(pid);
       if (it == running_.end()) continue;
       *index = it->second;
-      *ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      const bool exited = WIFEXITED(status);
+      *exit = exited && WEXITSTATUS(status) == 0                  ? Exit::kOk
+              : exited && WEXITSTATUS(status) == kExitRunDirInUse ? Exit::kInUse
+                                                                  : Exit::kFailed;
       running_.erase(it);
       return true;
     }
@@ -252,18 +320,22 @@ constexpr auto kPoll = std::chrono::milliseconds(20);
 SweepOutcome DispatchRuns(const std::vector<RunSpec>& runs, const SweepOptions& options, const std::string& binary) {
   Comm& comm = *options.comm;
   SweepOutcome outcome;
-  const std::vector<size_t> todo = PrepareRuns(runs, &outcome);
+  std::vector<size_t> todo = PrepareRuns(runs, &outcome);
   ProgressLine progress(static_cast<long>(todo.size()), options.show_progress && ::isatty(STDERR_FILENO) == 1);
+  RunQueue queue(runs, std::move(todo), &outcome);
   Children children(binary, runs);
-  size_t next = 0;
-  long done = 0, remote = 0;
+  long remote = 0;
   int byes = 0;
   auto draw = [&] {
-    progress.Update(done, Str("runs over ", comm.size(), " ranks: ", outcome.skipped, " kept, ", done, " done, ",
-                              children.running() + remote, " running, ", todo.size() - next, " waiting"));
+    progress.Update(queue.Done(), Str("runs over ", comm.size(), " ranks: ", outcome.skipped, " kept, ", queue.Done(),
+                                      " done, ", children.running() + remote, " running, ", queue.Waiting(), " waiting"));
   };
-  while (next < todo.size() || children.running() > 0 || byes < comm.size() - 1) {
-    while (next < todo.size() && children.running() < options.jobs) children.Start(todo[next++]);
+  while (queue.Pending() || children.running() > 0 || byes < comm.size() - 1) {
+    while (children.running() < options.jobs) {
+      const std::optional<size_t> index = queue.Take();
+      if (!index) break;
+      children.Start(*index);
+    }
     // the other ranks' requests and reports
     std::vector<int64_t> message;
     int source = 0;
@@ -272,28 +344,28 @@ SweepOutcome DispatchRuns(const std::vector<RunSpec>& runs, const SweepOptions& 
       busy = true;
       THOR_CHECK(!message.empty());
       if (message[0] == kAsk) {
-        if (next < todo.size()) {
-          comm.Send(source, {kRun, int64_t(todo[next++])});
+        // a rank asking while the only runs left are in use elsewhere is told there are no more:
+        // this rank starts them when they are free
+        if (const std::optional<size_t> index = queue.Take()) {
+          comm.Send(source, {kRun, int64_t(*index)});
           ++remote;
         } else {
           comm.Send(source, {kNoMore});
         }
       } else if (message[0] == kDone) {
         THOR_CHECK_EQ(message.size(), 3u);
-        Record(runs[size_t(message[1])], message[2] != 0, &outcome);
+        queue.Ended(size_t(message[1]), Exit(message[2]));
         --remote;
-        ++done;
       } else {
         THOR_CHECK_EQ(message[0], kBye);
         ++byes;
       }
     }
     size_t index = 0;
-    bool ok = false;
-    while (children.Reap(/*wait=*/false, &index, &ok)) {
+    Exit exit = Exit::kOk;
+    while (children.Reap(/*wait=*/false, &index, &exit)) {
       busy = true;
-      Record(runs[index], ok, &outcome);
-      ++done;
+      queue.Ended(index, exit);
     }
     draw();
     if (!busy) std::this_thread::sleep_for(kPoll);
@@ -329,11 +401,11 @@ SweepOutcome WorkOnRuns(const std::vector<RunSpec>& runs, const SweepOptions& op
       }
     }
     size_t index = 0;
-    bool ok = false;
-    while (children.Reap(/*wait=*/false, &index, &ok)) {
+    Exit exit = Exit::kOk;
+    while (children.Reap(/*wait=*/false, &index, &exit)) {
       busy = true;
-      Record(runs[index], ok, &outcome);
-      comm.Send(0, {kDone, int64_t(index), ok ? 1 : 0});
+      if (exit != Exit::kInUse) Record(runs[index], exit, &outcome);
+      comm.Send(0, {kDone, int64_t(index), int64_t(exit)});
     }
     if (!busy) std::this_thread::sleep_for(kPoll);
   }
@@ -349,23 +421,28 @@ SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& opti
   if (options.comm != nullptr && options.comm->size() > 1)
     return options.comm->rank() == 0 ? DispatchRuns(runs, options, binary) : WorkOnRuns(runs, options, binary);
   SweepOutcome outcome;
-  const std::vector<size_t> todo = PrepareRuns(runs, &outcome);
+  std::vector<size_t> todo = PrepareRuns(runs, &outcome);
   ProgressLine progress(static_cast<long>(todo.size()), options.show_progress && ::isatty(STDERR_FILENO) == 1);
+  RunQueue queue(runs, std::move(todo), &outcome);
   Children children(binary, runs);
-  size_t next = 0;
-  long done = 0;
   auto draw = [&] {
-    progress.Update(done, Str("runs: ", outcome.skipped, " kept, ", done, " done, ", children.running(),
-                              " running, ", todo.size() - next, " waiting"));
+    progress.Update(queue.Done(), Str("runs: ", outcome.skipped, " kept, ", queue.Done(), " done, ", children.running(),
+                                      " running, ", queue.Waiting(), " waiting"));
   };
-  while (next < todo.size() || children.running() > 0) {
-    while (next < todo.size() && children.running() < options.jobs) children.Start(todo[next++]);
+  while (queue.Pending() || children.running() > 0) {
+    while (children.running() < options.jobs) {
+      const std::optional<size_t> index = queue.Take();
+      if (!index) break;
+      children.Start(*index);
+    }
     draw();
     size_t index = 0;
-    bool ok = false;
-    if (!children.Reap(/*wait=*/true, &index, &ok)) break;
-    Record(runs[index], ok, &outcome);
-    ++done;
+    Exit exit = Exit::kOk;
+    // a run in use elsewhere is looked at again while the children run, not after them
+    if (children.Reap(/*wait=*/!queue.Pending(), &index, &exit))
+      queue.Ended(index, exit);
+    else
+      std::this_thread::sleep_for(kPoll);
   }
   progress.Finish();
   return outcome;
@@ -408,6 +485,7 @@ void ExecuteSweep(const ExperimentConfig& config, const std::string& sweep_dir, 
                " at a time", comm.size() > 1 ? Str(" on each of ", comm.size(), " ranks") : std::string()));
   const SweepOutcome outcome = RunSweep(runs, options);
   Say(say, Str(config.figure, ": ", outcome.skipped, " runs kept, ", outcome.completed, " finished now, ",
+               outcome.elsewhere > 0 ? Str(outcome.elsewhere, " finished by another process meanwhile, ") : std::string(),
                outcome.failed, " failed"));
   for (const std::string& failed : outcome.failed_dirs)
     Say(say, Str("  failed: ", failed, " (see ", failed, "/log.txt)"));

@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 
 #include "testing/run_cli.h"
 #include "testing/run_files.h"
 #include "thor/algos/policy_search.h"
+#include "thor/core/dir_lock.h"
 #include "thor/core/error.h"
 #include "thor/core/file_io.h"
 #include "thor/core/run_dir.h"
@@ -162,6 +164,35 @@ TEST(OverwriteTest, TheCommandLineSaysFinishedRefusesAnotherConfigAndOverwritesO
   const testing::CliResult changed = testing::RunCli("--version >/dev/null; " + in_root + " --set max_kl=0.02");
   EXPECT_EQ(changed.exit_code, 2);
   EXPECT_THAT(changed.err, HasSubstr("runs/CartPole-v1__trpo__kH__s0 holds a finished run of another config"));
+  std::filesystem::remove_all(root);
+}
+
+// A run directory another process is running in (its lock held here) is not touched, not even with
+// overwrite: the library throws RunDirInUse, the command exits kExitRunDirInUse; a run holds the lock
+// while it runs and lets go when it returns.
+TEST(OverwriteTest, ADirectoryInUseIsLeftAloneEvenWhenOverwriteIsAsked) {
+  const std::string root = testing::MakeTempDir("thor_in_use_");
+  const std::string dir = root + "/D";
+  bool held_while_running = false;
+  {
+    RunOptions options;
+    options.out_dir = dir;
+    options.on_iteration = [&](const IterationStats&) { held_while_running = DirInUse(dir); };
+    RunPolicySearch(Small(), /*oracle=*/{}, options);
+  }
+  EXPECT_TRUE(held_while_running);
+  EXPECT_FALSE(DirInUse(dir));
+  const auto before = testing::DirectorySnapshot(dir);
+  std::optional<DirLock> lock = DirLock::TryLock(dir);
+  ASSERT_TRUE(lock.has_value());
+  EXPECT_THROW(RunIn(Small(), dir, /*overwrite=*/true), RunDirInUse);
+  const testing::CliResult cli =
+      testing::RunCli("train --env CartPole-v1 --iters 2 --batch 200 --hidden 8,8 --quiet --overwrite --out " + dir);
+  EXPECT_EQ(cli.exit_code, kExitRunDirInUse);
+  EXPECT_THAT(cli.err, HasSubstr(dir + " is in use: another process is running in it"));
+  EXPECT_EQ(testing::DirectorySnapshot(dir), before);
+  lock.reset();
+  EXPECT_EQ(RunIn(Small(), dir).curve.size(), 4u);  // free again: the finished run, as it is
   std::filesystem::remove_all(root);
 }
 

@@ -7,9 +7,11 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "testing/run_cli.h"
+#include "thor/core/dir_lock.h"
 #include "thor/core/file_io.h"
 #include "thor/core/json_config.h"
 #include "thor/core/run_dir.h"
@@ -122,6 +124,59 @@ TEST(SweepTest, FailingRunIsReportedAndOthersGoOn) {
   EXPECT_EQ(outcome.failed, 1);
   ASSERT_EQ(outcome.failed_dirs.size(), 1u);
   EXPECT_EQ(outcome.failed_dirs[0], root + "/runs/r1");
+  std::filesystem::remove_all(root);
+}
+
+// A run another process is running (its directory's lock held here) is neither cleared nor started
+// by the sweep: it waits for it, and counts it as finished elsewhere once that process finishes it.
+TEST(SweepTest, ARunGoingOnInAnotherProcessIsLeftToItAndCountedWhenItFinishes) {
+  const std::string root = testing::MakeTempDir("thor_sweep_in_use_");
+  const std::vector<RunSpec> runs = MakeRuns(root, 3);
+  MakeDirs(runs[1].dir);
+  WriteFileAtomic(runs[1].dir + "/progress.csv", "the other process's\n");  // no state.json yet
+  std::optional<DirLock> lock = DirLock::TryLock(runs[1].dir);
+  ASSERT_TRUE(lock.has_value());
+  std::thread other([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    WriteFileAtomic(runs[1].dir + "/summary.json", "{\"status\": \"complete\"}");
+    lock.reset();
+  });
+  const SweepOutcome outcome = RunSweep(runs, FakeSweepOptions(WriteFakeTrainer(root), 2));
+  other.join();
+  EXPECT_EQ(outcome.completed, 2);
+  EXPECT_EQ(outcome.elsewhere, 1);
+  EXPECT_EQ(outcome.failed, 0);
+  EXPECT_EQ(ReadFile(runs[1].dir + "/progress.csv"), "the other process's\n");
+  std::filesystem::remove_all(root);
+}
+
+// A run whose process let go of it unfinished is run here once it is free; one whose run process
+// found it taken (exit kExitRunDirInUse) is looked at again, not counted as failed.
+TEST(SweepTest, ARunFreedUnfinishedOrFoundTakenIsRunHere) {
+  const std::string root = testing::MakeTempDir("thor_sweep_freed_");
+  const std::vector<RunSpec> runs = MakeRuns(root, 3);
+  MakeDirs(runs[0].dir);
+  WriteFileAtomic(runs[0].dir + "/left.txt", "kept\n");
+  std::optional<DirLock> lock = DirLock::TryLock(runs[0].dir);
+  ASSERT_TRUE(lock.has_value());
+  std::thread other([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    lock.reset();
+  });
+  // seed 2's first start finds its directory taken
+  const std::string script = root + "/taken_once.sh";
+  WriteFileAtomic(script, std::string("#!/bin/sh\n") + kParseArgs +
+                              Str("if [ \"$seed\" = 2 ] && [ ! -e ", root, "/taken ]; then touch ", root,
+                                  "/taken; exit ", kExitRunDirInUse, "; fi\n") +
+                              "mkdir -p \"$out\"; echo '{\"status\": \"complete\"}' > \"$out/summary.json\"\n");
+  std::filesystem::permissions(script, std::filesystem::perms::owner_all);
+  const SweepOutcome outcome = RunSweep(runs, FakeSweepOptions(script, 2));
+  other.join();
+  EXPECT_EQ(outcome.completed, 3);
+  EXPECT_EQ(outcome.elsewhere, 0);
+  EXPECT_EQ(outcome.failed, 0);
+  EXPECT_EQ(ReadFile(runs[0].dir + "/left.txt"), "kept\n");  // not cleared while it was taken
+  EXPECT_EQ(CountFinished(runs), 3);
   std::filesystem::remove_all(root);
 }
 

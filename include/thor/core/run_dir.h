@@ -7,9 +7,19 @@
 #include <cstdint>
 #include <string>
 
+#include "thor/core/error.h"
 #include "thor/core/json_config.h"
 
 namespace thor {
+
+// A run directory another process is running in (it holds the directory's DirLock): nothing was read
+// or written there. The thor command exits with kExitRunDirInUse for it, so that a sweep tells a run
+// going on elsewhere from a failed one.
+class RunDirInUse : public Error {
+ public:
+  explicit RunDirInUse(const std::string& what) : Error(what) {}
+};
+constexpr int kExitRunDirInUse = 75;  // EX_TEMPFAIL: try again later
 
 class RunDir {
  public:

@@ -62,6 +62,7 @@ struct SweepOutcome {
   int skipped = 0;    // already finished
   int completed = 0;  // finished now
   int failed = 0;     // exited non-zero or was killed
+  int elsewhere = 0;  // finished meanwhile by another process (a second sweep on the same directory)
   std::vector<std::string> failed_dirs;
 };
 
