@@ -232,6 +232,8 @@ class RunQueue {
       : runs_(runs), todo_(std::move(todo)), outcome_(outcome) {}
   // Runs to start or to look at again.
   bool Pending() const { return next_ < todo_.size() || !in_use_.empty(); }
+  // Runs in use elsewhere, to look at again.
+  bool Retrying() const { return !in_use_.empty(); }
   long Waiting() const { return long(todo_.size() - next_ + in_use_.size()); }
   long Done() const { return outcome_->completed + outcome_->failed + outcome_->elsewhere; }
   // The next run to start here, if one is free now.
@@ -439,7 +441,7 @@ SweepOutcome RunSweep(const std::vector<RunSpec>& runs, const SweepOptions& opti
     size_t index = 0;
     Exit exit = Exit::kOk;
     // a run in use elsewhere is looked at again while the children run, not after them
-    if (children.Reap(/*wait=*/!queue.Pending(), &index, &exit))
+    if (children.Reap(/*wait=*/!queue.Retrying(), &index, &exit))
       queue.Ended(index, exit);
     else
       std::this_thread::sleep_for(kPoll);
