@@ -25,6 +25,20 @@ MessageSink PrintLines() {
   };
 }
 
+namespace {
+// Prints "error: <message>" and gives the exit status; as one of several ranks it ends the whole job
+// with that status, since the others may be waiting for this one. No allocation: it also reports
+// std::bad_alloc.
+int Fail(const char* message, int status) {
+  std::fprintf(stderr, "error: %s\n", message);
+  if (thor::LaunchedRanks() > 1 && thor::MpiBuilt()) {
+    std::fflush(stderr);
+    thor::WorldComm().Abort(status);
+  }
+  return status;
+}
+}  // namespace
+
 }  // namespace thor::cli
 
 int main(int argc, char** argv) {
@@ -49,29 +63,14 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   } catch (const thor::RunDirInUse& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    if (thor::LaunchedRanks() > 1 && thor::MpiBuilt()) {
-      std::fflush(stderr);
-      thor::WorldComm().Abort(thor::kExitRunDirInUse);
-    }
-    return thor::kExitRunDirInUse;
+    return thor::cli::Fail(e.what(), thor::kExitRunDirInUse);
   } catch (const thor::Error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    // one of several ranks: the others may be waiting for this one, so the whole job ends
-    if (thor::LaunchedRanks() > 1 && thor::MpiBuilt()) {
-      std::fflush(stderr);
-      thor::WorldComm().Abort(2);
-    }
-    return 2;
+    return thor::cli::Fail(e.what(), 2);
   } catch (const std::bad_alloc&) {
     // an allocation no check foresaw: a message and exit 2, like any input the machine cannot serve
-    std::fprintf(stderr, "error: out of memory (std::bad_alloc): a setting asks for more memory than this process can "
-                         "have; lower it (batch, horizon, env copies, network sizes)\n");
-    if (thor::LaunchedRanks() > 1 && thor::MpiBuilt()) {
-      std::fflush(stderr);
-      thor::WorldComm().Abort(2);
-    }
-    return 2;
+    return thor::cli::Fail("out of memory (std::bad_alloc): a setting asks for more memory than this process can "
+                           "have; lower it (batch, horizon, env copies, network sizes)",
+                           2);
   }
   return 0;
 }

@@ -198,7 +198,7 @@ std::vector<size_t> PrepareRuns(const std::vector<RunSpec>& runs, SweepOutcome* 
       ++outcome->skipped;
       continue;
     }
-    // a run another process is running is neither cleared nor resumed here (RunWhereFree waits for it)
+    // a run another process is running is neither cleared nor resumed here (RunQueue looks at it again)
     if (!FileExists(run.dir + "/state.json") && !DirInUse(run.dir)) {
       std::error_code ec;
       std::filesystem::remove_all(run.dir, ec);
