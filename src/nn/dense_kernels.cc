@@ -50,13 +50,11 @@ inline void Store(T* p, VecOf<T> v) {
   std::memcpy(p, &v, sizeof v);
 }
 // x in every lane, one broadcast reused by every row vector of the tile. x - 0, which folds to x (the
-// sign of a zero is kept), compiles to one broadcast from memory on AVX2 and AVX-512 alike. 0 + x
-// compiled to a scalar add from memory and a register broadcast: on AVX2 the critic's passes took
-// 1.24-1.43x longer that way (float32 and float64, BM_CriticPasses), on AVX-512 2-4% longer (Zen 5,
-// hidden 32 and 64); spellings that fold the broadcast into each multiply-add instead measured 10-15%
-// slower on AVX-512 (load-bound). Only x = -0 broadcasts differently, and a zero product adds the same
-// to any sum but a zero one, whose accumulator starts at +0 and stays +0 under round-to-nearest: the
-// results are the same bits.
+// sign of a zero is kept), compiles to one broadcast from memory on AVX2 and AVX-512 alike, which
+// BM_CriticPasses finds faster on both than 0 + x (a scalar add from memory and a register broadcast)
+// and, on AVX-512, than a broadcast folded into each multiply-add (load-bound there). Only x = -0
+// broadcasts differently, and a zero product adds the same to any sum but a zero one, whose
+// accumulator starts at +0 and stays +0 under round-to-nearest: the results are the same bits.
 template <typename T>
 inline VecOf<T> Splat(T x) {
   return x - VecOf<T>{};
