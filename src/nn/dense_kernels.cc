@@ -63,7 +63,7 @@ inline VecOf<T> Splat(T x) {
 // Constants of tanh in T: the clamp of y = -2|x| beyond which the quotient rounds to 1; 1.5 *
 // 2^(mantissa bits), whose addition rounds to an integer; ln 2 in two parts (the high part ends in
 // zero bits, so that k * hi is exact for the k that occur; float takes ln 2 rounded to float in one
-// multiply and subtract instead, see TanhV); the exponent's bias and width; and the
+// multiply and subtract instead, see TanhInPlace); the exponent's bias and width; and the
 // degree of expm1's Taylor series on |r| <= ln2 / 2 (relative error below 1e-17 in double, 1e-9 in
 // float).
 template <typename T>
@@ -95,35 +95,59 @@ constexpr std::array<T, N + 1> InverseFactorials() {
   return c;
 }
 
-// tanh on the lanes of a vector (accuracy in the header): tanh|x| = -m / (2 + m) with m = expm1(-2|x|),
-// which has no cancellation near 0, and expm1(y) = 2^k expm1(r) + (2^k - 1) for y = k ln2 + r.
-template <typename T>
-inline VecOf<T> TanhV(VecOf<T> x) {
+// tanh on the lanes of N vectors in place (accuracy in the header): tanh|x| = -m / (2 + m) with
+// m = expm1(-2|x|), which has no cancellation near 0, and expm1(y) = 2^k expm1(r) + (2^k - 1) for
+// y = k ln2 + r. Each step runs on all N vectors before the next: one vector's steps form a chain of
+// dependent operations, and the core overlaps independent chains only as far as its scheduler sees
+// ahead, so that vectors done one after another leave it waiting on latency. Every lane takes the same
+// operations whatever N is: the results do not depend on it.
+template <typename T, int N>
+inline void TanhInPlace(VecOf<T>* x) {
   using C = TanhConstants<T>;
   using V = VecOf<T>;
   using VI = typename Simd<T>::VI;
   static constexpr auto kCoefficients = InverseFactorials<T, C::kDegree>();
   const VI sign_bit = VI{} + C::kSignBit;
-  const VI sign = (VI)x & sign_bit;
-  const V ax = (V)((VI)x & ~sign_bit);
-  V y = T(-2) * ax;
-  y = y < C::kClamp ? Splat<T>(C::kClamp) : y;
-  const V t = y * C::kLog2e + C::kMagic;
-  const V kf = t - C::kMagic;
-  V r = y - kf * C::kLn2Hi;
-  // In float, ln 2's rounding error (2e-9) times k (at most 29) moves expm1 by far less than an ulp
-  // where it matters (small k; for large k, e^y is negligible against 1), so the low part is dropped.
-  if constexpr (C::kLn2Lo != 0) r = r - kf * C::kLn2Lo;
-  V p = Splat<T>(kCoefficients[C::kDegree]);
+  VI sign[N];
+  V y[N], t[N], r[N], p[N];
 #pragma GCC unroll 16
-  for (int n = C::kDegree - 1; n >= 1; --n) p = p * r + kCoefficients[n];
-  p = p * r;
-  const VI k = (VI)t - (VI)Splat<T>(C::kMagic);
-  const V scale = (V)((k + C::kExponentBias) << C::kMantissaBits);
-  // -m >= 0, computed as such (rounding is symmetric: exactly the negation of m) because it is +0 at
-  // x = 0, where m is +0: x's sign then goes onto the quotient with one xor of the numerator.
-  const V minus_m = (T(1) - scale) - scale * p;
-  return (V)((VI)minus_m ^ sign) / (T(2) - minus_m);
+  for (int i = 0; i < N; ++i) {
+    sign[i] = (VI)x[i] & sign_bit;
+    y[i] = T(-2) * (V)((VI)x[i] & ~sign_bit);
+    y[i] = y[i] < C::kClamp ? Splat<T>(C::kClamp) : y[i];
+    t[i] = y[i] * C::kLog2e + C::kMagic;
+  }
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) {
+    const V kf = t[i] - C::kMagic;
+    r[i] = y[i] - kf * C::kLn2Hi;
+    // In float, ln 2's rounding error (2e-9) times k (at most 29) moves expm1 by far less than an ulp
+    // where it matters (small k; for large k, e^y is negligible against 1), so the low part is dropped.
+    if constexpr (C::kLn2Lo != 0) r[i] = r[i] - kf * C::kLn2Lo;
+    p[i] = Splat<T>(kCoefficients[C::kDegree]);
+  }
+#pragma GCC unroll 16
+  for (int n = C::kDegree - 1; n >= 1; --n)
+#pragma GCC unroll 16
+    for (int i = 0; i < N; ++i) p[i] = p[i] * r[i] + kCoefficients[n];
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) {
+    p[i] = p[i] * r[i];
+    const VI k = (VI)t[i] - (VI)Splat<T>(C::kMagic);
+    const V scale = (V)((k + C::kExponentBias) << C::kMantissaBits);
+    // -m >= 0, computed as such (rounding is symmetric: exactly the negation of m) because it is +0 at
+    // x = 0, where m is +0: x's sign then goes onto the quotient with one xor of the numerator.
+    const V minus_m = (T(1) - scale) - scale * p[i];
+    x[i] = (V)((VI)minus_m ^ sign[i]) / (T(2) - minus_m);
+  }
+}
+
+// Vectors that TanhInPlace takes at a time in the kernels: as many independent chains as keep the core
+// busy without spilling its registers, half as many with AVX2's 16 registers as with AVX-512's 32
+// (chosen on BM_CriticPasses; double's longer series does better with fewer).
+template <typename T>
+constexpr int TanhGroup() {
+  return (sizeof(T) == 4 ? 12 : 8) * kRegisterBytes / 64;
 }
 
 // Registers of rows per tile: a tile holds kTileVectors x C accumulators, with C = 6 columns 24 of
@@ -163,14 +187,34 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
       Store(y, out);
     }
   }
-  // tanh from the stored tile (in L1), in a loop: inline in the unrolled epilogue above it measured
-  // 2% faster at 32-32 and 2% slower at 64-64 than no unrolling, this way 7% and 3% faster
-  if constexpr (E == Epilogue::kBiasTanh)
-    for (int c = 0; c < C; ++c)
-      for (int v = 0; v < MV; ++v) {
-        T* y = Y + c * ldy + kLanes * v;
-        Store(y, TanhV<T>(Load(y)));
-      }
+  // tanh from the stored tile (in L1), whole columns of the tile at a time, at most TanhGroup vectors
+  if constexpr (E == Epilogue::kBiasTanh) {
+    constexpr int kFit = TanhGroup<T>() / MV > 0 ? TanhGroup<T>() / MV : 1;
+    constexpr int kGroup = C < kFit ? C : kFit;
+    int c = 0;
+#pragma GCC unroll 24
+    for (; c + kGroup <= C; c += kGroup) {
+      V v[kGroup * MV];
+#pragma GCC unroll 24
+      for (int g = 0; g < kGroup; ++g)
+#pragma GCC unroll 4
+        for (int w = 0; w < MV; ++w) v[g * MV + w] = Load(Y + (c + g) * ldy + kLanes * w);
+      TanhInPlace<T, kGroup * MV>(v);
+#pragma GCC unroll 24
+      for (int g = 0; g < kGroup; ++g)
+#pragma GCC unroll 4
+        for (int w = 0; w < MV; ++w) Store(Y + (c + g) * ldy + kLanes * w, v[g * MV + w]);
+    }
+#pragma GCC unroll 24
+    for (; c < C; ++c) {
+      V v[MV];
+#pragma GCC unroll 4
+      for (int w = 0; w < MV; ++w) v[w] = Load(Y + c * ldy + kLanes * w);
+      TanhInPlace<T, MV>(v);
+#pragma GCC unroll 4
+      for (int w = 0; w < MV; ++w) Store(Y + c * ldy + kLanes * w, v[w]);
+    }
+  }
 }
 
 // All rows of the output for C columns: tiles of kTileVectors vectors, then the rest.
@@ -273,19 +317,25 @@ template <typename T>
 void Tanh(T* x, Index count) {
   using V = VecOf<T>;
   constexpr int kLanes = RegisterLanes<T>();
-  // four vectors at a time: the dependent chain of one tanh is long, independent ones overlap
-  constexpr Index kUnroll = 4;
+  constexpr int kUnroll = TanhGroup<T>();
   Index i = 0;
   for (; i + kUnroll * kLanes <= count; i += kUnroll * kLanes) {
     V v[kUnroll];
-    for (Index u = 0; u < kUnroll; ++u) v[u] = Load(x + i + u * kLanes);
-    for (Index u = 0; u < kUnroll; ++u) Store(x + i + u * kLanes, TanhV<T>(v[u]));
+    for (int u = 0; u < kUnroll; ++u) v[u] = Load(x + i + u * kLanes);
+    TanhInPlace<T, kUnroll>(v);
+    for (int u = 0; u < kUnroll; ++u) Store(x + i + u * kLanes, v[u]);
   }
-  for (; i + kLanes <= count; i += kLanes) Store(x + i, TanhV<T>(Load(x + i)));
+  for (; i + kLanes <= count; i += kLanes) {
+    V v = Load(x + i);
+    TanhInPlace<T, 1>(&v);
+    Store(x + i, v);
+  }
   if (i < count) {
     T tail[kLanes] = {};
     std::memcpy(tail, x + i, sizeof(T) * size_t(count - i));
-    Store(tail, TanhV<T>(Load(tail)));
+    V v = Load(tail);
+    TanhInPlace<T, 1>(&v);
+    Store(tail, v);
     std::memcpy(x + i, tail, sizeof(T) * size_t(count - i));
   }
 }
