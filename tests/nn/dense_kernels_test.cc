@@ -43,7 +43,7 @@ TEST(DenseKernelsTest, TanhAgreesWithLibmToAFewUlps) {
   x.push_back(std::log(2.0) / 4);
   x.push_back(19.0);
   x.push_back(20.5);
-  ASSERT_NE(x.size() % 32, 0u);  // the unrolled loop and the tail are both covered
+  ASSERT_NE(x.size() % 8, 0u);  // the groups of vectors, single vectors and a part of one are all covered
   std::vector<double> y;
   // measured 4.8e-16; an error in a series coefficient or the reduction gives 1e-12 or worse
   EXPECT_LT(WorstTanhError(x, &y), 1e-15);
@@ -106,6 +106,28 @@ struct Shape {
   Index m, k, n;
 };
 
+// The kernels take tanh on groups of vectors (in Tanh and in kBiasTanh's tiles), on single vectors
+// and on the part of one at an array's end: every value must come out the same bits whichever of them
+// it went through, since the grouping is a matter of speed only. Checked against a one-value Tanh,
+// which goes through the part of a vector, for arrays of every length up to several groups.
+template <typename T>
+void ExpectTanhIndependentOfGrouping() {
+  Rng rng(11);
+  std::vector<T> x(1000);
+  for (T& v : x) v = T(4 * rng.Normal());
+  std::vector<T> alone = x;
+  for (T& v : alone) Tanh(&v, 1);
+  for (size_t count : {size_t(1000), size_t(999), size_t(203), size_t(17)}) {
+    std::vector<T> y(x.begin(), x.begin() + count);
+    Tanh(y.data(), Index(count));
+    for (size_t i = 0; i < count; ++i) ASSERT_EQ(y[i], alone[i]) << "count " << count << ", value " << i;
+  }
+}
+TEST(DenseKernelsTest, TanhGivesTheSameBitsWhicheverGroupAValueIsIn) {
+  ExpectTanhIndependentOfGrouping<double>();
+  ExpectTanhIndependentOfGrouping<float>();
+}
+
 // The kernels in double and in float against Eigen in the same type, over row counts from one to
 // several register tiles (4 vectors each) with every remainder, inner dimensions below and above a
 // tile's 6 columns, batch widths with and without a remainder, and strided operands.
@@ -156,6 +178,14 @@ TYPED_TEST(GemmTest, EveryEpilogueMatchesEigenWithStridedOperands) {
                          std::max(1.0, double(want.cwiseAbs().maxCoeff()));
       EXPECT_LT(err, TestFixture::Tolerance()) << "epilogue " << int(e);
       EXPECT_EQ(Y.bottomRows(5), Y0.bottomRows(5)) << "epilogue " << int(e);  // rows below m are left alone
+      if (e == Epilogue::kBiasTanh) {
+        // the tile's tanh is the same function as Tanh's, to the last bit
+        M Z = Y0;
+        Gemm<T>(Epilogue::kBias, A.data(), m, k, Xbig.data(), Xbig.rows(), n, Z.data(), Z.rows(), b.data());
+        M tanh_of_z = Z.topRows(m);
+        Tanh(tanh_of_z.data(), tanh_of_z.size());
+        EXPECT_EQ(Y.topRows(m), tanh_of_z);
+      }
     }
   }
 }
