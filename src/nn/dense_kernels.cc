@@ -189,7 +189,8 @@ inline void Tile(const T* A, Index lda, Index k, const T* X, Index ldx, T* Y, In
   }
   // tanh from the stored tile (in L1), whole columns of the tile at a time, at most TanhGroup vectors
   if constexpr (E == Epilogue::kBiasTanh) {
-    constexpr int kFit = TanhGroup<T>() / MV > 0 ? TanhGroup<T>() / MV : 1;
+    constexpr int kFit = TanhGroup<T>() / MV;
+    static_assert(kFit >= 1, "a group holds at least one column of the tile");
     constexpr int kGroup = C < kFit ? C : kFit;
     int c = 0;
 #pragma GCC unroll 24

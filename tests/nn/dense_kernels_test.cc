@@ -43,7 +43,7 @@ TEST(DenseKernelsTest, TanhAgreesWithLibmToAFewUlps) {
   x.push_back(std::log(2.0) / 4);
   x.push_back(19.0);
   x.push_back(20.5);
-  ASSERT_NE(x.size() % 8, 0u);  // the groups of vectors, single vectors and a part of one are all covered
+  ASSERT_NE(x.size() % 4, 0u);  // a part of a vector at the end, with 4 doubles a vector or 8
   std::vector<double> y;
   // measured 4.8e-16; an error in a series coefficient or the reduction gives 1e-12 or worse
   EXPECT_LT(WorstTanhError(x, &y), 1e-15);
@@ -109,7 +109,8 @@ struct Shape {
 // The kernels take tanh on groups of vectors (in Tanh and in kBiasTanh's tiles), on single vectors
 // and on the part of one at an array's end: every value must come out the same bits whichever of them
 // it went through, since the grouping is a matter of speed only. Checked against a one-value Tanh,
-// which goes through the part of a vector, for arrays of every length up to several groups.
+// which goes through the part of a vector, for arrays of several lengths (whole groups followed by
+// single vectors, by a part of one, or by both).
 template <typename T>
 void ExpectTanhIndependentOfGrouping() {
   Rng rng(11);
